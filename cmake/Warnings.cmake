@@ -1,0 +1,10 @@
+# One place for the project's compiler flags: every target links swarm_flags.
+add_library(swarm_flags INTERFACE)
+target_compile_options(swarm_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(SWARM_WERROR)
+  target_compile_options(swarm_flags INTERFACE -Werror)
+endif()
+if(SWARM_SANITIZE)
+  target_compile_options(swarm_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(swarm_flags INTERFACE -fsanitize=address,undefined)
+endif()

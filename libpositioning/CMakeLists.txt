@@ -1,0 +1,14 @@
+# libpositioning: bearing-only positioning. Pure C++ and Eigen (fmt only for messages), no DDS.
+add_library(swarm_positioning
+  src/chi_square.cpp
+  src/closed_form.cpp
+  src/crlb.cpp
+  src/hypotheses.cpp
+  src/locate.cpp
+  src/ml.cpp
+  src/problem.cpp
+  src/request.cpp
+)
+add_library(swarm::positioning ALIAS swarm_positioning)
+target_include_directories(swarm_positioning PUBLIC include PRIVATE src)
+target_link_libraries(swarm_positioning PUBLIC Eigen3::Eigen PRIVATE fmt::fmt swarm_flags)

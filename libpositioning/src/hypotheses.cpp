@@ -1,0 +1,57 @@
+#include "hypotheses.hpp"
+
+#include "request.hpp"
+#include "swarm/positioning/closed_form.hpp"
+#include "swarm/positioning/ml.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace swarm::positioning::detail {
+
+Result<HypothesisSet> solve_hypotheses(const Problem& problem, const LocateOptions& options) {
+  Triple triple;
+  if (!choose_triple(problem, triple))
+    return make_error(ErrorCode::too_few_emitters,
+                      "no closed form: need three emitters with two angles sharing one of them");
+  const Candidates candidates = closed_form_candidates(problem, triple, options.closed_form);
+  HypothesisSet set;
+  set.singular = candidates.singular;
+  const bool refine_fit = options.refine && problem.redundancy() > 0;
+  const double tol = 1e-6 * layout_scale(problem.emitters);
+  for (int c = 0; c < candidates.count; ++c) {
+    Hypothesis h;
+    if (refine_fit) {
+      MlOptions ml;
+      ml.max_iterations = options.max_iterations;
+      const MlFit fit = refine(problem, candidates.position[c], ml);
+      h = Hypothesis{fit.position, fit.heading_rad, fit.sum_squared, fit.normal, fit.iterations, fit.converged, Method::ml};
+    } else {
+      h.position = candidates.position[c];
+      h.heading_rad = problem.model == MeasurementModel::bearings ? best_heading(problem, h.position) : 0.0;
+      h.sum_squared = sum_squared_residuals(problem, h.position, h.heading_rad);
+      h.normal = normal_matrix(problem, h.position);
+    }
+    if (!std::isfinite(h.sum_squared) || !std::isfinite(h.position.x()) || !std::isfinite(h.position.y())) continue;
+    // Receivers sitting on an emitter see no bearing to it: not a position.
+    bool on_emitter = false;
+    for (const Vec2& e : problem.emitters) on_emitter = on_emitter || (e - h.position).norm() <= tol;
+    if (on_emitter) continue;
+    auto same = std::find_if(set.items.begin(), set.items.end(),
+                             [&](const Hypothesis& o) { return (o.position - h.position).norm() <= tol; });
+    if (same == set.items.end()) {
+      set.items.push_back(h);
+    } else if (h.sum_squared < same->sum_squared) {
+      *same = h;
+    }
+  }
+  std::sort(set.items.begin(), set.items.end(),
+            [](const Hypothesis& a, const Hypothesis& b) { return a.sum_squared < b.sum_squared; });
+  if (set.items.empty())
+    return make_error(ErrorCode::degenerate_geometry,
+                      "no unique intersection of the inscribed-angle circles: the receiver lies on (or near) the "
+                      "circle through the emitters, or sees two of them in line");
+  return set;
+}
+
+}  // namespace swarm::positioning::detail

@@ -1,0 +1,30 @@
+#pragma once
+// Every position that could explain one emitter set's measurements: closed-form candidates, each
+// refined by maximum likelihood, duplicates merged, sorted by cost.
+
+#include "swarm/positioning/locate.hpp"
+#include "swarm/positioning/problem.hpp"
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace swarm::positioning::detail {
+
+struct Hypothesis {
+  Vec2 position = Vec2::Zero();
+  double heading_rad = 0.0;
+  double sum_squared = 0.0;  // rad²
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  int iterations = 0;
+  bool converged = true;
+  Method method = Method::closed_form;
+};
+
+struct HypothesisSet {
+  std::vector<Hypothesis> items;  // sorted by sum_squared
+  bool singular = false;          // some closed-form branch had no unique intersection
+};
+
+Result<HypothesisSet> solve_hypotheses(const Problem& problem, const LocateOptions& options);
+
+}  // namespace swarm::positioning::detail

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# SilentSwarm's two entry points.
+#   ./run.sh demo   set up, build, run the main job
+#   ./run.sh test   set up, build, run every test (release, then the unit tests under asan)
+set -euo pipefail
+cd "$(dirname "$0")"
+
+# Debian packages the build needs. Keep this list the only place they are named.
+PACKAGES=(
+  cmake g++ ninja-build pkg-config
+  libeigen3-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
+  libprotobuf-dev protobuf-compiler
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+log() { printf '\033[1m[run.sh]\033[0m %s\n' "$*" >&2; }
+
+setup() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+  done
+  if ((${#missing[@]})); then
+    log "installing ${missing[*]}"
+    local sudo=()
+    [[ $(id -u) -eq 0 ]] || sudo=(sudo)
+    "${sudo[@]}" apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  fi
+}
+
+werror() { [[ -n "${CI:-}" ]] && echo ON || echo OFF; }
+
+build() {   # build PRESET
+  local preset=$1
+  cmake --preset "$preset" -G Ninja -DSWARM_WERROR="$(werror)" >/dev/null
+  cmake --build --preset "$preset"
+}
+
+case "${1:-}" in
+  demo)
+    setup
+    build release
+    log "demo: swarmctl locate on the FY00/FY01/FY04 geometry (scenarios/locate/fy00-fy01-fy04.jsonl)"
+    build/bin/swarmctl locate --input scenarios/locate/fy00-fy01-fy04.jsonl
+    ;;
+  test)
+    setup
+    build release
+    ctest --preset release
+    build asan
+    ctest --preset asan
+    ;;
+  *)
+    echo "usage: $0 demo|test" >&2
+    exit 2
+    ;;
+esac

@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests: every *_test.cpp under unit/ becomes one executable, labelled "unit" (they run again
+# under the asan preset).
+file(GLOB_RECURSE SWARM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
+foreach(source IN LISTS SWARM_UNIT_TESTS)
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+  target_link_libraries(${name} PRIVATE swarm::positioning swarmctl_core GTest::gtest_main fmt::fmt swarm_flags)
+  gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endforeach()
+
+add_subdirectory(cli)
