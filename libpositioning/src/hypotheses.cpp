@@ -5,11 +5,13 @@
 #include "swarm/positioning/ml.hpp"
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 
 namespace swarm::positioning::detail {
 
-Result<HypothesisSet> solve_hypotheses(const Problem& problem, const LocateOptions& options) {
+Result<HypothesisSet> solve_hypotheses(const Problem& problem, const LocateOptions& options, double sigma_rad, double gate) {
   Triple triple;
   if (!choose_triple(problem, triple))
     return make_error(ErrorCode::too_few_emitters,
@@ -19,7 +21,17 @@ Result<HypothesisSet> solve_hypotheses(const Problem& problem, const LocateOptio
   set.singular = candidates.singular;
   const bool refine_fit = options.refine && problem.redundancy() > 0;
   const double tol = 1e-6 * layout_scale(problem.emitters);
+  const double var = sigma_rad * sigma_rad;
+  std::array<double, 4> start_cost{};
+  double cheapest = std::numeric_limits<double>::infinity();
   for (int c = 0; c < candidates.count; ++c) {
+    const Vec2& p = candidates.position[c];
+    const double psi = problem.model == MeasurementModel::bearings ? best_heading(problem, p) : 0.0;
+    start_cost[c] = sum_squared_residuals(problem, p, psi) / var;
+    if (std::isfinite(start_cost[c])) cheapest = std::min(cheapest, start_cost[c]);
+  }
+  for (int c = 0; c < candidates.count; ++c) {
+    if (!(start_cost[c] <= std::max(options.candidate_gate_factor * gate, cheapest))) continue;
     Hypothesis h;
     if (refine_fit) {
       MlOptions ml;

@@ -25,6 +25,9 @@ struct HypothesisSet {
   bool singular = false;          // some closed-form branch had no unique intersection
 };
 
-Result<HypothesisSet> solve_hypotheses(const Problem& problem, const LocateOptions& options);
+// `gate` is the consistency threshold on Σ (r/σ)². Closed-form candidates costing more than
+// options.candidate_gate_factor·gate are not refined: they sit on the wrong arc of an inscribed-angle
+// circle, and walking them to the true fix only costs time (and iterations they may not finish).
+Result<HypothesisSet> solve_hypotheses(const Problem& problem, const LocateOptions& options, double sigma_rad, double gate);
 
 }  // namespace swarm::positioning::detail

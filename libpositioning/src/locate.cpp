@@ -58,6 +58,9 @@ double gate(int redundancy, const LocateOptions& options) {
   return redundancy > 0 ? chi_square_quantile(options.gate_probability, redundancy) : 1e-6;
 }
 
+// A fit counts as an explanation only if ML finished: a half-walked start is not a position.
+bool fits(const Explanation& e, double threshold) { return e.hypothesis.converged && e.cost <= threshold; }
+
 // The explanations that survive the prior: those within its disc, when any do. A prior only decides
 // between fits; it never replaces the measurements.
 std::vector<const Explanation*> apply_prior(const std::vector<const Explanation*>& pool, const std::optional<Prior>& prior) {
@@ -105,16 +108,21 @@ Result<Fix> make_fix(const Explanation& best, const CompiledRequest& compiled, c
 }
 
 Result<Fix> locate_known(const CompiledRequest& compiled, const LocateRequest& request) {
-  auto set = detail::solve_hypotheses(compiled.problem, request.options);
+  const double threshold = gate(compiled.problem.redundancy(), request.options);
+  auto set = detail::solve_hypotheses(compiled.problem, request.options, compiled.sigma_rad, threshold);
   if (!set) return set.error();
+  // A branch whose two circles coincide means a whole arc of the circle through the emitters fits
+  // the angles: any isolated solution found elsewhere would be a guess.
+  if (set->singular)
+    return make_error(ErrorCode::degenerate_geometry,
+                      "the angles fit a whole arc of the circle through the emitters: the receiver lies on it");
   const double var = compiled.sigma_rad * compiled.sigma_rad;
   std::vector<Explanation> all;
   for (const Hypothesis& h : set->items) all.push_back({{}, h, h.sum_squared / var});
 
-  const double threshold = gate(compiled.problem.redundancy(), request.options);
   std::vector<const Explanation*> consistent;
   for (const Explanation& e : all)
-    if (e.cost <= threshold) consistent.push_back(&e);
+    if (fits(e, threshold)) consistent.push_back(&e);
   // Nothing fits within noise: report the least-bad fit; its residual says how bad.
   if (consistent.empty()) consistent.push_back(&all.front());
 
@@ -162,6 +170,7 @@ Result<Fix> locate_anonymous(CompiledRequest compiled, const LocateRequest& requ
                                   slots, count, request.options.max_assignments));
 
   const double var = compiled.sigma_rad * compiled.sigma_rad;
+  const double threshold = gate(compiled.problem.redundancy(), request.options);
   const double tol = 1e-9 * detail::layout_scale(compiled.problem.emitters);
   std::vector<Explanation> all;
   std::size_t tried = 0;
@@ -178,7 +187,7 @@ Result<Fix> locate_anonymous(CompiledRequest compiled, const LocateRequest& requ
     for (std::size_t k = 0; k < signals; ++k)
       for (std::size_t i = 0; i < known; ++i)
         if ((compiled.problem.emitters[known + k] - compiled.problem.emitters[i]).norm() <= tol) return;
-    auto set = detail::solve_hypotheses(compiled.problem, request.options);
+    auto set = detail::solve_hypotheses(compiled.problem, request.options, compiled.sigma_rad, threshold);
     if (!set) {
       if (!first_error) first_error = set.error();
       return;
@@ -191,10 +200,9 @@ Result<Fix> locate_anonymous(CompiledRequest compiled, const LocateRequest& requ
   }
   std::sort(all.begin(), all.end(), [](const Explanation& a, const Explanation& b) { return a.cost < b.cost; });
 
-  const double threshold = gate(compiled.problem.redundancy(), request.options);
   std::vector<const Explanation*> consistent;
   for (const Explanation& e : all)
-    if (e.cost <= threshold) consistent.push_back(&e);
+    if (fits(e, threshold)) consistent.push_back(&e);
   const std::size_t consistent_assignments = [&] {
     std::vector<Assignment> distinct;
     for (const Explanation* e : consistent)
