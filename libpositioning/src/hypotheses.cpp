@@ -45,9 +45,11 @@ Result<HypothesisSet> solve_hypotheses(const Problem& problem, const LocateOptio
       h.normal = normal_matrix(problem, h.position);
     }
     if (!std::isfinite(h.sum_squared) || !std::isfinite(h.position.x()) || !std::isfinite(h.position.y())) continue;
-    // Receivers sitting on an emitter see no bearing to it: not a position.
+    // Near an emitter its bearing turns arbitrary, so a fit there can match any angle involving it:
+    // a spurious minimum of the bearing singularity, and physically a collision. Not a position.
+    const double keep_out = std::max(tol, options.min_emitter_distance_m);
     bool on_emitter = false;
-    for (const Vec2& e : problem.emitters) on_emitter = on_emitter || (e - h.position).norm() <= tol;
+    for (const Vec2& e : problem.emitters) on_emitter = on_emitter || (e - h.position).norm() < keep_out;
     if (on_emitter) continue;
     auto same = std::find_if(set.items.begin(), set.items.end(),
                              [&](const Hypothesis& o) { return (o.position - h.position).norm() <= tol; });

@@ -61,6 +61,16 @@ double gate(int redundancy, const LocateOptions& options) {
 // A fit counts as an explanation only if ML finished: a half-walked start is not a position.
 bool fits(const Explanation& e, double threshold) { return e.hypothesis.converged && e.cost <= threshold; }
 
+// All explanations whose ML finished, in cost order; the cheapest unfinished one if none did (it then
+// fails as no_convergence).
+std::vector<const Explanation*> finished(const std::vector<Explanation>& all) {
+  std::vector<const Explanation*> out;
+  for (const Explanation& e : all)
+    if (e.hypothesis.converged) out.push_back(&e);
+  if (out.empty()) out.push_back(&all.front());
+  return out;
+}
+
 // The explanations that survive the prior: those within its disc, when any do. A prior only decides
 // between fits; it never replaces the measurements.
 std::vector<const Explanation*> apply_prior(const std::vector<const Explanation*>& pool, const std::optional<Prior>& prior) {
@@ -123,8 +133,9 @@ Result<Fix> locate_known(const CompiledRequest& compiled, const LocateRequest& r
   std::vector<const Explanation*> consistent;
   for (const Explanation& e : all)
     if (fits(e, threshold)) consistent.push_back(&e);
-  // Nothing fits within noise: report the least-bad fit; its residual says how bad.
-  if (consistent.empty()) consistent.push_back(&all.front());
+  // Nothing fits within noise (1 in 1/(1 - gate_probability) rounds does by chance): fall back to the
+  // finished fits, least-bad first; the prior still decides and the residual says how bad.
+  if (consistent.empty()) consistent = finished(all);
 
   const auto pool = apply_prior(consistent, request.prior);
   if (pool.size() > 1) {
@@ -209,7 +220,7 @@ Result<Fix> locate_anonymous(CompiledRequest compiled, const LocateRequest& requ
       if (std::find(distinct.begin(), distinct.end(), e->assignment) == distinct.end()) distinct.push_back(e->assignment);
     return distinct.size();
   }();
-  if (consistent.empty()) consistent.push_back(&all.front());
+  if (consistent.empty()) consistent = finished(all);
   const auto pool = apply_prior(consistent, request.prior);
   const Explanation& best = *pool.front();
 

@@ -28,6 +28,7 @@ struct LocateOptions {
   double default_sigma_rad = 1.7453292519943295e-3;  // 0.1°: noise assumed when the request gives none
   double gate_probability = 0.999;       // χ² gate: a hypothesis "fits" below this quantile
   double candidate_gate_factor = 25.0;   // closed-form candidates above factor·gate are not refined
+  double min_emitter_distance_m = 1.0;   // fits closer than this to an emitter are rejected
   std::size_t max_assignments = 200000;  // refuse to enumerate more anonymous assignments than this
 };
 
