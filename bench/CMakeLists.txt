@@ -1,1 +1,10 @@
-
+# Google Benchmark binaries: every *_benchmark.cpp here becomes one, with the allocation counter.
+find_package(benchmark REQUIRED)
+file(GLOB SWARM_BENCHMARKS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp)
+foreach(source IN LISTS SWARM_BENCHMARKS)
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source} alloc_counter.cpp)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit ${PROJECT_SOURCE_DIR}/tests/unit/positioning)
+  target_link_libraries(${name} PRIVATE swarm::positioning swarmctl_core benchmark::benchmark fmt::fmt swarm_flags)
+  target_compile_definitions(${name} PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

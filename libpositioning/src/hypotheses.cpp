@@ -11,7 +11,8 @@
 
 namespace swarm::positioning::detail {
 
-Result<HypothesisSet> solve_hypotheses(const Problem& problem, const LocateOptions& options, double sigma_rad, double gate) {
+Result<HypothesisSet> solve_hypotheses(const Problem& problem, const LocateOptions& options, double sigma_rad, double gate,
+                                       bool refine_cheapest) {
   Triple triple;
   if (!choose_triple(problem, triple))
     return make_error(ErrorCode::too_few_emitters,
@@ -30,10 +31,13 @@ Result<HypothesisSet> solve_hypotheses(const Problem& problem, const LocateOptio
     start_cost[c] = sum_squared_residuals(problem, p, psi) / var;
     if (std::isfinite(start_cost[c])) cheapest = std::min(cheapest, start_cost[c]);
   }
+  const double admit = options.candidate_gate_factor * gate;
   for (int c = 0; c < candidates.count; ++c) {
-    if (!(start_cost[c] <= std::max(options.candidate_gate_factor * gate, cheapest))) continue;
+    const bool promising = start_cost[c] <= admit;
+    const bool fallback = !promising && start_cost[c] == cheapest && cheapest > admit;
+    if (!promising && !fallback) continue;
     Hypothesis h;
-    if (refine_fit) {
+    if (refine_fit && (promising || refine_cheapest)) {
       MlOptions ml;
       ml.max_iterations = options.max_iterations;
       const MlFit fit = refine(problem, candidates.position[c], ml);

@@ -28,6 +28,11 @@ struct HypothesisSet {
 // `gate` is the consistency threshold on Σ (r/σ)². Closed-form candidates costing more than
 // options.candidate_gate_factor·gate are not refined: they sit on the wrong arc of an inscribed-angle
 // circle, and walking them to the true fix only costs time (and iterations they may not finish).
-Result<HypothesisSet> solve_hypotheses(const Problem& problem, const LocateOptions& options, double sigma_rad, double gate);
+//
+// refine_cheapest: when no candidate passes, still refine the cheapest (one emitter set: the fix must
+// come from somewhere). Off when scoring anonymous assignments: an assignment whose every candidate
+// misses that badly is scored unrefined, as a clear non-contender, instead of paying for ML walks.
+Result<HypothesisSet> solve_hypotheses(const Problem& problem, const LocateOptions& options, double sigma_rad, double gate,
+                                       bool refine_cheapest = true);
 
 }  // namespace swarm::positioning::detail

@@ -19,9 +19,12 @@ std::string LocateCommand::process_line(std::string_view line) {
     return error_to_json(id, code, message).dump();
   };
 
-  nlohmann::json j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded())
-    return fail(nullptr, "invalid_json", fmt::format("input line {} is not valid JSON", counters_.lines));
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(line);
+  } catch (const nlohmann::json::exception& e) {
+    return fail(nullptr, "invalid_json", fmt::format("input line {} is not valid JSON: {}", counters_.lines, e.what()));
+  }
   const nlohmann::json id = j.is_object() && j.contains("id") ? j["id"] : nlohmann::json();
 
   const auto request = parse_locate_request(j);

@@ -93,8 +93,8 @@ std::optional<Error> read_options(const json& j, positioning::LocateOptions& opt
   return std::nullopt;
 }
 
-json assignment_json(const positioning::Assignment& a) {
-  json out = json::object();
+nlohmann::ordered_json assignment_json(const positioning::Assignment& a) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
   for (const auto& [signal, id] : a) out[signal] = id;
   return out;
 }
@@ -150,8 +150,8 @@ positioning::Result<positioning::LocateRequest> parse_locate_request(const json&
   return request;
 }
 
-json fix_to_json(const json& id, const positioning::Fix& fix) {
-  json out;
+nlohmann::ordered_json fix_to_json(const json& id, const positioning::Fix& fix) {
+  nlohmann::ordered_json out;
   if (!id.is_null()) out["id"] = id;
   out["ok"] = true;
   out["x"] = fix.position.x();
@@ -169,7 +169,7 @@ json fix_to_json(const json& id, const positioning::Fix& fix) {
     out["assignments_consistent"] = fix.assignments_consistent;
   }
   if (fix.runner_up) {
-    out["runner_up"] = {{"assignment", assignment_json(fix.runner_up->assignment)},
+    out["runner_up"] = nlohmann::ordered_json{{"assignment", assignment_json(fix.runner_up->assignment)},
                         {"x", fix.runner_up->position.x()},
                         {"y", fix.runner_up->position.y()},
                         {"residual_rad", fix.runner_up->residual_rad},
@@ -179,11 +179,11 @@ json fix_to_json(const json& id, const positioning::Fix& fix) {
   return out;
 }
 
-json error_to_json(const json& id, std::string_view code, const std::string& message) {
-  json out;
+nlohmann::ordered_json error_to_json(const json& id, std::string_view code, const std::string& message) {
+  nlohmann::ordered_json out;
   if (!id.is_null()) out["id"] = id;
   out["ok"] = false;
-  out["error"] = {{"code", std::string(code)}, {"message", message}};
+  out["error"] = nlohmann::ordered_json{{"code", std::string(code)}, {"message", message}};
   return out;
 }
 

@@ -1,0 +1,5 @@
+# Process-level tests of the swarmctl binary.
+add_test(NAME swarmctl_locate_cli
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/locate_cli_test.sh $<TARGET_FILE:swarmctl>
+                 ${PROJECT_SOURCE_DIR}/scenarios/locate/fy00-fy01-fy04.jsonl)
+set_tests_properties(swarmctl_locate_cli PROPERTIES LABELS "cli;unit" TIMEOUT 60)

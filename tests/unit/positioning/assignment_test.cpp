@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <random>
+
 namespace swarm::positioning {
 namespace {
 
@@ -120,6 +122,36 @@ TEST(Assignment, TwoExtraEmittersIdentifyEveryReceiverWithAnglesAndThePrior) {
 TEST(Assignment, OneExtraEmitterIdentifiesEveryReceiverOnlyWithThePrior) {
   EXPECT_EQ(identified(1, false, true), 8 * 7);
   EXPECT_LT(identified(1, false, false), 8 * 7 / 2) << "without the prior most cases must be reported ambiguous";
+}
+
+}  // namespace
+}  // namespace swarm::positioning
+
+namespace swarm::positioning {
+namespace {
+
+TEST(Assignment, NoisyBearingsStillIdentifyTwoExtraEmitters) {
+  // σ = 0.1°, 2000 seeded rounds of FY02 hearing FY04 and FY07 anonymously, no prior.
+  std::mt19937_64 rng(4242);
+  std::normal_distribution<double> noise(0.0, testing::deg(0.1));
+  int correct = 0, ambiguous = 0, wrong = 0;
+  for (int k = 0; k < 2000; ++k) {
+    LocateRequest r = fy02_hears({{"s1", 4}, {"s2", 7}}).sigma(testing::deg(0.1)).bearings();
+    for (Bearing& b : r.bearings) b.rad += noise(rng);
+    const auto fix = locate(r);
+    if (!fix) {
+      ASSERT_EQ(fix.error().code, ErrorCode::ambiguous_assignment) << fix.error().message;
+      ++ambiguous;
+    } else if (fix->assignment == Assignment{{"s1", 4}, {"s2", 7}}) {
+      ++correct;
+      EXPECT_LT((fix->position - table1_position(2)).norm(), 5.0);
+    } else {
+      ++wrong;
+    }
+  }
+  std::printf("correct %d, ambiguous %d, wrong %d of 2000\n", correct, ambiguous, wrong);
+  EXPECT_EQ(wrong, 0) << "the χ² gate must not let a wrong assignment through on its own";
+  EXPECT_GE(correct, 1990);
 }
 
 }  // namespace

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The swarmctl binary end to end: the demo input gives one fix per line; a stream with bad lines
+# answers every line, continues past them, and exits 1; a missing file exits 2.
+set -euo pipefail
+swarmctl=$1
+demo=$2
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+out=$("$swarmctl" locate --input "$demo" 2>/dev/null) || fail "demo input exited $?"
+[[ $(wc -l <<<"$out") -eq $(grep -c . "$demo") ]] || fail "expected one output line per input line"
+[[ $(grep -c '"ok":true' <<<"$out") -eq $(grep -c . "$demo") ]] || fail "every demo line should locate: $out"
+grep -q '"id":"FY02-anonymous".*"assignment":{"s1":4,"s2":7}' <<<"$out" || fail "anonymous demo line: $out"
+
+set +e
+out=$(printf '%s\n' '{"id":1,' "$(head -1 "$demo")" '{"id":3,"angles":[]}' | "$swarmctl" locate 2>/tmp/locate_cli_err.$$)
+rc=$?
+set -e
+err=$(cat /tmp/locate_cli_err.$$); rm -f /tmp/locate_cli_err.$$
+[[ $rc -eq 1 ]] || fail "a stream with bad lines exits 1, got $rc"
+[[ $(wc -l <<<"$out") -eq 3 ]] || fail "every line answered: $out"
+sed -n 1p <<<"$out" | grep -q '"code":"invalid_json"' || fail "line 1 should be invalid_json: $out"
+sed -n 2p <<<"$out" | grep -q '"ok":true' || fail "line 2 should still be located: $out"
+sed -n 3p <<<"$out" | grep -q '"id":3,"ok":false' || fail "line 3 should be an error echoing its id: $out"
+grep -q '3 line(s), 1 fix(es), 2 error(s)' <<<"$err" || fail "summary on stderr: $err"
+
+set +e
+"$swarmctl" locate --input /nonexistent/input.jsonl 2>/dev/null
+rc=$?
+set -e
+[[ $rc -eq 2 ]] || fail "missing input file exits 2, got $rc"
+echo "swarmctl locate CLI: ok"
