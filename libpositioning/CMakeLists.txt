@@ -6,6 +6,7 @@ add_library(swarm_positioning
   src/hypotheses.cpp
   src/locate.cpp
   src/ml.cpp
+  src/network.cpp
   src/problem.cpp
   src/request.cpp
 )
