@@ -26,7 +26,10 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 
+add_subdirectory(idl/proto)
 add_subdirectory(libpositioning)
+add_subdirectory(libcontrol)
+add_subdirectory(libsim)
 add_subdirectory(services)
 
 if(SWARM_BUILD_TESTS)

@@ -1,10 +1,10 @@
 # One place for the project's compiler flags: every target links swarm_flags.
 add_library(swarm_flags INTERFACE)
 target_compile_options(swarm_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
-# GCC 12 reports false maybe-uninitialized warnings inside std::variant<int, std::string> copies at -O2
-# (GCC PR 105562 and relatives); the code paths are initialised, so the check only adds noise.
+# GCC 12 reports false maybe-uninitialized warnings inside std::variant<int, std::string> copies, and
+# false -Wrestrict on std::string concatenation, at -O2/-O3 (GCC PRs 105562, 105329): noise, not bugs.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(swarm_flags INTERFACE -Wno-maybe-uninitialized)
+  target_compile_options(swarm_flags INTERFACE -Wno-maybe-uninitialized -Wno-restrict)
 endif()
 if(SWARM_WERROR)
   target_compile_options(swarm_flags INTERFACE -Werror)

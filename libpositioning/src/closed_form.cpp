@@ -85,8 +85,8 @@ Candidates closed_form_candidates(const Problem& problem, const Triple& t, Close
       Vec2 p;
       if (intersect_through(er, c1.center, c2.center, kind, p)) {
         result.position[result.count++] = p;
-      } else {
-        result.singular = true;
+      } else if (std::isfinite(c1.radius)) {
+        result.singular_circle[result.singular_count++] = c1;
       }
     }
   }

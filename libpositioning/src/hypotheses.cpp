@@ -19,7 +19,19 @@ Result<HypothesisSet> solve_hypotheses(const Problem& problem, const LocateOptio
                       "no closed form: need three emitters with two angles sharing one of them");
   const Candidates candidates = closed_form_candidates(problem, triple, options.closed_form);
   HypothesisSet set;
-  set.singular = candidates.singular;
+  const double var_rad = sigma_rad * sigma_rad;
+  // A branch whose circles coincide: if points of that circle fit every measurement, the receiver
+  // could be anywhere on an arc of it, and any isolated solution found elsewhere would be a guess.
+  for (int c = 0; c < candidates.singular_count && !set.continuum; ++c) {
+    const Circle& circle = candidates.singular_circle[c];
+    constexpr int samples = 24;
+    for (int k = 0; k < samples && !set.continuum; ++k) {
+      const double a = 2.0 * 3.141592653589793 * (k + 0.5) / samples;
+      const Vec2 p = circle.center + circle.radius * Vec2(std::cos(a), std::sin(a));
+      const double psi = problem.model == MeasurementModel::bearings ? best_heading(problem, p) : 0.0;
+      set.continuum = sum_squared_residuals(problem, p, psi) / var_rad <= gate;
+    }
+  }
   const bool refine_fit = options.refine && problem.redundancy() > 0;
   const double tol = 1e-6 * layout_scale(problem.emitters);
   const double var = sigma_rad * sigma_rad;

@@ -22,7 +22,7 @@ struct Hypothesis {
 
 struct HypothesisSet {
   std::vector<Hypothesis> items;  // sorted by sum_squared
-  bool singular = false;          // some closed-form branch had no unique intersection
+  bool continuum = false;  // a whole arc of positions fits every measurement: the fix is not observable
 };
 
 // `gate` is the consistency threshold on Σ (r/σ)². Closed-form candidates costing more than

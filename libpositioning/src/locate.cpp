@@ -138,9 +138,9 @@ Result<Fix> locate_known(const CompiledRequest& compiled, const LocateRequest& r
   if (!set) return set.error();
   // A branch whose two circles coincide means a whole arc of the circle through the emitters fits
   // the angles: any isolated solution found elsewhere would be a guess.
-  if (set->singular)
+  if (set->continuum)
     return make_error(ErrorCode::degenerate_geometry,
-                      "the angles fit a whole arc of the circle through the emitters: the receiver lies on it");
+                      "the measurements fit a whole arc of the circle through the emitters: the receiver lies on it");
   const double var = compiled.sigma_rad * compiled.sigma_rad;
   std::vector<Explanation> all;
   for (const Hypothesis& h : set->items) all.push_back({{}, h, h.sum_squared / var});

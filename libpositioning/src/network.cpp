@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <Eigen/Sparse>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -14,156 +15,274 @@ namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
+using SparseMatrix = Eigen::SparseMatrix<double>;
+
+struct Layout {
+  std::vector<int> node_col;  // first column of a free node, -1 for anchors
+  int heading_col = 0;        // first heading column (bearings)
+  int cols = 0;
+};
+
+Layout layout(const NetworkProblem& p) {
+  Layout l;
+  for (std::size_t i = 0; i < p.nodes.size(); ++i) {
+    const bool anchor = i < p.anchored.size() && p.anchored[i];
+    l.node_col.push_back(anchor ? -1 : l.cols);
+    if (!anchor) l.cols += 2;
+  }
+  l.heading_col = l.cols;
+  if (p.model == MeasurementModel::bearings) l.cols += static_cast<int>(p.observations.size());
+  return l;
+}
 
 struct State {
-  std::vector<Vec2> receivers;
+  std::vector<Vec2> nodes;
   std::vector<double> headings;
-  std::vector<Vec2> emitters;
 };
 
-// One receiver's linearisation: residuals r = measured - predicted, Jacobians of the prediction with
-// respect to its own parameters (jp, m×n) and to the free emitter parameters (je, m×2F).
-struct Linearisation {
-  VectorXd r;
-  MatrixXd jp;
-  MatrixXd je;
+// σ² P⁻¹ of a node's prior in cost units (rad²), zero without one.
+Eigen::Matrix2d prior_information(const NetworkProblem& p, std::size_t node) {
+  if (node >= p.prior_covariance.size() || !(p.prior_covariance[node].trace() > 0.0)) return Eigen::Matrix2d::Zero();
+  const Eigen::Matrix2d regular = p.prior_covariance[node] + 1e-12 * Eigen::Matrix2d::Identity();
+  return p.sigma_rad * p.sigma_rad * regular.inverse();
+}
+
+// Normal equations JᵀJ Δ = Jᵀr at a state (J = ∂prediction/∂params, r = measured - predicted).
+struct Normal {
+  std::vector<Eigen::Triplet<double>> triplets;
+  VectorXd rhs;
+  double sum_squared = 0.0;
+  int measurements = 0;
 };
 
-void linearise(const NetworkProblem& problem, const std::vector<int>& free_index, const State& s, std::size_t i,
-               Linearisation& out) {
-  const NetworkReceiver& rx = problem.receivers[i];
-  const Vec2& p = s.receivers[i];
-  const bool bearings = problem.model == MeasurementModel::bearings;
-  const int m = static_cast<int>(bearings ? rx.bearings.size() : rx.angles.size());
-  const int n = bearings ? 3 : 2;
-  const int f = 2 * static_cast<int>(std::count_if(free_index.begin(), free_index.end(), [](int k) { return k >= 0; }));
-  out.r.setZero(m);
-  out.jp.setZero(m, n);
-  out.je.setZero(m, f);
-  // ∂θ(p, e)/∂p = g and ∂θ/∂e = -g.
-  auto add_emitter = [&](int row, int emitter, const Vec2& dtheta_de) {
-    if (const int k = free_index[emitter]; k >= 0) out.je.block<1, 2>(row, 2 * k) += dtheta_de.transpose();
-  };
-  if (bearings) {
-    for (int k = 0; k < m; ++k) {
-      const IndexedBearing& b = rx.bearings[k];
-      const Vec2& e = s.emitters[b.emitter];
-      const Vec2 g = bearing_gradient(p, e);
-      out.r(k) = wrap_angle(b.rad - (bearing_to(p, e) - s.headings[i]));
-      out.jp.row(k) << g.x(), g.y(), -1.0;
-      add_emitter(k, b.emitter, -g);
+void accumulate(const NetworkProblem& p, const Layout& l, const State& s, Normal& out, bool with_rhs = true) {
+  out.triplets.clear();
+  out.rhs = VectorXd::Zero(l.cols);
+  out.sum_squared = 0.0;
+  out.measurements = 0;
+  const bool bearings = p.model == MeasurementModel::bearings;
+  std::vector<int> cols;
+  std::vector<double> row;
+  MatrixXd local;
+  VectorXd local_rhs;
+  for (std::size_t o = 0; o < p.observations.size(); ++o) {
+    const NetworkObservation& ob = p.observations[o];
+    // Local parameter list: receiver, emitters, heading.
+    cols.clear();
+    auto add_node = [&](int node) {
+      const int c = l.node_col[node];
+      cols.push_back(c);
+      cols.push_back(c < 0 ? -1 : c + 1);
+    };
+    add_node(ob.receiver);
+    for (int e : ob.emitters) add_node(e);
+    if (bearings) cols.push_back(l.heading_col + static_cast<int>(o));
+    const int n = static_cast<int>(cols.size());
+    local.setZero(n, n);
+    local_rhs.setZero(n);
+    row.assign(n, 0.0);
+    const Vec2 rp = s.nodes[ob.receiver] + ob.receiver_offset;
+    auto emitter_at = [&](int k) { return Vec2(s.nodes[ob.emitters[k]] + ob.emitter_offsets[k]); };
+    auto put = [&](int slot, const Vec2& v) {
+      row[slot] += v.x();
+      row[slot + 1] += v.y();
+    };
+    auto flush = [&](double r) {
+      for (int a = 0; a < n; ++a) {
+        if (row[a] == 0.0) continue;
+        local_rhs(a) += row[a] * r;
+        for (int b = 0; b < n; ++b) local(a, b) += row[a] * row[b];
+      }
+      out.sum_squared += r * r;
+      ++out.measurements;
+      std::fill(row.begin(), row.end(), 0.0);
+    };
+    if (bearings) {
+      for (const IndexedBearing& m : ob.bearings) {
+        const Vec2 e = emitter_at(m.emitter);
+        const Vec2 g = bearing_gradient(rp, e);
+        put(0, g);                      // ∂θ/∂p = g
+        put(2 + 2 * m.emitter, -g);     // ∂θ/∂e = -g
+        row[n - 1] = -1.0;              // β = θ - ψ
+        flush(wrap_angle(m.rad - (bearing_to(rp, e) - s.headings[o])));
+      }
+    } else {
+      for (const IndexedAngle& m : ob.angles) {
+        const Vec2 ea = emitter_at(m.a), eb = emitter_at(m.b);
+        const double d = wrap_angle(bearing_to(rp, eb) - bearing_to(rp, ea));
+        const double sign = d < 0 ? -1.0 : 1.0;
+        const Vec2 ga = bearing_gradient(rp, ea), gb = bearing_gradient(rp, eb);
+        put(0, sign * (gb - ga));
+        put(2 + 2 * m.b, -sign * gb);
+        put(2 + 2 * m.a, sign * ga);
+        flush(m.rad - std::abs(d));
+      }
     }
-  } else {
-    for (int k = 0; k < m; ++k) {
-      const IndexedAngle& a = rx.angles[k];
-      const Vec2& ea = s.emitters[a.a];
-      const Vec2& eb = s.emitters[a.b];
-      const double d = wrap_angle(bearing_to(p, eb) - bearing_to(p, ea));
-      const double sign = d < 0 ? -1.0 : 1.0;
-      const Vec2 ga = bearing_gradient(p, ea), gb = bearing_gradient(p, eb);
-      out.r(k) = a.rad - std::abs(d);
-      out.jp.row(k) = sign * (gb - ga).transpose();
-      add_emitter(k, a.b, -sign * gb);
-      add_emitter(k, a.a, sign * ga);
+    for (int a = 0; a < n; ++a) {
+      if (cols[a] < 0) continue;
+      if (with_rhs) out.rhs(cols[a]) += local_rhs(a);
+      for (int b = 0; b < n; ++b)
+        if (cols[b] >= 0 && local(a, b) != 0.0) out.triplets.emplace_back(cols[a], cols[b], local(a, b));
     }
+  }
+  for (std::size_t i = 0; i < p.nodes.size(); ++i) {
+    const int c = l.node_col[i];
+    if (c < 0) continue;
+    const Eigen::Matrix2d w = prior_information(p, i);
+    if (w.isZero(0.0)) continue;
+    const Vec2 d = p.nodes[i] - s.nodes[i];
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) out.triplets.emplace_back(c + a, c + b, w(a, b));
+    out.rhs.segment<2>(c) += w * d;
+    out.sum_squared += d.dot(w * d);
   }
 }
 
-double cost(const NetworkProblem& problem, const std::vector<int>& free_index, const State& s) {
-  double sum = 0.0;
-  Linearisation lin;
-  for (std::size_t i = 0; i < problem.receivers.size(); ++i) {
-    linearise(problem, free_index, s, i, lin);
-    sum += lin.r.squaredNorm();
+SparseMatrix assemble(const Normal& n, int cols) {
+  SparseMatrix m(cols, cols);
+  m.setFromTriplets(n.triplets.begin(), n.triplets.end());
+  return m;
+}
+
+// σ² blocks of the inverse normal matrix for the free nodes. Directions the data leave free are
+// regularised (relative 1e-9), which makes their variance enormous; `determined` reports them.
+void covariances(const NetworkProblem& p, const Layout& l, const SparseMatrix& jtj, NetworkSolution& out) {
+  const std::size_t nn = p.nodes.size();
+  out.covariance.assign(nn, Eigen::Matrix2d::Zero());
+  out.determined.assign(nn, false);
+  if (l.cols == 0) {
+    for (std::size_t i = 0; i < nn; ++i) out.determined[i] = true;
+    return;
   }
-  return sum;
+  // Regularise each column relative to its own curvature, so metres and radians mix.
+  SparseMatrix reg = jtj;
+  for (int k = 0; k < l.cols; ++k) reg.coeffRef(k, k) += 1e-10 * std::max(jtj.coeff(k, k), 1e-300);
+  Eigen::SimplicialLDLT<SparseMatrix> ldlt(reg);
+  const double var = p.sigma_rad * p.sigma_rad;
+  std::vector<bool> touched(nn, false);
+  for (const NetworkObservation& ob : p.observations) {
+    touched[ob.receiver] = true;
+    for (int e : ob.emitters) touched[e] = true;
+  }
+  for (std::size_t i = 0; i < nn; ++i) {
+    const int c = l.node_col[i];
+    if (c < 0) {
+      out.determined[i] = true;
+      continue;
+    }
+    Eigen::Matrix2d block;
+    for (int k = 0; k < 2; ++k) {
+      VectorXd unit = VectorXd::Zero(l.cols);
+      unit(c + k) = 1.0;
+      const VectorXd col = ldlt.solve(unit);
+      block(0, k) = col(c);
+      block(1, k) = col(c + 1);
+    }
+    out.covariance[i] = var * block;
+    // Free: the other unknowns inflate this node's variance more than 10⁶-fold over what its own
+    // curvature alone would give (a direction the data leave to the regularisation).
+    const double own = var / std::max(std::min(jtj.coeff(c, c), jtj.coeff(c + 1, c + 1)), 1e-300);
+    const bool has_prior = !prior_information(p, i).isZero(0.0);
+    out.determined[i] = (touched[i] || has_prior) && ldlt.info() == Eigen::Success && out.covariance[i].trace() < 1e6 * own;
+  }
+}
+
+std::optional<Error> check(const NetworkProblem& p) {
+  if (p.anchored.size() != p.nodes.size())
+    return make_error(ErrorCode::invalid_input, "network: one anchored flag per node is required");
+  for (const NetworkObservation& ob : p.observations) {
+    if (ob.emitter_offsets.size() != ob.emitters.size())
+      return make_error(ErrorCode::invalid_input, "network: one offset per emitter is required");
+    const int n = static_cast<int>(p.nodes.size());
+    if (ob.receiver < 0 || ob.receiver >= n) return make_error(ErrorCode::unknown_emitter, "network: receiver node out of range");
+    for (int e : ob.emitters)
+      if (e < 0 || e >= n || e == ob.receiver) return make_error(ErrorCode::unknown_emitter, "network: emitter node out of range");
+  }
+  if (std::count(p.anchored.begin(), p.anchored.end(), true) < 2) {
+    bool priors = true;
+    for (std::size_t i = 0; i < p.nodes.size(); ++i)
+      if (!p.anchored[i]) priors = priors && !prior_information(p, i).isZero(0.0);
+    if (!priors)
+      return make_error(ErrorCode::too_few_emitters,
+                        "network: two trusted nodes are needed to fix rotation and scale (or priors on all others)");
+  }
+  return std::nullopt;
+}
+
+State start_state(const NetworkProblem& p) {
+  State s;
+  s.nodes = p.nodes;
+  for (const NetworkObservation& ob : p.observations) {
+    if (p.model != MeasurementModel::bearings) {
+      s.headings.push_back(0.0);
+      continue;
+    }
+    // Circular mean of θ - β at the start.
+    double sn = 0, cs = 0;
+    const Vec2 rp = p.nodes[ob.receiver] + ob.receiver_offset;
+    for (const IndexedBearing& m : ob.bearings) {
+      const double d = bearing_to(rp, p.nodes[ob.emitters[m.emitter]] + ob.emitter_offsets[m.emitter]) - m.rad;
+      sn += std::sin(d);
+      cs += std::cos(d);
+    }
+    s.headings.push_back(std::atan2(sn, cs));
+  }
+  return s;
 }
 
 }  // namespace
 
-Result<NetworkSolution> solve_network(const NetworkProblem& problem, const MlOptions& options) {
-  const std::size_t ne = problem.emitters.size();
-  if (problem.anchored.size() != ne)
-    return make_error(ErrorCode::invalid_input, "network: one anchored flag per emitter is required");
-  std::vector<int> free_index(ne, -1);
-  int free_count = 0;
-  int anchors = 0;
-  for (std::size_t e = 0; e < ne; ++e) {
-    if (problem.anchored[e]) ++anchors;
-    else free_index[e] = free_count++;
-  }
-  if (anchors < 2)
-    return make_error(ErrorCode::too_few_emitters,
-                      fmt::format("network: {} trusted emitter(s); two are needed to fix rotation and scale", anchors));
-  const bool bearings = problem.model == MeasurementModel::bearings;
-  const int n = bearings ? 3 : 2;
-  const int f = 2 * free_count;
-
-  State s;
-  s.emitters = problem.emitters;
-  for (const NetworkReceiver& rx : problem.receivers) {
-    s.receivers.push_back(rx.start);
-    Problem single{problem.model, problem.emitters, rx.angles, rx.bearings};
-    s.headings.push_back(bearings ? best_heading(single, rx.start) : 0.0);
-  }
-
-  const std::size_t nr = problem.receivers.size();
-  std::vector<Linearisation> lin(nr);
-  std::vector<MatrixXd> a(nr), b(nr);
-  std::vector<VectorXd> gp(nr);
-  MatrixXd c(f, f);
-  VectorXd ge(f);
-  auto build = [&](const State& st) {
-    c.setZero();
-    ge.setZero();
-    double sum = 0.0;
-    for (std::size_t i = 0; i < nr; ++i) {
-      linearise(problem, free_index, st, i, lin[i]);
-      a[i] = lin[i].jp.transpose() * lin[i].jp;
-      b[i] = lin[i].jp.transpose() * lin[i].je;
-      gp[i] = lin[i].jp.transpose() * lin[i].r;
-      c += lin[i].je.transpose() * lin[i].je;
-      ge += lin[i].je.transpose() * lin[i].r;
-      sum += lin[i].r.squaredNorm();
-    }
-    return sum;
-  };
-
+Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& options) {
+  if (auto e = check(p)) return *e;
+  const Layout l = layout(p);
+  State s = start_state(p);
+  Normal normal;
+  accumulate(p, l, s, normal);
   NetworkSolution out;
-  double sum = build(s);
   double lambda = 1e-3;
-  for (int it = 0; it < options.max_iterations; ++it) {
-    // Schur complement on the free emitters: S δe = ge - Σ Bᵀ A⁻¹ gp, then δp_i = A_i⁻¹ (gp_i - B_i δe).
-    MatrixXd schur = c;
-    VectorXd rhs = ge;
-    std::vector<Eigen::LDLT<MatrixXd>> a_inv(nr);
-    for (std::size_t i = 0; i < nr; ++i) {
-      MatrixXd ad = a[i];
-      for (int k = 0; k < n; ++k) ad(k, k) += lambda * std::max(a[i](k, k), 1e-300);
-      a_inv[i].compute(ad);
-      schur -= b[i].transpose() * a_inv[i].solve(b[i]);
-      rhs -= b[i].transpose() * a_inv[i].solve(gp[i]);
+  Eigen::SimplicialLDLT<SparseMatrix> ldlt;
+  SparseMatrix jtj = assemble(normal, l.cols);
+  // Converged also when the residual is (numerically) orthogonal to every parameter's column: then no
+  // step can reduce the cost, whatever the conditioning (Ceres calls this the gradient tolerance).
+  auto stationary = [&](const Normal& n, const SparseMatrix& m) {
+    if (n.sum_squared <= 1e-28 * std::max(1, n.measurements)) return true;
+    for (int k = 0; k < l.cols; ++k) {
+      const double d = m.coeff(k, k);
+      if (d > 0 && std::abs(n.rhs(k)) > 1e-10 * std::sqrt(d * n.sum_squared)) return false;
     }
-    for (int k = 0; k < f; ++k) schur(k, k) += lambda * std::max(c(k, k), 1e-300);
-    const VectorXd de = f > 0 ? VectorXd(schur.ldlt().solve(rhs)) : VectorXd();
+    return true;
+  };
+  for (int it = 0; it < options.max_iterations && l.cols > 0; ++it) {
+    if (stationary(normal, jtj)) {
+      out.converged = true;
+      break;
+    }
+    SparseMatrix damped = jtj;
+    double scale_sq = 0.0;
+    for (int k = 0; k < l.cols; ++k) damped.coeffRef(k, k) += lambda * std::max(jtj.coeff(k, k), 1e-12);
+    ldlt.compute(damped);
+    if (ldlt.info() != Eigen::Success) return make_error(ErrorCode::degenerate_geometry, "network: normal equations not factorisable");
+    const VectorXd delta = ldlt.solve(normal.rhs);
     State next = s;
-    double step_sq = de.squaredNorm(), scale_sq = 0.0;
-    for (std::size_t e = 0; e < ne; ++e)
-      if (free_index[e] >= 0) next.emitters[e] += de.segment<2>(2 * free_index[e]);
-    for (std::size_t i = 0; i < nr; ++i) {
-      const VectorXd dp = a_inv[i].solve(f > 0 ? VectorXd(gp[i] - b[i] * de) : gp[i]);
-      next.receivers[i] += dp.head<2>();
-      if (bearings) next.headings[i] += dp(2);
-      step_sq += dp.head<2>().squaredNorm();
-      scale_sq += s.receivers[i].squaredNorm();
+    double step_sq = 0.0;
+    for (std::size_t i = 0; i < p.nodes.size(); ++i) {
+      const int c = l.node_col[i];
+      if (c < 0) continue;
+      next.nodes[i] += delta.segment<2>(c);
+      step_sq += delta.segment<2>(c).squaredNorm();
+      scale_sq += s.nodes[i].squaredNorm();
     }
+    if (p.model == MeasurementModel::bearings)
+      for (std::size_t o = 0; o < p.observations.size(); ++o) next.headings[o] += delta(l.heading_col + static_cast<int>(o));
     ++out.iterations;
     const double tol = options.step_tolerance * (std::sqrt(scale_sq) + options.step_tolerance);
     const bool small_step = std::sqrt(step_sq) <= tol;
-    const double next_sum = cost(problem, free_index, next);
-    if (std::isfinite(next_sum) && next_sum <= sum) {
+    Normal trial;
+    accumulate(p, l, next, trial);
+    if (std::isfinite(trial.sum_squared) && trial.sum_squared <= normal.sum_squared) {
       s = std::move(next);
-      sum = build(s);
+      normal = std::move(trial);
+      jtj = assemble(normal, l.cols);
       lambda = std::max(lambda * 0.1, 1e-12);
       if (small_step) {
         out.converged = true;
@@ -178,42 +297,30 @@ Result<NetworkSolution> solve_network(const NetworkProblem& problem, const MlOpt
       if (lambda > 1e16) break;
     }
   }
-
-  // Covariance from the undamped normal matrix: σ² times its inverse, by blocks.
-  const double var = problem.sigma_rad * problem.sigma_rad;
-  MatrixXd schur = c;
-  std::vector<MatrixXd> a_inv(nr);
-  for (std::size_t i = 0; i < nr; ++i) {
-    Eigen::FullPivLU<MatrixXd> lu(a[i]);
-    if (!lu.isInvertible())
-      return make_error(ErrorCode::degenerate_geometry, fmt::format("network: receiver {} is not observable", i));
-    a_inv[i] = lu.inverse();
-    schur -= b[i].transpose() * a_inv[i] * b[i];
-  }
-  MatrixXd schur_inv(f, f);
-  if (f > 0) {
-    Eigen::FullPivLU<MatrixXd> lu(schur);
-    if (!lu.isInvertible() || lu.rcond() < 1e-14)
-      return make_error(ErrorCode::degenerate_geometry, "network: the free emitters are not observable from these receivers");
-    schur_inv = lu.inverse();
-  }
-  out.receivers = s.receivers;
-  out.emitters = s.emitters;
-  for (std::size_t i = 0; i < nr; ++i) {
-    if (bearings) out.headings.push_back(wrap_angle(s.headings[i]));
-    MatrixXd cov = a_inv[i];
-    if (f > 0) cov += a_inv[i] * b[i] * schur_inv * b[i].transpose() * a_inv[i];
-    out.receiver_covariance.push_back(var * cov.topLeftCorner<2, 2>());
-  }
-  for (std::size_t e = 0; e < ne; ++e) {
-    const int k = free_index[e];
-    out.emitter_covariance.push_back(k >= 0 ? Eigen::Matrix2d(var * schur_inv.block<2, 2>(2 * k, 2 * k))
-                                            : Eigen::Matrix2d::Zero());
-  }
-  out.sum_squared = sum;
+  if (l.cols == 0) out.converged = true;
+  out.nodes = s.nodes;
+  for (double h : s.headings) out.headings.push_back(wrap_angle(h));
+  out.sum_squared = normal.sum_squared;
+  out.measurements = normal.measurements;
+  out.parameters = l.cols;
+  covariances(p, l, jtj, out);
   if (!out.converged)
-    return make_error(ErrorCode::no_convergence,
-                      fmt::format("network: no convergence in {} iterations", out.iterations));
+    return make_error(ErrorCode::no_convergence, fmt::format("network: no convergence in {} iterations", out.iterations));
+  return out;
+}
+
+Result<NetworkSolution> network_crlb(const NetworkProblem& p) {
+  if (auto e = check(p)) return *e;
+  const Layout l = layout(p);
+  const State s = start_state(p);
+  Normal normal;
+  accumulate(p, l, s, normal, /*with_rhs=*/false);
+  NetworkSolution out;
+  out.nodes = s.nodes;
+  out.measurements = normal.measurements;
+  out.parameters = l.cols;
+  out.converged = true;
+  covariances(p, l, assemble(normal, l.cols), out);
   return out;
 }
 

@@ -1,5 +1,6 @@
 // swarmctl: the one command a SilentSwarm user types.
 #include "locate_command.hpp"
+#include "simulate_command.hpp"
 
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -44,7 +45,28 @@ int main(int argc, char** argv) {
   auto* locate = app.add_subcommand("locate", "Locate receivers from pair angles or bearings (JSON lines in, JSON lines out)");
   locate->add_option("--input,-i", input, "Input file of JSON lines (default: stdin)");
 
+  swarm::cli::SimulateOptions sim;
+  auto* simulate = app.add_subcommand("simulate", "Run a scenario offline (the simulator holds the truth)");
+  simulate->add_option("scenario", sim.scenario_path, "Scenario file (Protobuf text format)")->required();
+  simulate->add_flag("--json", sim.json, "One JSON object per round, then a summary");
+  simulate->add_option("--plot", sim.plot_path, "Write an SVG of trajectories and error per round");
+  simulate->add_option("--runs", sim.runs, "Monte Carlo: this many seeded runs (seeds S, S+1, ...)")->check(CLI::Range(1, 100000));
+  std::uint64_t seed = 0;
+  double sigma_deg = 0;
+  std::string estimation, policy;
+  auto* seed_opt = simulate->add_option("--seed", seed, "Random seed (default: the scenario's)");
+  auto* sigma_opt = simulate->add_option("--sigma-deg", sigma_deg, "Override the bearing noise σ (degrees)")->check(CLI::Range(0.0, 10.0));
+  simulate->add_option("--estimation", estimation, "cooperative | individual")->check(CLI::IsMember({"cooperative", "individual"}));
+  simulate->add_option("--policy", policy, "crlb-greedy | fixed-schedule")->check(CLI::IsMember({"crlb-greedy", "fixed-schedule"}));
+
   CLI11_PARSE(app, argc, argv);
   if (*locate) return run_locate(input);
+  if (*simulate) {
+    if (*seed_opt) sim.overrides.seed = seed;
+    if (*sigma_opt) sim.overrides.sigma_deg = sigma_deg;
+    if (!estimation.empty()) sim.overrides.individual = estimation == "individual";
+    if (!policy.empty()) sim.overrides.fixed_schedule = policy == "fixed-schedule";
+    return swarm::cli::run_simulate(sim, std::cout, std::cerr);
+  }
   return 0;
 }

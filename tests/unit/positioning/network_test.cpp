@@ -1,6 +1,6 @@
-// Cooperative positioning: receivers and untrusted emitters solved jointly, anchored on FY00 and FY01.
+// Cooperative positioning: receivers and untrusted emitters solved jointly, anchored on FY00 and FY01,
+// over one or several rounds.
 #include "contest_geometry.hpp"
-#include "swarm/positioning/crlb.hpp"
 #include "swarm/positioning/geometry.hpp"
 #include "swarm/positioning/network.hpp"
 
@@ -15,52 +15,100 @@ using testing::deg;
 using testing::nominal_slot;
 using testing::table1_position;
 
-// Emitters FY00, FY01 (trusted, exact) and FY04, FY07 believed at their slots but truly at their
-// Table 1 positions; every other circle drone receives from its Table 1 position.
-NetworkProblem contest_round(MeasurementModel model, double sigma, std::mt19937_64* rng) {
-  const std::vector<int> emitters{0, 1, 4, 7};
+// Nodes FY00..FY09 started at their slots, FY00 and FY01 anchored.
+NetworkProblem swarm_at_slots(MeasurementModel model) {
   NetworkProblem net;
   net.model = model;
-  net.sigma_rad = sigma > 0 ? sigma : deg(0.1);
-  std::vector<Vec2> truth;
-  for (int id : emitters) {
-    net.emitters.push_back(nominal_slot(id));
-    net.anchored.push_back(id == 0 || id == 1);
-    truth.push_back(table1_position(id));
-  }
-  std::normal_distribution<double> noise(0.0, sigma > 0 ? sigma : 1.0);
-  for (int rx : {2, 3, 5, 6, 8, 9}) {
-    NetworkReceiver r;
-    const Problem exact = make_problem(model, truth, table1_position(rx), 0.5);
-    r.angles = exact.angles;
-    r.bearings = exact.bearings;
-    if (rng && sigma > 0) {
-      for (auto& a : r.angles) a.rad += noise(*rng);
-      for (auto& b : r.bearings) b.rad += noise(*rng);
-    }
-    r.start = nominal_slot(rx);
-    net.receivers.push_back(r);
+  for (int k = 0; k <= 9; ++k) {
+    net.nodes.push_back(nominal_slot(k));
+    net.anchored.push_back(k <= 1);
   }
   return net;
 }
 
-TEST(Network, RecoversReceiversAndUntrustedEmittersExactly) {
+// Adds one round: `emitters` emit from `truth`, every other drone measures, optional noise; `moved`
+// is what each drone has flown since (its position then = now - moved).
+void add_round(NetworkProblem& net, const std::vector<int>& emitters, const std::vector<Vec2>& truth, double sigma = 0.0,
+               std::mt19937_64* rng = nullptr, const std::vector<Vec2>& moved = {}) {
+  std::normal_distribution<double> noise(0.0, sigma > 0 ? sigma : 1.0);
+  auto then = [&](int k) { return Vec2(truth[k] - (moved.empty() ? Vec2::Zero() : moved[k])); };
+  std::vector<Vec2> e;
+  for (int id : emitters) e.push_back(then(id));
+  for (int rx = 0; rx <= 9; ++rx) {
+    if (std::find(emitters.begin(), emitters.end(), rx) != emitters.end()) continue;
+    const Problem exact = make_problem(net.model, e, then(rx), 0.4);
+    NetworkObservation ob;
+    ob.receiver = rx;
+    ob.receiver_offset = moved.empty() ? Vec2::Zero() : Vec2(-moved[rx]);
+    for (int id : emitters) {
+      ob.emitters.push_back(id);
+      ob.emitter_offsets.push_back(moved.empty() ? Vec2::Zero() : Vec2(-moved[id]));
+    }
+    ob.angles = exact.angles;
+    ob.bearings = exact.bearings;
+    if (rng && sigma > 0) {
+      for (auto& a : ob.angles) a.rad += noise(*rng);
+      for (auto& b : ob.bearings) b.rad += noise(*rng);
+    }
+    net.observations.push_back(ob);
+  }
+}
+
+std::vector<Vec2> table1() {
+  std::vector<Vec2> t;
+  for (int k = 0; k <= 9; ++k) t.push_back(table1_position(k));
+  return t;
+}
+
+TEST(Network, OneRoundRecoversReceiversAndUntrustedEmittersExactly) {
   for (MeasurementModel model : {MeasurementModel::pair_angles, MeasurementModel::bearings}) {
-    const auto sol = solve_network(contest_round(model, 0.0, nullptr));
+    NetworkProblem net = swarm_at_slots(model);
+    add_round(net, {0, 1, 4, 7}, table1());
+    const auto sol = solve_network(net);
     ASSERT_TRUE(sol.ok()) << sol.error().message;
-    const std::vector<int> rx{2, 3, 5, 6, 8, 9};
-    for (std::size_t i = 0; i < rx.size(); ++i)
-      EXPECT_LT((sol->receivers[i] - table1_position(rx[i])).norm(), 1e-9) << "FY0" << rx[i];
-    EXPECT_LT((sol->emitters[2] - table1_position(4)).norm(), 1e-9) << "FY04 located from the receivers' angles";
-    EXPECT_LT((sol->emitters[3] - table1_position(7)).norm(), 1e-9);
-    EXPECT_EQ(sol->emitters[1], nominal_slot(1)) << "anchors stay fixed";
+    for (int k = 0; k <= 9; ++k) {
+      EXPECT_TRUE(sol->determined[k]) << "FY0" << k;
+      EXPECT_LT((sol->nodes[k] - table1_position(k)).norm(), 1e-9) << "FY0" << k;
+    }
   }
 }
 
 TEST(Network, NeedsTwoAnchors) {
-  NetworkProblem net = contest_round(MeasurementModel::pair_angles, 0.0, nullptr);
+  NetworkProblem net = swarm_at_slots(MeasurementModel::pair_angles);
+  add_round(net, {0, 1, 4, 7}, table1());
   net.anchored[1] = false;
   EXPECT_EQ(solve_network(net).error().code, ErrorCode::too_few_emitters);
+}
+
+TEST(Network, AConvergedCircleLeavesOneRoundUndetermined) {
+  // Every drone on its slot: all untrusted drones lie on one circle through FY01 around FY00, and the
+  // angles of one round leave a two-parameter family free.
+  std::vector<Vec2> slots;
+  for (int k = 0; k <= 9; ++k) slots.push_back(nominal_slot(k));
+  NetworkProblem net = swarm_at_slots(MeasurementModel::pair_angles);
+  add_round(net, {0, 1, 2, 8}, slots);
+  const auto bound = network_crlb(net);
+  ASSERT_TRUE(bound.ok());
+  int undetermined = 0;
+  for (int k = 2; k <= 9; ++k) undetermined += bound->determined[k] ? 0 : 1;
+  EXPECT_GT(undetermined, 0);
+}
+
+TEST(Network, TwoRoundsWithMotionBetweenThemDetermineEveryone) {
+  // Round 1 from Table 1 positions, then every drone flies a known displacement towards its slot
+  // (stopping short), then round 2 with other emitters. The two rounds together fix everyone.
+  std::vector<Vec2> now, moved;
+  for (int k = 0; k <= 9; ++k) {
+    const Vec2 d = k <= 1 ? Vec2(Vec2::Zero()) : Vec2(0.7 * (nominal_slot(k) - table1_position(k)));
+    moved.push_back(d);
+    now.push_back(table1_position(k) + d);
+  }
+  NetworkProblem net = swarm_at_slots(MeasurementModel::pair_angles);
+  add_round(net, {0, 1, 4, 7}, now, 0.0, nullptr, moved);
+  add_round(net, {0, 1, 3, 6}, now);
+  const auto sol = solve_network(net);
+  ASSERT_TRUE(sol.ok()) << sol.error().message;
+  for (int k = 0; k <= 9; ++k) EXPECT_LT((sol->nodes[k] - now[k]).norm(), 1e-9) << "FY0" << k;
 }
 
 TEST(Network, CovarianceMatchesTheScatterOfNoisyRounds) {
@@ -69,14 +117,16 @@ TEST(Network, CovarianceMatchesTheScatterOfNoisyRounds) {
   std::mt19937_64 rng(99);
   const double sigma = deg(0.1);
   double emitter_sq = 0, receiver_sq = 0, emitter_pred = 0, receiver_pred = 0;
-  const int trials = 400;
-  for (int t = 0; t < trials; ++t) {
-    const auto sol = solve_network(contest_round(MeasurementModel::pair_angles, sigma, &rng));
+  for (int t = 0; t < 400; ++t) {
+    NetworkProblem net = swarm_at_slots(MeasurementModel::pair_angles);
+    net.sigma_rad = sigma;
+    add_round(net, {0, 1, 4, 7}, table1(), sigma, &rng);
+    const auto sol = solve_network(net);
     ASSERT_TRUE(sol.ok()) << sol.error().message;
-    emitter_sq += (sol->emitters[2] - table1_position(4)).squaredNorm();
-    receiver_sq += (sol->receivers[0] - table1_position(2)).squaredNorm();
-    emitter_pred += sol->emitter_covariance[2].trace();
-    receiver_pred += sol->receiver_covariance[0].trace();
+    emitter_sq += (sol->nodes[4] - table1_position(4)).squaredNorm();
+    receiver_sq += (sol->nodes[2] - table1_position(2)).squaredNorm();
+    emitter_pred += sol->covariance[4].trace();
+    receiver_pred += sol->covariance[2].trace();
   }
   EXPECT_NEAR(std::sqrt(emitter_sq / emitter_pred), 1.0, 0.15);
   EXPECT_NEAR(std::sqrt(receiver_sq / receiver_pred), 1.0, 0.15);

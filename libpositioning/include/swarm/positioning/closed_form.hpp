@@ -3,6 +3,7 @@
 // they give up to four candidate positions; bearings fix the orientation and give one. Candidates are
 // raw: locate() checks each against every measurement and resolves what is left with the prior.
 
+#include "swarm/positioning/geometry.hpp"
 #include "swarm/positioning/problem.hpp"
 
 #include <array>
@@ -34,7 +35,10 @@ struct Triple {
 struct Candidates {
   std::array<Vec2, 4> position;
   int count = 0;
-  bool singular = false;  // some sign choice had no unique intersection (receiver on the common circle)
+  // Sign choices whose two circles coincide: every point of that circle's arc fits the triple's two
+  // angles. Kept so the caller can check whether the other measurements rule the arc out.
+  std::array<Circle, 4> singular_circle;
+  int singular_count = 0;
 };
 
 // Picks the triple: FY00 (index 0 after locate's ordering) as reference when it has two partners,

@@ -1,12 +1,19 @@
 #pragma once
-// Cooperative positioning: one joint maximum-likelihood fix of every receiver of a round *and* of the
-// emitters whose positions are only believed, anchored on the trusted emitters (FY00, FY01).
+// Cooperative positioning: one joint maximum-likelihood fix of the whole swarm from the angles of
+// several rounds, anchored on the trusted drones (FY00, FY01).
 //
-// A receiver alone must take the emitters' believed positions as exact, so an emitter that is 10 m off
-// biases every receiver. Jointly, each untrusted emitter is seen by every receiver (three or more
-// angles each), so the round's measurements determine it, and the trusted anchors fix the rotation
-// and scale that angles cannot observe. Solved by Levenberg-Marquardt with the receivers eliminated
-// by a Schur complement (the bundle-adjustment structure): cost is linear in the number of receivers.
+// A receiver alone must take the emitters' believed positions as exact, so an emitter 10 m off biases
+// every receiver. Jointly, every untrusted emitter is seen by every receiver, so the measurements
+// determine it, and the anchors fix the rotation and scale angles cannot observe. One round is not
+// always enough: when the untrusted drones all lie on one circle through FY01 around FY00 (a circle
+// formation near convergence) the angles leave a two-parameter family of configurations free to
+// first order. Observations of earlier rounds, with each drone's position carried forward by the
+// displacement it was commanded since, see that family from other emitters and remove it.
+//
+// Unknowns: the current position of every non-anchored node, plus the heading of each bearing
+// observation. Levenberg-Marquardt on the sparse normal equations (Eigen's SimplicialLDLT): each
+// observation touches one receiver, its emitters and its heading, so cost grows with the number of
+// observations, not with its square.
 
 #include "swarm/positioning/error.hpp"
 #include "swarm/positioning/ml.hpp"
@@ -17,31 +24,44 @@
 
 namespace swarm::positioning {
 
-struct NetworkReceiver {
-  std::vector<IndexedAngle> angles;      // indices into NetworkProblem::emitters
+// One receiver's measurements of one round. A node's position at that round is its current position
+// plus the offset (minus the displacement it has made since).
+struct NetworkObservation {
+  int receiver = 0;  // node index
+  Vec2 receiver_offset = Vec2::Zero();
+  std::vector<int> emitters;  // node indices; IndexedAngle/IndexedBearing indices refer to this list
+  std::vector<Vec2> emitter_offsets;
+  std::vector<IndexedAngle> angles;
   std::vector<IndexedBearing> bearings;
-  Vec2 start = Vec2::Zero();             // initial estimate, e.g. its own locate() fix
 };
 
 struct NetworkProblem {
   MeasurementModel model = MeasurementModel::pair_angles;
-  std::vector<Vec2> emitters;        // believed positions: the start for free ones, exact for anchors
-  std::vector<bool> anchored;        // per emitter: true = trusted, held fixed
-  std::vector<NetworkReceiver> receivers;
+  std::vector<Vec2> nodes;     // start positions (now); exact for anchors
+  std::vector<bool> anchored;  // per node
+  // Optional, per node: covariance of its believed position (= its start), a Gaussian prior. Empty or
+  // zero: none. Fuses what earlier fixes knew when the noise is real.
+  std::vector<Eigen::Matrix2d> prior_covariance;
+  std::vector<NetworkObservation> observations;
   double sigma_rad = 1.7453292519943295e-3;
 };
 
 struct NetworkSolution {
-  std::vector<Vec2> receivers;
-  std::vector<double> headings;               // bearings only
-  std::vector<Eigen::Matrix2d> receiver_covariance;
-  std::vector<Vec2> emitters;                 // anchors unchanged
-  std::vector<Eigen::Matrix2d> emitter_covariance;  // zero for anchors
-  double sum_squared = 0.0;                   // rad²
+  std::vector<Vec2> nodes;
+  std::vector<Eigen::Matrix2d> covariance;  // σ²(JᵀJ)⁻¹ blocks; zero for anchors
+  std::vector<bool> determined;             // false: not observed, or in a direction the data leave free
+  std::vector<double> headings;             // per observation (bearings)
+  double sum_squared = 0.0;                 // rad² (plus priors)
+  int measurements = 0;
+  int parameters = 0;
   int iterations = 0;
   bool converged = false;
 };
 
 Result<NetworkSolution> solve_network(const NetworkProblem& problem, const MlOptions& options = {});
+
+// The Cramér-Rao bound of the joint fix at the problem's own node positions (measured values unused):
+// what a schedule would achieve. `determined` flags nodes the geometry leaves free.
+Result<NetworkSolution> network_crlb(const NetworkProblem& problem);
 
 }  // namespace swarm::positioning

@@ -1,0 +1,31 @@
+#pragma once
+// Loads a scenario file (Protobuf text format) and validates it. Errors name the file, the line and
+// column, and the field, for syntax and semantic errors alike.
+
+#include "swarm/scenario/scenario.pb.h"
+
+#include <optional>
+#include <string>
+
+namespace swarm::scenario {
+
+struct LoadError {
+  std::string file;
+  int line = 0;    // 1-based; 0 when the error is about the file as a whole
+  int column = 0;  // 1-based
+  std::string field;  // dotted path, e.g. "formation.circle.radius_m"
+  std::string message;
+
+  [[nodiscard]] std::string what() const;
+};
+
+// Reads and validates `path`. On success fills `out`.
+std::optional<LoadError> load_scenario(const std::string& path, Scenario& out);
+
+// The same for text already in memory; `name` stands for the file in messages.
+std::optional<LoadError> parse_scenario(const std::string& text, const std::string& name, Scenario& out);
+
+// The ids of the drones the formation defines, in slot order.
+std::vector<int> formation_ids(const Formation& formation);
+
+}  // namespace swarm::scenario

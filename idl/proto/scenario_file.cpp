@@ -1,0 +1,215 @@
+#include "swarm/scenario/scenario_file.hpp"
+
+#include <fmt/format.h>
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace swarm::scenario {
+namespace {
+
+using google::protobuf::FieldDescriptor;
+using google::protobuf::Message;
+using google::protobuf::TextFormat;
+
+class Collector : public google::protobuf::io::ErrorCollector {
+ public:
+  void AddError(int line, int column, const std::string& message) override {
+    if (!first) first = LoadError{"", line + 1, column + 1, "", message};
+  }
+  void AddWarning(int, int, const std::string&) override {}
+  std::optional<LoadError> first;
+};
+
+// Finds where a field was written, by a dotted path of (name, index) steps from the root message.
+class Locator {
+ public:
+  Locator(const TextFormat::ParseInfoTree& tree, const std::string& file) : root_(tree), file_(file) {}
+
+  struct Step {
+    const char* field;
+    int index = -1;  // -1 for a singular field
+  };
+
+  LoadError error(const Message& root, std::initializer_list<Step> path, const std::string& message) const {
+    const TextFormat::ParseInfoTree* tree = &root_;
+    const Message* msg = &root;
+    std::string dotted;
+    int line = 0, column = 0;
+    for (const Step& step : path) {
+      const FieldDescriptor* fd = msg->GetDescriptor()->FindFieldByName(step.field);
+      if (!fd || !tree) break;
+      dotted += (dotted.empty() ? "" : ".") + std::string(step.field) + (step.index >= 0 ? fmt::format("[{}]", step.index) : "");
+      const auto loc = tree->GetLocation(fd, step.index);
+      if (loc.line >= 0) {
+        line = loc.line + 1;
+        column = loc.column + 1;
+      }
+      if (fd->cpp_type() != FieldDescriptor::CPPTYPE_MESSAGE) break;
+      const auto* reflection = msg->GetReflection();
+      const bool present = fd->is_repeated() ? step.index < reflection->FieldSize(*msg, fd) : reflection->HasField(*msg, fd);
+      if (!present) break;
+      tree = tree->GetTreeForNested(fd, step.index);
+      msg = fd->is_repeated() ? &reflection->GetRepeatedMessage(*msg, fd, step.index) : &reflection->GetMessage(*msg, fd);
+    }
+    return LoadError{file_, line, column, dotted, message};
+  }
+
+ private:
+  const TextFormat::ParseInfoTree& root_;
+  std::string file_;
+};
+
+bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
+
+std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
+  if (!s.has_formation() || s.formation().shape_case() == Formation::SHAPE_NOT_SET)
+    return at.error(s, {{"formation"}}, "a scenario needs a formation (circle, cone, hexagon or slots)");
+  const Formation& f = s.formation();
+  switch (f.shape_case()) {
+    case Formation::kCircle:
+      if (!finite_positive(f.circle().radius_m()))
+        return at.error(s, {{"formation"}, {"circle"}, {"radius_m"}}, "radius_m must be a positive number of metres");
+      if (f.circle().count() < 3) return at.error(s, {{"formation"}, {"circle"}, {"count"}}, "a circle needs at least 3 drones");
+      break;
+    case Formation::kCone:
+      if (f.cone().rows() < 2 || f.cone().rows() > 40) return at.error(s, {{"formation"}, {"cone"}, {"rows"}}, "rows must be in [2, 40]");
+      if (!finite_positive(f.cone().spacing_m()))
+        return at.error(s, {{"formation"}, {"cone"}, {"spacing_m"}}, "spacing_m must be a positive number of metres");
+      break;
+    case Formation::kHexagon:
+      if (!finite_positive(f.hexagon().spacing_m()))
+        return at.error(s, {{"formation"}, {"hexagon"}, {"spacing_m"}}, "spacing_m must be a positive number of metres");
+      break;
+    case Formation::kSlots: {
+      if (f.slots().slot_size() < 3) return at.error(s, {{"formation"}, {"slots"}}, "a slot list needs at least 3 slots");
+      std::set<int> ids;
+      for (int i = 0; i < f.slots().slot_size(); ++i) {
+        const Slot& slot = f.slots().slot(i);
+        if (!slot.has_id() || slot.id() < 0)
+          return at.error(s, {{"formation"}, {"slots"}, {"slot", i}, {"id"}}, "every slot needs a non-negative id");
+        if (!ids.insert(slot.id()).second)
+          return at.error(s, {{"formation"}, {"slots"}, {"slot", i}, {"id"}}, fmt::format("slot id {} is used twice", slot.id()));
+        if (!std::isfinite(slot.x_m()) || !std::isfinite(slot.y_m()))
+          return at.error(s, {{"formation"}, {"slots"}, {"slot", i}}, "slot coordinates must be finite");
+      }
+      break;
+    }
+    case Formation::SHAPE_NOT_SET: break;
+  }
+  const std::vector<int> ids = formation_ids(f);
+  auto known = [&](int id) { return std::find(ids.begin(), ids.end(), id) != ids.end(); };
+
+  for (int i = 0; i < s.initial().drone_size(); ++i) {
+    const InitialPosition& d = s.initial().drone(i);
+    if (!known(d.id()))
+      return at.error(s, {{"initial"}, {"drone", i}, {"id"}}, fmt::format("drone {} is not in the formation", d.id()));
+    if (d.where_case() == InitialPosition::WHERE_NOT_SET)
+      return at.error(s, {{"initial"}, {"drone", i}}, "give polar { rho_m theta_deg } or cartesian { x_m y_m }");
+    const double a = d.has_polar() ? d.polar().rho_m() : d.cartesian().x_m();
+    const double b = d.has_polar() ? d.polar().theta_deg() : d.cartesian().y_m();
+    if (!std::isfinite(a) || !std::isfinite(b) || (d.has_polar() && d.polar().rho_m() < 0))
+      return at.error(s, {{"initial"}, {"drone", i}, {d.has_polar() ? "polar" : "cartesian"}}, "coordinates must be finite (and rho_m >= 0)");
+  }
+  const double dev = s.initial().random_deviation_fraction();
+  if (!(dev >= 0.0 && dev <= 0.5))
+    return at.error(s, {{"initial"}, {"random_deviation_fraction"}}, "random_deviation_fraction must be in [0, 0.5]");
+  if (!(s.noise().bearing_sigma_deg() >= 0.0 && s.noise().bearing_sigma_deg() < 10.0))
+    return at.error(s, {{"noise"}, {"bearing_sigma_deg"}}, "bearing_sigma_deg must be in [0, 10)");
+  const Attitude& j = s.noise().attitude_jitter_deg();
+  for (const auto& [value, name] : {std::pair{j.roll(), "roll"}, {j.pitch(), "pitch"}, {j.yaw(), "yaw"}})
+    if (!(value >= 0.0 && value < 45.0)) return at.error(s, {{"noise"}, {"attitude_jitter_deg"}, {name}}, "jitter must be in [0, 45) degrees");
+  const int k = s.emitter_policy().max_emitters();
+  if (k < 2 || k >= static_cast<int>(ids.size()) - 1)
+    return at.error(s, {{"emitter_policy"}, {"max_emitters"}},
+                    fmt::format("max_emitters must be in [2, {}]: a fix needs three emitters and somebody must listen", ids.size() - 2));
+  for (int i = 0; i < s.trusted_reference_size(); ++i)
+    if (!known(s.trusted_reference(i)))
+      return at.error(s, {{"trusted_reference", i}}, fmt::format("trusted reference {} is not in the formation", s.trusted_reference(i)));
+  if (s.trusted_reference_size() == 1)
+    return at.error(s, {{"trusted_reference", 0}}, "give two trusted references (origin and axis) or none for the default");
+  if (!(s.controller().gain() > 0.0 && s.controller().gain() <= 1.0))
+    return at.error(s, {{"controller"}, {"gain"}}, "gain must be in (0, 1]");
+  if (!finite_positive(s.stop().tolerance_m())) return at.error(s, {{"stop"}, {"tolerance_m"}}, "tolerance_m must be positive");
+  if (s.stop().max_rounds() < 1 || s.stop().max_rounds() > 100000)
+    return at.error(s, {{"stop"}, {"max_rounds"}}, "max_rounds must be in [1, 100000]");
+  if (s.snapshots_per_round() < 1 || s.snapshots_per_round() > 1000)
+    return at.error(s, {{"snapshots_per_round"}}, "snapshots_per_round must be in [1, 1000]");
+  const Kinematics& kin = s.kinematics();
+  for (const auto& [value, name] : {std::pair{kin.max_speed_mps(), "max_speed_mps"}, {kin.max_accel_mps2(), "max_accel_mps2"},
+                                    {kin.round_duration_s(), "round_duration_s"}, {kin.max_turn_rate_deg_s(), "max_turn_rate_deg_s"}})
+    if (!finite_positive(value)) return at.error(s, {{"kinematics"}, {name}}, "must be positive");
+  if (s.has_flight_plan()) {
+    const FlightPlan& plan = s.flight_plan();
+    if (plan.leg_size() == 0) return at.error(s, {{"flight_plan"}}, "a flight plan needs at least one leg");
+    if (!finite_positive(plan.time_step_s()) || !finite_positive(plan.round_period_s()) || plan.round_period_s() < plan.time_step_s())
+      return at.error(s, {{"flight_plan"}, {"round_period_s"}}, "time_step_s and round_period_s must be positive, period >= step");
+    for (int i = 0; i < plan.leg_size(); ++i) {
+      const Leg& leg = plan.leg(i);
+      if (!finite_positive(leg.duration_s())) return at.error(s, {{"flight_plan"}, {"leg", i}, {"duration_s"}}, "duration_s must be positive");
+      if (!(leg.speed_mps() >= 0.0 && leg.speed_mps() <= kin.max_speed_mps()))
+        return at.error(s, {{"flight_plan"}, {"leg", i}, {"speed_mps"}}, "speed_mps must be in [0, kinematics.max_speed_mps]");
+      if (!(std::abs(leg.turn_rate_deg_s()) <= kin.max_turn_rate_deg_s()))
+        return at.error(s, {{"flight_plan"}, {"leg", i}, {"turn_rate_deg_s"}}, "turn_rate_deg_s exceeds kinematics.max_turn_rate_deg_s");
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::string LoadError::what() const {
+  std::string where = file;
+  if (line > 0) where += fmt::format(":{}:{}", line, column);
+  return fmt::format("{}: {}{}", where, field.empty() ? "" : field + ": ", message);
+}
+
+std::vector<int> formation_ids(const Formation& f) {
+  std::vector<int> ids;
+  switch (f.shape_case()) {
+    case Formation::kCircle:
+      for (int k = 0; k <= f.circle().count(); ++k) ids.push_back(k);
+      break;
+    case Formation::kCone:
+      for (int k = 1; k <= f.cone().rows() * (f.cone().rows() + 1) / 2; ++k) ids.push_back(k);
+      break;
+    case Formation::kHexagon:
+      for (int k = 0; k <= 6; ++k) ids.push_back(k);
+      break;
+    case Formation::kSlots:
+      for (const Slot& s : f.slots().slot()) ids.push_back(s.id());
+      break;
+    case Formation::SHAPE_NOT_SET: break;
+  }
+  return ids;
+}
+
+std::optional<LoadError> parse_scenario(const std::string& text, const std::string& name, Scenario& out) {
+  TextFormat::Parser parser;
+  Collector collector;
+  TextFormat::ParseInfoTree tree;
+  parser.RecordErrorsTo(&collector);
+  parser.WriteLocationsTo(&tree);
+  out.Clear();
+  if (!parser.ParseFromString(text, &out)) {
+    LoadError e = collector.first.value_or(LoadError{"", 0, 0, "", "not a valid scenario"});
+    e.file = name;
+    return e;
+  }
+  return validate(out, Locator(tree, name));
+}
+
+std::optional<LoadError> load_scenario(const std::string& path, Scenario& out) {
+  std::ifstream in(path);
+  if (!in) return LoadError{path, 0, 0, "", "cannot open the file"};
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parse_scenario(buffer.str(), path, out);
+}
+
+}  // namespace swarm::scenario

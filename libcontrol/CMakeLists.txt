@@ -1,0 +1,12 @@
+# libcontrol: formations, emitter selection under electromagnetic silence, the adjustment scheme, and
+# the PID correction of relative position and speed. Pure C++ and Eigen on libpositioning; no DDS.
+add_library(swarm_control
+  src/adjustment.cpp
+  src/emitter_policy.cpp
+  src/formation.cpp
+  src/frames.cpp
+  src/scenario_config.cpp
+)
+add_library(swarm::control ALIAS swarm_control)
+target_include_directories(swarm_control PUBLIC include)
+target_link_libraries(swarm_control PUBLIC swarm::positioning swarm::scenario PRIVATE fmt::fmt swarm_flags)

@@ -1,0 +1,98 @@
+#pragma once
+// The adjustment scheme (contest tasks 3 and 4): each round the scheduled drones emit, every other
+// drone measures, the drones are located from those measurements alone, and each is commanded towards
+// its slot. The trusted references (FY00, FY01) fix the rotation and scale the angles cannot observe,
+// so the formation converges onto its true slots, not just onto some similar shape.
+//
+// Estimation is COOPERATIVE by default: every receiver is first located alone with libpositioning
+// (emitters at their believed positions, own slot as prior), then all receivers and the untrusted
+// emitters are solved jointly (positioning::solve_network), which removes the emitters' belief errors
+// in the same round. INDIVIDUAL keeps the per-receiver fixes only, as the published schemes do.
+
+#include "swarm/control/belief.hpp"
+#include "swarm/control/emitter_policy.hpp"
+#include "swarm/control/formation.hpp"
+#include "swarm/control/measurements.hpp"
+
+#include <deque>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace swarm::control {
+
+enum class Estimation { cooperative, individual };
+enum class PolicyKind { crlb_greedy, fixed_schedule };
+
+struct AdjustmentConfig {
+  Estimation estimation = Estimation::cooperative;
+  PolicyKind policy = PolicyKind::crlb_greedy;
+  int max_emitters = 3;
+  positioning::MeasurementModel model = positioning::MeasurementModel::pair_angles;
+  double sigma_rad = 0.0;       // the sensor's noise; 0 = noise-free (full gain always)
+  double gain = 1.0;            // fraction of the estimated error commanded while it is above noise
+  double tolerance_m = 1e-6;    // converged when every estimated slot error is below
+  std::vector<int> trusted;     // references; empty = origin and axis drones
+  double initial_uncertainty_m = 0.0;  // 1-σ belief of an untrusted drone before its first fix
+  int window_rounds = 3;        // cooperative: rounds of observations solved together
+};
+
+struct DroneEstimate {
+  int drone = 0;
+  positioning::Vec2 position = positioning::Vec2::Zero();
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  double slot_error_m = 0.0;  // |slot - estimate|, the controller's own view
+};
+
+struct RoundOutcome {
+  std::vector<DroneEstimate> estimates;
+  std::vector<MotionCommand> commands;
+  std::map<std::string, int> rejected;  // error code → receivers that could not be located
+  bool cooperative = false;             // the joint solve was used this round
+  double max_estimated_error_m = 0.0;
+  bool converged = false;
+};
+
+class AdjustmentController {
+ public:
+  AdjustmentController(Formation formation, AdjustmentConfig config);
+
+  // The emitters of `round` (origin drone first). Rounds count from 1.
+  std::vector<int> schedule(int round);
+
+  // Locates the receivers (and, cooperatively, the emitters) and commands every drone towards its slot.
+  RoundOutcome update(const RoundMeasurements& round);
+
+  [[nodiscard]] const SwarmBelief& belief() const { return belief_; }
+  [[nodiscard]] const Formation& formation() const { return formation_; }
+  [[nodiscard]] const char* policy_name() const { return policy_->name(); }
+
+ private:
+  double effective_sigma() const;
+  // How far from its belief a fix of this drone may plausibly be: the prior disc for its own fix, and
+  // the outlier gate for every estimate.
+  double plausible_radius(const DroneBelief& b) const;
+  // Records a fix and commands the drone towards its slot. Unconfirmed fixes move the drone but do not
+  // count towards convergence.
+  void command(int round, const DroneEstimate& estimate, RoundOutcome& out, bool confirmed = true);
+  // Joint fix of the window; false when it is unusable (then the round keeps the individual fixes).
+  bool solve_window(const std::map<int, DroneEstimate>& fixes, RoundOutcome& out);
+
+  // A past round kept for the cooperative window: its measurements and, per drone, the displacement
+  // commanded since (so its position then is its position now minus that).
+  struct WindowRound {
+    int round = 0;
+    std::vector<int> emitters;
+    std::vector<ReceiverMeasurement> receivers;
+    std::map<int, positioning::Vec2> moved_since;
+  };
+
+  Formation formation_;
+  AdjustmentConfig config_;
+  SwarmBelief belief_;
+  std::unique_ptr<EmitterPolicy> policy_;
+  std::deque<WindowRound> window_;
+};
+
+}  // namespace swarm::control

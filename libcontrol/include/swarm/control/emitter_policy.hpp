@@ -1,0 +1,63 @@
+#pragma once
+// Electromagnetic silence: which drones emit this round. The origin drone (FY00) always emits, plus
+// at most K others. Policies see beliefs only.
+
+#include "swarm/control/belief.hpp"
+#include "swarm/control/formation.hpp"
+#include "swarm/positioning/measurement.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace swarm::control {
+
+class EmitterPolicy {
+ public:
+  virtual ~EmitterPolicy() = default;
+  // The round's emitters, origin drone first.
+  virtual std::vector<int> select(int round, const SwarmBelief& belief) = 0;
+  [[nodiscard]] virtual const char* name() const = 0;
+};
+
+struct PolicyConfig {
+  int max_emitters = 3;  // besides the origin drone
+  positioning::MeasurementModel model = positioning::MeasurementModel::pair_angles;
+  double sigma_rad = 1.7453292519943295e-3;
+  bool emitters_are_estimated = true;  // cooperative estimation locates the emitters too
+};
+
+// Picks the set whose believed geometry gives the receivers the smallest predicted error (sum of the
+// CRLB's mean square over the receivers) plus the emitters' own belief uncertainty, so that the
+// best-established drones emit. A small penalty on past emissions rotates the duty; with individual
+// estimation an emitter is not corrected in its round, so emitting twice running is penalised.
+// Exhaustive over the K-subsets when there are at most `exhaustive_limit` of them, otherwise the
+// best pair exhaustively and the rest greedily.
+class CrlbGreedyPolicy final : public EmitterPolicy {
+ public:
+  CrlbGreedyPolicy(const Formation& formation, PolicyConfig config, std::size_t exhaustive_limit = 2000);
+  std::vector<int> select(int round, const SwarmBelief& belief) override;
+  [[nodiscard]] const char* name() const override { return "crlb-greedy"; }
+
+  // The score of one emitter set (lower is better); public for tests and benchmarks.
+  [[nodiscard]] double score(const std::vector<int>& emitters, const SwarmBelief& belief, int round) const;
+
+ private:
+  const Formation& formation_;
+  PolicyConfig config_;
+  std::size_t exhaustive_limit_;
+};
+
+// A fixed rotation through the non-origin drones in id order, K at a time.
+class FixedSchedulePolicy final : public EmitterPolicy {
+ public:
+  FixedSchedulePolicy(const Formation& formation, int max_emitters);
+  std::vector<int> select(int round, const SwarmBelief& belief) override;
+  [[nodiscard]] const char* name() const override { return "fixed-schedule"; }
+
+ private:
+  int origin_;
+  std::vector<int> others_;
+  int k_;
+};
+
+}  // namespace swarm::control

@@ -1,0 +1,15 @@
+#pragma once
+// The control side of a scenario file: the formation, the emitter policy, the controller and its
+// gains, the stop criteria, the sensor's noise level. Deliberately nothing else: initial positions and
+// other truth are read by the simulator only.
+
+#include "swarm/control/adjustment.hpp"
+#include "swarm/control/formation.hpp"
+#include "swarm/scenario/scenario.pb.h"
+
+namespace swarm::control {
+
+Formation formation_from_spec(const scenario::Formation& spec);
+AdjustmentConfig adjustment_config(const scenario::Scenario& s);
+
+}  // namespace swarm::control

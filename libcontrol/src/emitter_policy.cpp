@@ -1,0 +1,159 @@
+#include "swarm/control/emitter_policy.hpp"
+
+#include "swarm/positioning/crlb.hpp"
+#include "swarm/positioning/network.hpp"
+
+#include <algorithm>
+#include <map>
+#include <limits>
+#include <numeric>
+
+namespace swarm::control {
+
+CrlbGreedyPolicy::CrlbGreedyPolicy(const Formation& formation, PolicyConfig config, std::size_t exhaustive_limit)
+    : formation_(formation), config_(config), exhaustive_limit_(exhaustive_limit) {}
+
+double CrlbGreedyPolicy::score(const std::vector<int>& emitters, const SwarmBelief& belief, int round) const {
+  std::vector<Vec2> positions;
+  std::vector<bool> anchored;
+  int anchors = 0;
+  double duty = 0.0;
+  for (int id : emitters) {
+    const DroneBelief& b = belief.at(id);
+    positions.push_back(b.position);
+    anchored.push_back(b.trusted);
+    anchors += b.trusted ? 1 : 0;
+    duty += 1e-6 * b.emissions;  // rotate the duty between equally good sets
+    // A drone not fixed since it last moved should listen: emitting, it may not be confirmed.
+    if (!b.trusted && b.moved_since_fix && b.last_fix_round >= 0) duty += 1e3;
+    if (!config_.emitters_are_estimated && b.last_emit_round == round - 1) duty += 1e6;
+  }
+  const int n = static_cast<int>(positions.size());
+  auto measurements = [&](auto& target) {
+    if (config_.model == positioning::MeasurementModel::pair_angles) {
+      for (int a = 0; a < n; ++a)
+        for (int b = a + 1; b < n; ++b) target.angles.push_back({a, b, 0.0});
+    } else {
+      for (int e = 0; e < n; ++e) target.bearings.push_back({e, 0.0});
+    }
+  };
+
+  // Cooperative: the joint bound covers receivers and untrusted emitters alike, with the emitters'
+  // beliefs as priors (so a poorly established emitter costs what it really costs), and catches sets
+  // that are fine one receiver at a time but jointly weak.
+  if (config_.emitters_are_estimated && anchors >= 1) {
+    positioning::NetworkProblem net;
+    net.model = config_.model;
+    net.sigma_rad = config_.sigma_rad;
+    std::map<int, int> node;
+    for (const auto& [id, b] : belief) {
+      node[id] = static_cast<int>(net.nodes.size());
+      net.nodes.push_back(b.position);
+      net.anchored.push_back(b.trusted);
+      net.prior_covariance.push_back(b.covariance);
+    }
+    for (const auto& [id, b] : belief) {
+      if (std::find(emitters.begin(), emitters.end(), id) != emitters.end()) continue;
+      positioning::NetworkObservation ob;
+      ob.receiver = node.at(id);
+      for (int e : emitters) {
+        ob.emitters.push_back(node.at(e));
+        ob.emitter_offsets.push_back(Vec2::Zero());
+      }
+      measurements(ob);
+      net.observations.push_back(std::move(ob));
+    }
+    const auto bound = positioning::network_crlb(net);
+    if (!bound) return 1e12 + duty;
+    double total = duty;
+    for (std::size_t i = 0; i < bound->covariance.size(); ++i) total += bound->determined[i] ? bound->covariance[i].trace() : 1e6;
+    return total;
+  }
+
+  // One receiver at a time, emitters taken at their beliefs: a poorly established emitter misleads
+  // every receiver by about its own error, so its belief uncertainty counts against it.
+  positioning::Problem geometry;
+  geometry.model = config_.model;
+  geometry.emitters = positions;
+  measurements(geometry);
+  double total = duty;
+  for (int id : emitters) total += belief.at(id).covariance.trace();
+  for (const auto& [id, b] : belief) {
+    if (std::find(emitters.begin(), emitters.end(), id) != emitters.end()) continue;
+    const auto bound = positioning::crlb(geometry, b.position, config_.sigma_rad);
+    // An unobservable receiver is the worst outcome a schedule can have.
+    total += bound ? bound->rmse_m * bound->rmse_m : 1e12;
+  }
+  return total;
+}
+
+std::vector<int> CrlbGreedyPolicy::select(int round, const SwarmBelief& belief) {
+  const int origin = formation_.origin_id();
+  std::vector<int> pool;
+  for (const auto& [id, b] : belief)
+    if (id != origin) pool.push_back(id);
+  const int k = std::min<int>(config_.max_emitters, static_cast<int>(pool.size()) - 1);
+
+  // Number of K-subsets, capped to avoid overflow.
+  double subsets = 1.0;
+  for (int i = 0; i < k; ++i) subsets = subsets * static_cast<double>(pool.size() - i) / (i + 1);
+
+  std::vector<int> best;
+  double best_score = std::numeric_limits<double>::infinity();
+  auto consider = [&](const std::vector<int>& chosen) {
+    std::vector<int> set{origin};
+    set.insert(set.end(), chosen.begin(), chosen.end());
+    const double s = score(set, belief, round);
+    if (s < best_score) {
+      best_score = s;
+      best = set;
+    }
+  };
+  if (subsets <= static_cast<double>(exhaustive_limit_)) {
+    std::vector<bool> mask(pool.size(), false);
+    std::fill(mask.begin(), mask.begin() + k, true);
+    do {
+      std::vector<int> chosen;
+      for (std::size_t i = 0; i < pool.size(); ++i)
+        if (mask[i]) chosen.push_back(pool[i]);
+      consider(chosen);
+    } while (std::prev_permutation(mask.begin(), mask.end()));
+    return best;
+  }
+  // Large swarms: the best pair, then add one emitter at a time while K allows.
+  for (std::size_t i = 0; i < pool.size(); ++i)
+    for (std::size_t j = i + 1; j < pool.size(); ++j) consider({pool[i], pool[j]});
+  while (static_cast<int>(best.size()) - 1 < k) {
+    const std::vector<int> base = best;
+    double base_score = std::numeric_limits<double>::infinity();
+    std::vector<int> next;
+    for (int id : pool) {
+      if (std::find(base.begin(), base.end(), id) != base.end()) continue;
+      std::vector<int> set = base;
+      set.push_back(id);
+      const double s = score(set, belief, round);
+      if (s < base_score) {
+        base_score = s;
+        next = set;
+      }
+    }
+    best = next;
+  }
+  return best;
+}
+
+FixedSchedulePolicy::FixedSchedulePolicy(const Formation& formation, int max_emitters)
+    : origin_(formation.origin_id()), k_(max_emitters) {
+  for (int id : formation.ids())
+    if (id != origin_) others_.push_back(id);
+  std::sort(others_.begin(), others_.end());
+}
+
+std::vector<int> FixedSchedulePolicy::select(int round, const SwarmBelief&) {
+  std::vector<int> out{origin_};
+  const int n = static_cast<int>(others_.size());
+  for (int i = 0; i < k_ && i < n; ++i) out.push_back(others_[((round - 1) * k_ + i) % n]);
+  return out;
+}
+
+}  // namespace swarm::control

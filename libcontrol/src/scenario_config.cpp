@@ -1,0 +1,35 @@
+#include "swarm/control/scenario_config.hpp"
+
+#include <numbers>
+
+namespace swarm::control {
+
+Formation formation_from_spec(const scenario::Formation& spec) {
+  switch (spec.shape_case()) {
+    case scenario::Formation::kCircle: return Formation::circle(spec.circle().radius_m(), spec.circle().count());
+    case scenario::Formation::kCone: return Formation::cone(spec.cone().rows(), spec.cone().spacing_m());
+    case scenario::Formation::kHexagon: return Formation::hexagon(spec.hexagon().spacing_m());
+    case scenario::Formation::kSlots: {
+      std::vector<Slot> slots;
+      for (const auto& s : spec.slots().slot()) slots.push_back({s.id(), Vec2(s.x_m(), s.y_m())});
+      return Formation::from_slots(std::move(slots));
+    }
+    case scenario::Formation::SHAPE_NOT_SET: break;
+  }
+  return Formation::from_slots({});
+}
+
+AdjustmentConfig adjustment_config(const scenario::Scenario& s) {
+  AdjustmentConfig c;
+  c.estimation = s.controller().estimation() == scenario::Controller::INDIVIDUAL ? Estimation::individual : Estimation::cooperative;
+  c.policy = s.emitter_policy().kind() == scenario::EmitterPolicy::FIXED_SCHEDULE ? PolicyKind::fixed_schedule : PolicyKind::crlb_greedy;
+  c.max_emitters = s.emitter_policy().max_emitters();
+  c.model = s.measurement() == scenario::BEARINGS ? positioning::MeasurementModel::bearings : positioning::MeasurementModel::pair_angles;
+  c.sigma_rad = s.noise().bearing_sigma_deg() * std::numbers::pi / 180.0;
+  c.gain = s.controller().gain();
+  c.tolerance_m = s.stop().tolerance_m();
+  c.trusted.assign(s.trusted_reference().begin(), s.trusted_reference().end());
+  return c;
+}
+
+}  // namespace swarm::control

@@ -1,0 +1,59 @@
+#pragma once
+// Runs a scenario offline: the simulator holds the truth, the controller sees only measurements.
+//
+//   each round:  controller.schedule()  →  sensor.measure() from truth  →  controller.update()
+//                →  bodies execute the commands  →  scoring against truth
+//
+// Static scenarios (no flight plan) run the adjustment scheme; flying scenarios run the PID mission
+// (flight.hpp).
+
+#include "swarm/control/formation.hpp"
+#include "swarm/scenario/scenario.pb.h"
+#include "swarm/sim/scoring.hpp"
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace swarm::sim {
+
+struct MissionOverrides {
+  std::optional<std::uint64_t> seed;
+  std::optional<double> sigma_deg;     // bearing noise
+  std::optional<bool> individual;      // estimation mode
+  std::optional<bool> fixed_schedule;  // emitter policy
+};
+
+struct RoundRecord {
+  int round = 0;  // 0: the initial state
+  std::vector<int> emitters;
+  FormationScore score;
+  int emissions_total = 0;
+  double max_estimated_error_m = 0.0;  // the controller's own view
+  int rejected = 0;                    // receivers that could not be located this round
+  std::map<std::string, int> rejected_by_code;
+  bool cooperative = false;
+  std::map<int, Eigen::Vector2d> positions;  // true, formation frame, after the round's moves
+};
+
+struct MissionResult {
+  std::string scenario;
+  control::Formation formation = control::Formation::circle(1, 3);
+  std::vector<RoundRecord> rounds;  // rounds[0] is the initial state
+  bool converged = false;
+  int rounds_used = 0;
+  int emissions_total = 0;
+  double final_crlb_max_m = 0.0;  // max over receivers of one round's CRLB at the final geometry
+  std::string policy;
+  std::string estimation;
+};
+
+// Seeded initial positions (Table 1 style explicit ones, plus random deviations): the truth.
+std::map<int, Eigen::Vector2d> initial_positions(const scenario::Scenario& s, const control::Formation& f, std::uint64_t seed);
+
+MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionOverrides& overrides = {});
+
+}  // namespace swarm::sim

@@ -1,0 +1,144 @@
+#include "simulate_command.hpp"
+
+#include "plot_svg.hpp"
+#include "swarm/scenario/scenario_file.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <fstream>
+#include <ostream>
+
+namespace swarm::cli {
+namespace {
+
+std::string emitter_list(const std::vector<int>& emitters) {
+  std::string s;
+  for (int id : emitters) s += fmt::format("{}FY{:02d}", s.empty() ? "" : " ", id);
+  return s;
+}
+
+nlohmann::ordered_json round_json(const sim::RoundRecord& r) {
+  nlohmann::ordered_json j;
+  j["round"] = r.round;
+  j["emitters"] = r.emitters;
+  j["max_slot_error_m"] = r.score.max_slot_error_m;
+  j["rms_slot_error_m"] = r.score.rms_slot_error_m;
+  j["radius_spread_m"] = r.score.radius_spread_m ? nlohmann::ordered_json(*r.score.radius_spread_m) : nullptr;
+  j["max_gap_error_deg"] = r.score.max_gap_error_deg ? nlohmann::ordered_json(*r.score.max_gap_error_deg) : nullptr;
+  j["emissions_total"] = r.emissions_total;
+  j["estimated_max_error_m"] = r.max_estimated_error_m;
+  j["unlocated"] = r.rejected;
+  if (!r.rejected_by_code.empty()) j["unlocated_by_code"] = r.rejected_by_code;
+  return j;
+}
+
+std::string optional_cell(const std::optional<double>& v, const char* fmtspec) {
+  return v ? fmt::format(fmt::runtime(fmtspec), *v) : std::string("-");
+}
+
+void print_table(const sim::MissionResult& m, std::ostream& out) {
+  out << fmt::format("scenario {}: {}, policy {}, {} estimation\n", m.scenario, m.formation.describe(), m.policy, m.estimation);
+  out << fmt::format("{:>5}  {:<22} {:>13} {:>13} {:>13} {:>11} {:>9}\n", "round", "emitters", "max slot (m)", "rms slot (m)",
+                     "r spread (m)", "gap (deg)", "emissions");
+  for (const sim::RoundRecord& r : m.rounds)
+    out << fmt::format("{:>5}  {:<22} {:>13.3e} {:>13.3e} {:>13} {:>11} {:>9}\n", r.round,
+                       r.round == 0 ? "(initial)" : emitter_list(r.emitters), r.score.max_slot_error_m, r.score.rms_slot_error_m,
+                       optional_cell(r.score.radius_spread_m, "{:.3e}"), optional_cell(r.score.max_gap_error_deg, "{:.2e}"),
+                       r.emissions_total);
+  const sim::RoundRecord& last = m.rounds.back();
+  out << fmt::format("{} after {} round(s), {} emissions: max slot error {:.3e} m (FY{:02d}), rms {:.3e} m\n",
+                     m.converged ? "converged" : "NOT converged", m.rounds_used, m.emissions_total, last.score.max_slot_error_m,
+                     last.score.worst_drone, last.score.rms_slot_error_m);
+}
+
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  const double pos = p * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(pos);
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+}  // namespace
+
+int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream& err) {
+  scenario::Scenario s;
+  if (const auto e = scenario::load_scenario(options.scenario_path, s)) {
+    err << "swarmctl simulate: " << e->what() << "\n";
+    return 2;
+  }
+  if (s.has_flight_plan()) {
+    err << "swarmctl simulate: flying scenarios are run by the flight mission (not yet wired here)\n";
+    return 2;
+  }
+  const std::uint64_t base_seed = options.overrides.seed.value_or(s.seed());
+
+  if (options.runs <= 1) {
+    const sim::MissionResult m = sim::run_adjustment_mission(s, options.overrides);
+    if (options.json) {
+      for (const sim::RoundRecord& r : m.rounds) out << round_json(r).dump() << "\n";
+      nlohmann::ordered_json summary;
+      summary["converged"] = m.converged;
+      summary["rounds"] = m.rounds_used;
+      summary["max_slot_error_m"] = m.rounds.back().score.max_slot_error_m;
+      summary["rms_slot_error_m"] = m.rounds.back().score.rms_slot_error_m;
+      summary["emissions_total"] = m.emissions_total;
+      summary["policy"] = m.policy;
+      summary["estimation"] = m.estimation;
+      if (m.final_crlb_max_m > 0) summary["final_crlb_max_m"] = m.final_crlb_max_m;
+      out << nlohmann::ordered_json{{"summary", summary}}.dump() << "\n";
+    } else {
+      print_table(m, out);
+    }
+    if (!options.plot_path.empty()) {
+      std::ofstream svg(options.plot_path);
+      if (!svg) {
+        err << "swarmctl simulate: cannot write " << options.plot_path << "\n";
+        return 2;
+      }
+      svg << render_mission_svg(m);
+      err << "plot written to " << options.plot_path << "\n";
+    }
+    return m.converged ? 0 : 1;
+  }
+
+  // Monte Carlo over seeds base_seed, base_seed + 1, ...
+  std::vector<double> finals, crlbs;
+  std::vector<int> rounds;
+  int converged = 0;
+  for (int k = 0; k < options.runs; ++k) {
+    sim::MissionOverrides o = options.overrides;
+    o.seed = base_seed + static_cast<std::uint64_t>(k);
+    const sim::MissionResult m = sim::run_adjustment_mission(s, o);
+    finals.push_back(m.rounds.back().score.max_slot_error_m);
+    crlbs.push_back(m.final_crlb_max_m);
+    rounds.push_back(m.rounds_used);
+    converged += m.converged ? 1 : 0;
+  }
+  double mean = 0, crlb_mean = 0, rounds_mean = 0;
+  for (int k = 0; k < options.runs; ++k) {
+    mean += finals[k] / options.runs;
+    crlb_mean += crlbs[k] / options.runs;
+    rounds_mean += static_cast<double>(rounds[k]) / options.runs;
+  }
+  const double p95 = percentile(finals, 0.95), worst = *std::max_element(finals.begin(), finals.end());
+  if (options.json) {
+    nlohmann::ordered_json j;
+    j["runs"] = options.runs;
+    j["converged_runs"] = converged;
+    j["final_max_slot_error_m"] = {{"mean", mean}, {"p95", p95}, {"worst", worst}};
+    j["final_crlb_max_m_mean"] = crlb_mean;
+    j["rounds_mean"] = rounds_mean;
+    out << nlohmann::ordered_json{{"monte_carlo", j}}.dump() << "\n";
+  } else {
+    out << fmt::format("scenario {}: {} runs (seeds {}..{}), {} converged, mean {:.2f} rounds\n", s.name(), options.runs, base_seed,
+                       base_seed + static_cast<std::uint64_t>(options.runs) - 1, converged, rounds_mean);
+    out << fmt::format("final max slot error: mean {:.4f} m, p95 {:.4f} m, worst {:.4f} m\n", mean, p95, worst);
+    if (crlb_mean > 0) out << fmt::format("one-round CRLB of the final geometry (max over receivers): {:.4f} m\n", crlb_mean);
+  }
+  return converged == options.runs ? 0 : 1;
+}
+
+}  // namespace swarm::cli
