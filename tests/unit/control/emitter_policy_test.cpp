@@ -1,0 +1,89 @@
+// Emitter selection under electromagnetic silence.
+#include "swarm/control/emitter_policy.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+namespace swarm::control {
+namespace {
+
+SwarmBelief beliefs(const Formation& f, std::initializer_list<int> trusted, double sigma_m) {
+  SwarmBelief b;
+  for (const Slot& s : f.slots()) {
+    DroneBelief d;
+    d.position = s.position;
+    d.trusted = std::find(trusted.begin(), trusted.end(), s.id) != trusted.end();
+    d.covariance = Eigen::Matrix2d::Identity() * (d.trusted ? 0.0 : sigma_m * sigma_m);
+    b[s.id] = d;
+  }
+  return b;
+}
+
+TEST(FixedSchedule, RotatesThroughTheDronesKAtATime) {
+  const Formation f = Formation::circle(100, 9);
+  FixedSchedulePolicy p(f, 3);
+  SwarmBelief b;
+  EXPECT_EQ(p.select(1, b), (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(p.select(2, b), (std::vector<int>{0, 4, 5, 6}));
+  EXPECT_EQ(p.select(3, b), (std::vector<int>{0, 7, 8, 9}));
+  EXPECT_EQ(p.select(4, b), (std::vector<int>{0, 1, 2, 3}));
+}
+
+TEST(CrlbGreedy, EmitsTheOriginPlusAtMostKAndPrefersTheTrustedAxis) {
+  const Formation f = Formation::circle(100, 9);
+  SwarmBelief b = beliefs(f, {0, 1}, 5.0);
+  for (bool cooperative : {true, false}) {
+    PolicyConfig c;
+    c.max_emitters = 3;
+    c.emitters_are_estimated = cooperative;
+    CrlbGreedyPolicy p(f, c);
+    const auto set = p.select(1, b);
+    ASSERT_EQ(set.size(), 4u);
+    EXPECT_EQ(set.front(), 0);
+    EXPECT_NE(std::find(set.begin(), set.end(), 1), set.end()) << "the trusted FY01 is the best-established emitter";
+    EXPECT_EQ(std::set<int>(set.begin(), set.end()).size(), 4u);
+  }
+}
+
+TEST(CrlbGreedy, TheChosenSetScoresNoWorseThanTheFixedSchedule) {
+  const Formation f = Formation::circle(100, 9);
+  SwarmBelief b = beliefs(f, {0, 1}, 5.0);
+  PolicyConfig c;
+  c.emitters_are_estimated = false;
+  CrlbGreedyPolicy p(f, c);
+  FixedSchedulePolicy fixed(f, 3);
+  const double best = p.score(p.select(1, b), b, 1);
+  for (int r = 1; r <= 3; ++r) EXPECT_LE(best, p.score(fixed.select(r, b), b, 1));
+}
+
+TEST(CrlbGreedy, IndividualEstimationDoesNotLetADroneEmitTwiceRunning) {
+  // Individually, an emitter is not corrected in its own round: the duty must rotate.
+  const Formation f = Formation::circle(100, 9);
+  SwarmBelief b = beliefs(f, {0, 1}, 5.0);
+  PolicyConfig c;
+  c.emitters_are_estimated = false;
+  CrlbGreedyPolicy p(f, c);
+  const auto first = p.select(1, b);
+  for (int id : first) b[id].last_emit_round = 1;
+  const auto second = p.select(2, b);
+  for (int id : second) {
+    if (id != 0 && !b[id].trusted) {
+      EXPECT_EQ(std::count(first.begin(), first.end(), id), 0) << "FY0" << id;
+    }
+  }
+}
+
+TEST(CrlbGreedy, LargeSwarmsUseTheGreedyPathAndStillEmitK) {
+  const Formation f = Formation::circle(300, 99);
+  SwarmBelief b = beliefs(f, {0, 1}, 2.0);
+  PolicyConfig c;
+  c.emitters_are_estimated = false;
+  CrlbGreedyPolicy p(f, c, /*exhaustive_limit=*/100);
+  const auto set = p.select(1, b);
+  EXPECT_EQ(set.size(), 4u);
+  EXPECT_EQ(set.front(), 0);
+}
+
+}  // namespace
+}  // namespace swarm::control

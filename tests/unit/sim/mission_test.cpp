@@ -1,0 +1,128 @@
+// Offline missions end to end: the simulator holds truth, the controller sees measurements only.
+#include "swarm/scenario/scenario_file.hpp"
+#include "swarm/sim/body.hpp"
+#include "swarm/sim/mission.hpp"
+#include "swarm/sim/scoring.hpp"
+#include "swarm/sim/sensor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+namespace swarm::sim {
+namespace {
+
+scenario::Scenario load(const char* name) {
+  scenario::Scenario s;
+  const auto e = scenario::load_scenario(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".textproto", s);
+  EXPECT_FALSE(e.has_value()) << (e ? e->what() : "");
+  return s;
+}
+
+int max_circle_emitters(const MissionResult& m) {
+  std::size_t most = 0;
+  for (const RoundRecord& r : m.rounds) most = std::max(most, r.emitters.size());
+  return static_cast<int>(most) - 1;  // besides the origin drone
+}
+
+TEST(Mission, CumcmQ13NoiseFreeReachesTheHundredMetreCircle) {
+  const MissionResult m = run_adjustment_mission(load("cumcm-q1-3"));
+  EXPECT_TRUE(m.converged);
+  EXPECT_LE(m.rounds_used, 7) << "required";
+  EXPECT_LE(m.rounds_used, 4) << "the aim";
+  EXPECT_LT(m.rounds.back().score.max_slot_error_m, 1e-6);
+  EXPECT_LT(*m.rounds.back().score.radius_spread_m, 1e-6);
+  EXPECT_LE(max_circle_emitters(m), 3);
+  EXPECT_EQ(m.rounds.front().score.max_slot_error_m, m.rounds.front().score.max_slot_error_m);
+  EXPECT_NEAR(m.rounds.front().score.max_slot_error_m, 12.01, 0.01) << "starts from Table 1";
+}
+
+TEST(Mission, IndividualEstimationAlsoConvergesButSlower) {
+  MissionOverrides o;
+  o.individual = true;
+  const MissionResult m = run_adjustment_mission(load("cumcm-q1-3"), o);
+  EXPECT_LT(m.rounds.back().score.max_slot_error_m, m.rounds.front().score.max_slot_error_m / 10);
+}
+
+TEST(Mission, FixedSchedulePolicyRuns) {
+  MissionOverrides o;
+  o.fixed_schedule = true;
+  const MissionResult m = run_adjustment_mission(load("cumcm-q1-3"), o);
+  ASSERT_GT(m.rounds.size(), 1u);
+  EXPECT_EQ(m.rounds[1].emitters, (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_LT(m.rounds.back().score.max_slot_error_m, m.rounds.front().score.max_slot_error_m);
+}
+
+TEST(Mission, ConeNoiseFreeConverges) {
+  const MissionResult m = run_adjustment_mission(load("cumcm-q2-cone"));
+  EXPECT_TRUE(m.converged);
+  EXPECT_LT(m.rounds.back().score.max_slot_error_m, 1e-6);
+  EXPECT_LE(max_circle_emitters(m), 3);
+}
+
+TEST(Mission, HundredDroneCircleConverges) {
+  const MissionResult m = run_adjustment_mission(load("circle-100"));
+  EXPECT_TRUE(m.converged);
+  EXPECT_LT(m.rounds.back().score.max_slot_error_m, 1e-6);
+}
+
+TEST(Mission, SameSeedSameMission) {
+  MissionOverrides o;
+  o.sigma_deg = 0.1;
+  const MissionResult a = run_adjustment_mission(load("cumcm-q1-3"), o);
+  const MissionResult b = run_adjustment_mission(load("cumcm-q1-3"), o);
+  ASSERT_EQ(a.rounds.size(), b.rounds.size());
+  for (std::size_t k = 0; k < a.rounds.size(); ++k) EXPECT_EQ(a.rounds[k].score.max_slot_error_m, b.rounds[k].score.max_slot_error_m);
+}
+
+TEST(Kinematics, ReachableTargetsAreReachedExactly) {
+  KinematicLimits l{20, 5, 1};
+  const Eigen::Vector3d from(0, 0, 100), to(30, 40, 100);
+  EXPECT_EQ(move_towards(from, to, 10.0, l), to);
+  // 50 m rest to rest at 5 m/s² (top speed not reached): needs 2·sqrt(50/5) = 6.32 s.
+  const Eigen::Vector3d partway = move_towards(from, to, 4.0, l);
+  EXPECT_NEAR((partway - from).norm(), 5.0 * 16 / 4, 1e-9) << "a·t²/4 in 4 s";
+  EXPECT_NEAR((partway - from).normalized().dot((to - from).normalized()), 1.0, 1e-12);
+}
+
+TEST(Scoring, CircleShapeMetrics) {
+  const control::Formation f = control::Formation::circle(100, 4);
+  std::map<int, Eigen::Vector2d> p{{0, {0, 0}}, {1, {100, 0}}, {2, {0, 102}}, {3, {-100, 0}}, {4, {0, -98}}};
+  const FormationScore s = score(f, p);
+  EXPECT_NEAR(s.max_slot_error_m, 2.0, 1e-12);
+  EXPECT_NEAR(*s.radius_spread_m, 4.0, 1e-12);
+  EXPECT_NEAR(*s.max_gap_error_deg, 0.0, 1e-9);
+  EXPECT_NEAR(s.rms_slot_error_m, std::sqrt(8.0 / 5.0), 1e-12);
+}
+
+TEST(Sensor, LevelBearingsAreFormationBearingsMinusHeading) {
+  BearingSensor sensor({positioning::MeasurementModel::bearings, 0.0, Eigen::Vector3d::Zero(), 1});
+  Body rx;
+  rx.id = 5;
+  rx.position = Eigen::Vector3d(10, 20, 100);
+  rx.attitude = Eigen::Vector3d(0, 0, 0.4);
+  Body e;
+  e.id = 0;
+  e.position = Eigen::Vector3d(40, 50, 100);
+  std::mt19937_64 rng(1);
+  const auto m = sensor.measure(rx, {&e}, rng);
+  ASSERT_EQ(m.bearings.size(), 1u);
+  EXPECT_NEAR(m.bearings[0].rad, std::numbers::pi / 4 - 0.4, 1e-12);
+}
+
+TEST(Sensor, AttitudeJitterDisturbsTheBearings) {
+  BearingSensor sensor({positioning::MeasurementModel::pair_angles, 0.0, Eigen::Vector3d(0.05, 0.05, 0.0), 1});
+  Body rx, a, b;
+  rx.position = Eigen::Vector3d(0, 0, 100);
+  a.id = 1;
+  a.position = Eigen::Vector3d(100, 0, 100);
+  b.id = 2;
+  b.position = Eigen::Vector3d(0, 100, 110);
+  std::mt19937_64 rng(3);
+  double spread = 0.0;
+  for (int k = 0; k < 50; ++k) spread += std::abs(sensor.measure(rx, {&a, &b}, rng).angles[0].rad - std::numbers::pi / 2);
+  EXPECT_GT(spread / 50, 1e-4) << "roll/pitch jitter changes the body-frame angle between off-level emitters";
+}
+
+}  // namespace
+}  // namespace swarm::sim

@@ -1,0 +1,72 @@
+// Scenario files: the shipped ones load; syntax and semantic errors name file, line and field.
+#include "swarm/scenario/scenario_file.hpp"
+
+#include <gtest/gtest.h>
+
+namespace swarm::scenario {
+namespace {
+
+TEST(ScenarioFile, ShippedScenariosLoad) {
+  for (const char* name : {"cumcm-q1-3", "cumcm-q2-cone", "hexagon", "circle-100"}) {
+    Scenario s;
+    const auto e = load_scenario(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".textproto", s);
+    EXPECT_FALSE(e.has_value()) << (e ? e->what() : "");
+    EXPECT_EQ(s.name(), name);
+  }
+}
+
+TEST(ScenarioFile, SyntaxErrorNamesFileLineAndColumn) {
+  Scenario s;
+  const auto e = parse_scenario("name: \"x\"\nformation { circle { radius_m: 100 }\nstop { tolerance_m: }\n", "bad.textproto", s);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->file, "bad.textproto");
+  EXPECT_EQ(e->line, 3);
+  EXPECT_GT(e->column, 0);
+  EXPECT_NE(e->what().find("bad.textproto:3:"), std::string::npos) << e->what();
+}
+
+TEST(ScenarioFile, UnknownFieldIsASyntaxErrorWithItsLine) {
+  Scenario s;
+  const auto e = parse_scenario("formation { circle { radius_m: 100 } }\nnoise { sigma: 3 }\n", "f.textproto", s);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->line, 2);
+  EXPECT_NE(e->message.find("sigma"), std::string::npos) << e->message;
+}
+
+TEST(ScenarioFile, SemanticErrorNamesTheFieldAndWhereItWasWritten) {
+  Scenario s;
+  const auto e = parse_scenario("name: \"x\"\n\nformation {\n  circle {\n    radius_m: -5\n  }\n}\n", "neg.textproto", s);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->field, "formation.circle.radius_m");
+  EXPECT_EQ(e->line, 5);
+  EXPECT_NE(e->what().find("neg.textproto:5:"), std::string::npos) << e->what();
+}
+
+TEST(ScenarioFile, InitialPositionOfAnUnknownDroneIsRejectedAtItsLine) {
+  Scenario s;
+  const auto e = parse_scenario(
+      "formation { circle { count: 9 } }\ninitial {\n  drone { id: 3 polar { rho_m: 100 theta_deg: 80 } }\n  drone { id: 12 polar { rho_m: 1 theta_deg: 0 } }\n}\n",
+      "ids.textproto", s);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->field, "initial.drone[1].id");
+  EXPECT_EQ(e->line, 4);
+}
+
+TEST(ScenarioFile, TooManyEmittersAndMissingFormationAreRejected) {
+  Scenario s;
+  EXPECT_EQ(parse_scenario("name: \"x\"\n", "none.textproto", s)->field, "formation");
+  const auto e = parse_scenario("formation { hexagon {} }\nemitter_policy { max_emitters: 6 }\n", "k.textproto", s);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->field, "emitter_policy.max_emitters");
+  EXPECT_EQ(e->line, 2);
+}
+
+TEST(ScenarioFile, MissingFileIsAClearError) {
+  Scenario s;
+  const auto e = load_scenario("/nonexistent/x.textproto", s);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_NE(e->what().find("cannot open"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace swarm::scenario
