@@ -41,8 +41,8 @@ case "${1:-}" in
   demo)
     setup
     build release
-    log "demo: swarmctl locate on the FY00/FY01/FY04 geometry (scenarios/locate/fy00-fy01-fy04.jsonl)"
-    build/bin/swarmctl locate --input scenarios/locate/fy00-fy01-fy04.jsonl
+    log "demo: swarmctl simulate scenarios/cumcm-q1-3.textproto (plot: build/cumcm-q1-3.svg)"
+    build/bin/swarmctl simulate scenarios/cumcm-q1-3.textproto --plot build/cumcm-q1-3.svg
     ;;
   test)
     setup

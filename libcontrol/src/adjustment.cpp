@@ -90,7 +90,8 @@ void AdjustmentController::command(int round, const DroneEstimate& e, RoundOutco
   }
   const Vec2 displacement = gain * error;
   out.commands.push_back({e.drone, displacement});
-  for (WindowRound& w : window_) w.moved_since[e.drone] += displacement;
+  // (Eigen vectors are not zeroed by default construction: insert zero explicitly.)
+  for (WindowRound& w : window_) w.moved_since.try_emplace(e.drone, Vec2::Zero()).first->second += displacement;
   b.position = e.position + displacement;
   // The belief is as good as the fix, and better for every averaged fine fix.
   b.covariance = e.covariance / (b.fine_rounds + 1.0);
@@ -108,10 +109,6 @@ bool AdjustmentController::solve_window(const std::map<int, DroneEstimate>& fixe
     ids.push_back(id);
     net.nodes.push_back(b.position);
     net.anchored.push_back(b.trusted);
-    // With real noise the window is one round and the beliefs enter as priors: a recursive Bayesian
-    // fix whose weak directions (near the concyclic degeneracy) stay where earlier rounds put them
-    // instead of following the noise. Noise-free, priors would only bias exact measurements.
-    if (config_.sigma_rad > 0) net.prior_covariance.push_back(b.covariance);
   }
   auto moved = [](const WindowRound& w, int id) {
     const auto it = w.moved_since.find(id);
@@ -225,8 +222,10 @@ RoundOutcome AdjustmentController::update(const RoundMeasurements& round) {
   //    trusted drones, each started from its own fix this round (or its belief).
   if (config_.estimation == Estimation::cooperative) {
     window_.push_back({round.round, round.emitters, round.receivers, {}});
-    const int window = config_.sigma_rad > 0 ? 1 : std::max(1, config_.window_rounds);
-    while (static_cast<int>(window_.size()) > window) window_.pop_front();
+    // No priors from the beliefs: they came from these same measurements. (Measured at σ = 0.1° on
+    // cumcm-q1-3: beliefs as priors with a one-round window give a mean final error of 0.80 m, the
+    // three-round window without them 0.18 m.)
+    while (static_cast<int>(window_.size()) > std::max(1, config_.window_rounds)) window_.pop_front();
     std::map<int, DroneEstimate> fixes;
     for (const Located& l : located)
       fixes[l.drone] = {l.drone, l.fix.position, l.fix.covariance, (*formation_.slot(l.drone) - l.fix.position).norm()};

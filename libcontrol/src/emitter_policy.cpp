@@ -13,7 +13,23 @@ namespace swarm::control {
 CrlbGreedyPolicy::CrlbGreedyPolicy(const Formation& formation, PolicyConfig config, std::size_t exhaustive_limit)
     : formation_(formation), config_(config), exhaustive_limit_(exhaustive_limit) {}
 
+namespace {
+
+// Every k-th element so that at most `limit` remain, spread over the whole list.
+std::vector<int> spread_sample(const std::vector<int>& ids, std::size_t limit) {
+  if (ids.size() <= limit || limit == 0) return ids;
+  std::vector<int> out;
+  for (std::size_t i = 0; i < limit; ++i) out.push_back(ids[i * ids.size() / limit]);
+  return out;
+}
+
+}  // namespace
+
 double CrlbGreedyPolicy::score(const std::vector<int>& emitters, const SwarmBelief& belief, int round) const {
+  std::vector<int> listeners;
+  for (const auto& [id, b] : belief)
+    if (std::find(emitters.begin(), emitters.end(), id) == emitters.end()) listeners.push_back(id);
+  listeners = spread_sample(listeners, config_.receiver_sample);
   std::vector<Vec2> positions;
   std::vector<bool> anchored;
   int anchors = 0;
@@ -46,14 +62,16 @@ double CrlbGreedyPolicy::score(const std::vector<int>& emitters, const SwarmBeli
     net.model = config_.model;
     net.sigma_rad = config_.sigma_rad;
     std::map<int, int> node;
-    for (const auto& [id, b] : belief) {
+    auto add_node = [&](int id) {
+      const DroneBelief& b = belief.at(id);
       node[id] = static_cast<int>(net.nodes.size());
       net.nodes.push_back(b.position);
       net.anchored.push_back(b.trusted);
       net.prior_covariance.push_back(b.covariance);
-    }
-    for (const auto& [id, b] : belief) {
-      if (std::find(emitters.begin(), emitters.end(), id) != emitters.end()) continue;
+    };
+    for (int id : emitters) add_node(id);
+    for (int id : listeners) add_node(id);
+    for (int id : listeners) {
       positioning::NetworkObservation ob;
       ob.receiver = node.at(id);
       for (int e : emitters) {
@@ -78,9 +96,8 @@ double CrlbGreedyPolicy::score(const std::vector<int>& emitters, const SwarmBeli
   measurements(geometry);
   double total = duty;
   for (int id : emitters) total += belief.at(id).covariance.trace();
-  for (const auto& [id, b] : belief) {
-    if (std::find(emitters.begin(), emitters.end(), id) != emitters.end()) continue;
-    const auto bound = positioning::crlb(geometry, b.position, config_.sigma_rad);
+  for (int id : listeners) {
+    const auto bound = positioning::crlb(geometry, belief.at(id).position, config_.sigma_rad);
     // An unobservable receiver is the worst outcome a schedule can have.
     total += bound ? bound->rmse_m * bound->rmse_m : 1e12;
   }
@@ -89,9 +106,16 @@ double CrlbGreedyPolicy::score(const std::vector<int>& emitters, const SwarmBeli
 
 std::vector<int> CrlbGreedyPolicy::select(int round, const SwarmBelief& belief) {
   const int origin = formation_.origin_id();
-  std::vector<int> pool;
-  for (const auto& [id, b] : belief)
-    if (id != origin) pool.push_back(id);
+  std::vector<int> pool, trusted, others;
+  for (const auto& [id, b] : belief) {
+    if (id == origin) continue;
+    (b.trusted ? trusted : others).push_back(id);
+  }
+  // Rotate the sample with the round so every drone gets its turn in large swarms.
+  if (others.size() > config_.candidate_limit)
+    std::rotate(others.begin(), others.begin() + static_cast<long>((round * 7) % others.size()), others.end());
+  pool = trusted;
+  for (int id : spread_sample(others, config_.candidate_limit)) pool.push_back(id);
   const int k = std::min<int>(config_.max_emitters, static_cast<int>(pool.size()) - 1);
 
   // Number of K-subsets, capped to avoid overflow.

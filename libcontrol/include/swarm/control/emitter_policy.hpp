@@ -24,6 +24,10 @@ struct PolicyConfig {
   positioning::MeasurementModel model = positioning::MeasurementModel::pair_angles;
   double sigma_rad = 1.7453292519943295e-3;
   bool emitters_are_estimated = true;  // cooperative estimation locates the emitters too
+  // Large swarms: candidates are the trusted drones plus an evenly spread sample of this many, and a
+  // set is scored on an evenly spread sample of this many receivers.
+  std::size_t candidate_limit = 24;
+  std::size_t receiver_sample = 32;
 };
 
 // Picks the set whose believed geometry gives the receivers the smallest predicted error (sum of the
