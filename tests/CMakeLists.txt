@@ -14,3 +14,11 @@ foreach(source IN LISTS SWARM_UNIT_TESTS)
 endforeach()
 
 add_subdirectory(cli)
+
+# Statistical acceptance runs: release only.
+if(NOT SWARM_SANITIZE)
+  add_executable(noisy_mission_test montecarlo/noisy_mission_test.cpp)
+  target_link_libraries(noisy_mission_test PRIVATE swarm::sim GTest::gtest_main swarm_flags)
+  target_compile_definitions(noisy_mission_test PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(noisy_mission_test PROPERTIES LABELS montecarlo DISCOVERY_TIMEOUT 60)
+endif()

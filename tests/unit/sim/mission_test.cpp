@@ -60,6 +60,16 @@ TEST(Mission, ConeNoiseFreeConverges) {
   EXPECT_LE(max_circle_emitters(m), 3);
 }
 
+TEST(Mission, HexagonCellNoiseFreeConvergesForEverySeed) {
+  for (std::uint64_t seed : {1, 2, 3, 4, 5, 6}) {
+    MissionOverrides o;
+    o.seed = seed;
+    const MissionResult m = run_adjustment_mission(load("hexagon"), o);
+    EXPECT_TRUE(m.converged) << "seed " << seed;
+    EXPECT_LT(m.rounds.back().score.max_slot_error_m, 1e-6) << "seed " << seed;
+  }
+}
+
 TEST(Mission, HundredDroneCircleConverges) {
   const MissionResult m = run_adjustment_mission(load("circle-100"));
   EXPECT_TRUE(m.converged);
