@@ -1,0 +1,80 @@
+// Cost of one simulated round (schedule, sensing from truth, estimation, commands, motion) for a
+// circle swarm of 10, 100 and 1000 drones, cooperative estimation against the individual baseline.
+#include "alloc_counter.hpp"
+#include "swarm/control/adjustment.hpp"
+#include "swarm/sim/body.hpp"
+#include "swarm/sim/sensor.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <random>
+
+namespace {
+
+using namespace swarm;
+
+struct Swarm {
+  control::Formation formation;
+  std::map<int, sim::Body> bodies;
+};
+
+// FY00 and n-1 drones on a circle with about 20 m between neighbours, deviated by up to 10 %.
+Swarm make_swarm(int n) {
+  const double radius = (n - 1) * 20.0 / (2.0 * std::numbers::pi);
+  Swarm s{control::Formation::circle(std::max(radius, 30.0), n - 1), {}};
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (const control::Slot& slot : s.formation.slots()) {
+    sim::Body b;
+    b.id = slot.id;
+    const double d = slot.id <= 1 ? 0.0 : 0.07 * s.formation.spacing_m();
+    b.position = Eigen::Vector3d(slot.position.x() + d * u(rng), slot.position.y() + d * u(rng), 100.0);
+    s.bodies[slot.id] = b;
+  }
+  return s;
+}
+
+void round_cost(benchmark::State& state, control::Estimation estimation) {
+  const int n = static_cast<int>(state.range(0));
+  const sim::BearingSensor sensor({positioning::MeasurementModel::pair_angles, 0.0, Eigen::Vector3d::Zero(), 1});
+  std::size_t allocations = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    Swarm s = make_swarm(n);
+    control::AdjustmentConfig config;
+    config.estimation = estimation;
+    control::AdjustmentController controller(s.formation, config);
+    std::mt19937_64 rng(1);
+    const std::size_t before = bench::allocations();
+    state.ResumeTiming();
+
+    control::RoundMeasurements m;
+    m.round = 1;
+    m.emitters = controller.schedule(1);
+    std::vector<const sim::Body*> emitting;
+    for (int id : m.emitters) emitting.push_back(&s.bodies.at(id));
+    for (const auto& [id, body] : s.bodies)
+      if (std::find(m.emitters.begin(), m.emitters.end(), id) == m.emitters.end()) m.receivers.push_back(sensor.measure(body, emitting, rng));
+    const control::RoundOutcome out = controller.update(m);
+    for (const control::MotionCommand& c : out.commands) {
+      sim::Body& b = s.bodies.at(c.drone);
+      b.position.head<2>() += c.displacement;
+    }
+    benchmark::DoNotOptimize(out);
+    allocations += bench::allocations() - before;
+  }
+  state.counters["allocs/round"] = benchmark::Counter(static_cast<double>(allocations), benchmark::Counter::kAvgIterations);
+  state.counters["drones"] = n;
+}
+
+void BM_Round_Individual_Baseline(benchmark::State& s) { round_cost(s, control::Estimation::individual); }
+void BM_Round_Cooperative(benchmark::State& s) { round_cost(s, control::Estimation::cooperative); }
+BENCHMARK(BM_Round_Individual_Baseline)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Round_Cooperative)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
