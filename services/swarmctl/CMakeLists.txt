@@ -3,11 +3,12 @@
 add_library(swarmctl_core
   locate_json.cpp
   locate_command.cpp
+  analyze_command.cpp
   plot_svg.cpp
   simulate_command.cpp
 )
 target_include_directories(swarmctl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarmctl_core PUBLIC swarm::positioning swarm::sim nlohmann_json::nlohmann_json PRIVATE fmt::fmt spdlog::spdlog swarm_flags)
+target_link_libraries(swarmctl_core PUBLIC swarm::positioning swarm::control swarm::sim nlohmann_json::nlohmann_json PRIVATE fmt::fmt spdlog::spdlog swarm_flags)
 
 add_executable(swarmctl main.cpp)
 target_link_libraries(swarmctl PRIVATE swarmctl_core CLI11::CLI11 spdlog::spdlog swarm_flags)

@@ -1,4 +1,5 @@
 // swarmctl: the one command a SilentSwarm user types.
+#include "analyze_command.hpp"
 #include "locate_command.hpp"
 #include "simulate_command.hpp"
 
@@ -59,7 +60,19 @@ int main(int argc, char** argv) {
   simulate->add_option("--estimation", estimation, "cooperative | individual")->check(CLI::IsMember({"cooperative", "individual"}));
   simulate->add_option("--policy", policy, "crlb-greedy | fixed-schedule")->check(CLI::IsMember({"crlb-greedy", "fixed-schedule"}));
 
+  swarm::cli::AnalyzeOptions analyze;
+  auto* analyze_cmd = app.add_subcommand("analyze", "Analyses backed by exhaustive evidence");
+  analyze_cmd->require_subcommand(1);
+  auto* unknown = analyze_cmd->add_subcommand("unknown-emitters", "Contest task 2: how many anonymous emitters identify every receiver?");
+  unknown->add_option("--extra", analyze.extra, "Numbers of anonymous emitters to try, e.g. 1,2,3")->delimiter(',')->check(CLI::Range(1, 7));
+  unknown->add_option("--deviation-m", analyze.deviation_m, "Receivers this far off their slots (seeded directions)")->check(CLI::Range(0.0, 30.0));
+  unknown->add_option("--sigma-deg", analyze.sigma_deg, "Angle noise σ in degrees")->check(CLI::Range(0.0, 5.0));
+  unknown->add_flag("--bearings", analyze.bearings, "Measure body-frame bearings instead of pair angles");
+  unknown->add_flag("--json", analyze.json, "One JSON object");
+  unknown->add_option("--seed", analyze.seed, "Random seed for deviations and noise");
+
   CLI11_PARSE(app, argc, argv);
+  if (*unknown) return swarm::cli::run_analyze_unknown_emitters(analyze, std::cout);
   if (*locate) return run_locate(input);
   if (*simulate) {
     if (*seed_opt) sim.overrides.seed = seed;
