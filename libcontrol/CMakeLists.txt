@@ -4,7 +4,9 @@ add_library(swarm_control
   src/adjustment.cpp
   src/emitter_policy.cpp
   src/formation.cpp
+  src/flight_controller.cpp
   src/frames.cpp
+  src/pid.cpp
   src/scenario_config.cpp
 )
 add_library(swarm::control ALIAS swarm_control)

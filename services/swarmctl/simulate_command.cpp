@@ -2,6 +2,7 @@
 
 #include "plot_svg.hpp"
 #include "swarm/scenario/scenario_file.hpp"
+#include "swarm/sim/flight.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -61,6 +62,45 @@ double percentile(std::vector<double> v, double p) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
+// Flying scenarios: the PID run and, for comparison, the same flight without correction.
+int run_flight(const scenario::Scenario& s, const SimulateOptions& options, std::ostream& out) {
+  const sim::FlightResult pid = sim::run_flight_mission(s, options.overrides, true);
+  const sim::FlightResult none = sim::run_flight_mission(s, options.overrides, false);
+  auto legs_json = [](const sim::FlightResult& r) {
+    nlohmann::ordered_json legs = nlohmann::ordered_json::array();
+    for (const auto& l : r.legs)
+      legs.push_back({{"start_s", l.start_s}, {"speed_mps", l.speed_mps}, {"turn_rate_deg_s", l.turn_rate_deg_s},
+                      {"peak_rms_error_m", l.peak_rms_error_m},
+                      {"settling_s", l.settling_s ? nlohmann::ordered_json(*l.settling_s) : nlohmann::ordered_json()}});
+    return legs;
+  };
+  if (options.json) {
+    for (const sim::RoundRecord& r : pid.rounds) out << round_json(r).dump() << "\n";
+    nlohmann::ordered_json summary;
+    summary["rms_error_pid_m"] = pid.rms_error_m;
+    summary["rms_error_uncorrected_m"] = none.rms_error_m;
+    summary["settle_threshold_m"] = pid.settle_threshold_m;
+    summary["legs_pid"] = legs_json(pid);
+    summary["legs_uncorrected"] = legs_json(none);
+    summary["rounds"] = static_cast<int>(pid.rounds.size());
+    summary["emissions_total"] = pid.emissions_total;
+    out << nlohmann::ordered_json{{"summary", summary}}.dump() << "\n";
+  } else {
+    out << fmt::format("scenario {}: flying, {} rounds, {} emissions\n", s.name(), pid.rounds.size(), pid.emissions_total);
+    out << fmt::format("{:>4} {:>8} {:>8} {:>10} | {:>14} {:>12} | {:>14} {:>12}\n", "leg", "start s", "v (m/s)", "turn (°/s)",
+                       "PID peak rms", "PID settle", "none peak rms", "none settle");
+    for (std::size_t k = 0; k < pid.legs.size(); ++k) {
+      auto settle = [](const sim::LegReport& l) { return l.settling_s ? fmt::format("{:.1f} s", *l.settling_s) : std::string("never"); };
+      out << fmt::format("{:>4} {:>8.1f} {:>8.1f} {:>10.1f} | {:>12.3f} m {:>12} | {:>12.3f} m {:>12}\n", k + 1, pid.legs[k].start_s,
+                         pid.legs[k].speed_mps, pid.legs[k].turn_rate_deg_s, pid.legs[k].peak_rms_error_m, settle(pid.legs[k]),
+                         none.legs[k].peak_rms_error_m, settle(none.legs[k]));
+    }
+    out << fmt::format("RMS formation error over the flight: {:.3f} m with PID, {:.3f} m without correction (settled = RMS below {:.2f} m)\n",
+                       pid.rms_error_m, none.rms_error_m, pid.settle_threshold_m);
+  }
+  return pid.rms_error_m < none.rms_error_m ? 0 : 1;
+}
+
 }  // namespace
 
 int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream& err) {
@@ -69,10 +109,7 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
     err << "swarmctl simulate: " << e->what() << "\n";
     return 2;
   }
-  if (s.has_flight_plan()) {
-    err << "swarmctl simulate: flying scenarios are run by the flight mission (not yet wired here)\n";
-    return 2;
-  }
+  if (s.has_flight_plan()) return run_flight(s, options, out);
   const std::uint64_t base_seed = options.overrides.seed.value_or(s.seed());
 
   if (options.runs <= 1) {

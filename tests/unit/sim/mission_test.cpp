@@ -1,6 +1,7 @@
 // Offline missions end to end: the simulator holds truth, the controller sees measurements only.
 #include "swarm/scenario/scenario_file.hpp"
 #include "swarm/sim/body.hpp"
+#include "swarm/sim/flight.hpp"
 #include "swarm/sim/mission.hpp"
 #include "swarm/sim/scoring.hpp"
 #include "swarm/sim/sensor.hpp"
@@ -83,6 +84,17 @@ TEST(Mission, SameSeedSameMission) {
   const MissionResult b = run_adjustment_mission(load("cumcm-q1-3"), o);
   ASSERT_EQ(a.rounds.size(), b.rounds.size());
   for (std::size_t k = 0; k < a.rounds.size(); ++k) EXPECT_EQ(a.rounds[k].score.max_slot_error_m, b.rounds[k].score.max_slot_error_m);
+}
+
+TEST(FlightMission, PidReducesTheFormationErrorOfTheFlight) {
+  const scenario::Scenario s = load("flight-pid");
+  const FlightResult pid = run_flight_mission(s, {}, true);
+  const FlightResult none = run_flight_mission(s, {}, false);
+  EXPECT_LT(pid.rms_error_m, 0.5 * none.rms_error_m) << pid.rms_error_m << " vs " << none.rms_error_m;
+  ASSERT_EQ(pid.legs.size(), 5u);
+  // In the turns the uncorrected formation is left behind by tens of metres; PID keeps it within a few.
+  EXPECT_GT(none.legs[1].peak_rms_error_m, 20.0);
+  EXPECT_LT(pid.legs[1].peak_rms_error_m, 10.0);
 }
 
 TEST(Kinematics, ReachableTargetsAreReachedExactly) {
