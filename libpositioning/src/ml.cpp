@@ -1,5 +1,6 @@
 #include "swarm/positioning/ml.hpp"
 
+#include "damping.hpp"
 #include "swarm/positioning/geometry.hpp"
 
 #include <Eigen/Cholesky>
@@ -64,11 +65,11 @@ MlFit refine(const Problem& problem, const Vec2& start, const MlOptions& options
   accumulate(problem, params.head<2>(), params.z(), jtj, jtr, sum_sq);
 
   MlFit fit;
-  double lambda = 1e-3;
+  detail::Damping damping;
   for (int it = 0; it < options.max_iterations; ++it) {
     // Marquardt's scaling: damp each parameter by its own curvature, so metres and radians mix.
     Mat3 a = jtj;
-    for (int k = 0; k < n; ++k) a(k, k) += lambda * std::max(jtj(k, k), 1e-300);
+    for (int k = 0; k < n; ++k) a(k, k) += damping.lambda() * std::max(jtj(k, k), 1e-300);
     if (!with_heading) a(2, 2) = 1.0;
     // Gauss-Newton on r(params) = measured - f(params): J_r = -J, so the step solves a Δ = Jᵀr.
     const Vec3 delta = a.ldlt().solve(jtr);
@@ -80,25 +81,16 @@ MlFit refine(const Problem& problem, const Vec2& start, const MlOptions& options
     ++fit.iterations;
     const double tol = options.step_tolerance * (params.head(n).norm() + options.step_tolerance);
     const bool small_step = delta.head(n).norm() <= tol;
-    if (std::isfinite(sum_next) && sum_next <= sum_sq) {
+    const bool improved = std::isfinite(sum_next) && sum_next <= sum_sq;
+    if (improved) {
       params = next;
       jtj = jtj_next;
       jtr = jtr_next;
       sum_sq = sum_next;
-      lambda = std::max(lambda * 0.1, 1e-12);
-      if (small_step) {
-        fit.converged = true;
-        break;
-      }
-    } else {
-      // A rejected step this small means we sit at the minimum to rounding.
-      if (small_step) {
-        fit.converged = true;
-        break;
-      }
-      lambda *= 10.0;
-      if (lambda > 1e16) break;
     }
+    const auto step = damping.after(improved, small_step);
+    if (step == detail::Damping::Next::converged) fit.converged = true;
+    if (step != detail::Damping::Next::iterate) break;
   }
   fit.position = params.head<2>();
   fit.heading_rad = with_heading ? wrap_angle(params.z()) : 0.0;

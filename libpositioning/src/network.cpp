@@ -1,5 +1,6 @@
 #include "swarm/positioning/network.hpp"
 
+#include "damping.hpp"
 #include "swarm/positioning/geometry.hpp"
 
 #include <Eigen/Cholesky>
@@ -239,7 +240,7 @@ Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& 
   Normal normal;
   accumulate(p, l, s, normal);
   NetworkSolution out;
-  double lambda = 1e-3;
+  detail::Damping damping;
   Eigen::SimplicialLDLT<SparseMatrix> ldlt;
   SparseMatrix jtj = assemble(normal, l.cols);
   // Converged also when the residual is (numerically) orthogonal to every parameter's column: then no
@@ -259,7 +260,7 @@ Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& 
     }
     SparseMatrix damped = jtj;
     double scale_sq = 0.0;
-    for (int k = 0; k < l.cols; ++k) damped.coeffRef(k, k) += lambda * std::max(jtj.coeff(k, k), 1e-12);
+    for (int k = 0; k < l.cols; ++k) damped.coeffRef(k, k) += damping.lambda() * std::max(jtj.coeff(k, k), 1e-12);
     ldlt.compute(damped);
     if (ldlt.info() != Eigen::Success) return make_error(ErrorCode::degenerate_geometry, "network: normal equations not factorisable");
     const VectorXd delta = ldlt.solve(normal.rhs);
@@ -279,23 +280,15 @@ Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& 
     const bool small_step = std::sqrt(step_sq) <= tol;
     Normal trial;
     accumulate(p, l, next, trial);
-    if (std::isfinite(trial.sum_squared) && trial.sum_squared <= normal.sum_squared) {
+    const bool improved = std::isfinite(trial.sum_squared) && trial.sum_squared <= normal.sum_squared;
+    if (improved) {
       s = std::move(next);
       normal = std::move(trial);
       jtj = assemble(normal, l.cols);
-      lambda = std::max(lambda * 0.1, 1e-12);
-      if (small_step) {
-        out.converged = true;
-        break;
-      }
-    } else {
-      if (small_step) {
-        out.converged = true;
-        break;
-      }
-      lambda *= 10.0;
-      if (lambda > 1e16) break;
     }
+    const auto step = damping.after(improved, small_step);
+    if (step == detail::Damping::Next::converged) out.converged = true;
+    if (step != detail::Damping::Next::iterate) break;
   }
   if (l.cols == 0) out.converged = true;
   out.nodes = s.nodes;

@@ -101,6 +101,7 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
   result.formation = formation;
   result.policy = controller.policy_name();
   result.estimation = config.estimation == control::Estimation::cooperative ? "cooperative" : "individual";
+  result.snapshots_per_round = s.snapshots_per_round();
   RoundRecord initial;
   initial.positions = planar(bodies);
   initial.score = score(formation, initial.positions);

@@ -40,7 +40,8 @@ std::string optional_cell(const std::optional<double>& v, const char* fmtspec) {
 }
 
 void print_table(const sim::MissionResult& m, std::ostream& out) {
-  out << fmt::format("scenario {}: {}, policy {}, {} estimation\n", m.scenario, m.formation.describe(), m.policy, m.estimation);
+  out << fmt::format("scenario {}: {}, policy {}, {} estimation{}\n", m.scenario, m.formation.describe(), m.policy, m.estimation,
+                     m.snapshots_per_round > 1 ? fmt::format(", {} measurement snapshots per round", m.snapshots_per_round) : "");
   out << fmt::format("{:>5}  {:<22} {:>13} {:>13} {:>13} {:>11} {:>9}\n", "round", "emitters", "max slot (m)", "rms slot (m)",
                      "r spread (m)", "gap (deg)", "emissions");
   for (const sim::RoundRecord& r : m.rounds)
@@ -124,6 +125,7 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
       summary["emissions_total"] = m.emissions_total;
       summary["policy"] = m.policy;
       summary["estimation"] = m.estimation;
+      if (m.snapshots_per_round > 1) summary["snapshots_per_round"] = m.snapshots_per_round;
       if (m.final_crlb_max_m > 0) summary["final_crlb_max_m"] = m.final_crlb_max_m;
       out << nlohmann::ordered_json{{"summary", summary}}.dump() << "\n";
     } else {

@@ -49,6 +49,7 @@ struct MissionResult {
   double final_crlb_max_m = 0.0;  // max over receivers of one round's CRLB at the final geometry
   std::string policy;
   std::string estimation;
+  int snapshots_per_round = 1;  // measurements per emission (reported when more than one)
 };
 
 // Seeded initial positions (Table 1 style explicit ones, plus random deviations): the truth.
