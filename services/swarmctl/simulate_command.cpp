@@ -110,7 +110,13 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
     err << "swarmctl simulate: " << e->what() << "\n";
     return 2;
   }
-  if (s.has_flight_plan()) return run_flight(s, options, out);
+  if (s.has_flight_plan()) {
+    if (!options.plot_path.empty() || options.runs > 1) {
+      err << "swarmctl simulate: --plot and --runs are not supported for flying scenarios yet\n";
+      return 2;
+    }
+    return run_flight(s, options, out);
+  }
   const std::uint64_t base_seed = options.overrides.seed.value_or(s.seed());
 
   if (options.runs <= 1) {
