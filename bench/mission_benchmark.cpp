@@ -2,8 +2,7 @@
 // circle swarm of 10, 100 and 1000 drones, cooperative estimation against the individual baseline.
 #include "alloc_counter.hpp"
 #include "swarm/control/adjustment.hpp"
-#include "swarm/sim/body.hpp"
-#include "swarm/sim/sensor.hpp"
+#include "swarm/sim/mission.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -51,13 +50,7 @@ void round_cost(benchmark::State& state, control::Estimation estimation) {
     const std::size_t before = bench::allocations();
     state.ResumeTiming();
 
-    control::RoundMeasurements m;
-    m.round = 1;
-    m.emitters = controller.schedule(1);
-    std::vector<const sim::Body*> emitting;
-    for (int id : m.emitters) emitting.push_back(&s.bodies.at(id));
-    for (const auto& [id, body] : s.bodies)
-      if (std::find(m.emitters.begin(), m.emitters.end(), id) == m.emitters.end()) m.receivers.push_back(sensor.measure(body, emitting, rng));
+    const control::RoundMeasurements m = sim::measure_round(1, controller.schedule(1), s.bodies, sensor, rng);
     const control::RoundOutcome out = controller.update(m);
     for (const control::MotionCommand& c : out.commands) {
       sim::Body& b = s.bodies.at(c.drone);

@@ -5,8 +5,8 @@
 #include "swarm/positioning/network.hpp"
 
 #include <algorithm>
-#include <optional>
 #include <cmath>
+#include <optional>
 
 namespace swarm::control {
 namespace {
@@ -36,6 +36,10 @@ AdjustmentController::AdjustmentController(Formation formation, AdjustmentConfig
   pc.emitters_are_estimated = config_.estimation == Estimation::cooperative;
   if (config_.policy == PolicyKind::fixed_schedule) policy_ = std::make_unique<FixedSchedulePolicy>(formation_, config_.max_emitters);
   else policy_ = std::make_unique<CrlbGreedyPolicy>(formation_, pc);
+}
+
+DroneEstimate AdjustmentController::estimate(int drone, const Vec2& position, const Eigen::Matrix2d& covariance) const {
+  return {drone, position, covariance, (*formation_.slot(drone) - position).norm()};
 }
 
 double AdjustmentController::effective_sigma() const { return config_.sigma_rad > 0 ? config_.sigma_rad : kDefaultSigmaRad; }
@@ -114,9 +118,12 @@ bool AdjustmentController::solve_window(const std::map<int, DroneEstimate>& fixe
     const auto it = w.moved_since.find(id);
     return it == w.moved_since.end() ? Vec2(Vec2::Zero()) : Vec2(it->second);
   };
+  std::vector<bool> observed(ids.size(), false);
   for (const WindowRound& w : window_) {
     for (const ReceiverMeasurement& m : w.receivers) {
       if (!node.count(m.receiver)) continue;
+      observed[node.at(m.receiver)] = true;
+      for (int id : w.emitters) observed[node.at(id)] = true;
       positioning::NetworkObservation ob;
       ob.receiver = node.at(m.receiver);
       ob.receiver_offset = -moved(w, m.receiver);
@@ -165,9 +172,8 @@ bool AdjustmentController::solve_window(const std::map<int, DroneEstimate>& fixe
   }
   out.cooperative = true;
   for (std::size_t i = 0; i < ids.size(); ++i) {
-    if (belief_.at(ids[i]).trusted) continue;
-    const DroneEstimate joint{ids[i], solution->nodes[i], solution->covariance[i],
-                              (*formation_.slot(ids[i]) - solution->nodes[i]).norm()};
+    if (belief_.at(ids[i]).trusted || !observed[i]) continue;
+    const DroneEstimate joint = estimate(ids[i], solution->nodes[i], solution->covariance[i]);
     const auto own = fixes.find(ids[i]);
     if (solution->determined[i]) {
       command(window_.back().round, joint, out);
@@ -177,7 +183,6 @@ bool AdjustmentController::solve_window(const std::map<int, DroneEstimate>& fixe
     // Its joint estimate still fits every measurement, so it is the start the next window needs; it
     // counts as a confirmed fix only where the drone's own fix from the emitters' beliefs agrees.
     const bool agrees = own != fixes.end() && (own->second.position - joint.position).norm() < config_.tolerance_m;
-    if (own == fixes.end() && (joint.position - belief_.at(ids[i]).position).norm() == 0.0) continue;  // not seen
     command(window_.back().round, agrees ? own->second : joint, out, /*confirmed=*/agrees);
   }
   return true;
@@ -192,12 +197,7 @@ RoundOutcome AdjustmentController::update(const RoundMeasurements& round) {
   for (int id : round.emitters) emitters.push_back({id, belief_.at(id).position});
 
   // 1. Every receiver alone.
-  struct Located {
-    int drone;
-    positioning::Fix fix;
-    const ReceiverMeasurement* measurement;
-  };
-  std::vector<Located> located;
+  std::map<int, DroneEstimate> fixes;
   for (const ReceiverMeasurement& m : round.receivers) {
     if (!belief_.count(m.receiver)) {
       ++out.rejected["unknown_emitter"];
@@ -215,7 +215,7 @@ RoundOutcome AdjustmentController::update(const RoundMeasurements& round) {
       ++out.rejected[std::string(positioning::to_string(fix.error().code))];
       continue;
     }
-    located.push_back({m.receiver, std::move(fix).value(), &m});
+    fixes[m.receiver] = estimate(m.receiver, fix->position, fix->covariance);
   }
 
   // 2. Jointly over the window of recent rounds: receivers and untrusted emitters, anchored on the
@@ -226,20 +226,14 @@ RoundOutcome AdjustmentController::update(const RoundMeasurements& round) {
     // cumcm-q1-3: beliefs as priors with a one-round window give a mean final error of 0.80 m, the
     // three-round window without them 0.18 m.)
     while (static_cast<int>(window_.size()) > std::max(1, config_.window_rounds)) window_.pop_front();
-    std::map<int, DroneEstimate> fixes;
-    for (const Located& l : located)
-      fixes[l.drone] = {l.drone, l.fix.position, l.fix.covariance, (*formation_.slot(l.drone) - l.fix.position).norm()};
     // An inconsistent window (a drone did not fly what it was commanded) falls back to this round.
     if (!solve_window(fixes, out) && window_.size() > 1) {
       window_.erase(window_.begin(), window_.end() - 1);
       solve_window(fixes, out);
     }
   }
-  if (!out.cooperative) {
-    for (const Located& l : located)
-      command(round.round, {l.drone, l.fix.position, l.fix.covariance, (*formation_.slot(l.drone) - l.fix.position).norm()},
-              out);
-  }
+  if (!out.cooperative)
+    for (const auto& [id, fix] : fixes) command(round.round, fix, out);
 
   // Converged when every untrusted drone's latest fix puts it within tolerance of its slot.
   out.converged = std::all_of(belief_.begin(), belief_.end(), [&](const auto& kv) {

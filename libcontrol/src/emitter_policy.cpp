@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <map>
 #include <limits>
-#include <numeric>
 
 namespace swarm::control {
 

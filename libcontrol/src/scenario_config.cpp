@@ -19,12 +19,16 @@ Formation formation_from_spec(const scenario::Formation& spec) {
   return Formation::from_slots({});
 }
 
+positioning::MeasurementModel measurement_model(const scenario::Scenario& s) {
+  return s.measurement() == scenario::BEARINGS ? positioning::MeasurementModel::bearings : positioning::MeasurementModel::pair_angles;
+}
+
 AdjustmentConfig adjustment_config(const scenario::Scenario& s) {
   AdjustmentConfig c;
   c.estimation = s.controller().estimation() == scenario::Controller::INDIVIDUAL ? Estimation::individual : Estimation::cooperative;
   c.policy = s.emitter_policy().kind() == scenario::EmitterPolicy::FIXED_SCHEDULE ? PolicyKind::fixed_schedule : PolicyKind::crlb_greedy;
   c.max_emitters = s.emitter_policy().max_emitters();
-  c.model = s.measurement() == scenario::BEARINGS ? positioning::MeasurementModel::bearings : positioning::MeasurementModel::pair_angles;
+  c.model = measurement_model(s);
   c.sigma_rad = s.noise().bearing_sigma_deg() * std::numbers::pi / 180.0;
   c.gain = s.controller().gain();
   c.tolerance_m = s.stop().tolerance_m();

@@ -1,6 +1,8 @@
 #include "swarm/positioning/chi_square.hpp"
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 
 namespace swarm::positioning {
 namespace {
@@ -41,12 +43,25 @@ double lower_gamma_p(double a, double x) {
 double chi_square_cdf(double x, int dof) { return lower_gamma_p(0.5 * dof, 0.5 * x); }
 
 double chi_square_quantile(double probability, int dof) {
+  // A bisection over the incomplete gamma costs ~10 µs, and callers (every fix's gate, every window
+  // check) ask for the same few (probability, dof) pairs: remember the last few.
+  struct Entry {
+    double probability = -1.0;
+    int dof = -1;
+    double value = 0.0;
+  };
+  thread_local std::array<Entry, 8> cache{};
+  thread_local std::size_t next = 0;
+  for (const Entry& e : cache)
+    if (e.dof == dof && e.probability == probability) return e.value;
   double lo = 0.0, hi = dof + 10.0 * std::sqrt(2.0 * dof) + 50.0;
   for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
     const double mid = 0.5 * (lo + hi);
     (chi_square_cdf(mid, dof) < probability ? lo : hi) = mid;
   }
-  return 0.5 * (lo + hi);
+  const double value = 0.5 * (lo + hi);
+  cache[next++ % cache.size()] = Entry{probability, dof, value};
+  return value;
 }
 
 }  // namespace swarm::positioning

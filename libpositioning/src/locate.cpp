@@ -9,7 +9,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 namespace swarm::positioning {
@@ -56,21 +55,7 @@ std::string format_assignment(const Assignment& a) {
 
 double gate(int redundancy, const LocateOptions& options) {
   // With no redundancy every valid branch fits exactly; only rounding separates them.
-  if (redundancy <= 0) return 1e-6;
-  // The quantile costs a bisection over the incomplete gamma (~10 µs); a fix needs it once per
-  // (probability, dof), so remember the last few.
-  struct Entry {
-    double probability;
-    int dof;
-    double value;
-  };
-  thread_local std::array<Entry, 8> cache{};
-  thread_local std::size_t next = 0;
-  for (const Entry& e : cache)
-    if (e.dof == redundancy && e.probability == options.gate_probability) return e.value;
-  const double value = chi_square_quantile(options.gate_probability, redundancy);
-  cache[next++ % cache.size()] = Entry{options.gate_probability, redundancy, value};
-  return value;
+  return redundancy > 0 ? chi_square_quantile(options.gate_probability, redundancy) : 1e-6;
 }
 
 // A fit counts as an explanation only if ML finished: a half-walked start is not a position.

@@ -28,8 +28,7 @@ FlightResult run_flight_mission(const scenario::Scenario& s, const MissionOverri
   const std::uint64_t seed = overrides.seed.value_or(s.seed());
   const control::Formation formation = control::formation_from_spec(s.formation());
   const int leader = formation.origin_id();
-  const double sigma_rad = (overrides.sigma_deg ? *overrides.sigma_deg : s.noise().bearing_sigma_deg()) * kDegToRad;
-  const auto model = s.measurement() == scenario::BEARINGS ? positioning::MeasurementModel::bearings : positioning::MeasurementModel::pair_angles;
+  const SensorModel sensing = sensor_model(s, overrides);
 
   control::FlightGains gains;
   gains.speed = pid_gains(s.controller().speed_pid());
@@ -37,7 +36,7 @@ FlightResult run_flight_mission(const scenario::Scenario& s, const MissionOverri
   gains.heading = pid_gains(s.controller().heading_pid());
   gains.heading_error = weights(s.controller().heading_pid());
   gains.correction = correction.value_or(s.controller().correction());
-  control::FlightController controller(formation, gains, model, sigma_rad);
+  control::FlightController controller(formation, gains, sensing.model, sensing.sigma_rad);
   control::FixedSchedulePolicy schedule(formation, s.emitter_policy().max_emitters());
 
   // Truth: everyone at its slot (plus the scenario's initial deviations), heading along +x.
@@ -49,14 +48,8 @@ FlightResult run_flight_mission(const scenario::Scenario& s, const MissionOverri
     b.speed_mps = s.flight_plan().leg(0).speed_mps();
     bodies[id] = b;
   }
-  SensorModel sensor_model;
-  sensor_model.model = model;
-  sensor_model.sigma_rad = sigma_rad;
-  const auto& j = s.noise().attitude_jitter_deg();
-  sensor_model.attitude_jitter_rad = Eigen::Vector3d(j.roll(), j.pitch(), j.yaw()) * kDegToRad;
-  sensor_model.snapshots = s.snapshots_per_round();
-  const BearingSensor sensor(sensor_model);
-  const KinematicLimits limits{s.kinematics().max_speed_mps(), s.kinematics().max_accel_mps2(), s.kinematics().max_turn_rate_deg_s() * kDegToRad};
+  const BearingSensor sensor(sensing);
+  const KinematicLimits limits = kinematic_limits(s);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> unit(0.0, 1.0);
 
@@ -85,18 +78,13 @@ FlightResult run_flight_mission(const scenario::Scenario& s, const MissionOverri
       Body& l = bodies.at(leader);
       if (step % steps_per_round == 0) {
         // An emission round: the schedule emits, every other drone measures its bearings.
-        control::RoundMeasurements m;
-        m.round = ++round;
-        m.emitters = schedule.select(round, {});
-        std::vector<const Body*> emitting;
-        for (int id : m.emitters) emitting.push_back(&bodies.at(id));
-        for (const auto& [id, b] : bodies)
-          if (std::find(m.emitters.begin(), m.emitters.end(), id) == m.emitters.end()) m.receivers.push_back(sensor.measure(b, emitting, rng));
+        ++round;
+        const control::RoundMeasurements m = measure_round(round, schedule.select(round, {}), bodies, sensor, rng);
         // What each follower knows of its heading relative to the leader's track: its IMU (with the
         // yaw jitter) minus the track the leader announces.
         std::map<int, double> heading_to_track;
         for (const auto& [id, b] : bodies)
-          heading_to_track[id] = b.attitude.z() + sensor_model.attitude_jitter_rad.z() * unit(rng) - l.attitude.z();
+          heading_to_track[id] = b.attitude.z() + sensing.attitude_jitter_rad.z() * unit(rng) - l.attitude.z();
         controller.on_round(m, heading_to_track);
         result.emissions_total += static_cast<int>(m.emitters.size());
         RoundRecord r;
@@ -114,7 +102,7 @@ FlightResult run_flight_mission(const scenario::Scenario& s, const MissionOverri
         if (id == leader) continue;
         control::FlightState st;
         st.own_speed_mps = b.speed_mps;
-        st.own_heading_rad = b.attitude.z() + sensor_model.attitude_jitter_rad.z() * unit(rng);
+        st.own_heading_rad = b.attitude.z() + sensing.attitude_jitter_rad.z() * unit(rng);
         st.leader_speed_mps = l.speed_mps;
         st.leader_heading_rad = l.attitude.z();
         st.leader_turn_rate_rad_s = leader_rate;

@@ -3,8 +3,6 @@
 #include "swarm/control/adjustment.hpp"
 #include "swarm/control/scenario_config.hpp"
 #include "swarm/positioning/crlb.hpp"
-#include "swarm/sim/body.hpp"
-#include "swarm/sim/sensor.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -38,6 +36,32 @@ double final_crlb(const std::map<int, Body>& bodies, const std::vector<int>& emi
 
 }  // namespace
 
+SensorModel sensor_model(const scenario::Scenario& s, const MissionOverrides& overrides) {
+  SensorModel m;
+  m.model = control::measurement_model(s);
+  m.sigma_rad = overrides.sigma_deg.value_or(s.noise().bearing_sigma_deg()) * kDegToRad;
+  const auto& j = s.noise().attitude_jitter_deg();
+  m.attitude_jitter_rad = Eigen::Vector3d(j.roll(), j.pitch(), j.yaw()) * kDegToRad;
+  m.snapshots = s.snapshots_per_round();
+  return m;
+}
+
+KinematicLimits kinematic_limits(const scenario::Scenario& s) {
+  return {s.kinematics().max_speed_mps(), s.kinematics().max_accel_mps2(), s.kinematics().max_turn_rate_deg_s() * kDegToRad};
+}
+
+control::RoundMeasurements measure_round(int round, std::vector<int> emitters, const std::map<int, Body>& bodies,
+                                         const BearingSensor& sensor, std::mt19937_64& rng) {
+  control::RoundMeasurements m;
+  m.round = round;
+  m.emitters = std::move(emitters);
+  std::vector<const Body*> emitting;
+  for (int id : m.emitters) emitting.push_back(&bodies.at(id));
+  for (const auto& [id, body] : bodies)
+    if (std::find(m.emitters.begin(), m.emitters.end(), id) == m.emitters.end()) m.receivers.push_back(sensor.measure(body, emitting, rng));
+  return m;
+}
+
 std::map<int, Eigen::Vector2d> initial_positions(const scenario::Scenario& s, const control::Formation& f, std::uint64_t seed) {
   std::map<int, Eigen::Vector2d> out;
   for (const control::Slot& slot : f.slots()) out[slot.id] = slot.position;
@@ -68,8 +92,9 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
   const std::uint64_t seed = overrides.seed.value_or(s.seed());
   const control::Formation formation = control::formation_from_spec(s.formation());
   control::AdjustmentConfig config = control::adjustment_config(s);
-  const double sigma_rad = overrides.sigma_deg ? *overrides.sigma_deg * kDegToRad : config.sigma_rad;
-  config.sigma_rad = sigma_rad;
+  const SensorModel sensing = sensor_model(s, overrides);
+  const double sigma_rad = sensing.sigma_rad;
+  config.sigma_rad = sigma_rad;  // the controller knows its sensor's noise level
   if (overrides.individual) config.estimation = *overrides.individual ? control::Estimation::individual : control::Estimation::cooperative;
   if (overrides.fixed_schedule)
     config.policy = *overrides.fixed_schedule ? control::PolicyKind::fixed_schedule : control::PolicyKind::crlb_greedy;
@@ -86,15 +111,8 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
     b.attitude.z() = heading(rng);
     bodies[id] = b;
   }
-  SensorModel sensor_model;
-  sensor_model.model = config.model;
-  sensor_model.sigma_rad = sigma_rad;
-  const auto& j = s.noise().attitude_jitter_deg();
-  sensor_model.attitude_jitter_rad = Eigen::Vector3d(j.roll(), j.pitch(), j.yaw()) * kDegToRad;
-  sensor_model.snapshots = s.snapshots_per_round();
-  const BearingSensor sensor(sensor_model);
-  KinematicLimits limits{s.kinematics().max_speed_mps(), s.kinematics().max_accel_mps2(),
-                         s.kinematics().max_turn_rate_deg_s() * kDegToRad};
+  const BearingSensor sensor(sensing);
+  const KinematicLimits limits = kinematic_limits(s);
 
   MissionResult result;
   result.scenario = s.name();
@@ -109,14 +127,7 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
 
   std::vector<int> last_emitters;
   for (int round = 1; round <= s.stop().max_rounds(); ++round) {
-    control::RoundMeasurements m;
-    m.round = round;
-    m.emitters = controller.schedule(round);
-    std::vector<const Body*> emitting;
-    for (int id : m.emitters) emitting.push_back(&bodies.at(id));
-    for (const auto& [id, body] : bodies)
-      if (std::find(m.emitters.begin(), m.emitters.end(), id) == m.emitters.end())
-        m.receivers.push_back(sensor.measure(body, emitting, rng));
+    const control::RoundMeasurements m = measure_round(round, controller.schedule(round), bodies, sensor, rng);
 
     const control::RoundOutcome outcome = controller.update(m);
     for (const control::MotionCommand& c : outcome.commands) {

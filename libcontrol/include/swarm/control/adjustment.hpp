@@ -70,6 +70,7 @@ class AdjustmentController {
 
  private:
   double effective_sigma() const;
+  DroneEstimate estimate(int drone, const positioning::Vec2& position, const Eigen::Matrix2d& covariance) const;
   // How far from its belief a fix of this drone may plausibly be: the prior disc for its own fix, and
   // the outlier gate for every estimate.
   double plausible_radius(const DroneBelief& b) const;

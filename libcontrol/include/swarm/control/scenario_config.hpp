@@ -10,6 +10,7 @@
 namespace swarm::control {
 
 Formation formation_from_spec(const scenario::Formation& spec);
+positioning::MeasurementModel measurement_model(const scenario::Scenario& s);
 AdjustmentConfig adjustment_config(const scenario::Scenario& s);
 
 }  // namespace swarm::control

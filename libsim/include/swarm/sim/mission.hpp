@@ -9,12 +9,15 @@
 
 #include "swarm/control/formation.hpp"
 #include "swarm/scenario/scenario.pb.h"
+#include "swarm/sim/body.hpp"
 #include "swarm/sim/scoring.hpp"
+#include "swarm/sim/sensor.hpp"
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -51,6 +54,14 @@ struct MissionResult {
   std::string estimation;
   int snapshots_per_round = 1;  // measurements per emission (reported when more than one)
 };
+
+// The scenario's sensor: its measurement model, bearing noise (σ overridable) and attitude jitter.
+SensorModel sensor_model(const scenario::Scenario& s, const MissionOverrides& overrides = {});
+KinematicLimits kinematic_limits(const scenario::Scenario& s);
+
+// One emission: every drone not in `emitters` measures them from the truth.
+control::RoundMeasurements measure_round(int round, std::vector<int> emitters, const std::map<int, Body>& bodies,
+                                         const BearingSensor& sensor, std::mt19937_64& rng);
 
 // Seeded initial positions (Table 1 style explicit ones, plus random deviations): the truth.
 std::map<int, Eigen::Vector2d> initial_positions(const scenario::Scenario& s, const control::Formation& f, std::uint64_t seed);
