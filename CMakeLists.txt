@@ -27,6 +27,7 @@ find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 
 add_subdirectory(idl/proto)
+add_subdirectory(idl/dds)
 add_subdirectory(libpositioning)
 add_subdirectory(libcontrol)
 add_subdirectory(libsim)

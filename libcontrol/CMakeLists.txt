@@ -3,6 +3,7 @@
 add_library(swarm_control
   src/adjustment.cpp
   src/emitter_policy.cpp
+  src/estimator.cpp
   src/formation.cpp
   src/flight_controller.cpp
   src/frames.cpp

@@ -30,6 +30,15 @@ TEST(FixedSchedule, RotatesThroughTheDronesKAtATime) {
   EXPECT_EQ(p.select(4, b), (std::vector<int>{0, 1, 2, 3}));
 }
 
+TEST(FixedSchedule, SkipsDronesNoLongerInTheBelief) {
+  const Formation f = Formation::circle(100, 9);
+  FixedSchedulePolicy p(f, 3);
+  SwarmBelief b = beliefs(f, {0, 1}, 5.0);
+  b.erase(2);  // lost
+  EXPECT_EQ(p.select(1, b), (std::vector<int>{0, 1, 3, 4}));
+  EXPECT_EQ(p.select(2, b), (std::vector<int>{0, 5, 6, 7}));
+}
+
 TEST(CrlbGreedy, EmitsTheOriginPlusAtMostKAndPrefersTheTrustedAxis) {
   const Formation f = Formation::circle(100, 9);
   SwarmBelief b = beliefs(f, {0, 1}, 5.0);

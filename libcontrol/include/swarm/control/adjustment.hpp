@@ -11,10 +11,10 @@
 
 #include "swarm/control/belief.hpp"
 #include "swarm/control/emitter_policy.hpp"
+#include "swarm/control/estimator.hpp"
 #include "swarm/control/formation.hpp"
 #include "swarm/control/measurements.hpp"
 
-#include <deque>
 #include <map>
 #include <memory>
 #include <string>
@@ -38,13 +38,6 @@ struct AdjustmentConfig {
   int window_rounds = 3;        // cooperative: rounds of observations solved together
 };
 
-struct DroneEstimate {
-  int drone = 0;
-  positioning::Vec2 position = positioning::Vec2::Zero();
-  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
-  double slot_error_m = 0.0;  // |slot - estimate|, the controller's own view
-};
-
 struct RoundOutcome {
   std::vector<DroneEstimate> estimates;
   std::vector<MotionCommand> commands;
@@ -61,39 +54,36 @@ class AdjustmentController {
   // The emitters of `round` (origin drone first). Rounds count from 1.
   std::vector<int> schedule(int round);
 
-  // Locates the receivers (and, cooperatively, the emitters) and commands every drone towards its slot.
+  // Locates the receivers (and, cooperatively, the emitters) and commands every drone towards its slot:
+  // estimate() then apply(). Drones the round gives no odometry for are assumed to have flown exactly
+  // what they were commanded.
   RoundOutcome update(const RoundMeasurements& round);
+
+  // The command half alone, for estimates made elsewhere (the positioning service).
+  RoundOutcome apply(const RoundEstimates& estimates);
+
+  // Plans without a drone from now on (lost), or with one more (joined late, believed on its slot).
+  void remove_drone(int drone);
+  void add_drone(int drone);
 
   [[nodiscard]] const SwarmBelief& belief() const { return belief_; }
   [[nodiscard]] const Formation& formation() const { return formation_; }
   [[nodiscard]] const char* policy_name() const { return policy_->name(); }
+  [[nodiscard]] const AdjustmentConfig& config() const { return config_; }
 
  private:
   double effective_sigma() const;
-  DroneEstimate estimate(int drone, const positioning::Vec2& position, const Eigen::Matrix2d& covariance) const;
-  // How far from its belief a fix of this drone may plausibly be: the prior disc for its own fix, and
-  // the outlier gate for every estimate.
-  double plausible_radius(const DroneBelief& b) const;
+  DroneBelief initial_belief(int drone) const;
   // Records a fix and commands the drone towards its slot. Unconfirmed fixes move the drone but do not
   // count towards convergence.
-  void command(int round, const DroneEstimate& estimate, RoundOutcome& out, bool confirmed = true);
-  // Joint fix of the window; false when it is unusable (then the round keeps the individual fixes).
-  bool solve_window(const std::map<int, DroneEstimate>& fixes, RoundOutcome& out);
-
-  // A past round kept for the cooperative window: its measurements and, per drone, the displacement
-  // commanded since (so its position then is its position now minus that).
-  struct WindowRound {
-    int round = 0;
-    std::vector<int> emitters;
-    std::vector<ReceiverMeasurement> receivers;
-    std::map<int, positioning::Vec2> moved_since;
-  };
+  void command(int round, const DroneEstimate& estimate, RoundOutcome& out, bool confirmed);
 
   Formation formation_;
   AdjustmentConfig config_;
   SwarmBelief belief_;
   std::unique_ptr<EmitterPolicy> policy_;
-  std::deque<WindowRound> window_;
+  SwarmEstimator estimator_;
+  std::map<int, positioning::Vec2> commanded_total_;  // the odometry a drone that flies exactly would report
 };
 
 }  // namespace swarm::control

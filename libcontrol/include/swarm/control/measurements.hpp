@@ -4,6 +4,7 @@
 
 #include "swarm/positioning/measurement.hpp"
 
+#include <map>
 #include <vector>
 
 namespace swarm::control {
@@ -18,6 +19,9 @@ struct RoundMeasurements {
   int round = 0;
   std::vector<int> emitters;  // the schedule the measurements answer
   std::vector<ReceiverMeasurement> receivers;
+  // Each drone's dead-reckoned displacement since it started (formation frame, m), as it reports it.
+  // The cooperative window offsets past rounds by the difference.
+  std::map<int, positioning::Vec2> odometry;
 };
 
 struct MotionCommand {

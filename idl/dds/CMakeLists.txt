@@ -1,0 +1,23 @@
+# The DDS topics: fastddsgen turns swarm.idl into C++ types and their type support at build time
+# (nothing generated is committed; editing the IDL regenerates).
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_program(FASTDDSGEN fastddsgen REQUIRED)
+
+set(SWARM_IDL ${CMAKE_CURRENT_SOURCE_DIR}/swarm.idl)
+set(SWARM_IDL_OUT ${CMAKE_CURRENT_BINARY_DIR}/gen/swarm/msg)
+file(MAKE_DIRECTORY ${SWARM_IDL_OUT})
+set(SWARM_IDL_SOURCES ${SWARM_IDL_OUT}/swarm.cxx ${SWARM_IDL_OUT}/swarmPubSubTypes.cxx ${SWARM_IDL_OUT}/swarmTypeObject.cxx)
+add_custom_command(
+  OUTPUT ${SWARM_IDL_SOURCES} ${SWARM_IDL_OUT}/swarm.h ${SWARM_IDL_OUT}/swarmPubSubTypes.h ${SWARM_IDL_OUT}/swarmTypeObject.h
+  # -typeobject: the type objects exist, but are announced in discovery only when asked for
+  # (swarm::dds::TypeInformation), since Cyclone DDS 0.10 rejects Fast DDS 2.9's type information.
+  COMMAND ${FASTDDSGEN} -cs -typeobject -replace -d ${SWARM_IDL_OUT} ${SWARM_IDL}
+  DEPENDS ${SWARM_IDL}
+  COMMENT "fastddsgen swarm.idl")
+
+add_library(swarm_msgs ${SWARM_IDL_SOURCES})
+add_library(swarm::msgs ALIAS swarm_msgs)
+target_include_directories(swarm_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/gen)
+target_link_libraries(swarm_msgs PUBLIC fastrtps fastcdr)
+set_source_files_properties(${SWARM_IDL_SOURCES} PROPERTIES COMPILE_OPTIONS "-w")

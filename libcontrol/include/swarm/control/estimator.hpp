@@ -1,0 +1,83 @@
+#pragma once
+// The estimation half of the adjustment scheme: one round of measurements and the controller's
+// beliefs in, a fix per drone out. It is what the positioning service runs; AdjustmentController
+// runs the same class in-process, so `swarmctl simulate` and the DDS mission estimate identically.
+//
+//   1. every receiver alone (libpositioning::locate; emitters at their believed positions, own
+//      belief as prior; anonymous signals resolved by assignment enumeration),
+//   2. cooperatively: all receivers and untrusted emitters jointly over a window of rounds
+//      (positioning::solve_network), each past round offset by the odometry flown since.
+
+#include "swarm/control/belief.hpp"
+#include "swarm/control/formation.hpp"
+#include "swarm/control/measurements.hpp"
+#include "swarm/positioning/locate.hpp"
+
+#include <deque>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace swarm::control {
+
+struct AdjustmentConfig;
+
+struct DroneEstimate {
+  int drone = 0;
+  positioning::Vec2 position = positioning::Vec2::Zero();
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  double slot_error_m = 0.0;  // |slot - estimate|, the controller's own view
+};
+
+struct DroneFix {
+  DroneEstimate estimate;
+  bool confirmed = true;  // counts towards convergence
+  bool cooperative = false;
+  // The drone's own fix (when it was a receiver and could be located).
+  positioning::Method method = positioning::Method::ml;
+  std::optional<double> heading_rad;
+  double residual_rad = 0.0;
+  positioning::Assignment assignment;  // anonymous signal → emitter number
+};
+
+struct RoundEstimates {
+  int round = 0;
+  std::vector<DroneFix> fixes;            // drone order
+  std::map<int, std::string> unlocated;   // receiver → why its own fix failed
+  std::map<std::string, int> rejected;    // error code → count (own fixes and the joint solve)
+  bool cooperative = false;               // the joint solve was used
+};
+
+// How far from its belief a fix of this drone may plausibly be: the prior disc for its own fix, and
+// the controller's outlier gate for every estimate.
+double plausible_radius(const Formation& formation, const DroneBelief& belief);
+
+class SwarmEstimator {
+ public:
+  SwarmEstimator(Formation formation, const AdjustmentConfig& config);
+
+  // `beliefs` must hold every drone the round names; receivers without a belief are rejected as
+  // unknown_emitter. Drones missing from `round.odometry` are assumed not to have moved.
+  RoundEstimates estimate(const RoundMeasurements& round, const SwarmBelief& beliefs);
+
+ private:
+  struct WindowRound {
+    int round = 0;
+    std::vector<int> emitters;
+    std::vector<ReceiverMeasurement> receivers;  // known emitters only
+    std::map<int, positioning::Vec2> odometry;
+  };
+  DroneEstimate make_estimate(int drone, const positioning::Vec2& position, const Eigen::Matrix2d& covariance) const;
+  bool solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, RoundEstimates& out) const;
+
+  Formation formation_;
+  positioning::MeasurementModel model_;
+  double sigma_rad_;
+  double tolerance_m_;
+  bool cooperative_;
+  int window_rounds_;
+  std::deque<WindowRound> window_;
+};
+
+}  // namespace swarm::control

@@ -1,0 +1,221 @@
+#include "swarm/control/estimator.hpp"
+
+#include "swarm/control/adjustment.hpp"
+#include "swarm/positioning/chi_square.hpp"
+#include "swarm/positioning/network.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace swarm::control {
+namespace {
+
+using positioning::Vec2;
+
+constexpr double kDefaultSigmaRad = 1.7453292519943295e-3;  // 0.1°, weights when noise-free
+
+bool is_known(const positioning::SourceRef& ref) { return std::holds_alternative<positioning::EmitterId>(ref); }
+
+bool anonymous(const ReceiverMeasurement& m) {
+  return std::any_of(m.angles.begin(), m.angles.end(), [](const auto& a) { return !is_known(a.a) || !is_known(a.b); }) ||
+         std::any_of(m.bearings.begin(), m.bearings.end(), [](const auto& b) { return !is_known(b.emitter); });
+}
+
+// The part of a measurement the joint solve can use: entries between known emitters.
+ReceiverMeasurement known_only(const ReceiverMeasurement& m) {
+  ReceiverMeasurement k;
+  k.receiver = m.receiver;
+  for (const auto& a : m.angles)
+    if (is_known(a.a) && is_known(a.b)) k.angles.push_back(a);
+  for (const auto& b : m.bearings)
+    if (is_known(b.emitter)) k.bearings.push_back(b);
+  return k;
+}
+
+}  // namespace
+
+double plausible_radius(const Formation& formation, const DroneBelief& b) {
+  return std::max(0.4 * formation.spacing_m(), 4.0 * std::sqrt(b.covariance.trace()));
+}
+
+SwarmEstimator::SwarmEstimator(Formation formation, const AdjustmentConfig& config)
+    : formation_(std::move(formation)),
+      model_(config.model),
+      sigma_rad_(config.sigma_rad > 0 ? config.sigma_rad : kDefaultSigmaRad),
+      tolerance_m_(config.tolerance_m),
+      cooperative_(config.estimation == Estimation::cooperative),
+      window_rounds_(std::max(1, config.window_rounds)) {}
+
+DroneEstimate SwarmEstimator::make_estimate(int drone, const Vec2& position, const Eigen::Matrix2d& covariance) const {
+  const auto slot = formation_.slot(drone);
+  return {drone, position, covariance, slot ? (*slot - position).norm() : 0.0};
+}
+
+bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, RoundEstimates& out) const {
+  // Nodes: every drone believed in, in id order.
+  std::vector<int> ids;
+  std::map<int, int> node;
+  positioning::NetworkProblem net;
+  net.model = model_;
+  net.sigma_rad = sigma_rad_;
+  for (const auto& [id, b] : beliefs) {
+    node[id] = static_cast<int>(ids.size());
+    ids.push_back(id);
+    net.nodes.push_back(b.position);
+    net.anchored.push_back(b.trusted);
+  }
+  // A past round's position of a drone is its position now minus what it flew since (odometry).
+  const std::map<int, Vec2>& now = window_.back().odometry;
+  auto moved = [&](const WindowRound& w, int id) -> Vec2 {
+    const auto a = now.find(id), b = w.odometry.find(id);
+    return a == now.end() || b == w.odometry.end() ? Vec2(Vec2::Zero()) : Vec2(a->second - b->second);
+  };
+  std::vector<bool> observed(ids.size(), false);
+  for (const WindowRound& w : window_) {
+    if (std::any_of(w.emitters.begin(), w.emitters.end(), [&](int id) { return !node.count(id); })) continue;
+    for (const ReceiverMeasurement& m : w.receivers) {
+      if (!node.count(m.receiver)) continue;
+      observed[node.at(m.receiver)] = true;
+      for (int id : w.emitters) observed[node.at(id)] = true;
+      positioning::NetworkObservation ob;
+      ob.receiver = node.at(m.receiver);
+      ob.receiver_offset = -moved(w, m.receiver);
+      for (int id : w.emitters) {
+        ob.emitters.push_back(node.at(id));
+        ob.emitter_offsets.push_back(-moved(w, id));
+      }
+      auto index_of = [&](const positioning::SourceRef& ref) {
+        const int id = std::get<positioning::EmitterId>(ref);
+        return static_cast<int>(std::find(w.emitters.begin(), w.emitters.end(), id) - w.emitters.begin());
+      };
+      for (const auto& a : m.angles) ob.angles.push_back({index_of(a.a), index_of(a.b), a.rad});
+      for (const auto& b : m.bearings) ob.bearings.push_back({index_of(b.emitter), b.rad});
+      net.observations.push_back(std::move(ob));
+    }
+  }
+  // Three starts, first success wins: the beliefs (after a joint fix they lie on the set of positions
+  // the earlier rounds allow), this round's one-receiver fixes, and the slots. The window's cost is
+  // not convex; near the concyclic degeneracy one start can fall into a local minimum another avoids.
+  std::vector<std::vector<Vec2>> starts(3, net.nodes);
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    if (beliefs.at(ids[i]).trusted) continue;
+    if (const auto it = fixes.find(ids[i]); it != fixes.end()) starts[1][i] = it->second.estimate.position;
+    if (const auto slot = formation_.slot(ids[i])) starts[2][i] = *slot;
+  }
+  std::optional<positioning::NetworkSolution> solution;
+  std::string failure = "network_inconsistent";
+  for (const auto& start : starts) {
+    net.nodes = start;
+    auto attempt = positioning::solve_network(net);
+    if (!attempt) {
+      failure = "network_" + std::string(positioning::to_string(attempt.error().code));
+      continue;
+    }
+    // The window must fit within noise, or the start fell into a local minimum (or a drone did not
+    // fly what its odometry says).
+    const int dof = attempt->measurements - attempt->parameters;
+    const double cost = attempt->sum_squared / (net.sigma_rad * net.sigma_rad);
+    if (dof > 0 && cost > positioning::chi_square_quantile(0.999, dof)) continue;
+    solution = std::move(attempt).value();
+    break;
+  }
+  if (!solution) {
+    ++out.rejected[failure];
+    return false;
+  }
+  out.cooperative = true;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    if (beliefs.at(ids[i]).trusted || !observed[i]) continue;
+    DroneFix f;
+    const auto own = fixes.find(ids[i]);
+    if (own != fixes.end()) f = own->second;
+    const DroneEstimate joint = make_estimate(ids[i], solution->nodes[i], solution->covariance[i]);
+    f.cooperative = true;
+    if (solution->determined[i]) {
+      f.estimate = joint;
+      f.confirmed = true;
+    } else {
+      // The window leaves this drone free (too few receivers, or everyone concyclic and nobody
+      // moving). Its joint estimate still fits every measurement, so it is the start the next window
+      // needs; it counts as confirmed only where the drone's own fix from the emitters' beliefs agrees.
+      const bool agrees = own != fixes.end() && (own->second.estimate.position - joint.position).norm() < tolerance_m_;
+      f.estimate = agrees ? own->second.estimate : joint;
+      f.confirmed = agrees;
+    }
+    out.fixes.push_back(std::move(f));
+  }
+  return true;
+}
+
+RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const SwarmBelief& beliefs) {
+  RoundEstimates out;
+  out.round = round.round;
+
+  // Emitters at their believed positions, in round order.
+  std::vector<positioning::Emitter> emitters;
+  std::set<int> emitting;
+  for (int id : round.emitters) {
+    if (const auto it = beliefs.find(id); it != beliefs.end()) {
+      emitters.push_back({id, it->second.position});
+      emitting.insert(id);
+    }
+  }
+
+  // 1. Every receiver alone.
+  std::map<int, DroneFix> fixes;
+  for (const ReceiverMeasurement& m : round.receivers) {
+    const auto b = beliefs.find(m.receiver);
+    if (b == beliefs.end()) {
+      ++out.rejected["unknown_emitter"];
+      out.unlocated[m.receiver] = "unknown_emitter";
+      continue;
+    }
+    positioning::LocateRequest r;
+    r.emitters = emitters;
+    r.angles = m.angles;
+    r.bearings = m.bearings;
+    r.sigma_rad = sigma_rad_;
+    r.prior = positioning::Prior{b->second.position, plausible_radius(formation_, b->second)};
+    if (anonymous(m))  // an anonymous signal may come from any drone but the named emitters and the receiver
+      for (const auto& [id, other] : beliefs)
+        if (id != m.receiver && !emitting.count(id)) r.candidates.push_back({id, other.position});
+    auto fix = positioning::locate(r);
+    if (!fix) {
+      const std::string code(positioning::to_string(fix.error().code));
+      ++out.rejected[code];
+      out.unlocated[m.receiver] = code;
+      continue;
+    }
+    DroneFix f;
+    f.estimate = make_estimate(m.receiver, fix->position, fix->covariance);
+    f.method = fix->method;
+    f.heading_rad = fix->heading_rad;
+    f.residual_rad = fix->residual_rad;
+    f.assignment = fix->assignment;
+    fixes[m.receiver] = std::move(f);
+  }
+
+  // 2. Jointly over the window of recent rounds, anchored on the trusted drones. No priors from the
+  //    beliefs: they came from these same measurements. (Measured at σ = 0.1° on cumcm-q1-3: beliefs
+  //    as priors with a one-round window give a mean final error of 0.80 m, the three-round window
+  //    without them 0.18 m.)
+  if (cooperative_) {
+    WindowRound w{round.round, {}, {}, round.odometry};
+    for (int id : round.emitters)
+      if (emitting.count(id)) w.emitters.push_back(id);
+    for (const ReceiverMeasurement& m : round.receivers) w.receivers.push_back(known_only(m));
+    window_.push_back(std::move(w));
+    while (static_cast<int>(window_.size()) > window_rounds_) window_.pop_front();
+    // An inconsistent window (a drone did not fly what it reported) falls back to this round.
+    if (!solve_window(beliefs, fixes, out) && window_.size() > 1) {
+      window_.erase(window_.begin(), window_.end() - 1);
+      solve_window(beliefs, fixes, out);
+    }
+  }
+  if (!out.cooperative)
+    for (auto& [id, f] : fixes) out.fixes.push_back(std::move(f));
+  return out;
+}
+
+}  // namespace swarm::control

@@ -1,0 +1,110 @@
+// The estimator/controller split the DDS services rely on: estimating in one place and commanding in
+// another gives exactly what AdjustmentController::update gives; anonymous signals are resolved.
+#include "swarm/control/adjustment.hpp"
+#include "swarm/control/estimator.hpp"
+#include "swarm/control/scenario_config.hpp"
+#include "swarm/scenario/scenario_file.hpp"
+#include "swarm/sim/mission.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace swarm::control {
+namespace {
+
+struct Mission {
+  scenario::Scenario s;
+  Formation formation = Formation::circle(1, 3);
+  AdjustmentConfig config;
+  std::map<int, sim::Body> bodies;
+};
+
+Mission load(const char* name) {
+  Mission m;
+  EXPECT_FALSE(scenario::load_scenario(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".textproto", m.s).has_value());
+  m.formation = formation_from_spec(m.s.formation());
+  m.config = adjustment_config(m.s);
+  for (const auto& [id, p] : sim::initial_positions(m.s, m.formation, m.s.seed())) {
+    m.bodies[id].id = id;
+    m.bodies[id].position = Eigen::Vector3d(p.x(), p.y(), 0.0);
+  }
+  return m;
+}
+
+void fly(std::map<int, sim::Body>& bodies, const RoundOutcome& out) {
+  for (const MotionCommand& c : out.commands) bodies.at(c.drone).position.head<2>() += c.displacement;
+}
+
+TEST(SwarmEstimator, EstimateThenApplyEqualsUpdateRoundByRound) {
+  Mission a = load("cumcm-q1-3");
+  AdjustmentController together(a.formation, a.config), split(a.formation, a.config);
+  SwarmEstimator estimator(a.formation, a.config);
+  std::map<int, sim::Body> bodies_b = a.bodies;
+  const sim::BearingSensor sensor(sim::sensor_model(a.s));
+  std::map<int, Vec2> odometry;
+  std::mt19937_64 rng(1);
+  for (int round = 1; round <= 4; ++round) {
+    const auto ma = sim::measure_round(round, together.schedule(round), a.bodies, sensor, rng);
+    auto mb = sim::measure_round(round, split.schedule(round), bodies_b, sensor, rng);
+    for (const auto& [id, b] : bodies_b) mb.odometry[id] = odometry.try_emplace(id, Vec2::Zero()).first->second;
+    const RoundOutcome oa = together.update(ma);
+    const RoundOutcome ob = split.apply(estimator.estimate(mb, split.belief()));
+    ASSERT_EQ(oa.commands.size(), ob.commands.size()) << "round " << round;
+    for (std::size_t k = 0; k < oa.commands.size(); ++k) {
+      EXPECT_EQ(oa.commands[k].drone, ob.commands[k].drone);
+      EXPECT_LT((oa.commands[k].displacement - ob.commands[k].displacement).norm(), 1e-12);
+      odometry.try_emplace(ob.commands[k].drone, Vec2::Zero()).first->second += ob.commands[k].displacement;
+    }
+    EXPECT_EQ(oa.converged, ob.converged);
+    fly(a.bodies, oa);
+    fly(bodies_b, ob);
+  }
+}
+
+TEST(SwarmEstimator, AnonymousSignalIsAssignedAndGivesTheSameFix) {
+  Mission a = load("cumcm-q1-3");
+  a.config.estimation = Estimation::individual;
+  AdjustmentController c(a.formation, a.config);
+  SwarmEstimator named(a.formation, a.config), anonymous(a.formation, a.config);
+  const sim::BearingSensor sensor(sim::sensor_model(a.s));
+  std::mt19937_64 rng(1);
+  RoundMeasurements m = sim::measure_round(1, {0, 1, 4}, a.bodies, sensor, rng);
+  RoundMeasurements hidden = m;
+  hidden.emitters = {0, 1};  // FY04 emits without saying so
+  for (auto& r : hidden.receivers)
+    for (auto& p : r.angles) {
+      if (p.a == positioning::SourceRef{4}) p.a = std::string("s77");
+      if (p.b == positioning::SourceRef{4}) p.b = std::string("s77");
+    }
+  const RoundEstimates en = named.estimate(m, c.belief()), ea = anonymous.estimate(hidden, c.belief());
+  ASSERT_EQ(en.fixes.size(), 7u);
+  // With one number hidden among three, some receivers cannot tell FY04 from another slot (the angle
+  // fits both within the prior): they must say so, never pick the wrong one.
+  for (const auto& [id, why] : ea.unlocated) EXPECT_EQ(why, "ambiguous_assignment") << "FY" << id;
+  EXPECT_GE(ea.fixes.size(), 4u);
+  EXPECT_EQ(ea.fixes.size() + ea.unlocated.size(), 7u);
+  for (const DroneFix& f : ea.fixes) {
+    const auto same = std::find_if(en.fixes.begin(), en.fixes.end(), [&](const DroneFix& g) { return g.estimate.drone == f.estimate.drone; });
+    ASSERT_NE(same, en.fixes.end());
+    EXPECT_LT((same->estimate.position - f.estimate.position).norm(), 1e-9) << "FY" << f.estimate.drone;
+    EXPECT_EQ(f.assignment.at("s77"), 4);
+  }
+}
+
+TEST(AdjustmentController, LostDroneIsNeitherScheduledNorAwaited) {
+  Mission a = load("cumcm-q1-3");
+  AdjustmentController c(a.formation, a.config);
+  c.remove_drone(4);
+  for (int round = 1; round <= 5; ++round) {
+    const auto emitters = c.schedule(round);
+    EXPECT_EQ(std::count(emitters.begin(), emitters.end(), 4), 0);
+  }
+  EXPECT_FALSE(c.belief().count(4));
+  c.add_drone(4);
+  EXPECT_TRUE(c.belief().count(4));
+  EXPECT_LT((c.belief().at(4).position - *a.formation.slot(4)).norm(), 1e-12) << "a late drone is believed on its slot";
+}
+
+}  // namespace
+}  // namespace swarm::control
