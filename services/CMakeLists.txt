@@ -1,1 +1,5 @@
+add_subdirectory(common)
+add_subdirectory(drone)
+add_subdirectory(positioning)
+add_subdirectory(formation)
 add_subdirectory(swarmctl)

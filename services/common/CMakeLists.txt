@@ -1,0 +1,12 @@
+# What every service shares: the participant wrapper (profiles, type registration, QoS per topic),
+# the topic table, message conversions, the event loop, signal handling and logging.
+add_library(swarm_dds
+  src/convert.cpp
+  src/service_main.cpp
+  src/log.cpp
+  src/participant.cpp
+  src/shutdown.cpp
+)
+add_library(swarm::dds ALIAS swarm_dds)
+target_include_directories(swarm_dds PUBLIC include)
+target_link_libraries(swarm_dds PUBLIC swarm::msgs swarm::control swarm::scenario CLI11::CLI11 spdlog::spdlog fmt::fmt PRIVATE swarm_flags)

@@ -1,0 +1,44 @@
+#pragma once
+// Between the wire (swarm::msg) and libcontrol/libpositioning. Conversions copy doubles unchanged,
+// so a mission through DDS computes exactly what the in-process mission computes.
+
+#include "swarm/control/adjustment.hpp"
+#include "swarm/control/estimator.hpp"
+#include "swarm/msg/swarm.h"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace swarm::dds {
+
+std::int64_t now_ns();
+
+inline msg::Vec2 to_msg(const positioning::Vec2& v) {
+  msg::Vec2 m;
+  m.x(v.x());
+  m.y(v.y());
+  return m;
+}
+inline positioning::Vec2 from_msg(const msg::Vec2& m) { return {m.x(), m.y()}; }
+
+// The controller's belief, as scheduled, and back.
+msg::DronePrior to_msg(int drone, const control::DroneBelief& belief);
+control::DroneBelief from_msg(const msg::DronePrior& prior);
+
+// An error code name of libpositioning/libcontrol ("too_few_emitters", ...) as a status, and back.
+msg::EstimateStatus status_from_code(std::string_view code);
+std::string_view status_name(msg::EstimateStatus status);
+
+msg::PositionEstimate to_msg(int round, const control::DroneFix& fix);
+// The part of an estimate the controller uses (status OK only).
+control::DroneFix from_msg(const msg::PositionEstimate& estimate, const control::Formation& formation);
+
+// The source name libpositioning gets for a signal positioning could not attribute.
+std::string anonymous_source(std::uint32_t signal);
+
+std::string_view phase_name(msg::FormationPhase phase);
+std::string_view state_name(msg::DroneState state);
+
+}  // namespace swarm::dds

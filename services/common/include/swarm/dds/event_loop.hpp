@@ -1,0 +1,62 @@
+#pragma once
+// A service's single thread of logic. DDS callbacks run on Fast DDS's threads; they only post work
+// here, so service state is touched by one thread and needs no locks.
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <mutex>
+
+namespace swarm::dds {
+
+class EventLoop {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  void post(std::function<void()> work) {
+    {
+      std::lock_guard lock(mutex_);
+      queue_.push_back(std::move(work));
+    }
+    cv_.notify_one();
+  }
+
+  // Runs posted work until `deadline`, or until stop() (then returns false).
+  bool run_until(Clock::time_point deadline) {
+    std::unique_lock lock(mutex_);
+    while (!stopped_) {
+      if (queue_.empty()) {
+        if (cv_.wait_until(lock, deadline, [&] { return stopped_ || !queue_.empty(); })) continue;
+        return true;  // deadline
+      }
+      auto work = std::move(queue_.front());
+      queue_.pop_front();
+      lock.unlock();
+      work();
+      lock.lock();
+    }
+    return false;
+  }
+
+  void stop() {
+    {
+      std::lock_guard lock(mutex_);
+      stopped_ = true;
+    }
+    cv_.notify_all();
+  }
+
+  [[nodiscard]] bool stopped() const {
+    std::lock_guard lock(mutex_);
+    return stopped_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<std::function<void()>> queue_;
+  bool stopped_ = false;
+};
+
+}  // namespace swarm::dds

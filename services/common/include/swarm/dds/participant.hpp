@@ -1,0 +1,130 @@
+#pragma once
+// One DomainParticipant and the writers and readers made from it, deleted in the right order when it
+// goes. Profiles from FASTRTPS_DEFAULT_PROFILES_FILE are loaded before the default QoS is read (Fast
+// DDS 2.9 silently ignores them otherwise); types are registered without type information unless
+// asked for, so DDS implementations other than Fast DDS can match (idl/README.md).
+
+#include "swarm/dds/topics.hpp"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace swarm::dds {
+
+struct ParticipantOptions {
+  int domain = 0;
+  std::string name;                 // shows up in discovery and in tools
+  std::string user_data;            // e.g. "swarm-drone ids=1,2,3": who this participant is
+  bool type_information = false;    // announce type objects in discovery (Fast DDS tools; breaks Cyclone 0.10)
+  std::optional<std::chrono::milliseconds> lease;  // participant liveliness lease (default: Fast DDS's 20 s)
+};
+
+// Which other participant joined or left, with its user data.
+struct PeerEvent {
+  enum Kind { joined, left } kind = joined;
+  std::string name;
+  std::string user_data;
+  std::string guid;
+};
+
+// The domain to use: --domain if given, else SWARM_DOMAIN_ID, else 0. Fails on a value outside 0..232.
+int resolve_domain(std::optional<int> flag);
+
+class Participant {
+ public:
+  explicit Participant(const ParticipantOptions& options, std::function<void(const PeerEvent&)> on_peer = {});
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  template <class Msg>
+  class Writer {
+   public:
+    bool write(const Msg& sample) { return writer_->write(const_cast<Msg*>(&sample)); }
+    [[nodiscard]] int matched() const;
+    eprosima::fastdds::dds::DataWriter* raw() { return writer_; }
+   private:
+    friend class Participant;
+    explicit Writer(eprosima::fastdds::dds::DataWriter* w) : writer_(w) {}
+    eprosima::fastdds::dds::DataWriter* writer_;
+  };
+
+  struct SampleMeta {
+    std::int64_t source_timestamp_ns = 0;
+    std::uint64_t publication_handle = 0;  // which writer (stable per remote writer)
+  };
+  // Called on a Fast DDS thread for every valid sample taken.
+  template <class Msg>
+  using Handler = std::function<void(const Msg&, const SampleMeta&)>;
+  // Called when a matched writer's liveliness lapses (alive = false) or returns.
+  using LivelinessHandler = std::function<void(std::uint64_t publication_handle, bool alive)>;
+
+  template <class T>
+  Writer<typename T::Type> writer(const T& topic) {
+    return Writer<typename T::Type>(create_writer(topic.name, writer_qos(topic, default_writer_qos()), make_type<T>()));
+  }
+
+  template <class T>
+  void reader(const T& topic, Handler<typename T::Type> on_sample, LivelinessHandler on_liveliness = {}) {
+    auto take = [on_sample = std::move(on_sample)](eprosima::fastdds::dds::DataReader* r) {
+      typename T::Type sample;
+      eprosima::fastdds::dds::SampleInfo info;
+      while (r->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        on_sample(sample, meta(info));
+      }
+    };
+    create_reader(topic.name, reader_qos(topic, default_reader_qos()), make_type<T>(), std::move(take), std::move(on_liveliness));
+  }
+
+  eprosima::fastdds::dds::DomainParticipant* raw() { return participant_; }
+  [[nodiscard]] int domain() const { return domain_; }
+
+ private:
+  template <class T>
+  eprosima::fastdds::dds::TypeSupport make_type() const {
+    return eprosima::fastdds::dds::TypeSupport(new typename T::TypeSupport());
+  }
+  static SampleMeta meta(const eprosima::fastdds::dds::SampleInfo& info);
+  eprosima::fastdds::dds::DataWriterQos default_writer_qos() const;
+  eprosima::fastdds::dds::DataReaderQos default_reader_qos() const;
+  eprosima::fastdds::dds::Topic* topic(std::string_view name, eprosima::fastdds::dds::TypeSupport type);
+  eprosima::fastdds::dds::DataWriter* create_writer(std::string_view topic, const eprosima::fastdds::dds::DataWriterQos& qos,
+                                                    eprosima::fastdds::dds::TypeSupport type);
+  void create_reader(std::string_view topic, const eprosima::fastdds::dds::DataReaderQos& qos, eprosima::fastdds::dds::TypeSupport type,
+                     std::function<void(eprosima::fastdds::dds::DataReader*)> take, LivelinessHandler on_liveliness);
+
+  class PeerListener;
+  class ReaderListener;
+
+  int domain_;
+  bool type_information_;
+  std::unique_ptr<PeerListener> peer_listener_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, eprosima::fastdds::dds::Topic*, std::less<>> topics_;
+  std::vector<std::unique_ptr<ReaderListener>> reader_listeners_;
+};
+
+template <class Msg>
+int Participant::Writer<Msg>::matched() const {
+  eprosima::fastdds::dds::PublicationMatchedStatus s;
+  writer_->get_publication_matched_status(s);
+  return s.current_count;
+}
+
+}  // namespace swarm::dds

@@ -1,0 +1,50 @@
+#pragma once
+// What every service's main shares: the options all of them take (--domain, --log-level,
+// --type-information), the scenario they load, drone id lists ("1-9", "0,2,5"), and running a
+// service object until SIGINT/SIGTERM.
+
+#include "swarm/scenario/scenario.pb.h"
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace swarm::dds {
+
+struct CommonOptions {
+  std::optional<int> domain;
+  std::string log_level = "info";
+  bool type_information = false;
+};
+
+void add_common_options(CLI::App& app, CommonOptions& options);
+
+// "1-9", "0,2,5", "0-3,7": ascending, unique. Throws std::invalid_argument naming the bad part.
+std::vector<int> parse_id_list(const std::string& text);
+
+// Loads the scenario or throws std::runtime_error with the loader's file:line:col message.
+scenario::Scenario load_scenario_or_throw(const std::string& path);
+
+// Where a signal finds the running service: set() registers how to stop it (and stops it at once if
+// a signal came first); clear() before the service object goes.
+class StopHook {
+ public:
+  void set(std::function<void()> stop);
+  void clear();
+  void fire();
+
+ private:
+  std::mutex mutex_;
+  std::function<void()> stop_;
+  bool fired_ = false;
+};
+
+// Sets up logging, blocks the shutdown signals and runs `body`; SIGINT or SIGTERM fire the hook.
+// Returns the body's exit code (2 on a setup error, logged).
+int run_service(const std::string& name, const CommonOptions& options, const std::function<int(StopHook& stop)>& body);
+
+}  // namespace swarm::dds

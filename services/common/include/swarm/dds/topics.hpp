@@ -1,0 +1,77 @@
+#pragma once
+// Every topic of SilentSwarm, its type and its QoS, in one place. Writers and readers of a topic
+// take their QoS from here, so they always match (README "Topics" documents the same table).
+//
+//   swarm/emitter_schedule      formation → all          RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
+//   swarm/emitter_announcement  emitting drone → pos.    RELIABLE, KEEP_LAST 64, liveliness lease
+//   swarm/bearing_measurement   receiving drone → pos.   RELIABLE, KEEP_LAST 4 per receiver, liveliness lease
+//   swarm/position_estimate     positioning → formation  RELIABLE, KEEP_LAST 4 per drone
+//   swarm/motion_command        formation → drone        RELIABLE, KEEP_LAST 4 per drone
+//   swarm/formation_status      formation → all          RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
+//   sim/ground_truth            simulated drone → sim    RELIABLE, KEEP_LAST 8 per drone
+
+#include "swarm/msg/swarmPubSubTypes.h"
+
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include <chrono>
+#include <string_view>
+
+namespace swarm::dds {
+
+// A topic: its name, its generated type support, and its QoS.
+template <class Msg, class Support>
+struct Topic {
+  using Type = Msg;
+  using TypeSupport = Support;
+  std::string_view name;
+  int depth = 1;                  // KEEP_LAST depth (per instance for keyed topics)
+  bool transient_local = false;   // late joiners receive the last sample
+  bool liveliness = false;        // writers assert liveliness with kLivelinessLease
+};
+
+// A drone whose writers stop asserting liveliness for this long is presumed dead.
+inline constexpr std::chrono::milliseconds kLivelinessLease{1500};
+
+inline constexpr Topic<msg::EmitterSchedule, msg::EmitterSchedulePubSubType> kEmitterSchedule{"swarm/emitter_schedule", 1, true, false};
+inline constexpr Topic<msg::EmitterAnnouncement, msg::EmitterAnnouncementPubSubType> kEmitterAnnouncement{"swarm/emitter_announcement", 64, false, true};
+inline constexpr Topic<msg::BearingMeasurement, msg::BearingMeasurementPubSubType> kBearingMeasurement{"swarm/bearing_measurement", 4, false, true};
+inline constexpr Topic<msg::PositionEstimate, msg::PositionEstimatePubSubType> kPositionEstimate{"swarm/position_estimate", 4, false, false};
+inline constexpr Topic<msg::MotionCommand, msg::MotionCommandPubSubType> kMotionCommand{"swarm/motion_command", 4, false, false};
+inline constexpr Topic<msg::FormationStatus, msg::FormationStatusPubSubType> kFormationStatus{"swarm/formation_status", 1, true, false};
+inline constexpr Topic<msg::GroundTruth, msg::GroundTruthPubSubType> kGroundTruth{"sim/ground_truth", 8, false, false};
+
+template <class T>
+eprosima::fastdds::dds::DataWriterQos writer_qos(const T& topic, eprosima::fastdds::dds::DataWriterQos q) {
+  using namespace eprosima::fastdds::dds;
+  q.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = topic.transient_local ? TRANSIENT_LOCAL_DURABILITY_QOS : VOLATILE_DURABILITY_QOS;
+  q.history().kind = KEEP_LAST_HISTORY_QOS;
+  q.history().depth = topic.depth;
+  // Samples are allocated at their real size, not the IDL bounds (a schedule may name 1024 drones).
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  if (topic.liveliness) {
+    q.liveliness().kind = AUTOMATIC_LIVELINESS_QOS;
+    q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(static_cast<double>(kLivelinessLease.count()) / 1000.0);
+    q.liveliness().announcement_period = eprosima::fastrtps::Duration_t(static_cast<double>(kLivelinessLease.count()) / 3000.0);
+  }
+  return q;
+}
+
+template <class T>
+eprosima::fastdds::dds::DataReaderQos reader_qos(const T& topic, eprosima::fastdds::dds::DataReaderQos q) {
+  using namespace eprosima::fastdds::dds;
+  q.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = topic.transient_local ? TRANSIENT_LOCAL_DURABILITY_QOS : VOLATILE_DURABILITY_QOS;
+  q.history().kind = KEEP_LAST_HISTORY_QOS;
+  q.history().depth = topic.depth;
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  if (topic.liveliness) {
+    q.liveliness().kind = AUTOMATIC_LIVELINESS_QOS;
+    q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(static_cast<double>(kLivelinessLease.count()) / 1000.0);
+  }
+  return q;
+}
+
+}  // namespace swarm::dds

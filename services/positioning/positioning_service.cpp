@@ -1,0 +1,248 @@
+#include "positioning_service.hpp"
+
+#include "swarm/control/scenario_config.hpp"
+#include "swarm/dds/convert.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <set>
+
+namespace swarm::positioning_service {
+namespace {
+
+using Clock = dds::EventLoop::Clock;
+constexpr int kMaxRoundsAhead = 2;  // measurements may overtake their schedule by this much
+
+bool finite(const msg::Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
+
+const msg::DronePrior* participant(const msg::EmitterSchedule& s, int id) {
+  const auto& p = s.participants();
+  const auto it = std::find_if(p.begin(), p.end(), [&](const msg::DronePrior& d) { return d.drone() == id; });
+  return it == p.end() ? nullptr : &*it;
+}
+
+bool emits(const msg::EmitterSchedule& s, int id) { return std::find(s.emitters().begin(), s.emitters().end(), id) != s.emitters().end(); }
+
+}  // namespace
+
+PositioningService::PositioningService(const scenario::Scenario& scenario, PositioningOptions options)
+    : formation_(control::formation_from_spec(scenario.formation())),
+      config_(control::adjustment_config(scenario)),
+      options_(options),
+      estimator_(formation_, config_) {
+  dds::ParticipantOptions po;
+  po.domain = options_.domain;
+  po.name = "swarm-positioning";
+  po.user_data = "swarm-positioning";
+  po.type_information = options_.type_information;
+  participant_ = std::make_unique<dds::Participant>(po);
+  estimates_.emplace(participant_->writer(dds::kPositionEstimate));
+  participant_->reader(dds::kEmitterSchedule, [this](const msg::EmitterSchedule& s, const auto&) { loop_.post([this, s] { on_schedule(s); }); });
+  participant_->reader(dds::kEmitterAnnouncement,
+                       [this](const msg::EmitterAnnouncement& a, const auto&) { loop_.post([this, a] { on_announcement(a); }); });
+  participant_->reader(
+      dds::kBearingMeasurement, [this](const msg::BearingMeasurement& m, const auto&) { loop_.post([this, m] { on_measurement(m); }); },
+      [](std::uint64_t writer, bool alive) { spdlog::info("event=liveliness writer={:016x} alive={}", writer, alive); });
+}
+
+PositioningService::~PositioningService() {
+  estimates_.reset();
+  participant_.reset();
+}
+
+void PositioningService::reject(const std::string& reason, int receiver, long round, const std::string& detail) {
+  ++counters_.rejected[reason];
+  spdlog::warn("event=rejected reason={} receiver={} round={} detail=\"{}\" total_{}={}", reason, receiver, round, detail, reason,
+               counters_.rejected[reason]);
+}
+
+std::optional<std::pair<std::string, std::string>> PositioningService::validate(const msg::BearingMeasurement& m) const {
+  using R = std::pair<std::string, std::string>;
+  const int round = static_cast<int>(m.round());
+  if (!formation_.slot(m.receiver())) return R{"unknown_receiver", fmt::format("drone {} is not in the formation", m.receiver())};
+  if (round <= last_done_) return R{"stale_round", fmt::format("round {} is already estimated (latest {})", round, last_done_)};
+  if (round > last_scheduled_ + kMaxRoundsAhead) return R{"future_round", fmt::format("round {} is not scheduled (latest {})", round, last_scheduled_)};
+  if (m.bearings().empty() == m.angles().empty()) return R{"malformed", "exactly one of bearings and angles must be filled"};
+  const bool bearings = !m.bearings().empty();
+  if (bearings != (config_.model == positioning::MeasurementModel::bearings))
+    return R{"wrong_model", fmt::format("{} given, the formation's sensors measure {}", bearings ? "bearings" : "pair angles",
+                                        bearings ? "pair angles" : "bearings")};
+  for (const auto& b : m.bearings())
+    if (!std::isfinite(b.rad()) || std::abs(b.rad()) > 2.0 * std::numbers::pi)
+      return R{"invalid_angle", fmt::format("bearing {} of signal {}", b.rad(), b.signal())};
+  for (const auto& a : m.angles()) {
+    if (!std::isfinite(a.rad()) || a.rad() <= 0.0 || a.rad() >= std::numbers::pi)
+      return R{"invalid_angle", fmt::format("pair angle {} of signals {},{} outside (0, pi)", a.rad(), a.signal_a(), a.signal_b())};
+    if (a.signal_a() == a.signal_b()) return R{"malformed", fmt::format("pair angle of signal {} with itself", a.signal_a())};
+  }
+  if (!finite(m.odometry())) return R{"invalid_odometry", "odometry is not finite"};
+  if (!(m.sigma_rad() >= 0.0) || !std::isfinite(m.sigma_rad())) return R{"malformed", fmt::format("sigma_rad {}", m.sigma_rad())};
+  if (const auto it = rounds_.find(round); it != rounds_.end()) {
+    const Round& r = it->second;
+    if (r.measurements.count(m.receiver())) return R{"duplicate", "a measurement of this receiver and round is already accepted"};
+    if (r.scheduled && (!participant(r.schedule, m.receiver()) || emits(r.schedule, m.receiver())))
+      return R{"not_a_listener", fmt::format("drone {} is not listening in round {}", m.receiver(), round)};
+  }
+  return std::nullopt;
+}
+
+void PositioningService::on_measurement(const msg::BearingMeasurement& m) {
+  if (const auto why = validate(m)) {
+    reject(why->first, m.receiver(), static_cast<long>(m.round()), why->second);
+    return;
+  }
+  ++counters_.accepted;
+  rounds_[static_cast<int>(m.round())].measurements.emplace(m.receiver(), m);
+  process_ready(false);
+}
+
+void PositioningService::on_announcement(const msg::EmitterAnnouncement& a) {
+  const int round = static_cast<int>(a.round());
+  if (round <= last_done_ || round > last_scheduled_ + kMaxRoundsAhead) return;  // late or unscheduled: nothing to do with it
+  if (a.emitter() >= 0 && !formation_.slot(a.emitter())) {
+    reject("unknown_emitter", a.emitter(), round, fmt::format("signal {} announced by drone {} outside the formation", a.signal(), a.emitter()));
+    return;
+  }
+  Announcement an;
+  an.emitter = a.emitter();
+  if (a.emitter() >= 0 && finite(a.odometry())) an.odometry = dds::from_msg(a.odometry());
+  rounds_[round].announcements.emplace(a.signal(), an);
+  process_ready(false);
+}
+
+void PositioningService::on_schedule(const msg::EmitterSchedule& s) {
+  const int round = static_cast<int>(s.round());
+  if (round <= last_done_ || (rounds_.count(round) && rounds_.at(round).scheduled)) return;
+  Round& r = rounds_[round];
+  r.schedule = s;
+  r.scheduled = true;
+  r.deadline = Clock::now() + options_.round_deadline;
+  last_scheduled_ = std::max(last_scheduled_, round);
+  // A measurement that came before its schedule is checked against it now.
+  for (auto it = r.measurements.begin(); it != r.measurements.end();) {
+    if (!participant(s, it->first) || emits(s, it->first)) {
+      reject("not_a_listener", it->first, round, "arrived before the schedule, which does not list it as listening");
+      --counters_.accepted;
+      it = r.measurements.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  process_ready(false);
+}
+
+bool PositioningService::complete(const Round& r) const {
+  if (!r.scheduled) return false;
+  for (const auto& p : r.schedule.participants())
+    if (!emits(r.schedule, p.drone()) && !r.measurements.count(p.drone())) return false;
+  // Every signal a measurement names must be announced (named or anonymous).
+  for (const auto& [id, m] : r.measurements) {
+    for (const auto& b : m.bearings())
+      if (!r.announcements.count(b.signal())) return false;
+    for (const auto& a : m.angles())
+      if (!r.announcements.count(a.signal_a()) || !r.announcements.count(a.signal_b())) return false;
+  }
+  return true;
+}
+
+void PositioningService::process_ready(bool deadline_passed) {
+  // Rounds in order: the cooperative window needs them so. A newer schedule closes older rounds.
+  while (!rounds_.empty()) {
+    auto it = rounds_.begin();
+    Round& r = it->second;
+    if (!r.scheduled) {
+      if (it->first <= last_done_) rounds_.erase(it);
+      return;
+    }
+    const bool newer = std::next(it) != rounds_.end() && std::next(it)->second.scheduled;
+    const bool due = deadline_passed && Clock::now() >= r.deadline;
+    if (!complete(r) && !due && !newer) return;
+    estimate(it->first, r);
+    last_done_ = it->first;
+    rounds_.erase(it);
+  }
+}
+
+void PositioningService::estimate(int round, Round& r) {
+  const auto started = Clock::now();
+  control::SwarmBelief beliefs;
+  for (const auto& p : r.schedule.participants())
+    if (formation_.slot(p.drone())) beliefs[p.drone()] = dds::from_msg(p);
+
+  control::RoundMeasurements m;
+  m.round = round;
+  std::set<int> announced;
+  for (const auto& [signal, a] : r.announcements)
+    if (a.emitter >= 0 && beliefs.count(a.emitter)) {
+      announced.insert(a.emitter);
+      m.odometry[a.emitter] = a.odometry;
+    }
+  for (int id : r.schedule.emitters())
+    if (announced.count(id)) m.emitters.push_back(id);
+  for (int id : announced)  // announced without being scheduled: still a known emitter
+    if (std::find(m.emitters.begin(), m.emitters.end(), id) == m.emitters.end()) m.emitters.push_back(id);
+  auto source = [&](std::uint32_t signal) -> positioning::SourceRef {
+    const auto it = r.announcements.find(signal);
+    if (it != r.announcements.end() && it->second.emitter >= 0 && beliefs.count(it->second.emitter)) return it->second.emitter;
+    return dds::anonymous_source(signal);
+  };
+  for (const auto& [id, sample] : r.measurements) {
+    if (!beliefs.count(id)) continue;
+    control::ReceiverMeasurement rm;
+    rm.receiver = id;
+    for (const auto& b : sample.bearings()) rm.bearings.push_back({source(b.signal()), b.rad()});
+    for (const auto& a : sample.angles()) rm.angles.push_back({source(a.signal_a()), source(a.signal_b()), a.rad()});
+    m.receivers.push_back(std::move(rm));
+    m.odometry[id] = dds::from_msg(sample.odometry());
+  }
+
+  const control::RoundEstimates out = estimator_.estimate(m, beliefs);
+
+  // One estimate per participant.
+  std::map<int, msg::PositionEstimate> by_drone;
+  for (const control::DroneFix& f : out.fixes) by_drone[f.estimate.drone] = dds::to_msg(round, f);
+  for (const auto& [id, b] : beliefs) {
+    if (by_drone.count(id)) continue;
+    msg::PositionEstimate e;
+    e.drone(id);
+    e.round(static_cast<std::uint32_t>(round));
+    e.method(msg::METHOD_NONE);
+    e.heading_rad(std::nan(""));
+    const auto why = out.unlocated.find(id);
+    e.status(b.trusted ? msg::ESTIMATE_REFERENCE
+             : why != out.unlocated.end() ? dds::status_from_code(why->second)
+                                          : msg::ESTIMATE_NO_MEASUREMENT);
+    e.stamp_ns(dds::now_ns());
+    by_drone[id] = e;
+  }
+  for (auto& [id, e] : by_drone) estimates_->write(e);
+  ++counters_.rounds;
+  counters_.estimates += static_cast<long>(out.fixes.size());
+  std::string codes;
+  for (const auto& [code, n] : out.rejected) codes += fmt::format("{}{}:{}", codes.empty() ? "" : ",", code, n);
+  spdlog::info("event=round round={} measurements={} fixes={} cooperative={} unlocated={} codes={} ms={:.2f}", round, r.measurements.size(),
+               out.fixes.size(), out.cooperative, out.unlocated.size(), codes.empty() ? "-" : codes,
+               std::chrono::duration<double, std::milli>(Clock::now() - started).count());
+}
+
+int PositioningService::run() {
+  spdlog::info("event=start domain={} model={} estimation={}", options_.domain,
+               config_.model == positioning::MeasurementModel::bearings ? "bearings" : "pair_angles",
+               config_.estimation == control::Estimation::cooperative ? "cooperative" : "individual");
+  while (loop_.run_until(Clock::now() + std::chrono::milliseconds(50))) process_ready(true);
+  std::string rejected;
+  long total = 0;
+  for (const auto& [reason, n] : counters_.rejected) {
+    rejected += fmt::format(" rejected_{}={}", reason, n);
+    total += n;
+  }
+  spdlog::info("event=stop rounds={} accepted={} estimates={} rejected={}{}", counters_.rounds, counters_.accepted, counters_.estimates, total,
+               rejected);
+  return 0;
+}
+
+}  // namespace swarm::positioning_service
