@@ -1,7 +1,12 @@
 // swarmctl: the one command a SilentSwarm user types.
 #include "analyze_command.hpp"
 #include "locate_command.hpp"
+#include "observe_command.hpp"
+#include "run_command.hpp"
 #include "simulate_command.hpp"
+
+#include "swarm/dds/service_main.hpp"
+#include "swarm/dds/shutdown.hpp"
 
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -71,7 +76,51 @@ int main(int argc, char** argv) {
   unknown->add_flag("--json", analyze.json, "One JSON object");
   unknown->add_option("--seed", analyze.seed, "Random seed for deviations and noise");
 
+  swarm::cli::RunOptions run;
+  std::string anonymous;
+  auto* run_cmd = app.add_subcommand("run", "Run a scenario as DDS processes: drones, positioning, formation (a launch file)");
+  run_cmd->add_option("scenario", run.scenario_path, "Scenario file (Protobuf text format)")->required()->check(CLI::ExistingFile);
+  run_cmd->add_flag("--json", run.json, "One JSON object per round, then a summary (the schema of simulate --json)");
+  run_cmd->add_option("--domain", run.domain, "DDS domain (default: a fresh one from the pid)")->check(CLI::Range(0, 232));
+  run_cmd->add_option("--profile", run.profile, "Fast DDS XML profile (default: $FASTRTPS_DEFAULT_PROFILES_FILE, else deploy/fastdds/loopback.xml)");
+  run_cmd->add_option("--drones-per-process", run.drones_per_process, "Simulated drones hosted per swarm-drone process")->check(CLI::Range(1, 1024));
+  run_cmd->add_option("--round-period-ms", run.round_period_ms, "Minimum time between rounds")->check(CLI::Range(0, 600000));
+  run_cmd->add_option("--timeout", run.timeout_s, "Give up after this many seconds")->check(CLI::Range(1, 86400));
+  run_cmd->add_option("--log-dir", run.log_dir, "Where the services' logs go (default: a new folder under $TMPDIR)");
+  run_cmd->add_option("--anonymous", anonymous, "Drones that announce their emissions without their number, e.g. 4,7");
+  run_cmd->add_flag("--type-information", run.type_information, "Announce type objects in discovery (Fast DDS tools)");
+
+  swarm::cli::ObserveOptions observe;
+  auto* status_cmd = app.add_subcommand("status", "Print the latest formation status of a running mission");
+  status_cmd->add_option("--domain", observe.domain, "DDS domain (default: $SWARM_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
+  status_cmd->add_flag("--json", observe.json, "As one JSON object");
+  status_cmd->add_option("--wait", observe.wait_s, "Seconds to wait for a status")->check(CLI::Range(0.1, 3600.0));
+  status_cmd->add_option("--profile", observe.profile, "Fast DDS XML profile");
+  std::string topic;
+  auto* echo_cmd = app.add_subcommand("echo", "Print a topic's samples as JSON lines");
+  echo_cmd->add_option("topic", topic, "e.g. swarm/position_estimate")->required();
+  echo_cmd->add_option("--domain", observe.domain, "DDS domain (default: $SWARM_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
+  echo_cmd->add_option("--count", observe.count, "Stop after this many samples")->check(CLI::Range(1L, 1000000000L));
+  echo_cmd->add_option("--timeout", observe.wait_s, "Stop after this many seconds (0: until Ctrl-C)")->check(CLI::Range(0.0, 86400.0));
+  echo_cmd->add_option("--profile", observe.profile, "Fast DDS XML profile");
+
   CLI11_PARSE(app, argc, argv);
+  if (*run_cmd || *status_cmd || *echo_cmd) {
+    // Before any DDS thread exists: SIGINT/SIGTERM go to a watcher that stops cleanly.
+    swarm::dds::block_shutdown_signals();
+    try {
+      if (*run_cmd) {
+        if (!anonymous.empty()) run.anonymous = swarm::dds::parse_id_list(anonymous);
+        return swarm::cli::run_mission(run, std::cout, std::cerr);
+      }
+      if (*status_cmd) return swarm::cli::run_status(observe, std::cout, std::cerr);
+      if (echo_cmd->get_option("--timeout")->count() == 0) observe.wait_s = 0;
+      return swarm::cli::run_echo(topic, observe, std::cout, std::cerr);
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+      return 2;
+    }
+  }
   if (*unknown) return swarm::cli::run_analyze_unknown_emitters(analyze, std::cout);
   if (*locate) return run_locate(input);
   if (*simulate) {

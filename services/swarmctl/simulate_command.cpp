@@ -1,6 +1,7 @@
 #include "simulate_command.hpp"
 
 #include "plot_svg.hpp"
+#include "round_report.hpp"
 #include "swarm/scenario/scenario_file.hpp"
 #include "swarm/sim/flight.hpp"
 
@@ -13,47 +14,6 @@
 
 namespace swarm::cli {
 namespace {
-
-std::string emitter_list(const std::vector<int>& emitters) {
-  std::string s;
-  for (int id : emitters) s += fmt::format("{}FY{:02d}", s.empty() ? "" : " ", id);
-  return s;
-}
-
-nlohmann::ordered_json round_json(const sim::RoundRecord& r) {
-  nlohmann::ordered_json j;
-  j["round"] = r.round;
-  j["emitters"] = r.emitters;
-  j["max_slot_error_m"] = r.score.max_slot_error_m;
-  j["rms_slot_error_m"] = r.score.rms_slot_error_m;
-  j["radius_spread_m"] = r.score.radius_spread_m ? nlohmann::ordered_json(*r.score.radius_spread_m) : nullptr;
-  j["max_gap_error_deg"] = r.score.max_gap_error_deg ? nlohmann::ordered_json(*r.score.max_gap_error_deg) : nullptr;
-  j["emissions_total"] = r.emissions_total;
-  j["estimated_max_error_m"] = r.max_estimated_error_m;
-  j["unlocated"] = r.rejected;
-  if (!r.rejected_by_code.empty()) j["unlocated_by_code"] = r.rejected_by_code;
-  return j;
-}
-
-std::string optional_cell(const std::optional<double>& v, const char* fmtspec) {
-  return v ? fmt::format(fmt::runtime(fmtspec), *v) : std::string("-");
-}
-
-void print_table(const sim::MissionResult& m, std::ostream& out) {
-  out << fmt::format("scenario {}: {}, policy {}, {} estimation{}\n", m.scenario, m.formation.describe(), m.policy, m.estimation,
-                     m.snapshots_per_round > 1 ? fmt::format(", {} measurement snapshots per round", m.snapshots_per_round) : "");
-  out << fmt::format("{:>5}  {:<22} {:>13} {:>13} {:>13} {:>11} {:>9}\n", "round", "emitters", "max slot (m)", "rms slot (m)",
-                     "r spread (m)", "gap (deg)", "emissions");
-  for (const sim::RoundRecord& r : m.rounds)
-    out << fmt::format("{:>5}  {:<22} {:>13.3e} {:>13.3e} {:>13} {:>11} {:>9}\n", r.round,
-                       r.round == 0 ? "(initial)" : emitter_list(r.emitters), r.score.max_slot_error_m, r.score.rms_slot_error_m,
-                       optional_cell(r.score.radius_spread_m, "{:.3e}"), optional_cell(r.score.max_gap_error_deg, "{:.2e}"),
-                       r.emissions_total);
-  const sim::RoundRecord& last = m.rounds.back();
-  out << fmt::format("{} after {} round(s), {} emissions: max slot error {:.3e} m (FY{:02d}), rms {:.3e} m\n",
-                     m.converged ? "converged" : "NOT converged", m.rounds_used, m.emissions_total, last.score.max_slot_error_m,
-                     last.score.worst_drone, last.score.rms_slot_error_m);
-}
 
 double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());

@@ -8,7 +8,7 @@
 //   swarm/position_estimate     positioning → formation  RELIABLE, KEEP_LAST 4 per drone
 //   swarm/motion_command        formation → drone        RELIABLE, KEEP_LAST 4 per drone
 //   swarm/formation_status      formation → all          RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
-//   sim/ground_truth            simulated drone → sim    RELIABLE, KEEP_LAST 8 per drone
+//   sim/ground_truth            simulated drone → sim    RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 8 per drone
 
 #include "swarm/msg/swarmPubSubTypes.h"
 
@@ -40,7 +40,7 @@ inline constexpr Topic<msg::BearingMeasurement, msg::BearingMeasurementPubSubTyp
 inline constexpr Topic<msg::PositionEstimate, msg::PositionEstimatePubSubType> kPositionEstimate{"swarm/position_estimate", 4, false, false};
 inline constexpr Topic<msg::MotionCommand, msg::MotionCommandPubSubType> kMotionCommand{"swarm/motion_command", 4, false, false};
 inline constexpr Topic<msg::FormationStatus, msg::FormationStatusPubSubType> kFormationStatus{"swarm/formation_status", 1, true, false};
-inline constexpr Topic<msg::GroundTruth, msg::GroundTruthPubSubType> kGroundTruth{"sim/ground_truth", 8, false, false};
+inline constexpr Topic<msg::GroundTruth, msg::GroundTruthPubSubType> kGroundTruth{"sim/ground_truth", 8, true, false};
 
 template <class T>
 eprosima::fastdds::dds::DataWriterQos writer_qos(const T& topic, eprosima::fastdds::dds::DataWriterQos q) {

@@ -1,0 +1,70 @@
+#include "mission_observer.hpp"
+
+#include "swarm/sim/scoring.hpp"
+
+namespace swarm::cli {
+
+MissionObserver::MissionObserver(control::Formation formation, std::chrono::milliseconds pose_grace)
+    : formation_(std::move(formation)), pose_grace_(pose_grace) {}
+
+void MissionObserver::on_status(const msg::FormationStatus& s) {
+  const int round = static_cast<int>(s.round());
+  if (round < next_round_ || statuses_.count(round)) return;
+  statuses_[round] = {s, Clock::now()};
+}
+
+void MissionObserver::on_truth(const msg::GroundTruth& g) {
+  if (g.emitting()) return;  // a signal, not a round's pose
+  poses_[static_cast<int>(g.round())][g.drone()] = Eigen::Vector2d(g.x(), g.y());
+}
+
+std::map<int, Eigen::Vector2d> MissionObserver::positions_at(int round) const {
+  // Each drone's latest pose up to `round` (a lost drone stays where it was last seen).
+  std::map<int, Eigen::Vector2d> out;
+  for (auto it = poses_.begin(); it != poses_.end() && it->first <= round; ++it)
+    for (const auto& [id, p] : it->second) out[id] = p;
+  return out;
+}
+
+std::optional<sim::RoundRecord> MissionObserver::next() {
+  if (next_round_ == 0) {
+    // The initial state: once the formation has started round 1, every drone it started with has
+    // published its initial pose.
+    if (statuses_.lower_bound(1) == statuses_.end()) return std::nullopt;
+    sim::RoundRecord r;
+    r.round = 0;
+    r.positions = positions_at(0);
+    r.score = sim::score(formation_, r.positions);
+    statuses_.erase(0);
+    next_round_ = 1;
+    return r;
+  }
+  const auto it = statuses_.find(next_round_);
+  if (it == statuses_.end()) return std::nullopt;
+  const msg::FormationStatus& s = it->second.status;
+  // Every drone that took part publishes its pose after flying its command of the round.
+  bool all = true;
+  const auto round_poses = poses_.find(next_round_);
+  for (const auto& d : s.drones()) {
+    if (d.state() != msg::DRONE_OK && d.state() != msg::DRONE_UNLOCATED) continue;
+    if (round_poses == poses_.end() || !round_poses->second.count(d.drone())) all = false;
+  }
+  if (!all && Clock::now() - it->second.arrived < pose_grace_) return std::nullopt;
+  sim::RoundRecord r;
+  r.round = next_round_;
+  r.emitters.assign(s.emitters().begin(), s.emitters().end());
+  r.positions = positions_at(next_round_);
+  r.score = sim::score(formation_, r.positions);
+  r.emissions_total = static_cast<int>(s.emissions_total());
+  r.max_estimated_error_m = s.max_estimated_error_m();
+  r.rejected = static_cast<int>(s.unlocated());
+  r.cooperative = s.cooperative();
+  last_phase_ = s.phase();
+  last_states_.clear();
+  for (const auto& d : s.drones()) last_states_[d.drone()] = d.state();
+  statuses_.erase(it);
+  ++next_round_;
+  return r;
+}
+
+}  // namespace swarm::cli

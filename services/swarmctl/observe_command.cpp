@@ -1,0 +1,104 @@
+#include "observe_command.hpp"
+
+#include "msg_json.hpp"
+#include "run_command.hpp"
+#include "swarm/dds/convert.hpp"
+#include "swarm/dds/event_loop.hpp"
+#include "swarm/dds/participant.hpp"
+#include "swarm/dds/shutdown.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <ostream>
+
+namespace swarm::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+void use_profile(const ObserveOptions& o) {
+  if (!o.profile.empty()) {
+    ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", o.profile.c_str(), 1);
+    return;
+  }
+  const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+  if (env && *env) return;
+  if (const std::string p = default_profile(); !p.empty()) ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", p.c_str(), 1);
+}
+
+std::unique_ptr<dds::Participant> observer(const ObserveOptions& o, const char* name) {
+  use_profile(o);
+  dds::ParticipantOptions po;
+  po.domain = dds::resolve_domain(o.domain);
+  po.name = name;
+  po.user_data = "swarmctl";
+  return std::make_unique<dds::Participant>(po);
+}
+
+void print_status(const msg::FormationStatus& s, std::ostream& out) {
+  out << fmt::format("round {}  phase {}  emissions {}  max estimated error {:.3e} m  unlocated {}{}\n", s.round(), dds::phase_name(s.phase()),
+                     s.emissions_total(), s.max_estimated_error_m(), s.unlocated(), s.converged() ? "  converged" : "");
+  out << fmt::format("{:>6}  {:<10} {:>12} {:>12} {:>14}\n", "drone", "state", "x (m)", "y (m)", "est. error (m)");
+  for (const auto& d : s.drones())
+    out << fmt::format("{:>6}  {:<10} {:>12.4f} {:>12.4f} {:>14.3e}\n", fmt::format("FY{:02d}", d.drone()), dds::state_name(d.state()),
+                       d.estimate().x(), d.estimate().y(), d.estimated_error_m());
+}
+
+}  // namespace
+
+int run_status(const ObserveOptions& o, std::ostream& out, std::ostream& err) {
+  dds::EventLoop loop;
+  dds::SignalWatcher watcher([&](int) { loop.stop(); });
+  std::optional<msg::FormationStatus> latest;
+  auto p = observer(o, "swarmctl status");
+  p->reader(dds::kFormationStatus, [&](const msg::FormationStatus& s, const auto&) {
+    loop.post([&, s] {
+      latest = s;
+      loop.stop();
+    });
+  });
+  loop.run_until(Clock::now() + std::chrono::milliseconds(static_cast<long>(o.wait_s * 1000)));
+  p.reset();
+  if (!latest) {
+    err << fmt::format("swarmctl status: no formation status on domain {} within {} s\n", dds::resolve_domain(o.domain), o.wait_s);
+    return 1;
+  }
+  if (o.json) out << to_json(*latest).dump() << "\n";
+  else print_status(*latest, out);
+  return 0;
+}
+
+int run_echo(const std::string& topic, const ObserveOptions& o, std::ostream& out, std::ostream& err) {
+  dds::EventLoop loop;
+  dds::SignalWatcher watcher([&](int) { loop.stop(); });
+  long seen = 0;
+  auto p = observer(o, "swarmctl echo");
+  auto print = [&](const auto& sample) {
+    auto line = to_json(sample).dump();
+    loop.post([&, line = std::move(line)] {
+      out << line << "\n" << std::flush;
+      if (++seen == o.count) loop.stop();
+    });
+  };
+  auto subscribe = [&](const auto& t) {
+    if (topic != t.name) return false;
+    p->reader(t, [print](const auto& sample, const auto&) { print(sample); });
+    return true;
+  };
+  const bool known = subscribe(dds::kEmitterSchedule) || subscribe(dds::kEmitterAnnouncement) || subscribe(dds::kBearingMeasurement) ||
+                     subscribe(dds::kPositionEstimate) || subscribe(dds::kMotionCommand) || subscribe(dds::kFormationStatus) ||
+                     subscribe(dds::kGroundTruth);
+  if (!known) {
+    err << fmt::format("swarmctl echo: unknown topic '{}' (swarm/emitter_schedule, swarm/emitter_announcement, swarm/bearing_measurement, "
+                       "swarm/position_estimate, swarm/motion_command, swarm/formation_status, sim/ground_truth)\n",
+                       topic);
+    return 2;
+  }
+  const auto until = o.wait_s > 0 ? Clock::now() + std::chrono::milliseconds(static_cast<long>(o.wait_s * 1000)) : Clock::time_point::max();
+  loop.run_until(until);
+  p.reset();
+  return seen > 0 ? 0 : 1;
+}
+
+}  // namespace swarm::cli

@@ -1,0 +1,25 @@
+#pragma once
+// Watching a running mission: `swarmctl status` prints the formation's latest status (it is
+// TRANSIENT_LOCAL, so a late observer gets it at once); `swarmctl echo TOPIC` prints a topic's
+// samples as JSON lines.
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+namespace swarm::cli {
+
+struct ObserveOptions {
+  std::optional<int> domain;
+  bool json = false;
+  double wait_s = 5.0;         // status: how long to wait for a status; echo: stop after this long (0 = until Ctrl-C)
+  long count = 0;              // echo: stop after this many samples (0 = no limit)
+  std::string profile;         // Fast DDS XML; default $FASTRTPS_DEFAULT_PROFILES_FILE, else the loopback profile
+};
+
+// 0 a status was printed, 1 none within wait_s.
+int run_status(const ObserveOptions& options, std::ostream& out, std::ostream& err);
+// 0 at least one sample (or count reached), 1 none, 2 unknown topic.
+int run_echo(const std::string& topic, const ObserveOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace swarm::cli

@@ -1,0 +1,187 @@
+#include "run_command.hpp"
+
+#include "child_process.hpp"
+#include "mission_observer.hpp"
+#include "round_report.hpp"
+#include "swarm/control/scenario_config.hpp"
+#include "swarm/dds/event_loop.hpp"
+#include "swarm/dds/participant.hpp"
+#include "swarm/dds/shutdown.hpp"
+#include "swarm/scenario/scenario_file.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <ostream>
+
+namespace swarm::cli {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+int fresh_domain() { return 100 + static_cast<int>(::getpid() % 100); }
+
+}  // namespace
+
+std::string executable_dir() { return fs::read_symlink("/proc/self/exe").parent_path().string(); }
+
+std::string default_profile() {
+  const fs::path bin = executable_dir();
+  for (const fs::path& candidate : {bin / "../../deploy/fastdds/loopback.xml", bin / "../share/silentswarm/fastdds/loopback.xml",
+                                    fs::path(SWARM_SOURCE_DIR) / "deploy/fastdds/loopback.xml"})
+    if (fs::exists(candidate)) return fs::canonical(candidate).string();
+  return {};
+}
+
+int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
+  scenario::Scenario s;
+  if (const auto e = scenario::load_scenario(o.scenario_path, s)) {
+    err << "swarmctl run: " << e->what() << "\n";
+    return 2;
+  }
+  if (s.has_flight_plan()) {
+    err << "swarmctl run: flying scenarios are not run over DDS yet (use swarmctl simulate)\n";
+    return 2;
+  }
+  const control::Formation formation = control::formation_from_spec(s.formation());
+  const int domain = o.domain.value_or(fresh_domain());
+  std::string profile = o.profile;
+  if (profile.empty()) {
+    const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+    profile = env && *env ? env : default_profile();
+  }
+  if (profile.empty() || !fs::exists(profile)) {
+    err << "swarmctl run: no Fast DDS profile found (looked for deploy/fastdds/loopback.xml); give --profile\n";
+    return 2;
+  }
+  const std::string bin = executable_dir();
+  const std::string log_dir = o.log_dir.empty() ? (fs::temp_directory_path() / fmt::format("swarmctl-run-{}", ::getpid())).string() : o.log_dir;
+  fs::create_directories(log_dir);
+  const std::map<std::string, std::string> env{{"SWARM_DOMAIN_ID", std::to_string(domain)}, {"FASTRTPS_DEFAULT_PROFILES_FILE", profile}};
+  // This process's own participant (the scorer) uses the same profile.
+  ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
+
+  dds::EventLoop loop;
+  MissionObserver observer(formation);
+  std::atomic<bool> interrupted{false};
+  dds::SignalWatcher watcher([&](int) {
+    interrupted = true;
+    loop.stop();
+  });
+  dds::ParticipantOptions po;
+  po.domain = domain;
+  po.name = "swarmctl run";
+  po.user_data = "swarmctl";
+  po.type_information = o.type_information;
+  auto participant = std::make_unique<dds::Participant>(po);
+  participant->reader(dds::kFormationStatus, [&](const msg::FormationStatus& st, const auto&) { loop.post([&, st] { observer.on_status(st); }); });
+  participant->reader(dds::kGroundTruth, [&](const msg::GroundTruth& g, const auto&) { loop.post([&, g] { observer.on_truth(g); }); });
+
+  // The children: positioning and formation first, then the drones.
+  std::vector<std::unique_ptr<ChildProcess>> children;
+  auto common = [&](std::vector<std::string> argv) {
+    argv.insert(argv.end(), {"--scenario", o.scenario_path, "--domain", std::to_string(domain)});
+    if (o.type_information) argv.emplace_back("--type-information");
+    return argv;
+  };
+  ChildProcess* formation_process = nullptr;
+  try {
+    children.push_back(std::make_unique<ChildProcess>(common({bin + "/swarm-positioning"}), env, log_dir + "/swarm-positioning.log"));
+    children.push_back(std::make_unique<ChildProcess>(
+        common({bin + "/swarm-formation", "--round-period-ms", std::to_string(o.round_period_ms)}), env, log_dir + "/swarm-formation.log"));
+    formation_process = children.back().get();
+    const std::vector<int> ids = formation.ids();
+    const int per = std::max(1, o.drones_per_process);
+    for (std::size_t k = 0; k < ids.size(); k += static_cast<std::size_t>(per)) {
+      std::vector<int> group(ids.begin() + static_cast<long>(k), ids.begin() + static_cast<long>(std::min(ids.size(), k + per)));
+      std::vector<std::string> argv = common({bin + "/swarm-drone", "--ids", fmt::format("{}", fmt::join(group, ","))});
+      if (group.size() == 1 && std::count(o.anonymous.begin(), o.anonymous.end(), group[0])) argv.emplace_back("--anonymous");
+      children.push_back(std::make_unique<ChildProcess>(argv, env, fmt::format("{}/swarm-drone-{}.log", log_dir, group.front())));
+    }
+  } catch (const std::exception& e) {
+    err << "swarmctl run: " << e.what() << "\n";
+    return 2;
+  }
+
+  if (!o.json)
+    out << fmt::format("scenario {}: {} over DDS domain {}, {} processes (logs in {})\n", s.name(), formation.describe(), domain,
+                       children.size(), log_dir)
+        << table_header() << std::flush;
+  const auto deadline = Clock::now() + std::chrono::seconds(o.timeout_s);
+  std::vector<sim::RoundRecord> rounds;
+  std::optional<int> formation_rc;
+  std::optional<Clock::time_point> formation_exit;
+  int rc = 3;
+  while (true) {
+    if (!loop.run_until(Clock::now() + std::chrono::milliseconds(20))) break;
+    while (auto r = observer.next()) {
+      out << (o.json ? round_json(*r).dump() + "\n" : table_row(*r)) << std::flush;
+      rounds.push_back(*r);
+    }
+    const auto phase = observer.last_phase();
+    if (phase == msg::PHASE_CONVERGED || phase == msg::PHASE_FAILED) {
+      rc = phase == msg::PHASE_CONVERGED ? 0 : 1;
+      break;
+    }
+    if (!formation_rc) {
+      formation_rc = formation_process->poll();
+      if (formation_rc) formation_exit = Clock::now();
+    }
+    // The formation ended without a final status reaching us: give the status a moment, then stop.
+    if (formation_exit && Clock::now() - *formation_exit > std::chrono::seconds(3)) {
+      err << fmt::format("swarmctl run: swarm-formation exited with {} (log {})\n", *formation_rc, formation_process->log_path());
+      rc = *formation_rc == 0 ? 1 : *formation_rc;
+      break;
+    }
+    if (Clock::now() > deadline) {
+      err << fmt::format("swarmctl run: timeout after {} s (logs in {})\n", o.timeout_s, log_dir);
+      rc = 3;
+      break;
+    }
+  }
+  if (interrupted) {
+    err << "swarmctl run: interrupted; stopping the mission\n";
+    rc = 130;
+  }
+  // Stop in reverse order (drones, formation, positioning) and reap everyone.
+  std::vector<std::string> unclean;
+  for (auto it = children.rbegin(); it != children.rend(); ++it) {
+    const int status = (*it)->stop();
+    if (status != 0 && (*it).get() != formation_process) unclean.push_back(fmt::format("{} ({})", (*it)->name(), status));
+  }
+  participant.reset();
+  if (!unclean.empty()) err << fmt::format("swarmctl run: unclean exits: {}\n", fmt::join(unclean, ", "));
+
+  std::vector<int> lost;
+  for (const auto& [id, state] : observer.last_states())
+    if (state == msg::DRONE_LOST) lost.push_back(id);
+  if (!rounds.empty()) {
+    const sim::RoundRecord& last = rounds.back();
+    if (o.json) {
+      nlohmann::ordered_json summary;
+      summary["converged"] = rc == 0;
+      summary["rounds"] = last.round;
+      summary["max_slot_error_m"] = last.score.max_slot_error_m;
+      summary["rms_slot_error_m"] = last.score.rms_slot_error_m;
+      summary["emissions_total"] = last.emissions_total;
+      summary["lost"] = lost;
+      summary["domain"] = domain;
+      summary["processes"] = children.size();
+      out << nlohmann::ordered_json{{"summary", summary}}.dump() << "\n";
+    } else {
+      out << final_line(rc == 0, last.round, last.emissions_total, last.score);
+      if (!lost.empty()) out << fmt::format("lost: {}\n", fmt::join(lost, " "));
+    }
+  }
+  return rc;
+}
+
+}  // namespace swarm::cli

@@ -1,0 +1,36 @@
+#pragma once
+// `swarmctl run SCENARIO`: the mission as cooperating processes, like a launch file. Starts
+// swarm-positioning, swarm-formation and the drone agents on a fresh DDS domain with the
+// loopback-only profile, scores each round against the simulated truth (sim/ground_truth) and
+// prints it as `swarmctl simulate` does. Stops its children on exit and on Ctrl-C.
+
+#include <chrono>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace swarm::cli {
+
+struct RunOptions {
+  std::string scenario_path;
+  bool json = false;
+  std::optional<int> domain;           // default: a fresh one derived from the pid
+  std::string profile;                 // Fast DDS XML; default: $FASTRTPS_DEFAULT_PROFILES_FILE, else deploy/fastdds/loopback.xml
+  int drones_per_process = 1;          // 1 = one participant per drone, as on real airframes
+  int round_period_ms = 0;
+  int timeout_s = 120;
+  std::string log_dir;                 // the children's logs; default: a new folder under $TMPDIR
+  bool type_information = false;
+  std::vector<int> anonymous;          // drones that announce without their number
+};
+
+// 0 converged, 1 not converged (failed), 2 bad scenario or setup, 3 timeout, 130 interrupted.
+int run_mission(const RunOptions& options, std::ostream& out, std::ostream& err);
+
+// Where the services live: next to the running swarmctl.
+std::string executable_dir();
+// The shipped loopback profile: deploy/fastdds/loopback.xml of the source tree or share/ of an install.
+std::string default_profile();
+
+}  // namespace swarm::cli
