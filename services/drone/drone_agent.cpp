@@ -149,6 +149,11 @@ void DroneAgent::listen(Hosted& h, const msg::EmitterSchedule& s) {
   for (int e : s.emitters())
     if (const auto it = emitted.find(e); it != emitted.end()) signals.push_back(it->second);
   const control::ReceiverMeasurement m = h.drone->measure(round, signals);
+  if (m.bearings.empty() && m.angles.empty()) {
+    // Nothing usable heard (no pair angle from fewer than two signals): positioning reports it unlocated.
+    spdlog::warn("event=nothing_heard drone={} round={} signals={} scheduled={}", h.id, round, signals.size(), s.emitters().size());
+    return;
+  }
   msg::BearingMeasurement out;
   out.receiver(h.id);
   out.round(s.round());

@@ -42,6 +42,17 @@ inline constexpr Topic<msg::MotionCommand, msg::MotionCommandPubSubType> kMotion
 inline constexpr Topic<msg::FormationStatus, msg::FormationStatusPubSubType> kFormationStatus{"swarm/formation_status", 1, true, false};
 inline constexpr Topic<msg::GroundTruth, msg::GroundTruthPubSubType> kGroundTruth{"sim/ground_truth", 8, true, false};
 
+// Room for one instance per drone of the largest formation (Fast DDS defaults to 10 instances).
+inline constexpr int kMaxInstances = 1024;
+
+template <class Q, class T>
+void set_limits(Q& q, const T& topic) {
+  q.resource_limits().max_instances = kMaxInstances;
+  q.resource_limits().max_samples_per_instance = topic.depth;
+  q.resource_limits().max_samples = kMaxInstances * topic.depth;
+  q.resource_limits().allocated_samples = 16;
+}
+
 template <class T>
 eprosima::fastdds::dds::DataWriterQos writer_qos(const T& topic, eprosima::fastdds::dds::DataWriterQos q) {
   using namespace eprosima::fastdds::dds;
@@ -51,6 +62,7 @@ eprosima::fastdds::dds::DataWriterQos writer_qos(const T& topic, eprosima::fastd
   q.history().depth = topic.depth;
   // Samples are allocated at their real size, not the IDL bounds (a schedule may name 1024 drones).
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  set_limits(q, topic);
   if (topic.liveliness) {
     q.liveliness().kind = AUTOMATIC_LIVELINESS_QOS;
     q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(static_cast<double>(kLivelinessLease.count()) / 1000.0);
@@ -67,6 +79,7 @@ eprosima::fastdds::dds::DataReaderQos reader_qos(const T& topic, eprosima::fastd
   q.history().kind = KEEP_LAST_HISTORY_QOS;
   q.history().depth = topic.depth;
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  set_limits(q, topic);
   if (topic.liveliness) {
     q.liveliness().kind = AUTOMATIC_LIVELINESS_QOS;
     q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(static_cast<double>(kLivelinessLease.count()) / 1000.0);
