@@ -22,3 +22,14 @@ if(NOT SWARM_SANITIZE)
   target_compile_definitions(noisy_mission_test PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(noisy_mission_test PROPERTIES LABELS montecarlo DISCOVERY_TIMEOUT 60)
 endif()
+
+# Multi-process DDS tests: the real binaries on the loopback-only profile, one domain per test, run
+# one at a time (they share /dev/shm and the loopback ports).
+if(NOT SWARM_SANITIZE)
+  add_executable(dds_mission_test integration/dds_mission_test.cpp integration/firewall_test.cpp)
+  target_include_directories(dds_mission_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+  target_link_libraries(dds_mission_test PRIVATE swarmctl_core swarm::dds swarm::sim GTest::gtest_main swarm_flags)
+  target_compile_definitions(dds_mission_test PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(dds_mission_test swarm-drone swarm-positioning swarm-formation swarmctl)
+  gtest_discover_tests(dds_mission_test PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60)
+endif()

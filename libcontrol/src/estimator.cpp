@@ -33,7 +33,63 @@ ReceiverMeasurement known_only(const ReceiverMeasurement& m) {
   return k;
 }
 
+// Renames the anonymous sources `resolved` maps to emitter numbers.
+ReceiverMeasurement rename(const ReceiverMeasurement& m, const std::map<std::string, int>& resolved) {
+  if (resolved.empty()) return m;
+  auto fix = [&](positioning::SourceRef& ref) {
+    if (const auto* name = std::get_if<std::string>(&ref))
+      if (const auto it = resolved.find(*name); it != resolved.end()) ref = it->second;
+  };
+  ReceiverMeasurement r = m;
+  for (auto& a : r.angles) {
+    fix(a.a);
+    fix(a.b);
+  }
+  for (auto& b : r.bearings) fix(b.emitter);
+  return r;
+}
+
+// Anonymous signals that every located receiver attributes to the same drone, and that no other
+// signal is attributed to.
+std::map<std::string, int> resolve_signals(const std::map<int, DroneFix>& fixes) {
+  std::map<std::string, std::set<int>> votes;
+  for (const auto& [id, f] : fixes)
+    for (const auto& [signal, emitter] : f.assignment) votes[signal].insert(emitter);
+  std::map<std::string, int> resolved;
+  std::map<int, int> claimed;
+  for (const auto& [signal, ids] : votes)
+    if (ids.size() == 1) {
+      resolved[signal] = *ids.begin();
+      ++claimed[*ids.begin()];
+    }
+  std::erase_if(resolved, [&](const auto& kv) { return claimed[kv.second] > 1; });
+  return resolved;
+}
+
 }  // namespace
+
+std::variant<DroneFix, std::string> SwarmEstimator::locate_one(const ReceiverMeasurement& m, const std::vector<positioning::Emitter>& emitters,
+                                                               const SwarmBelief& beliefs,
+                                                               const std::vector<positioning::Emitter>& candidates) const {
+  const auto b = beliefs.find(m.receiver);
+  if (b == beliefs.end()) return std::string("unknown_emitter");
+  positioning::LocateRequest r;
+  r.emitters = emitters;
+  r.angles = m.angles;
+  r.bearings = m.bearings;
+  r.sigma_rad = sigma_rad_;
+  r.prior = positioning::Prior{b->second.position, plausible_radius(formation_, b->second)};
+  if (anonymous(m)) r.candidates = candidates;
+  auto fix = positioning::locate(r);
+  if (!fix) return std::string(positioning::to_string(fix.error().code));
+  DroneFix f;
+  f.estimate = make_estimate(m.receiver, fix->position, fix->covariance);
+  f.method = fix->method;
+  f.heading_rad = fix->heading_rad;
+  f.residual_rad = fix->residual_rad;
+  f.assignment = fix->assignment;
+  return f;
+}
 
 double plausible_radius(const Formation& formation, const DroneBelief& b) {
   return std::max(0.4 * formation.spacing_m(), 4.0 * std::sqrt(b.covariance.trace()));
@@ -65,17 +121,20 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
     net.nodes.push_back(b.position);
     net.anchored.push_back(b.trusted);
   }
-  // A past round's position of a drone is its position now minus what it flew since (odometry).
-  const std::map<int, Vec2>& now = window_.back().odometry;
+  // A past round's position of a drone is its position now minus what it flew since (odometry). A
+  // past observation involving a drone without odometry then or now (an anonymous emitter) is left out.
+  const WindowRound& current = window_.back();
+  const std::map<int, Vec2>& now = current.odometry;
+  auto knows = [&](const WindowRound& w, int id) { return &w == &current || (now.count(id) && w.odometry.count(id)); };
   auto moved = [&](const WindowRound& w, int id) -> Vec2 {
-    const auto a = now.find(id), b = w.odometry.find(id);
-    return a == now.end() || b == w.odometry.end() ? Vec2(Vec2::Zero()) : Vec2(a->second - b->second);
+    if (&w == &current) return Vec2::Zero();
+    return now.at(id) - w.odometry.at(id);
   };
   std::vector<bool> observed(ids.size(), false);
   for (const WindowRound& w : window_) {
-    if (std::any_of(w.emitters.begin(), w.emitters.end(), [&](int id) { return !node.count(id); })) continue;
+    if (std::any_of(w.emitters.begin(), w.emitters.end(), [&](int id) { return !node.count(id) || !knows(w, id); })) continue;
     for (const ReceiverMeasurement& m : w.receivers) {
-      if (!node.count(m.receiver)) continue;
+      if (!node.count(m.receiver) || !knows(w, m.receiver)) continue;
       observed[node.at(m.receiver)] = true;
       for (int id : w.emitters) observed[node.at(id)] = true;
       positioning::NetworkObservation ob;
@@ -162,49 +221,58 @@ RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const Sw
     }
   }
 
-  // 1. Every receiver alone.
+  // 1. Every receiver alone. An anonymous signal may come from any drone but the named emitters and
+  //    the drones that listened this round (a listener is silent).
+  std::vector<positioning::Emitter> candidates;
+  {
+    std::set<int> listening;
+    for (const ReceiverMeasurement& m : round.receivers) listening.insert(m.receiver);
+    for (const auto& [id, b] : beliefs)
+      if (!emitting.count(id) && !listening.count(id)) candidates.push_back({id, b.position});
+  }
   std::map<int, DroneFix> fixes;
   for (const ReceiverMeasurement& m : round.receivers) {
-    const auto b = beliefs.find(m.receiver);
-    if (b == beliefs.end()) {
-      ++out.rejected["unknown_emitter"];
-      out.unlocated[m.receiver] = "unknown_emitter";
+    auto fix = locate_one(m, emitters, beliefs, candidates);
+    if (auto* code = std::get_if<std::string>(&fix)) {
+      ++out.rejected[*code];
+      out.unlocated[m.receiver] = *code;
       continue;
     }
-    positioning::LocateRequest r;
-    r.emitters = emitters;
-    r.angles = m.angles;
-    r.bearings = m.bearings;
-    r.sigma_rad = sigma_rad_;
-    r.prior = positioning::Prior{b->second.position, plausible_radius(formation_, b->second)};
-    if (anonymous(m))  // an anonymous signal may come from any drone but the named emitters and the receiver
-      for (const auto& [id, other] : beliefs)
-        if (id != m.receiver && !emitting.count(id)) r.candidates.push_back({id, other.position});
-    auto fix = positioning::locate(r);
-    if (!fix) {
-      const std::string code(positioning::to_string(fix.error().code));
-      ++out.rejected[code];
-      out.unlocated[m.receiver] = code;
-      continue;
-    }
-    DroneFix f;
-    f.estimate = make_estimate(m.receiver, fix->position, fix->covariance);
-    f.method = fix->method;
-    f.heading_rad = fix->heading_rad;
-    f.residual_rad = fix->residual_rad;
-    f.assignment = fix->assignment;
-    fixes[m.receiver] = std::move(f);
+    fixes[m.receiver] = std::get<DroneFix>(std::move(fix));
   }
+
+  // 1b. Anonymous signals every located receiver attributes to the same drone are resolved: the
+  //     receivers that could not tell are located again with it known, and the joint solve uses it.
+  const std::map<std::string, int> resolved = resolve_signals(fixes);
+  std::vector<int> round_emitters;
+  for (int id : round.emitters)
+    if (emitting.count(id)) round_emitters.push_back(id);
+  for (const auto& [signal, id] : resolved) {
+    round_emitters.push_back(id);
+    emitters.push_back({id, beliefs.at(id).position});
+  }
+  std::vector<ReceiverMeasurement> receivers;
+  for (const ReceiverMeasurement& m : round.receivers) receivers.push_back(rename(m, resolved));
+  if (!resolved.empty())
+    for (const ReceiverMeasurement& m : receivers) {
+      if (fixes.count(m.receiver) || !beliefs.count(m.receiver) || anonymous(m)) continue;
+      if (std::find(round_emitters.begin(), round_emitters.end(), m.receiver) != round_emitters.end()) continue;
+      auto fix = locate_one(m, emitters, beliefs, {});
+      if (!std::holds_alternative<DroneFix>(fix)) continue;
+      const std::string before = out.unlocated.at(m.receiver);
+      if (--out.rejected[before] == 0) out.rejected.erase(before);
+      out.unlocated.erase(m.receiver);
+      fixes[m.receiver] = std::get<DroneFix>(std::move(fix));
+    }
 
   // 2. Jointly over the window of recent rounds, anchored on the trusted drones. No priors from the
   //    beliefs: they came from these same measurements. (Measured at σ = 0.1° on cumcm-q1-3: beliefs
   //    as priors with a one-round window give a mean final error of 0.80 m, the three-round window
   //    without them 0.18 m.)
   if (cooperative_) {
-    WindowRound w{round.round, {}, {}, round.odometry};
-    for (int id : round.emitters)
-      if (emitting.count(id)) w.emitters.push_back(id);
-    for (const ReceiverMeasurement& m : round.receivers) w.receivers.push_back(known_only(m));
+    WindowRound w{round.round, round_emitters, {}, round.odometry};
+    for (const ReceiverMeasurement& m : receivers)
+      if (std::find(round_emitters.begin(), round_emitters.end(), m.receiver) == round_emitters.end()) w.receivers.push_back(known_only(m));
     window_.push_back(std::move(w));
     while (static_cast<int>(window_.size()) > window_rounds_) window_.pop_front();
     // An inconsistent window (a drone did not fly what it reported) falls back to this round.

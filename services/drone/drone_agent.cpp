@@ -49,6 +49,8 @@ DroneAgent::DroneAgent(const scenario::Scenario& scenario, DroneAgentOptions opt
 }
 
 DroneAgent::~DroneAgent() {
+  // The final poses must reach the scorer.
+  truth_->wait_acknowledged(std::chrono::milliseconds(1000));
   // Writers and readers go with the participant (before the state their listeners post into).
   announcements_.reset();
   measurements_.reset();

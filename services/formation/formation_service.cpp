@@ -55,6 +55,10 @@ FormationService::FormationService(const scenario::Scenario& scenario, Formation
 }
 
 FormationService::~FormationService() {
+  // The last round's commands and final status must reach everyone before the participant goes.
+  constexpr auto kFlush = std::chrono::milliseconds(2000);
+  const bool delivered = commands_->wait_acknowledged(kFlush) && status_->wait_acknowledged(kFlush) && schedules_->wait_acknowledged(kFlush);
+  if (!delivered) spdlog::warn("event=flush_timeout detail=\"some reader did not acknowledge the last samples\"");
   schedules_.reset();
   commands_.reset();
   status_.reset();

@@ -50,6 +50,7 @@ PositioningService::PositioningService(const scenario::Scenario& scenario, Posit
 }
 
 PositioningService::~PositioningService() {
+  if (!estimates_->wait_acknowledged(std::chrono::milliseconds(1000))) spdlog::warn("event=flush_timeout topic=swarm/position_estimate");
   estimates_.reset();
   participant_.reset();
 }

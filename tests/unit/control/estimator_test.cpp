@@ -79,17 +79,46 @@ TEST(SwarmEstimator, AnonymousSignalIsAssignedAndGivesTheSameFix) {
     }
   const RoundEstimates en = named.estimate(m, c.belief()), ea = anonymous.estimate(hidden, c.belief());
   ASSERT_EQ(en.fixes.size(), 7u);
-  // With one number hidden among three, some receivers cannot tell FY04 from another slot (the angle
-  // fits both within the prior): they must say so, never pick the wrong one.
-  for (const auto& [id, why] : ea.unlocated) EXPECT_EQ(why, "ambiguous_assignment") << "FY" << id;
-  EXPECT_GE(ea.fixes.size(), 4u);
-  EXPECT_EQ(ea.fixes.size() + ea.unlocated.size(), 7u);
+  // The listeners were silent, so the hidden signal can only be FY04's: every receiver resolves it.
+  EXPECT_TRUE(ea.unlocated.empty());
+  ASSERT_EQ(ea.fixes.size(), 7u);
   for (const DroneFix& f : ea.fixes) {
     const auto same = std::find_if(en.fixes.begin(), en.fixes.end(), [&](const DroneFix& g) { return g.estimate.drone == f.estimate.drone; });
     ASSERT_NE(same, en.fixes.end());
     EXPECT_LT((same->estimate.position - f.estimate.position).norm(), 1e-9) << "FY" << f.estimate.drone;
     EXPECT_EQ(f.assignment.at("s77"), 4);
   }
+}
+
+TEST(SwarmEstimator, AmbiguousAnonymousReceiversAreSaidSoNeverGuessed) {
+  Mission a = load("cumcm-q1-3");
+  a.config.estimation = Estimation::individual;
+  AdjustmentController c(a.formation, a.config);
+  SwarmEstimator anonymous(a.formation, a.config);
+  const sim::BearingSensor sensor(sim::sensor_model(a.s));
+  std::mt19937_64 rng(1);
+  // FY04 emits anonymously and only FY02 and FY03 report: FY04 could be any silent drone.
+  RoundMeasurements m = sim::measure_round(1, {0, 1, 4}, a.bodies, sensor, rng);
+  std::erase_if(m.receivers, [](const ReceiverMeasurement& r) { return r.receiver != 2 && r.receiver != 3; });
+  SwarmEstimator named(a.formation, a.config);
+  const RoundEstimates en = named.estimate(m, c.belief());
+  m.emitters = {0, 1};
+  for (auto& r : m.receivers)
+    for (auto& p : r.angles) {
+      if (p.a == positioning::SourceRef{4}) p.a = std::string("s77");
+      if (p.b == positioning::SourceRef{4}) p.b = std::string("s77");
+    }
+  const RoundEstimates e = anonymous.estimate(m, c.belief());
+  for (const auto& [id, why] : e.unlocated) EXPECT_EQ(why, "ambiguous_assignment") << "FY" << id;
+  for (const DroneFix& f : e.fixes) {
+    // Decided by enumeration, or located again once another receiver resolved the signal: either
+    // way the fix is the one the named measurement gives.
+    if (!f.assignment.empty()) EXPECT_EQ(f.assignment.at("s77"), 4) << "a fix that decides must decide right";
+    const auto same = std::find_if(en.fixes.begin(), en.fixes.end(), [&](const DroneFix& g) { return g.estimate.drone == f.estimate.drone; });
+    ASSERT_NE(same, en.fixes.end());
+    EXPECT_LT((same->estimate.position - f.estimate.position).norm(), 1e-9) << "FY" << f.estimate.drone;
+  }
+  EXPECT_EQ(e.fixes.size() + e.unlocated.size(), 2u);
 }
 
 TEST(AdjustmentController, LostDroneIsNeitherScheduledNorAwaited) {

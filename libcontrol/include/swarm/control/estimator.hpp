@@ -4,7 +4,8 @@
 // runs the same class in-process, so `swarmctl simulate` and the DDS mission estimate identically.
 //
 //   1. every receiver alone (libpositioning::locate; emitters at their believed positions, own
-//      belief as prior; anonymous signals resolved by assignment enumeration),
+//      belief as prior; anonymous signals by assignment enumeration, then resolved where every
+//      located receiver agrees, and the undecided receivers located again with them known),
 //   2. cooperatively: all receivers and untrusted emitters jointly over a window of rounds
 //      (positioning::solve_network), each past round offset by the odometry flown since.
 
@@ -17,6 +18,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace swarm::control {
@@ -68,6 +70,9 @@ class SwarmEstimator {
     std::vector<ReceiverMeasurement> receivers;  // known emitters only
     std::map<int, positioning::Vec2> odometry;
   };
+  // The receiver's own fix, or the error code.
+  std::variant<DroneFix, std::string> locate_one(const ReceiverMeasurement& m, const std::vector<positioning::Emitter>& emitters,
+                                                 const SwarmBelief& beliefs, const std::vector<positioning::Emitter>& candidates) const;
   DroneEstimate make_estimate(int drone, const positioning::Vec2& position, const Eigen::Matrix2d& covariance) const;
   bool solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, RoundEstimates& out) const;
 

@@ -55,6 +55,12 @@ class Participant {
    public:
     bool write(const Msg& sample) { return writer_->write(const_cast<Msg*>(&sample)); }
     [[nodiscard]] int matched() const;
+    // Blocks until every matched reliable reader acknowledged what was written (or the timeout):
+    // before a service exits, so its last samples are not lost with its participant.
+    bool wait_acknowledged(std::chrono::milliseconds timeout) {
+      return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<double>(timeout.count()) / 1000.0)) ==
+             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+    }
     eprosima::fastdds::dds::DataWriter* raw() { return writer_; }
    private:
     friend class Participant;

@@ -1,0 +1,204 @@
+// The DDS mission end to end: real processes (swarm-drone ×N, swarm-positioning, swarm-formation,
+// swarmctl run) on the loopback-only profile, each test on its own domain.
+#include "mission_harness.hpp"
+#include "swarm/control/scenario_config.hpp"
+#include "swarm/dds/convert.hpp"
+#include "swarm/scenario/scenario_file.hpp"
+#include "swarm/sim/mission.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <csignal>
+
+namespace swarm::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+scenario::Scenario load(const std::string& name) {
+  scenario::Scenario s;
+  const auto e = scenario::load_scenario(kScenarios + name, s);
+  EXPECT_FALSE(e.has_value()) << (e ? e->what() : "");
+  return s;
+}
+
+control::Formation formation_of(const std::string& name) { return control::formation_from_spec(load(name).formation()); }
+
+// swarmctl run --json as a child process; its round lines, parsed.
+std::vector<nlohmann::json> run_json(Harness& h, const std::string& scenario) {
+  const std::string out = h.log("swarmctl-run-stdout");
+  auto& run = h.start("swarmctl-run", {"swarmctl", "run", kScenarios + scenario, "--json", "--domain", std::to_string(h.domain()), "--log-dir",
+                                       std::filesystem::path(h.log("x")).parent_path().string()},
+                      out);
+  const auto rc = Harness::wait_exit(run, 90s);
+  EXPECT_EQ(rc, std::optional<int>(0)) << h.read("swarmctl-run");
+  std::vector<nlohmann::json> lines;
+  std::ifstream in(out);
+  for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
+  return lines;
+}
+
+void expect_same_as_simulate(const std::string& scenario, const std::vector<nlohmann::json>& dds) {
+  const sim::MissionResult offline = sim::run_adjustment_mission(load(scenario));
+  ASSERT_EQ(dds.size(), offline.rounds.size() + 1) << "one line per round plus the summary";
+  for (std::size_t k = 0; k < offline.rounds.size(); ++k) {
+    const sim::RoundRecord& r = offline.rounds[k];
+    EXPECT_EQ(dds[k]["round"].get<int>(), r.round);
+    EXPECT_EQ(dds[k]["emitters"].get<std::vector<int>>(), r.emitters) << "round " << r.round;
+    EXPECT_NEAR(dds[k]["max_slot_error_m"].get<double>(), r.score.max_slot_error_m, 1e-9) << "round " << r.round;
+    EXPECT_NEAR(dds[k]["rms_slot_error_m"].get<double>(), r.score.rms_slot_error_m, 1e-9) << "round " << r.round;
+    EXPECT_EQ(dds[k]["emissions_total"].get<int>(), r.emissions_total);
+  }
+  EXPECT_TRUE(dds.back()["summary"]["converged"].get<bool>());
+  EXPECT_TRUE(offline.converged);
+}
+
+TEST(DdsMission, CumcmQ13OverDdsMatchesSimulateRoundByRound) {
+  Harness h;
+  const auto lines = run_json(h, "cumcm-q1-3.textproto");
+  expect_same_as_simulate("cumcm-q1-3.textproto", lines);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.back()["summary"]["processes"].get<int>(), 12) << "10 drone processes and the two services";
+}
+
+TEST(DdsMission, ConeOverDdsMatchesSimulateRoundByRound) {
+  Harness h;
+  expect_same_as_simulate("cumcm-q2-cone.textproto", run_json(h, "cumcm-q2-cone.textproto"));
+}
+
+TEST(DdsMission, DroneStartedLateJoinsTheRunningMission) {
+  Harness h;
+  const std::string sc = "cumcm-q1-3.textproto";
+  Watcher w(h.domain(), formation_of(sc));
+  h.positioning(sc);
+  auto& formation = h.formation(sc, {"--start-timeout-ms", "1500", "--round-period-ms", "200"});
+  for (int id = 0; id <= 9; ++id)
+    if (id != 5) h.drone(sc, id);
+  // The mission starts without FY05 and runs at least one round.
+  ASSERT_TRUE(w.pump_until([&] { return w.last_status() && w.last_status()->round() >= 1; }, 20s)) << h.read("swarm-formation");
+  const auto before = *w.last_status();
+  EXPECT_EQ(before.drones()[5].state(), msg::DRONE_ABSENT);
+  h.drone(sc, 5);
+  ASSERT_EQ(Harness::wait_exit(formation, 40s), std::optional<int>(0)) << h.read("swarm-formation");
+  ASSERT_TRUE(w.pump_until([&] { return w.observer().last_phase() == msg::PHASE_CONVERGED; }, 10s));
+  const auto& last = *w.last_status();
+  EXPECT_EQ(last.phase(), msg::PHASE_CONVERGED);
+  EXPECT_EQ(last.drones()[5].state(), msg::DRONE_OK) << "FY05 located and commanded";
+  EXPECT_NE(h.read("swarm-formation").find("event=drone_added drone=5"), std::string::npos);
+  // The truth agrees: FY05 flew to its slot with everyone else.
+  ASSERT_FALSE(w.rounds().empty());
+  EXPECT_LT(w.rounds().back().score.max_slot_error_m, 1e-6);
+  EXPECT_TRUE(w.rounds().back().positions.count(5));
+}
+
+TEST(DdsMission, KilledDroneIsMarkedLostAndTheOthersConverge) {
+  Harness h;
+  const std::string sc = "cumcm-q1-3.textproto";
+  Watcher w(h.domain(), formation_of(sc));
+  h.positioning(sc);
+  auto& formation = h.formation(sc, {"--round-period-ms", "700"});
+  std::map<int, cli::ChildProcess*> drones;
+  for (int id = 0; id <= 9; ++id) drones[id] = &h.drone(sc, id);
+  ASSERT_TRUE(w.pump_until([&] { return w.last_status() && w.last_status()->round() >= 1; }, 20s)) << h.read("swarm-formation");
+  ASSERT_EQ(w.last_status()->round(), 1u) << "the test kills FY06 mid-mission, before round 2 ends";
+  ::kill(drones[6]->pid(), SIGKILL);
+  ASSERT_EQ(Harness::wait_exit(formation, 40s), std::optional<int>(0)) << h.read("swarm-formation");
+  ASSERT_TRUE(w.pump_until([&] { return w.observer().last_phase() == msg::PHASE_CONVERGED; }, 10s));
+  const auto& last = *w.last_status();
+  EXPECT_EQ(last.drones()[6].state(), msg::DRONE_LOST);
+  for (const auto& d : last.drones())
+    if (d.drone() != 6) EXPECT_EQ(d.state(), msg::DRONE_OK) << "FY" << d.drone();
+  EXPECT_NE(h.read("swarm-formation").find("event=drone_lost drone=6"), std::string::npos);
+  // Every surviving drone is on its slot (truth), FY06 stayed where it died.
+  auto positions = w.rounds().back().positions;
+  positions.erase(6);
+  EXPECT_LT(sim::score(formation_of(sc), positions).max_slot_error_m, 1e-6);
+  std::system("fastdds shm clean >/dev/null 2>&1");  // the killed process could not remove its segments
+}
+
+TEST(DdsMission, MalformedMeasurementsAreRejectedAndCountedWhileTheMissionConverges) {
+  Harness h;
+  const std::string sc = "cumcm-q1-3.textproto";
+  Watcher w(h.domain(), formation_of(sc));
+  auto bad = w.participant().writer(dds::kBearingMeasurement);
+  std::optional<int> round;
+  w.participant().reader(dds::kEmitterSchedule, [&](const msg::EmitterSchedule& s, const auto&) {
+    w.loop().post([&, r = static_cast<int>(s.round())] { round = r; });
+  });
+  auto& positioning = h.positioning(sc);
+  auto& formation = h.formation(sc, {"--round-period-ms", "300"});
+  for (int id = 0; id <= 9; ++id) h.drone(sc, id);
+  ASSERT_TRUE(w.pump_until([&] { return round && *round >= 2; }, 20s)) << h.read("swarm-formation");
+  auto sample = [&](int receiver, int r, double rad) {
+    msg::BearingMeasurement m;
+    m.receiver(receiver);
+    m.round(static_cast<std::uint32_t>(r));
+    msg::SignalPairAngle a;
+    a.signal_a(1);
+    a.signal_b(2);
+    a.rad(rad);
+    m.angles().push_back(a);
+    m.stamp_ns(dds::now_ns());
+    return m;
+  };
+  // For the next round (the current one may be estimated by the time they arrive: they would all be
+  // stale), and one for round 1, which positioning estimated before round 2 was scheduled.
+  const int next = *round + 1;
+  bad.write(sample(3, next, std::nan("")));  // NaN
+  bad.write(sample(99, next, 1.0));          // not in the formation
+  bad.write(sample(4, 1, 1.0));              // round 1 is already estimated
+  bad.write(sample(5, next, 4.0));           // pair angle outside (0, π)
+  ASSERT_EQ(Harness::wait_exit(formation, 40s), std::optional<int>(0)) << h.read("swarm-formation");
+  positioning.stop();
+  EXPECT_EQ(h.field("swarm-positioning", "stop", "rejected_invalid_angle"), 2) << h.read("swarm-positioning");
+  EXPECT_EQ(h.field("swarm-positioning", "stop", "rejected_unknown_receiver"), 1);
+  EXPECT_EQ(h.field("swarm-positioning", "stop", "rejected_stale_round"), 1);
+  ASSERT_TRUE(w.pump_until([&] { return w.observer().last_phase() == msg::PHASE_CONVERGED; }, 10s))
+      << "rounds seen " << w.rounds().size() << ", last status round " << (w.last_status() ? static_cast<int>(w.last_status()->round()) : -1);
+  EXPECT_LT(w.rounds().back().score.max_slot_error_m, 1e-6) << "the bad samples cost nothing";
+}
+
+TEST(DdsMission, AnonymousEmitterIsResolvedByPositioning) {
+  Harness h;
+  const std::string out = h.log("swarmctl-run-stdout");
+  // FY04 and FY07 (the first round's emitters besides the references) hide their numbers.
+  auto& run = h.start("swarmctl-run", {"swarmctl", "run", kScenarios + "cumcm-q1-3.textproto", "--json", "--domain", std::to_string(h.domain()),
+                                       "--anonymous", "4,7", "--log-dir", std::filesystem::path(h.log("x")).parent_path().string()},
+                      out);
+  EXPECT_EQ(Harness::wait_exit(run, 90s), std::optional<int>(0)) << h.read("swarmctl-run");
+  std::ifstream in(out);
+  std::vector<nlohmann::json> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
+  ASSERT_GE(lines.size(), 3u);
+  EXPECT_TRUE(lines.back()["summary"]["converged"].get<bool>());
+  EXPECT_LT(lines.back()["summary"]["max_slot_error_m"].get<double>(), 1e-6);
+  EXPECT_LE(lines.back()["summary"]["rounds"].get<int>(), 4) << "named, the mission takes 2 rounds";
+  EXPECT_EQ(h.read("swarm-positioning").find("ambiguous_assignment"), std::string::npos) << "listeners are silent: only the hidden drones remain";
+}
+
+TEST(DdsMission, ServicesStopCleanlyOnSigtermAndLeaveNoSharedMemory) {
+  std::system("fastdds shm clean >/dev/null 2>&1");
+  auto segments = [] {
+    std::set<std::string> s;
+    for (const auto& e : std::filesystem::directory_iterator("/dev/shm"))
+      if (e.path().filename().string().rfind("fastrtps_", 0) == 0) s.insert(e.path().filename().string());
+    return s;
+  };
+  const auto before = segments();
+  {
+    Harness h;
+    const std::string sc = "cumcm-q1-3.textproto";
+    auto& p = h.positioning(sc);
+    auto& f = h.formation(sc, {"--start-timeout-ms", "60000"});  // waits for drones that never come
+    auto& d = h.drone(sc, 3);
+    std::this_thread::sleep_for(1500ms);
+    EXPECT_EQ(d.stop(), 0);
+    EXPECT_EQ(f.stop(), 3) << "stopped by signal";
+    EXPECT_EQ(p.stop(), 0);
+    EXPECT_NE(h.read("swarm-drone-3").find("event=stop"), std::string::npos);
+  }
+  EXPECT_EQ(segments(), before) << "every participant removed its shared-memory segments";
+}
+
+}  // namespace
+}  // namespace swarm::test
