@@ -42,8 +42,8 @@ case "${1:-}" in
   demo)
     setup
     build release
-    log "demo: swarmctl simulate scenarios/cumcm-q1-3.textproto (plot: build/cumcm-q1-3.svg)"
-    build/bin/swarmctl simulate scenarios/cumcm-q1-3.textproto --plot build/cumcm-q1-3.svg
+    log "demo: swarmctl run scenarios/cumcm-q1-3.textproto (10 drone processes, positioning, formation over Fast DDS, loopback only)"
+    build/bin/swarmctl run scenarios/cumcm-q1-3.textproto
     ;;
   test)
     setup

@@ -44,8 +44,13 @@ DroneAgent::DroneAgent(const scenario::Scenario& scenario, DroneAgentOptions opt
   measurements_.emplace(participant_->writer(dds::kBearingMeasurement));
   truth_.emplace(participant_->writer(dds::kGroundTruth));
   participant_->reader(dds::kEmitterSchedule, [this](const msg::EmitterSchedule& s, const auto&) { loop_.post([this, s] { on_schedule(s); }); });
+  // A content filter: only the emitting drones' truth (the simulated signal) is sent to the drones,
+  // not everyone's per-round pose. (Filtering motion commands by drone id was measured slower at
+  // 100 drones, 263 ms against 200 ms p50 round latency: the writer evaluates every reader's filter.)
   participant_->reader(dds::kMotionCommand, [this](const msg::MotionCommand& c, const auto&) { loop_.post([this, c] { on_command(c); }); });
-  participant_->reader(dds::kGroundTruth, [this](const msg::GroundTruth& g, const auto&) { loop_.post([this, g] { on_ground_truth(g); }); });
+  participant_->reader(
+      dds::kGroundTruth, [this](const msg::GroundTruth& g, const auto&) { loop_.post([this, g] { on_ground_truth(g); }); }, {},
+      {"emitting = TRUE", {}});
 }
 
 DroneAgent::~DroneAgent() {

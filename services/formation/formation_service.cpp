@@ -202,10 +202,12 @@ int FormationService::run() {
     publish_schedule(round, emitters);
     emissions_total_ += static_cast<int>(emitters.size());
 
-    // One estimate per participant, or the timeout.
-    const auto timeout = Clock::now() + options_.round_timeout;
-    while (estimates_.size() < participants_.size() && Clock::now() < timeout)
-      if (!wait(std::min(timeout, Clock::now() + std::chrono::milliseconds(20)))) return 3;
+    // One estimate per participant, or the timeout. The round latency runs from the schedule's
+    // write to the last estimate's arrival (what bench/dds_round_latency reports).
+    const auto scheduled = Clock::now();
+    const auto timeout = scheduled + options_.round_timeout;
+    if (!loop_.run_until(timeout, [&] { return estimates_.size() >= participants_.size(); })) return 3;
+    const double latency_ms = std::chrono::duration<double, std::milli>(Clock::now() - scheduled).count();
 
     control::RoundEstimates est;
     est.round = round;
@@ -255,9 +257,10 @@ int FormationService::run() {
     else if (converged && absent == 0) phase = msg::PHASE_CONVERGED;
     else if (round == max_rounds_) phase = msg::PHASE_FAILED;
     publish_status(round, phase, emitters, &outcome);
-    spdlog::info("event=round round={} emitters={} estimates={}/{} max_estimated_error_m={:.3e} cooperative={} converged={} lost={} absent={}",
-                 round, fmt::join(emitters, ","), estimates_.size(), participants_.size(), outcome.max_estimated_error_m, outcome.cooperative,
-                 outcome.converged, lost_.size(), absent);
+    spdlog::info("event=round round={} emitters={} estimates={}/{} latency_ms={:.3f} max_estimated_error_m={:.3e} cooperative={} converged={} "
+                 "lost={} absent={}",
+                 round, fmt::join(emitters, ","), estimates_.size(), participants_.size(), latency_ms, outcome.max_estimated_error_m,
+                 outcome.cooperative, outcome.converged, lost_.size(), absent);
     if (phase == msg::PHASE_CONVERGED) {
       spdlog::info("event=converged round={} emissions={} lost={}", round, emissions_total_, fmt::join(lost_, ","));
       return 0;

@@ -5,6 +5,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 
 #include <fmt/format.h>
@@ -148,10 +149,17 @@ DataWriter* Participant::create_writer(std::string_view topic_name, const DataWr
 }
 
 void Participant::create_reader(std::string_view topic_name, const DataReaderQos& qos, TypeSupport type,
-                                std::function<void(DataReader*)> take, LivelinessHandler on_liveliness) {
+                                std::function<void(DataReader*)> take, LivelinessHandler on_liveliness, const Filter& filter) {
   auto listener = std::make_unique<ReaderListener>(std::move(take), std::move(on_liveliness));
   StatusMask mask = StatusMask::data_available() << StatusMask::liveliness_changed();
-  DataReader* r = subscriber_->create_datareader(topic(topic_name, std::move(type)), qos, listener.get(), mask);
+  TopicDescription* description = topic(topic_name, std::move(type));
+  if (!filter.expression.empty()) {
+    const std::string name = fmt::format("{}/filtered{}", topic_name, reader_listeners_.size());
+    description = participant_->create_contentfilteredtopic(name, static_cast<eprosima::fastdds::dds::Topic*>(description), filter.expression,
+                                                            filter.parameters);
+    if (!description) throw std::runtime_error(fmt::format("cannot filter {} by '{}'", topic_name, filter.expression));
+  }
+  DataReader* r = subscriber_->create_datareader(description, qos, listener.get(), mask);
   if (!r) throw std::runtime_error(fmt::format("cannot create a reader of {}", topic_name));
   reader_listeners_.push_back(std::move(listener));
 }

@@ -22,10 +22,12 @@ class EventLoop {
     cv_.notify_one();
   }
 
-  // Runs posted work until `deadline`, or until stop() (then returns false).
-  bool run_until(Clock::time_point deadline) {
+  // Runs posted work until `deadline` or until `done()` holds after a piece of work; returns false
+  // once stop() was called.
+  bool run_until(Clock::time_point deadline, const std::function<bool()>& done = {}) {
     std::unique_lock lock(mutex_);
     while (!stopped_) {
+      if (done && done()) return true;
       if (queue_.empty()) {
         if (cv_.wait_until(lock, deadline, [&] { return stopped_ || !queue_.empty(); })) continue;
         return true;  // deadline

@@ -83,8 +83,15 @@ class Participant {
     return Writer<typename T::Type>(create_writer(topic.name, writer_qos(topic, default_writer_qos()), make_type<T>()));
   }
 
+  // A content filter (DDS-SQL on the IDL field names, e.g. "drone = %0") lets the writers drop what
+  // this reader does not want before it is sent.
+  struct Filter {
+    std::string expression;
+    std::vector<std::string> parameters;
+  };
+
   template <class T>
-  void reader(const T& topic, Handler<typename T::Type> on_sample, LivelinessHandler on_liveliness = {}) {
+  void reader(const T& topic, Handler<typename T::Type> on_sample, LivelinessHandler on_liveliness = {}, const Filter& filter = {}) {
     auto take = [on_sample = std::move(on_sample)](eprosima::fastdds::dds::DataReader* r) {
       typename T::Type sample;
       eprosima::fastdds::dds::SampleInfo info;
@@ -93,7 +100,7 @@ class Participant {
         on_sample(sample, meta(info));
       }
     };
-    create_reader(topic.name, reader_qos(topic, default_reader_qos()), make_type<T>(), std::move(take), std::move(on_liveliness));
+    create_reader(topic.name, reader_qos(topic, default_reader_qos()), make_type<T>(), std::move(take), std::move(on_liveliness), filter);
   }
 
   eprosima::fastdds::dds::DomainParticipant* raw() { return participant_; }
@@ -111,7 +118,7 @@ class Participant {
   eprosima::fastdds::dds::DataWriter* create_writer(std::string_view topic, const eprosima::fastdds::dds::DataWriterQos& qos,
                                                     eprosima::fastdds::dds::TypeSupport type);
   void create_reader(std::string_view topic, const eprosima::fastdds::dds::DataReaderQos& qos, eprosima::fastdds::dds::TypeSupport type,
-                     std::function<void(eprosima::fastdds::dds::DataReader*)> take, LivelinessHandler on_liveliness);
+                     std::function<void(eprosima::fastdds::dds::DataReader*)> take, LivelinessHandler on_liveliness, const Filter& filter);
 
   class PeerListener;
   class ReaderListener;

@@ -1,0 +1,201 @@
+// DDS round latency, measured in one run next to its baseline:
+//   * baseline: one-way latency of a bare Fast DDS ping-pong between two processes (same QoS kind:
+//     RELIABLE, KEEP_LAST, same participant setup and loopback profile),
+//   * the mission: schedule published → all estimates received, as swarm-formation measures it each
+//     round, p50/p99 for 10 drones (one process each) and 100 drones (10 processes of 10),
+//   * CPU time and peak RSS per drone agent.
+// Usage: dds_round_latency [--pings N] [--quick]   (prints a table and one JSON line)
+#include "child_process.hpp"
+#include "swarm/dds/event_loop.hpp"
+#include "swarm/dds/participant.hpp"
+#include "swarm/dds/shutdown.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+using swarm::cli::ChildProcess;
+
+constexpr swarm::dds::Topic<swarm::msg::MotionCommand, swarm::msg::MotionCommandPubSubType> kPing{"bench/ping", 1, false, false};
+constexpr swarm::dds::Topic<swarm::msg::MotionCommand, swarm::msg::MotionCommandPubSubType> kPong{"bench/pong", 1, false, false};
+
+const std::string kBin = std::filesystem::read_symlink("/proc/self/exe").parent_path().string();
+const std::string kSource = SWARM_SOURCE_DIR;
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+int pong(int domain) {
+  swarm::dds::block_shutdown_signals();
+  swarm::dds::EventLoop loop;
+  swarm::dds::SignalWatcher watcher([&](int) { loop.stop(); });
+  swarm::dds::ParticipantOptions po;
+  po.domain = domain;
+  po.name = "bench pong";
+  swarm::dds::Participant p(po);
+  auto out = p.writer(kPong);
+  p.reader(kPing, [&](const swarm::msg::MotionCommand& m, const auto&) { out.write(m); });
+  while (loop.run_until(Clock::now() + 100ms)) {
+  }
+  return 0;
+}
+
+// One-way latencies (RTT / 2) in microseconds.
+std::vector<double> ping(int domain, int count, const std::map<std::string, std::string>& env, const std::string& log) {
+  ChildProcess child({kBin + "/dds_round_latency", "--pong", std::to_string(domain)}, env, log);
+  swarm::dds::ParticipantOptions po;
+  po.domain = domain;
+  po.name = "bench ping";
+  swarm::dds::Participant p(po);
+  auto out = p.writer(kPing);
+  std::mutex m;
+  std::condition_variable cv;
+  std::uint32_t got = 0;
+  p.reader(kPong, [&](const swarm::msg::MotionCommand& c, const auto&) {
+    std::lock_guard lock(m);
+    got = c.round();
+    cv.notify_one();
+  });
+  const auto until = Clock::now() + 15s;
+  while (out.matched() < 1 && Clock::now() < until) std::this_thread::sleep_for(10ms);
+  std::this_thread::sleep_for(500ms);  // the pong's writer matches our reader too
+  std::vector<double> us;
+  for (int k = 1; k <= count + 50; ++k) {  // 50 warm-up rounds
+    swarm::msg::MotionCommand c;
+    c.round(static_cast<std::uint32_t>(k));
+    const auto t0 = Clock::now();
+    out.write(c);
+    std::unique_lock lock(m);
+    if (!cv.wait_for(lock, 1s, [&] { return got == static_cast<std::uint32_t>(k); })) continue;
+    if (k > 50) us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / 2.0);
+  }
+  child.stop();
+  return us;
+}
+
+struct ProcessUsage {
+  double cpu_s = 0.0;
+  double hwm_mb = 0.0;
+};
+
+ProcessUsage usage(pid_t pid) {
+  ProcessUsage u;
+  std::ifstream stat(fmt::format("/proc/{}/stat", pid));
+  std::string s((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  std::istringstream rest(s.substr(s.rfind(')') + 2));
+  std::vector<std::string> f{std::istream_iterator<std::string>(rest), std::istream_iterator<std::string>()};
+  if (f.size() > 13) u.cpu_s = (std::stod(f[11]) + std::stod(f[12])) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+  std::ifstream status(fmt::format("/proc/{}/status", pid));
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmHWM:", 0) == 0) u.hwm_mb = std::stod(line.substr(6)) / 1024.0;
+  return u;
+}
+
+struct MissionNumbers {
+  int drones = 0, per_process = 0, rounds = 0;
+  double p50_ms = 0, p99_ms = 0, mean_ms = 0;
+  double cpu_ms_per_drone_round = 0, rss_mb_per_drone = 0, rss_mb_per_process = 0;
+};
+
+MissionNumbers mission(const std::string& scenario, int drones, int per_process, int domain, const std::map<std::string, std::string>& env,
+                       const std::string& dir) {
+  MissionNumbers n;
+  n.drones = drones;
+  n.per_process = per_process;
+  const std::string sc = kSource + "/bench/scenarios/" + scenario;
+  std::vector<std::unique_ptr<ChildProcess>> ps;
+  auto common = [&](std::vector<std::string> a) {
+    a.insert(a.end(), {"--scenario", sc, "--domain", std::to_string(domain)});
+    return a;
+  };
+  ps.push_back(std::make_unique<ChildProcess>(common({kBin + "/swarm-positioning"}), env, dir + "/positioning.log"));
+  auto formation = std::make_unique<ChildProcess>(common({kBin + "/swarm-formation", "--start-timeout-ms", "60000"}), env, dir + "/formation.log");
+  std::vector<ChildProcess*> agents;
+  for (int k = 0; k < drones; k += per_process) {
+    ps.push_back(std::make_unique<ChildProcess>(common({kBin + "/swarm-drone", "--ids", fmt::format("{}-{}", k, std::min(drones, k + per_process) - 1)}),
+                                                env, fmt::format("{}/drone-{}.log", dir, k)));
+    agents.push_back(ps.back().get());
+  }
+  // Until the formation's last round (its exit), then the drones' usage while they still run.
+  const auto until = Clock::now() + 600s;
+  while (!formation->poll() && Clock::now() < until) std::this_thread::sleep_for(50ms);
+  double cpu = 0, hwm = 0;
+  for (ChildProcess* a : agents) {
+    const ProcessUsage u = usage(a->pid());
+    cpu += u.cpu_s;
+    hwm += u.hwm_mb;
+  }
+  formation->stop();
+  for (auto it = ps.rbegin(); it != ps.rend(); ++it) (*it)->stop();
+  std::ifstream log(dir + "/formation.log");
+  std::vector<double> ms;
+  const std::regex re("latency_ms=([0-9.]+)");
+  for (std::string line; std::getline(log, line);) {
+    std::smatch m;
+    if (std::regex_search(line, m, re)) ms.push_back(std::stod(m[1]));
+  }
+  n.rounds = static_cast<int>(ms.size());
+  n.p50_ms = percentile(ms, 0.5);
+  n.p99_ms = percentile(ms, 0.99);
+  for (double v : ms) n.mean_ms += v / static_cast<double>(ms.size());
+  n.cpu_ms_per_drone_round = n.rounds ? 1000.0 * cpu / drones / n.rounds : 0.0;
+  n.rss_mb_per_process = hwm / static_cast<double>(agents.size());
+  n.rss_mb_per_drone = hwm / drones;
+  return n;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc == 3 && std::string(argv[1]) == "--pong") return pong(std::stoi(argv[2]));
+  int pings = 2000;
+  bool quick = false;
+  for (int k = 1; k < argc; ++k) {
+    if (std::string(argv[k]) == "--pings" && k + 1 < argc) pings = std::stoi(argv[++k]);
+    if (std::string(argv[k]) == "--quick") quick = true;
+  }
+  const std::string profile = kSource + "/deploy/fastdds/loopback.xml";
+  ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
+  const int domain = 10 + static_cast<int>(::getpid() % 200);
+  const std::map<std::string, std::string> env{{"FASTRTPS_DEFAULT_PROFILES_FILE", profile}, {"SWARM_DOMAIN_ID", std::to_string(domain)}};
+  const std::string dir = (std::filesystem::temp_directory_path() / fmt::format("swarm-bench-{}", ::getpid())).string();
+  std::filesystem::create_directories(dir);
+
+  const std::vector<double> one_way = ping(domain, quick ? 200 : pings, env, dir + "/pong.log");
+  const MissionNumbers m10 = mission("latency-10.textproto", 10, 1, domain, env, dir + "");
+  const MissionNumbers m100 = mission("latency-100.textproto", 100, 10, domain, env, dir + "");
+
+  std::cout << fmt::format("bare Fast DDS ping-pong (2 processes, reliable, loopback profile): one-way p50 {:.1f} us, p99 {:.1f} us ({} samples)\n",
+                           percentile(one_way, 0.5), percentile(one_way, 0.99), one_way.size());
+  std::cout << fmt::format("{:>7} {:>10} {:>7} {:>10} {:>10} {:>10} {:>16} {:>14} {:>15}\n", "drones", "drones/pr", "rounds", "p50 (ms)", "p99 (ms)",
+                           "mean (ms)", "CPU/drone/round", "RSS/drone (MB)", "RSS/process (MB)");
+  for (const MissionNumbers& n : {m10, m100})
+    std::cout << fmt::format("{:>7} {:>10} {:>7} {:>10.2f} {:>10.2f} {:>10.2f} {:>13.3f} ms {:>14.1f} {:>15.1f}\n", n.drones, n.per_process, n.rounds,
+                             n.p50_ms, n.p99_ms, n.mean_ms, n.cpu_ms_per_drone_round, n.rss_mb_per_drone, n.rss_mb_per_process);
+  nlohmann::ordered_json j;
+  j["ping_one_way_us"] = {{"p50", percentile(one_way, 0.5)}, {"p99", percentile(one_way, 0.99)}, {"samples", one_way.size()}};
+  for (const MissionNumbers& n : {m10, m100})
+    j[fmt::format("mission_{}", n.drones)] = {{"drones_per_process", n.per_process}, {"rounds", n.rounds}, {"p50_ms", n.p50_ms}, {"p99_ms", n.p99_ms},
+                                               {"mean_ms", n.mean_ms}, {"cpu_ms_per_drone_round", n.cpu_ms_per_drone_round},
+                                               {"rss_mb_per_drone", n.rss_mb_per_drone}, {"rss_mb_per_process", n.rss_mb_per_process}};
+  std::cout << j.dump() << "\n";
+  std::filesystem::remove_all(dir);
+  return 0;
+}
