@@ -190,7 +190,9 @@ void DroneAgent::on_command(const msg::MotionCommand& c) {
   if (it == hosted_.end()) return;
   Hosted& h = it->second;
   const int round = static_cast<int>(c.round());
-  if (round <= h.last_commanded) return;  // a repeat
+  // Only the command answering the round this drone took part in (a restarted drone receives the
+  // last commands from the topic's history, and a repeat is not flown twice).
+  if (round <= h.last_commanded || round != h.last_participated) return;
   if (c.kind() == msg::COMMAND_DISPLACEMENT) h.drone->move_by(dds::from_msg(c.displacement()));
   h.last_commanded = round;
   ++commands_flown_;

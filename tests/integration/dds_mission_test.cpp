@@ -176,6 +176,35 @@ TEST(DdsMission, AnonymousEmitterIsResolvedByPositioning) {
   EXPECT_EQ(h.read("swarm-positioning").find("ambiguous_assignment"), std::string::npos) << "listeners are silent: only the hidden drones remain";
 }
 
+TEST(DdsMission, StatusAndEchoObserveARunningMission) {
+  Harness h;
+  const std::string sc = "cumcm-q1-3.textproto";
+  h.positioning(sc);
+  auto& formation = h.formation(sc, {"--round-period-ms", "1500"});
+  for (int id = 0; id <= 9; ++id) h.drone(sc, id);
+  const std::string domain = std::to_string(h.domain());
+  auto& echo = h.start("echo", {"swarmctl", "echo", "swarm/position_estimate", "--domain", domain, "--count", "5", "--timeout", "30"},
+                       h.log("echo-stdout"));
+  EXPECT_EQ(Harness::wait_exit(echo, 40s), std::optional<int>(0)) << h.read("echo");
+  auto& status = h.start("status", {"swarmctl", "status", "--json", "--domain", domain, "--wait", "20"}, h.log("status-stdout"));
+  EXPECT_EQ(Harness::wait_exit(status, 30s), std::optional<int>(0)) << h.read("status");
+  EXPECT_EQ(Harness::wait_exit(formation, 40s), std::optional<int>(0));
+
+  std::ifstream echoed(h.log("echo-stdout"));
+  int lines = 0;
+  for (std::string line; std::getline(echoed, line); ++lines) {
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_TRUE(j.contains("drone") && j.contains("status") && j.contains("position")) << line;
+    EXPECT_GE(j["round"].get<int>(), 1);
+  }
+  EXPECT_EQ(lines, 5);
+  std::ifstream st(h.log("status-stdout"));
+  const auto j = nlohmann::json::parse(st);
+  EXPECT_GE(j["round"].get<int>(), 1);
+  EXPECT_EQ(j["drones"].size(), 10u);
+  EXPECT_TRUE(j["phase"] == "adjusting" || j["phase"] == "converged") << j.dump();
+}
+
 TEST(DdsMission, ServicesStopCleanlyOnSigtermAndLeaveNoSharedMemory) {
   std::system("fastdds shm clean >/dev/null 2>&1");
   auto segments = [] {

@@ -113,7 +113,9 @@ TEST(SwarmEstimator, AmbiguousAnonymousReceiversAreSaidSoNeverGuessed) {
   for (const DroneFix& f : e.fixes) {
     // Decided by enumeration, or located again once another receiver resolved the signal: either
     // way the fix is the one the named measurement gives.
-    if (!f.assignment.empty()) EXPECT_EQ(f.assignment.at("s77"), 4) << "a fix that decides must decide right";
+    if (!f.assignment.empty()) {
+      EXPECT_EQ(f.assignment.at("s77"), 4) << "a fix that decides must decide right";
+    }
     const auto same = std::find_if(en.fixes.begin(), en.fixes.end(), [&](const DroneFix& g) { return g.estimate.drone == f.estimate.drone; });
     ASSERT_NE(same, en.fixes.end());
     EXPECT_LT((same->estimate.position - f.estimate.position).norm(), 1e-9) << "FY" << f.estimate.drone;

@@ -3,10 +3,15 @@
 // take their QoS from here, so they always match (README "Topics" documents the same table).
 //
 //   swarm/emitter_schedule      formation → all          RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
-//   swarm/emitter_announcement  emitting drone → pos.    RELIABLE, KEEP_LAST 64, liveliness lease
-//   swarm/bearing_measurement   receiving drone → pos.   RELIABLE, KEEP_LAST 4 per receiver, liveliness lease
-//   swarm/position_estimate     positioning → formation  RELIABLE, KEEP_LAST 4 per drone
-//   swarm/motion_command        formation → drone        RELIABLE, KEEP_LAST 4 per drone
+//   swarm/emitter_announcement  emitting drone → pos.    RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 64, liveliness lease
+//   swarm/bearing_measurement   receiving drone → pos.   RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 4 per receiver, liveliness lease
+//   swarm/position_estimate     positioning → formation  RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 4 per drone
+//   swarm/motion_command        formation → drone        RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 4 per drone
+//
+// TRANSIENT_LOCAL on the per-round topics too: endpoints of two peers match some time after the
+// peers discover each other, and a sample written in between would otherwise be lost to that
+// reader (seen: a round-1 measurement missing, positioning waiting for its deadline). Stale rounds
+// a late reader receives are discarded by round number.
 //   swarm/formation_status      formation → all          RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
 //   sim/ground_truth            simulated drone → sim    RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 8 per drone
 
@@ -35,10 +40,10 @@ struct Topic {
 inline constexpr std::chrono::milliseconds kLivelinessLease{1500};
 
 inline constexpr Topic<msg::EmitterSchedule, msg::EmitterSchedulePubSubType> kEmitterSchedule{"swarm/emitter_schedule", 1, true, false};
-inline constexpr Topic<msg::EmitterAnnouncement, msg::EmitterAnnouncementPubSubType> kEmitterAnnouncement{"swarm/emitter_announcement", 64, false, true};
-inline constexpr Topic<msg::BearingMeasurement, msg::BearingMeasurementPubSubType> kBearingMeasurement{"swarm/bearing_measurement", 4, false, true};
-inline constexpr Topic<msg::PositionEstimate, msg::PositionEstimatePubSubType> kPositionEstimate{"swarm/position_estimate", 4, false, false};
-inline constexpr Topic<msg::MotionCommand, msg::MotionCommandPubSubType> kMotionCommand{"swarm/motion_command", 4, false, false};
+inline constexpr Topic<msg::EmitterAnnouncement, msg::EmitterAnnouncementPubSubType> kEmitterAnnouncement{"swarm/emitter_announcement", 64, true, true};
+inline constexpr Topic<msg::BearingMeasurement, msg::BearingMeasurementPubSubType> kBearingMeasurement{"swarm/bearing_measurement", 4, true, true};
+inline constexpr Topic<msg::PositionEstimate, msg::PositionEstimatePubSubType> kPositionEstimate{"swarm/position_estimate", 4, true, false};
+inline constexpr Topic<msg::MotionCommand, msg::MotionCommandPubSubType> kMotionCommand{"swarm/motion_command", 4, true, false};
 inline constexpr Topic<msg::FormationStatus, msg::FormationStatusPubSubType> kFormationStatus{"swarm/formation_status", 1, true, false};
 inline constexpr Topic<msg::GroundTruth, msg::GroundTruthPubSubType> kGroundTruth{"sim/ground_truth", 8, true, false};
 
