@@ -106,8 +106,11 @@ TEST(DdsMission, KilledDroneIsMarkedLostAndTheOthersConverge) {
   ASSERT_TRUE(w.pump_until([&] { return w.observer().last_phase() == msg::PHASE_CONVERGED; }, 10s));
   const auto& last = *w.last_status();
   EXPECT_EQ(last.drones()[6].state(), msg::DRONE_LOST);
-  for (const auto& d : last.drones())
-    if (d.drone() != 6) EXPECT_EQ(d.state(), msg::DRONE_OK) << "FY" << d.drone();
+  for (const auto& d : last.drones()) {
+    if (d.drone() != 6) {
+      EXPECT_EQ(d.state(), msg::DRONE_OK) << "FY" << d.drone();
+    }
+  }
   EXPECT_NE(h.read("swarm-formation").find("event=drone_lost drone=6"), std::string::npos);
   // Every surviving drone is on its slot (truth), FY06 stayed where it died.
   auto positions = w.rounds().back().positions;
@@ -203,6 +206,46 @@ TEST(DdsMission, StatusAndEchoObserveARunningMission) {
   EXPECT_GE(j["round"].get<int>(), 1);
   EXPECT_EQ(j["drones"].size(), 10u);
   EXPECT_TRUE(j["phase"] == "adjusting" || j["phase"] == "converged") << j.dump();
+}
+
+// The children of a process, from /proc.
+std::vector<pid_t> children_of(pid_t parent) {
+  std::vector<pid_t> out;
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(e.path() / "stat");
+    std::string s((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+    const auto close = s.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(s.substr(close + 2));
+    std::string state;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent) out.push_back(static_cast<pid_t>(std::stoi(name)));
+  }
+  return out;
+}
+
+TEST(DdsMission, CtrlCStopsSwarmctlRunAndAllItsChildren) {
+  Harness h;
+  auto& run = h.start("swarmctl-run", {"swarmctl", "run", kScenarios + "cumcm-q1-3.textproto", "--domain", std::to_string(h.domain()),
+                                       "--round-period-ms", "60000", "--log-dir", std::filesystem::path(h.log("x")).parent_path().string()},
+                      h.log("swarmctl-run-stdout"));
+  std::vector<pid_t> kids;
+  const auto until = Clock::now() + 20s;
+  while (Clock::now() < until && kids.size() < 12) {
+    std::this_thread::sleep_for(100ms);
+    kids = children_of(run.pid());
+  }
+  ASSERT_EQ(kids.size(), 12u);
+  std::this_thread::sleep_for(2s);  // mid-mission: round 1 done, round 2 a minute away
+  ::kill(run.pid(), SIGINT);
+  EXPECT_EQ(Harness::wait_exit(run, 30s), std::optional<int>(130)) << h.read("swarmctl-run");
+  for (pid_t k : kids) EXPECT_NE(::kill(k, 0), 0) << "child " << k << " still exists";
+  const std::string err = h.read("swarmctl-run");
+  EXPECT_NE(err.find("interrupted"), std::string::npos);
+  EXPECT_EQ(err.find("unclean exits"), std::string::npos) << err;
 }
 
 TEST(DdsMission, ServicesStopCleanlyOnSigtermAndLeaveNoSharedMemory) {
