@@ -11,6 +11,6 @@ endforeach()
 
 # The DDS round-latency benchmark (multi-process, not a Google Benchmark): see dds_round_latency.cpp.
 add_executable(dds_round_latency dds_round_latency.cpp)
-target_link_libraries(dds_round_latency PRIVATE swarmctl_core swarm::dds nlohmann_json::nlohmann_json fmt::fmt swarm_flags)
+target_link_libraries(dds_round_latency PRIVATE swarmctl_dds nlohmann_json::nlohmann_json fmt::fmt swarm_flags)
 target_compile_definitions(dds_round_latency PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(dds_round_latency swarm-drone swarm-positioning swarm-formation)

@@ -1,5 +1,6 @@
-# swarmctl: the one command a user types. The command logic lives in a library so tests and
-# benchmarks drive it without a process.
+# swarmctl: the one command a user types. The command logic lives in libraries so tests and
+# benchmarks drive it without a process: swarmctl_core (locate, simulate, analyze; no DDS) and
+# swarmctl_dds (run, status, echo and the mission scorer).
 add_library(swarmctl_core
   locate_json.cpp
   locate_command.cpp
@@ -7,15 +8,19 @@ add_library(swarmctl_core
   plot_svg.cpp
   simulate_command.cpp
   round_report.cpp
+)
+target_include_directories(swarmctl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swarmctl_core PUBLIC swarm::positioning swarm::control swarm::sim nlohmann_json::nlohmann_json PRIVATE fmt::fmt spdlog::spdlog swarm_flags)
+
+add_library(swarmctl_dds
   child_process.cpp
   mission_observer.cpp
   msg_json.cpp
   run_command.cpp
   observe_command.cpp
 )
-target_include_directories(swarmctl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarmctl_core PUBLIC swarm::positioning swarm::control swarm::sim swarm::dds nlohmann_json::nlohmann_json PRIVATE fmt::fmt spdlog::spdlog swarm_flags)
-target_compile_definitions(swarmctl_core PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(swarmctl_dds PUBLIC swarmctl_core swarm::dds PRIVATE fmt::fmt spdlog::spdlog swarm_flags)
+target_compile_definitions(swarmctl_dds PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(swarmctl main.cpp)
-target_link_libraries(swarmctl PRIVATE swarmctl_core CLI11::CLI11 spdlog::spdlog swarm_flags)
+target_link_libraries(swarmctl PRIVATE swarmctl_dds CLI11::CLI11 spdlog::spdlog swarm_flags)
