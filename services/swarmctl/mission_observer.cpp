@@ -28,9 +28,17 @@ std::map<int, Eigen::Vector2d> MissionObserver::positions_at(int round) const {
 
 std::optional<sim::RoundRecord> MissionObserver::next() {
   if (next_round_ == 0) {
-    // The initial state: once the formation has started round 1, every drone it started with has
-    // published its initial pose.
-    if (statuses_.lower_bound(1) == statuses_.end()) return std::nullopt;
+    // The initial state: the drones round 1 counts on have published their initial pose (it is
+    // TRANSIENT_LOCAL, but reaches us only once we matched them, maybe after the formation did).
+    const auto first = statuses_.lower_bound(1);
+    if (first == statuses_.end()) return std::nullopt;
+    bool all = true;
+    const auto initial = poses_.find(0);
+    for (const auto& d : first->second.status.drones()) {
+      if (d.state() != msg::DRONE_OK && d.state() != msg::DRONE_UNLOCATED) continue;
+      if (initial == poses_.end() || !initial->second.count(d.drone())) all = false;
+    }
+    if (!all && Clock::now() - first->second.arrived < 4 * pose_grace_) return std::nullopt;  // no drone died yet: wait longer
     sim::RoundRecord r;
     r.round = 0;
     r.positions = positions_at(0);

@@ -182,14 +182,17 @@ TEST(DdsMission, AnonymousEmitterIsResolvedByPositioning) {
 TEST(DdsMission, StatusAndEchoObserveARunningMission) {
   Harness h;
   const std::string sc = "cumcm-q1-3.textproto";
+  Watcher w(h.domain(), formation_of(sc));
   h.positioning(sc);
-  auto& formation = h.formation(sc, {"--round-period-ms", "1500"});
+  auto& formation = h.formation(sc, {"--round-period-ms", "6000"});
   for (int id = 0; id <= 9; ++id) h.drone(sc, id);
+  // Mid-mission: round 1 is done, round 2 is six seconds away.
+  ASSERT_TRUE(w.pump_until([&] { return w.last_status() && w.last_status()->round() >= 1; }, 20s)) << h.read("swarm-formation");
   const std::string domain = std::to_string(h.domain());
   auto& echo = h.start("echo", {"swarmctl", "echo", "swarm/position_estimate", "--domain", domain, "--count", "5", "--timeout", "30"},
                        h.log("echo-stdout"));
-  EXPECT_EQ(Harness::wait_exit(echo, 40s), std::optional<int>(0)) << h.read("echo");
   auto& status = h.start("status", {"swarmctl", "status", "--json", "--domain", domain, "--wait", "20"}, h.log("status-stdout"));
+  EXPECT_EQ(Harness::wait_exit(echo, 30s), std::optional<int>(0)) << h.read("echo");
   EXPECT_EQ(Harness::wait_exit(status, 30s), std::optional<int>(0)) << h.read("status");
   EXPECT_EQ(Harness::wait_exit(formation, 40s), std::optional<int>(0));
 
