@@ -10,7 +10,7 @@ PACKAGES=(
   cmake g++ ninja-build pkg-config
   libeigen3-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libprotobuf-dev protobuf-compiler
-  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools iproute2 procps
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools iproute2 iptables procps
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -36,3 +36,8 @@ if(NOT SWARM_SANITIZE)
   add_dependencies(dds_mission_test swarm-drone swarm-positioning swarm-formation swarmctl)
   gtest_discover_tests(dds_mission_test PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 endif()
+
+# Several hosts: network namespaces and a discovery server (root only; skipped otherwise).
+add_test(NAME multihost_discovery_server
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns/multihost_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+set_tests_properties(multihost_discovery_server PROPERTIES LABELS "integration;netns" RUN_SERIAL TRUE TIMEOUT 180 SKIP_RETURN_CODE 77)
