@@ -30,6 +30,9 @@ cleanup() {
 }
 trap cleanup EXIT
 
+# Root without CAP_NET_ADMIN (some container sandboxes) cannot make namespaces: skipped, said so.
+if ! ip netns add ${T}probe 2>/dev/null; then echo "skipped: cannot create network namespaces here"; exit 77; fi
+ip netns del ${T}probe
 ip link add ${T}br type bridge && ip link set ${T}br up || exit 1
 k=2
 for n in a b c; do
