@@ -14,16 +14,6 @@ namespace {
 using Clock = dds::EventLoop::Clock;
 constexpr auto kTick = std::chrono::milliseconds(20);
 
-const msg::DronePrior* find_participant(const msg::EmitterSchedule& s, int id) {
-  const auto& p = s.participants();
-  const auto it = std::find_if(p.begin(), p.end(), [&](const msg::DronePrior& d) { return d.drone() == id; });
-  return it == p.end() ? nullptr : &*it;
-}
-
-bool is_emitter(const msg::EmitterSchedule& s, int id) {
-  return std::find(s.emitters().begin(), s.emitters().end(), id) != s.emitters().end();
-}
-
 }  // namespace
 
 DroneAgent::DroneAgent(const scenario::Scenario& scenario, DroneAgentOptions options) : options_(std::move(options)) {
@@ -102,7 +92,7 @@ void DroneAgent::on_ground_truth(const msg::GroundTruth& g) {
 void DroneAgent::on_schedule(const msg::EmitterSchedule& s) {
   const int round = static_cast<int>(s.round());
   for (auto& [id, h] : hosted_) {
-    if (round <= h.last_participated || !find_participant(s, id)) continue;
+    if (round <= h.last_participated || !dds::find_participant(s, id)) continue;
     if (h.pending && h.pending->round() >= s.round()) continue;
     h.pending = s;
     h.pending_since = Clock::now();
@@ -121,7 +111,7 @@ void DroneAgent::advance(Hosted& h) {
   if (h.last_participated > h.last_commanded && waited < options_.command_timeout) return;
   if (h.last_participated > h.last_commanded)
     spdlog::warn("event=command_missing drone={} round={} waited_ms={}", h.id, h.last_participated, options_.command_timeout.count());
-  if (is_emitter(s, h.id)) {
+  if (dds::emits(s, h.id)) {
     emit(h, s);
   } else {
     // Listen until every scheduled emitter's signal is in (or the timeout: measure what was heard).

@@ -2,13 +2,14 @@
 
 #include "swarm/control/scenario_config.hpp"
 #include "swarm/dds/convert.hpp"
+#include "swarm/dds/service_main.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <sstream>
+#include <stdexcept>
 #include <thread>
 
 namespace swarm::formation_service {
@@ -19,18 +20,12 @@ using Clock = dds::EventLoop::Clock;
 // "swarm-drone ids=1,2,3" → {1, 2, 3}; anything else → {}.
 std::vector<int> drone_ids(const std::string& user_data) {
   constexpr std::string_view prefix = "swarm-drone ids=";
-  std::vector<int> ids;
-  if (user_data.rfind(prefix, 0) != 0) return ids;
-  std::stringstream in(user_data.substr(prefix.size()));
-  std::string part;
-  while (std::getline(in, part, ',')) {
-    try {
-      ids.push_back(std::stoi(part));
-    } catch (const std::exception&) {
-      return {};
-    }
+  if (user_data.rfind(prefix, 0) != 0) return {};
+  try {
+    return dds::parse_id_list(user_data.substr(prefix.size()));
+  } catch (const std::invalid_argument&) {
+    return {};
   }
-  return ids;
 }
 
 }  // namespace

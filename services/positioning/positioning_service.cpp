@@ -19,14 +19,6 @@ constexpr int kMaxRoundsAhead = 2;  // measurements may overtake their schedule 
 
 bool finite(const msg::Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
 
-const msg::DronePrior* participant(const msg::EmitterSchedule& s, int id) {
-  const auto& p = s.participants();
-  const auto it = std::find_if(p.begin(), p.end(), [&](const msg::DronePrior& d) { return d.drone() == id; });
-  return it == p.end() ? nullptr : &*it;
-}
-
-bool emits(const msg::EmitterSchedule& s, int id) { return std::find(s.emitters().begin(), s.emitters().end(), id) != s.emitters().end(); }
-
 }  // namespace
 
 PositioningService::PositioningService(const scenario::Scenario& scenario, PositioningOptions options)
@@ -85,7 +77,7 @@ std::optional<std::pair<std::string, std::string>> PositioningService::validate(
   if (const auto it = rounds_.find(round); it != rounds_.end()) {
     const Round& r = it->second;
     if (r.measurements.count(m.receiver())) return R{"duplicate", "a measurement of this receiver and round is already accepted"};
-    if (r.scheduled && (!participant(r.schedule, m.receiver()) || emits(r.schedule, m.receiver())))
+    if (r.scheduled && (!dds::find_participant(r.schedule, m.receiver()) || dds::emits(r.schedule, m.receiver())))
       return R{"not_a_listener", fmt::format("drone {} is not listening in round {}", m.receiver(), round)};
   }
   return std::nullopt;
@@ -125,7 +117,7 @@ void PositioningService::on_schedule(const msg::EmitterSchedule& s) {
   last_scheduled_ = std::max(last_scheduled_, round);
   // A measurement that came before its schedule is checked against it now.
   for (auto it = r.measurements.begin(); it != r.measurements.end();) {
-    if (!participant(s, it->first) || emits(s, it->first)) {
+    if (!dds::find_participant(s, it->first) || dds::emits(s, it->first)) {
       reject("not_a_listener", it->first, round, "arrived before the schedule, which does not list it as listening");
       --counters_.accepted;
       it = r.measurements.erase(it);
@@ -139,7 +131,7 @@ void PositioningService::on_schedule(const msg::EmitterSchedule& s) {
 bool PositioningService::complete(const Round& r) const {
   if (!r.scheduled) return false;
   for (const auto& p : r.schedule.participants())
-    if (!emits(r.schedule, p.drone()) && !r.measurements.count(p.drone())) return false;
+    if (!dds::emits(r.schedule, p.drone()) && !r.measurements.count(p.drone())) return false;
   // Every signal a measurement names must be announced (named or anonymous).
   for (const auto& [id, m] : r.measurements) {
     for (const auto& b : m.bearings())

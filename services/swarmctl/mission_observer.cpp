@@ -18,6 +18,15 @@ void MissionObserver::on_truth(const msg::GroundTruth& g) {
   poses_[static_cast<int>(g.round())][g.drone()] = Eigen::Vector2d(g.x(), g.y());
 }
 
+bool MissionObserver::poses_complete(const msg::FormationStatus& status, int round) const {
+  const auto poses = poses_.find(round);
+  for (const auto& d : status.drones()) {
+    if (d.state() != msg::DRONE_OK && d.state() != msg::DRONE_UNLOCATED) continue;
+    if (poses == poses_.end() || !poses->second.count(d.drone())) return false;
+  }
+  return true;
+}
+
 std::map<int, Eigen::Vector2d> MissionObserver::positions_at(int round) const {
   // Each drone's latest pose up to `round` (a lost drone stays where it was last seen).
   std::map<int, Eigen::Vector2d> out;
@@ -32,13 +41,7 @@ std::optional<sim::RoundRecord> MissionObserver::next() {
     // TRANSIENT_LOCAL, but reaches us only once we matched them, maybe after the formation did).
     const auto first = statuses_.lower_bound(1);
     if (first == statuses_.end()) return std::nullopt;
-    bool all = true;
-    const auto initial = poses_.find(0);
-    for (const auto& d : first->second.status.drones()) {
-      if (d.state() != msg::DRONE_OK && d.state() != msg::DRONE_UNLOCATED) continue;
-      if (initial == poses_.end() || !initial->second.count(d.drone())) all = false;
-    }
-    if (!all && Clock::now() - first->second.arrived < 4 * pose_grace_) return std::nullopt;  // no drone died yet: wait longer
+    if (!poses_complete(first->second.status, 0) && Clock::now() - first->second.arrived < 4 * pose_grace_) return std::nullopt;  // no drone died yet: wait longer
     sim::RoundRecord r;
     r.round = 0;
     r.positions = positions_at(0);
@@ -51,13 +54,7 @@ std::optional<sim::RoundRecord> MissionObserver::next() {
   if (it == statuses_.end()) return std::nullopt;
   const msg::FormationStatus& s = it->second.status;
   // Every drone that took part publishes its pose after flying its command of the round.
-  bool all = true;
-  const auto round_poses = poses_.find(next_round_);
-  for (const auto& d : s.drones()) {
-    if (d.state() != msg::DRONE_OK && d.state() != msg::DRONE_UNLOCATED) continue;
-    if (round_poses == poses_.end() || !round_poses->second.count(d.drone())) all = false;
-  }
-  if (!all && Clock::now() - it->second.arrived < pose_grace_) return std::nullopt;
+  if (!poses_complete(s, next_round_) && Clock::now() - it->second.arrived < pose_grace_) return std::nullopt;
   sim::RoundRecord r;
   r.round = next_round_;
   r.emitters.assign(s.emitters().begin(), s.emitters().end());

@@ -34,6 +34,8 @@ class MissionObserver {
     Clock::time_point arrived;
   };
   std::map<int, Eigen::Vector2d> positions_at(int round) const;
+  // Every drone `status` counts on (ok or unlocated) has published its pose of `round`.
+  [[nodiscard]] bool poses_complete(const msg::FormationStatus& status, int round) const;
 
   control::Formation formation_;
   std::chrono::milliseconds pose_grace_;

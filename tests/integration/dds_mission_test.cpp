@@ -24,6 +24,22 @@ scenario::Scenario load(const std::string& name) {
 
 control::Formation formation_of(const std::string& name) { return control::formation_from_spec(load(name).formation()); }
 
+std::vector<nlohmann::json> json_lines(const std::string& path) {
+  std::vector<nlohmann::json> lines;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
+  return lines;
+}
+
+// positioning, formation (with `formation_args`) and the ten drones of `scenario` except `skip`.
+cli::ChildProcess& start_mission(Harness& h, const std::string& scenario, std::vector<std::string> formation_args, int skip = -1) {
+  h.positioning(scenario);
+  auto& formation = h.formation(scenario, std::move(formation_args));
+  for (int id = 0; id <= 9; ++id)
+    if (id != skip) h.drone(scenario, id);
+  return formation;
+}
+
 // swarmctl run --json as a child process; its round lines, parsed.
 std::vector<nlohmann::json> run_json(Harness& h, const std::string& scenario) {
   const std::string out = h.log("swarmctl-run-stdout");
@@ -32,10 +48,7 @@ std::vector<nlohmann::json> run_json(Harness& h, const std::string& scenario) {
                       out);
   const auto rc = Harness::wait_exit(run, 90s);
   EXPECT_EQ(rc, std::optional<int>(0)) << h.read("swarmctl-run");
-  std::vector<nlohmann::json> lines;
-  std::ifstream in(out);
-  for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
-  return lines;
+  return json_lines(out);
 }
 
 void expect_same_as_simulate(const std::string& scenario, const std::vector<nlohmann::json>& dds) {
@@ -70,10 +83,7 @@ TEST(DdsMission, DroneStartedLateJoinsTheRunningMission) {
   Harness h;
   const std::string sc = "cumcm-q1-3.textproto";
   Watcher w(h.domain(), formation_of(sc));
-  h.positioning(sc);
-  auto& formation = h.formation(sc, {"--start-timeout-ms", "1500", "--round-period-ms", "200"});
-  for (int id = 0; id <= 9; ++id)
-    if (id != 5) h.drone(sc, id);
+  auto& formation = start_mission(h, sc, {"--start-timeout-ms", "1500", "--round-period-ms", "200"}, /*skip=*/5);
   // The mission starts without FY05 and runs at least one round.
   ASSERT_TRUE(w.pump_until([&] { return w.last_status() && w.last_status()->round() >= 1; }, 20s)) << h.read("swarm-formation");
   const auto before = *w.last_status();
@@ -128,9 +138,7 @@ TEST(DdsMission, MalformedMeasurementsAreRejectedAndCountedWhileTheMissionConver
   w.participant().reader(dds::kEmitterSchedule, [&](const msg::EmitterSchedule& s, const auto&) {
     w.loop().post([&, r = static_cast<int>(s.round())] { round = r; });
   });
-  auto& positioning = h.positioning(sc);
-  auto& formation = h.formation(sc, {"--round-period-ms", "300"});
-  for (int id = 0; id <= 9; ++id) h.drone(sc, id);
+  auto& formation = start_mission(h, sc, {"--round-period-ms", "300"});
   ASSERT_TRUE(w.pump_until([&] { return round && *round >= 2; }, 20s)) << h.read("swarm-formation");
   auto sample = [&](int receiver, int r, double rad) {
     msg::BearingMeasurement m;
@@ -152,7 +160,7 @@ TEST(DdsMission, MalformedMeasurementsAreRejectedAndCountedWhileTheMissionConver
   bad.write(sample(4, 1, 1.0));              // round 1 is already estimated
   bad.write(sample(5, next, 4.0));           // pair angle outside (0, π)
   ASSERT_EQ(Harness::wait_exit(formation, 40s), std::optional<int>(0)) << h.read("swarm-formation");
-  positioning.stop();
+  h.stop_all();  // positioning writes its counters on the way out
   EXPECT_EQ(h.field("swarm-positioning", "stop", "rejected_invalid_angle"), 2) << h.read("swarm-positioning");
   EXPECT_EQ(h.field("swarm-positioning", "stop", "rejected_unknown_receiver"), 1);
   EXPECT_EQ(h.field("swarm-positioning", "stop", "rejected_stale_round"), 1);
@@ -169,9 +177,7 @@ TEST(DdsMission, AnonymousEmitterIsResolvedByPositioning) {
                                        "--anonymous", "4,7", "--log-dir", std::filesystem::path(h.log("x")).parent_path().string()},
                       out);
   EXPECT_EQ(Harness::wait_exit(run, 90s), std::optional<int>(0)) << h.read("swarmctl-run");
-  std::ifstream in(out);
-  std::vector<nlohmann::json> lines;
-  for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
+  const auto lines = json_lines(out);
   ASSERT_GE(lines.size(), 3u);
   EXPECT_TRUE(lines.back()["summary"]["converged"].get<bool>());
   EXPECT_LT(lines.back()["summary"]["max_slot_error_m"].get<double>(), 1e-6);
@@ -183,9 +189,7 @@ TEST(DdsMission, StatusAndEchoObserveARunningMission) {
   Harness h;
   const std::string sc = "cumcm-q1-3.textproto";
   Watcher w(h.domain(), formation_of(sc));
-  h.positioning(sc);
-  auto& formation = h.formation(sc, {"--round-period-ms", "6000"});
-  for (int id = 0; id <= 9; ++id) h.drone(sc, id);
+  auto& formation = start_mission(h, sc, {"--round-period-ms", "6000"});
   // Mid-mission: round 1 is done, round 2 is six seconds away.
   ASSERT_TRUE(w.pump_until([&] { return w.last_status() && w.last_status()->round() >= 1; }, 20s)) << h.read("swarm-formation");
   const std::string domain = std::to_string(h.domain());

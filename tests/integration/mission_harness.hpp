@@ -39,7 +39,9 @@ class Harness {
     env_ = {{"SWARM_DOMAIN_ID", std::to_string(domain_)}, {"FASTRTPS_DEFAULT_PROFILES_FILE", kProfile}};
     ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", kProfile.c_str(), 1);  // this process's own participants too
   }
-  ~Harness() {
+  ~Harness() { stop_all(); }
+  // Stops every child, last started first (SIGTERM, then SIGKILL after the grace).
+  void stop_all() {
     for (auto it = children_.rbegin(); it != children_.rend(); ++it) (*it)->stop();
   }
 

@@ -1,5 +1,6 @@
 #include "swarm/dds/convert.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -96,6 +97,16 @@ control::DroneFix from_msg(const msg::PositionEstimate& e, const control::Format
   f.residual_rad = e.residual_rad();
   if (!std::isnan(e.heading_rad())) f.heading_rad = e.heading_rad();
   return f;
+}
+
+const msg::DronePrior* find_participant(const msg::EmitterSchedule& s, int drone) {
+  const auto& p = s.participants();
+  const auto it = std::find_if(p.begin(), p.end(), [&](const msg::DronePrior& d) { return d.drone() == drone; });
+  return it == p.end() ? nullptr : &*it;
+}
+
+bool emits(const msg::EmitterSchedule& s, int drone) {
+  return std::find(s.emitters().begin(), s.emitters().end(), drone) != s.emitters().end();
 }
 
 std::string anonymous_source(std::uint32_t signal) { return "s" + std::to_string(signal); }

@@ -35,6 +35,10 @@ msg::PositionEstimate to_msg(int round, const control::DroneFix& fix);
 // The part of an estimate the controller uses (status OK only).
 control::DroneFix from_msg(const msg::PositionEstimate& estimate, const control::Formation& formation);
 
+// A schedule's entry for a drone (nullptr when it does not take part), and whether it emits.
+const msg::DronePrior* find_participant(const msg::EmitterSchedule& s, int drone);
+bool emits(const msg::EmitterSchedule& s, int drone);
+
 // The source name libpositioning gets for a signal positioning could not attribute.
 std::string anonymous_source(std::uint32_t signal);
 

@@ -50,16 +50,13 @@ inline constexpr Topic<msg::GroundTruth, msg::GroundTruthPubSubType> kGroundTrut
 // Room for one instance per drone of the largest formation (Fast DDS defaults to 10 instances).
 inline constexpr int kMaxInstances = 1024;
 
-template <class Q, class T>
-void set_limits(Q& q, const T& topic) {
-  q.resource_limits().max_instances = kMaxInstances;
-  q.resource_limits().max_samples_per_instance = topic.depth;
-  q.resource_limits().max_samples = kMaxInstances * topic.depth;
-  q.resource_limits().allocated_samples = 16;
+inline eprosima::fastrtps::Duration_t seconds(std::chrono::milliseconds ms) {
+  return eprosima::fastrtps::Duration_t(static_cast<double>(ms.count()) / 1000.0);
 }
 
-template <class T>
-eprosima::fastdds::dds::DataWriterQos writer_qos(const T& topic, eprosima::fastdds::dds::DataWriterQos q) {
+// What writers and readers of a topic share (a DataWriterQos or a DataReaderQos).
+template <class Q, class T>
+Q endpoint_qos(const T& topic, Q q) {
   using namespace eprosima::fastdds::dds;
   q.reliability().kind = RELIABLE_RELIABILITY_QOS;
   q.durability().kind = topic.transient_local ? TRANSIENT_LOCAL_DURABILITY_QOS : VOLATILE_DURABILITY_QOS;
@@ -67,29 +64,27 @@ eprosima::fastdds::dds::DataWriterQos writer_qos(const T& topic, eprosima::fastd
   q.history().depth = topic.depth;
   // Samples are allocated at their real size, not the IDL bounds (a schedule may name 1024 drones).
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
-  set_limits(q, topic);
+  q.resource_limits().max_instances = kMaxInstances;
+  q.resource_limits().max_samples_per_instance = topic.depth;
+  q.resource_limits().max_samples = kMaxInstances * topic.depth;
+  q.resource_limits().allocated_samples = 16;
   if (topic.liveliness) {
     q.liveliness().kind = AUTOMATIC_LIVELINESS_QOS;
-    q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(static_cast<double>(kLivelinessLease.count()) / 1000.0);
-    q.liveliness().announcement_period = eprosima::fastrtps::Duration_t(static_cast<double>(kLivelinessLease.count()) / 3000.0);
+    q.liveliness().lease_duration = seconds(kLivelinessLease);
   }
   return q;
 }
 
 template <class T>
-eprosima::fastdds::dds::DataReaderQos reader_qos(const T& topic, eprosima::fastdds::dds::DataReaderQos q) {
-  using namespace eprosima::fastdds::dds;
-  q.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  q.durability().kind = topic.transient_local ? TRANSIENT_LOCAL_DURABILITY_QOS : VOLATILE_DURABILITY_QOS;
-  q.history().kind = KEEP_LAST_HISTORY_QOS;
-  q.history().depth = topic.depth;
-  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
-  set_limits(q, topic);
-  if (topic.liveliness) {
-    q.liveliness().kind = AUTOMATIC_LIVELINESS_QOS;
-    q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(static_cast<double>(kLivelinessLease.count()) / 1000.0);
-  }
+eprosima::fastdds::dds::DataWriterQos writer_qos(const T& topic, eprosima::fastdds::dds::DataWriterQos q) {
+  q = endpoint_qos(topic, std::move(q));
+  if (topic.liveliness) q.liveliness().announcement_period = seconds(kLivelinessLease / 3);
   return q;
+}
+
+template <class T>
+eprosima::fastdds::dds::DataReaderQos reader_qos(const T& topic, eprosima::fastdds::dds::DataReaderQos q) {
+  return endpoint_qos(topic, std::move(q));
 }
 
 }  // namespace swarm::dds
