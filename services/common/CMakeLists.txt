@@ -2,6 +2,7 @@
 # the topic table, message conversions, the event loop, signal handling and logging.
 add_library(swarm_dds
   src/convert.cpp
+  src/health.cpp
   src/service_main.cpp
   src/log.cpp
   src/participant.cpp

@@ -1,10 +1,11 @@
 # swarmctl: the one command a user types. The command logic lives in libraries so tests and
-# benchmarks drive it without a process: swarmctl_core (locate, simulate, analyze; no DDS) and
+# benchmarks drive it without a process: swarmctl_core (locate, simulate, analyze, health; no DDS) and
 # swarmctl_dds (run, status, echo and the mission scorer).
 add_library(swarmctl_core
   locate_json.cpp
   locate_command.cpp
   analyze_command.cpp
+  health_command.cpp
   plot_svg.cpp
   simulate_command.cpp
   round_report.cpp

@@ -1,5 +1,6 @@
 // swarmctl: the one command a SilentSwarm user types.
 #include "analyze_command.hpp"
+#include "health_command.hpp"
 #include "locate_command.hpp"
 #include "observe_command.hpp"
 #include "run_command.hpp"
@@ -12,6 +13,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 
@@ -81,7 +83,7 @@ int main(int argc, char** argv) {
   auto* run_cmd = app.add_subcommand("run", "Run a scenario as DDS processes: drones, positioning, formation (a launch file)");
   run_cmd->add_option("scenario", run.scenario_path, "Scenario file (Protobuf text format)")->required()->check(CLI::ExistingFile);
   run_cmd->add_flag("--json", run.json, "One JSON object per round, then a summary (the schema of simulate --json)");
-  run_cmd->add_option("--domain", run.domain, "DDS domain (default: a fresh one from the pid)")->check(CLI::Range(0, 232));
+  run_cmd->add_option("--domain", run.domain, "DDS domain (default: a fresh one from the pid; with --attach $SWARM_DOMAIN_ID)")->check(CLI::Range(0, 232));
   run_cmd->add_option("--profile", run.profile, "Fast DDS XML profile (default: $FASTRTPS_DEFAULT_PROFILES_FILE, else deploy/fastdds/loopback.xml)");
   run_cmd->add_option("--drones-per-process", run.drones_per_process, "Simulated drones hosted per swarm-drone process")->check(CLI::Range(1, 1024));
   run_cmd->add_option("--round-period-ms", run.round_period_ms, "Minimum time between rounds")->check(CLI::Range(0, 600000));
@@ -89,6 +91,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--log-dir", run.log_dir, "Where the services' logs go (default: a new folder under $TMPDIR)");
   run_cmd->add_option("--anonymous", anonymous, "Drones that announce their emissions without their number, e.g. 4,7");
   run_cmd->add_flag("--type-information", run.type_information, "Announce type objects in discovery (Fast DDS tools)");
+  run_cmd->add_flag("--attach", run.attach,
+                    "Start nothing: score a mission whose services run elsewhere (containers, hosts); domain default $SWARM_DOMAIN_ID");
 
   swarm::cli::ObserveOptions observe;
   auto* status_cmd = app.add_subcommand("status", "Print the latest formation status of a running mission");
@@ -104,7 +108,20 @@ int main(int argc, char** argv) {
   echo_cmd->add_option("--timeout", observe.wait_s, "Stop after this many seconds (0: until Ctrl-C)")->check(CLI::Range(0.0, 86400.0));
   echo_cmd->add_option("--profile", observe.profile, "Fast DDS XML profile");
 
+  std::string health_file = std::getenv("SWARM_HEALTH_FILE") ? std::getenv("SWARM_HEALTH_FILE") : "";
+  double health_max_age_s = 5;
+  auto* health_cmd = app.add_subcommand("health", "Container health check: is a service's health file fresh?");
+  health_cmd->add_option("file", health_file, "The service's health file (default: $SWARM_HEALTH_FILE)");
+  health_cmd->add_option("--max-age", health_max_age_s, "Seconds since the last beat that still count as healthy")->check(CLI::Range(0.1, 3600.0));
+
   CLI11_PARSE(app, argc, argv);
+  if (*health_cmd) {
+    if (health_file.empty()) {
+      std::cerr << "swarmctl health: give FILE or set SWARM_HEALTH_FILE\n";
+      return 2;
+    }
+    return swarm::cli::run_health(health_file, health_max_age_s, std::cout, std::cerr);
+  }
   if (*run_cmd || *status_cmd || *echo_cmd) {
     // Before any DDS thread exists: SIGINT/SIGTERM go to a watcher that stops cleanly.
     swarm::dds::block_shutdown_signals();

@@ -52,7 +52,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
     return 2;
   }
   const control::Formation formation = control::formation_from_spec(s.formation());
-  const int domain = o.domain.value_or(fresh_domain());
+  const int domain = o.domain.value_or(o.attach ? dds::resolve_domain(std::nullopt) : fresh_domain());
   std::string profile = o.profile;
   if (profile.empty()) {
     const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
@@ -63,8 +63,8 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
     return 2;
   }
   const std::string bin = executable_dir();
-  const std::string log_dir = o.log_dir.empty() ? (fs::temp_directory_path() / fmt::format("swarmctl-run-{}", ::getpid())).string() : o.log_dir;
-  fs::create_directories(log_dir);
+  const std::string log_dir = o.attach ? std::string{} : o.log_dir.empty() ? (fs::temp_directory_path() / fmt::format("swarmctl-run-{}", ::getpid())).string() : o.log_dir;
+  if (!o.attach) fs::create_directories(log_dir);
   const std::map<std::string, std::string> env{{"SWARM_DOMAIN_ID", std::to_string(domain)}, {"FASTRTPS_DEFAULT_PROFILES_FILE", profile}};
   // This process's own participant (the scorer) uses the same profile.
   ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
@@ -78,7 +78,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   });
   dds::ParticipantOptions po;
   po.domain = domain;
-  po.name = "swarmctl run";
+  po.name = o.attach ? "swarmctl run --attach" : "swarmctl run";
   po.user_data = "swarmctl";
   po.type_information = o.type_information;
   auto participant = std::make_unique<dds::Participant>(po);
@@ -93,7 +93,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
     return argv;
   };
   ChildProcess* formation_process = nullptr;
-  try {
+  if (!o.attach) try {
     children.push_back(std::make_unique<ChildProcess>(common({bin + "/swarm-positioning"}), env, log_dir + "/swarm-positioning.log"));
     children.push_back(std::make_unique<ChildProcess>(
         common({bin + "/swarm-formation", "--round-period-ms", std::to_string(o.round_period_ms)}), env, log_dir + "/swarm-formation.log"));
@@ -111,10 +111,14 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
     return 2;
   }
 
-  if (!o.json)
-    out << fmt::format("scenario {}: {} over DDS domain {}, {} processes (logs in {})\n", s.name(), formation.describe(), domain,
-                       children.size(), log_dir)
-        << table_header() << std::flush;
+  if (!o.json) {
+    if (o.attach)
+      out << fmt::format("scenario {}: {} over DDS domain {}, attached (services run elsewhere)\n", s.name(), formation.describe(), domain);
+    else
+      out << fmt::format("scenario {}: {} over DDS domain {}, {} processes (logs in {})\n", s.name(), formation.describe(), domain,
+                         children.size(), log_dir);
+    out << table_header() << std::flush;
+  }
   const auto deadline = Clock::now() + std::chrono::seconds(o.timeout_s);
   std::vector<sim::RoundRecord> rounds;
   std::optional<int> formation_rc;
@@ -131,7 +135,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
       rc = phase == msg::PHASE_CONVERGED ? 0 : 1;
       break;
     }
-    if (!formation_rc) {
+    if (formation_process && !formation_rc) {
       formation_rc = formation_process->poll();
       if (formation_rc) formation_exit = Clock::now();
     }
@@ -142,7 +146,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
       break;
     }
     if (Clock::now() > deadline) {
-      err << fmt::format("swarmctl run: timeout after {} s (logs in {})\n", o.timeout_s, log_dir);
+      err << fmt::format("swarmctl run: timeout after {} s{}\n", o.timeout_s, o.attach ? "" : fmt::format(" (logs in {})", log_dir));
       rc = 3;
       break;
     }

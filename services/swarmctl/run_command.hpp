@@ -3,6 +3,8 @@
 // swarm-positioning, swarm-formation and the drone agents on a fresh DDS domain with the
 // loopback-only profile, scores each round against the simulated truth (sim/ground_truth) and
 // prints it as `swarmctl simulate` does. Stops its children on exit and on Ctrl-C.
+// With --attach it starts nothing and scores a mission whose services run elsewhere (containers,
+// other hosts) on the given domain and profile; start it before the formation's first round.
 
 #include <chrono>
 #include <iosfwd>
@@ -23,6 +25,7 @@ struct RunOptions {
   std::string log_dir;                 // the children's logs; default: a new folder under $TMPDIR
   bool type_information = false;
   std::vector<int> anonymous;          // drones that announce without their number
+  bool attach = false;                 // score a mission started elsewhere; launch nothing
 };
 
 // 0 converged, 1 not converged (failed), 2 bad scenario or setup, 3 timeout, 130 interrupted.

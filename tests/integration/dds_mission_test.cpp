@@ -279,5 +279,52 @@ TEST(DdsMission, ServicesStopCleanlyOnSigtermAndLeaveNoSharedMemory) {
   EXPECT_EQ(segments(), before) << "every participant removed its shared-memory segments";
 }
 
+TEST(DdsMission, AttachedScorerScoresAMissionStartedElsewhere) {
+  Harness h;
+  const std::string sc = "cumcm-q1-3.textproto", out = h.log("attach-stdout");
+  // Started before the services, as a container or another host would start it.
+  auto& attached = h.start("attach", {"swarmctl", "run", kScenarios + sc, "--attach", "--json", "--timeout", "60"}, out);
+  std::this_thread::sleep_for(500ms);
+  start_mission(h, sc, {});
+  ASSERT_EQ(Harness::wait_exit(attached, 70s), std::optional<int>(0)) << h.read("attach");
+  const auto lines = json_lines(out);
+  expect_same_as_simulate(sc, lines);
+  EXPECT_EQ(lines.back()["summary"]["domain"].get<int>(), h.domain()) << "the domain comes from SWARM_DOMAIN_ID";
+  EXPECT_EQ(lines.back()["summary"]["processes"].get<int>(), 0) << "attached: launched nothing";
+}
+
+// `swarmctl health FILE --max-age S` as a child; its exit status.
+int health(Harness& h, const std::string& file, const std::string& max_age) {
+  auto& check = h.start("health", {"swarmctl", "health", file, "--max-age", max_age});
+  return Harness::wait_exit(check, 10s).value_or(-1);
+}
+
+TEST(DdsMission, HealthFileBeatsWhileTheServiceRunsAndGoesStaleWhenItHangs) {
+  Harness h;
+  const std::string file = h.log("positioning-health");
+  EXPECT_EQ(health(h, file, "1.5"), 1) << "no file before the service runs";
+  auto& p = h.positioning("cumcm-q1-3.textproto", {"--health-file", file});
+  bool healthy = false;
+  for (int k = 0; k < 50 && !healthy; ++k) {
+    std::this_thread::sleep_for(100ms);
+    healthy = health(h, file, "1.5") == 0;
+  }
+  ASSERT_TRUE(healthy) << h.read("swarm-positioning");
+  std::this_thread::sleep_for(2500ms);
+  EXPECT_EQ(health(h, file, "1.5"), 0) << "an idle service keeps beating (no samples arrive here)";
+  ::kill(p.pid(), SIGSTOP);  // a hung service
+  std::this_thread::sleep_for(2500ms);
+  EXPECT_EQ(health(h, file, "1.5"), 1) << "a stopped logic thread goes stale";
+  ::kill(p.pid(), SIGCONT);
+  healthy = false;
+  for (int k = 0; k < 50 && !healthy; ++k) {
+    std::this_thread::sleep_for(100ms);
+    healthy = health(h, file, "1.5") == 0;
+  }
+  EXPECT_TRUE(healthy) << "beats again once it runs";
+  EXPECT_EQ(p.stop(), 0);
+  EXPECT_FALSE(std::filesystem::exists(file)) << "a stopped service removes its health file";
+}
+
 }  // namespace
 }  // namespace swarm::test

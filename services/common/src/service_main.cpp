@@ -1,5 +1,6 @@
 #include "swarm/dds/service_main.hpp"
 
+#include "swarm/dds/health.hpp"
 #include "swarm/dds/log.hpp"
 #include "swarm/dds/shutdown.hpp"
 #include "swarm/scenario/scenario_file.hpp"
@@ -8,6 +9,7 @@
 
 #include <algorithm>
 #include <csignal>
+#include <cstdlib>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -19,6 +21,8 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error")->capture_default_str();
   app.add_flag("--type-information", o.type_information,
                "announce type objects in discovery (for Fast DDS tools; Cyclone DDS 0.10 then cannot match)");
+  if (const char* env = std::getenv("SWARM_HEALTH_FILE")) o.health_file = env;
+  app.add_option("--health-file", o.health_file, "rewrite this file every second while healthy (default: $SWARM_HEALTH_FILE)");
 }
 
 std::vector<int> parse_id_list(const std::string& text) {
@@ -82,8 +86,12 @@ int run_service(const std::string& name, const CommonOptions& options, const std
       spdlog::info("event=signal signal={}", sig == SIGINT ? "SIGINT" : "SIGTERM");
       hook.fire();
     });
-    return body(hook);
+    health::enable(options.health_file, name);
+    const int rc = body(hook);
+    health::disable();
+    return rc;
   } catch (const std::exception& e) {
+    health::disable();
     spdlog::error("event=fatal error=\"{}\"", e.what());
     return 2;
   }

@@ -1,7 +1,11 @@
 #pragma once
 // A service's single thread of logic. DDS callbacks run on Fast DDS's threads; they only post work
-// here, so service state is touched by one thread and needs no locks.
+// here, so service state is touched by one thread and needs no locks. While it runs it beats the
+// health file (health.hpp), so a stuck logic thread shows as unhealthy.
 
+#include "swarm/dds/health.hpp"
+
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -27,10 +31,18 @@ class EventLoop {
   bool run_until(Clock::time_point deadline, const std::function<bool()>& done = {}) {
     std::unique_lock lock(mutex_);
     while (!stopped_) {
+      if (Clock::now() >= health::next_beat()) {  // the file write happens outside the lock
+        lock.unlock();
+        health::beat();
+        lock.lock();
+        continue;
+      }
       if (done && done()) return true;
       if (queue_.empty()) {
-        if (cv_.wait_until(lock, deadline, [&] { return stopped_ || !queue_.empty(); })) continue;
-        return true;  // deadline
+        const auto wake = std::min(deadline, health::next_beat());
+        if (cv_.wait_until(lock, wake, [&] { return stopped_ || !queue_.empty(); })) continue;
+        if (wake < deadline) continue;  // only a beat was due
+        return true;                    // deadline
       }
       auto work = std::move(queue_.front());
       queue_.pop_front();

@@ -1,6 +1,6 @@
 #pragma once
 // What every service's main shares: the options all of them take (--domain, --log-level,
-// --type-information), the scenario they load, drone id lists ("1-9", "0,2,5"), and running a
+// --type-information, --health-file), the scenario they load, drone id lists ("1-9", "0,2,5"), and running a
 // service object until SIGINT/SIGTERM.
 
 #include "swarm/scenario/scenario.pb.h"
@@ -19,6 +19,7 @@ struct CommonOptions {
   std::optional<int> domain;
   std::string log_level = "info";
   bool type_information = false;
+  std::string health_file;  // default: $SWARM_HEALTH_FILE (health.hpp)
 };
 
 void add_common_options(CLI::App& app, CommonOptions& options);
@@ -43,7 +44,8 @@ class StopHook {
   bool fired_ = false;
 };
 
-// Sets up logging, blocks the shutdown signals and runs `body`; SIGINT or SIGTERM fire the hook.
+// Sets up logging and the health file, blocks the shutdown signals and runs `body`; SIGINT or
+// SIGTERM fire the hook.
 // Returns the body's exit code (2 on a setup error, logged).
 int run_service(const std::string& name, const CommonOptions& options, const std::function<int(StopHook& stop)>& body);
 
