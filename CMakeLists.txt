@@ -18,6 +18,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
+include(GNUInstallDirs)
 include(cmake/Warnings.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -32,6 +33,12 @@ add_subdirectory(libpositioning)
 add_subdirectory(libcontrol)
 add_subdirectory(libsim)
 add_subdirectory(services)
+
+# An install (the container image) is bin/ with the services and swarmctl, plus the Fast DDS
+# profiles and the scenarios under share/silentswarm/.
+install(FILES deploy/fastdds/loopback.xml deploy/fastdds/network.xml deploy/fastdds/discovery-client.xml
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/silentswarm/fastdds)
+install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/silentswarm/scenarios)
 
 if(SWARM_BUILD_TESTS)
   enable_testing()

@@ -2,6 +2,7 @@
 # SilentSwarm's two entry points.
 #   ./run.sh demo   set up, build, run the main job
 #   ./run.sh test   set up, build, run every test (release, then the unit tests under asan)
+#   ./run.sh setup  only install the Debian packages (the container image's build stage uses it)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -45,6 +46,9 @@ case "${1:-}" in
     log "demo: swarmctl run scenarios/cumcm-q1-3.textproto (10 drone processes, positioning, formation over Fast DDS, loopback only)"
     build/bin/swarmctl run scenarios/cumcm-q1-3.textproto
     ;;
+  setup)
+    setup
+    ;;
   test)
     setup
     build release
@@ -53,7 +57,7 @@ case "${1:-}" in
     ctest --preset asan
     ;;
   *)
-    echo "usage: $0 demo|test" >&2
+    echo "usage: $0 demo|test|setup" >&2
     exit 2
     ;;
 esac

@@ -41,3 +41,9 @@ endif()
 add_test(NAME multihost_discovery_server
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns/multihost_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
 set_tests_properties(multihost_discovery_server PROPERTIES LABELS "integration;netns" RUN_SERIAL TRUE TIMEOUT 180 SKIP_RETURN_CODE 77)
+
+# Containers: rootful podman builds the image from deploy/docker/Dockerfile and runs the mission
+# one container per participant, then deploy/compose.yaml (root only; skipped otherwise).
+add_test(NAME podman_mission
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/containers/podman_mission_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+set_tests_properties(podman_mission PROPERTIES LABELS "integration;containers" RUN_SERIAL TRUE TIMEOUT 1500 SKIP_RETURN_CODE 77)

@@ -25,3 +25,4 @@ target_compile_definitions(swarmctl_dds PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOUR
 
 add_executable(swarmctl main.cpp)
 target_link_libraries(swarmctl PRIVATE swarmctl_dds CLI11::CLI11 spdlog::spdlog swarm_flags)
+install(TARGETS swarmctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

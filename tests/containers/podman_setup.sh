@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Prepares rootful podman on Debian 12 for the container tests (see ../shared notes, DDS.md):
 #  - the packages (podman with runc: crun rejects this kernel's hybrid cgroups),
-#  - a containers.conf with runc and rlimits within the VM's hard limits (podman's defaults exceed
-#    them), written to $1/containers.conf; callers export CONTAINERS_CONF to use it,
+#  - a containers.conf with runc, netavark and rlimits within the VM's hard limits (podman's
+#    defaults exceed them), written to $1/containers.conf; callers export CONTAINERS_CONF to use it,
 #  - the base image debian:bookworm, built locally with debootstrap because no image registry is
 #    reachable here, tagged so that `FROM debian:bookworm` resolves without pulling.
 # Every step is skipped when its result is already present.
@@ -27,6 +27,8 @@ cat > "$CONF_DIR/containers.conf" <<CONF
 default_ulimits = ["nofile=$(ulimit -Hn):$(ulimit -Hn)", "nproc=32768:32768"]
 [engine]
 runtime = "runc"
+[network]
+network_backend = "netavark"
 CONF
 export CONTAINERS_CONF=$CONF_DIR/containers.conf
 
@@ -39,6 +41,7 @@ if ! podman image exists docker.io/library/debian:bookworm; then
     debootstrap --variant=minbase bookworm "$rootfs" "$mirror" >/dev/null
     cp /etc/apt/sources.list.d/debian.sources "$rootfs/etc/apt/sources.list.d/"
     rm -f "$rootfs/etc/apt/sources.list"
+    rm -rf "$rootfs"/var/cache/apt/archives/*.deb "$rootfs"/var/lib/apt/lists/*   # as a registry image ships
     tar -C "$rootfs" -c . | podman import --change 'CMD ["/bin/bash"]' - localhost/debian:bookworm >/dev/null
   fi
   podman tag localhost/debian:bookworm docker.io/library/debian:bookworm

@@ -46,7 +46,7 @@ for n in a b c; do
   ip netns exec ${T}$n iptables -A OUTPUT -d 224.0.0.0/4 -j DROP   # no multicast: the server or nothing
   k=$((k + 1))
 done
-export FASTRTPS_DEFAULT_PROFILES_FILE=$SRC/deploy/fastdds/udp.xml ROS_DISCOVERY_SERVER=$NET.3:11811 SWARM_DOMAIN_ID=$(( 10 + $$ % 200 ))
+export FASTRTPS_DEFAULT_PROFILES_FILE=$SRC/deploy/fastdds/network.xml ROS_DISCOVERY_SERVER=$NET.3:11811 SWARM_DOMAIN_ID=$(( 10 + $$ % 200 ))
 
 start_server() { ip netns exec ${T}b fast-discovery-server -i 0 -l $NET.3 -p 11811 > "$LOGS/ds-$1.log" 2>&1 & DS=$!; }
 

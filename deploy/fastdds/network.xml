@@ -1,13 +1,13 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
-  SilentSwarm: UDP-only Fast DDS profile (several hosts, network namespaces, containers).
+  SilentSwarm: container network / several hosts. UDP only, no shared memory.
 
   Shared memory is switched off: between containers or hosts it cannot work, and Fast DDS would
   otherwise try it between participants that look local (same IPC namespace) but are not. UDPv4
   on every interface. Discovery: multicast by default; with ROS_DISCOVERY_SERVER=<ip>:<port> set,
   every participant is a client of that discovery server instead (no multicast needed at all).
 
-  Use:  FASTRTPS_DEFAULT_PROFILES_FILE=deploy/fastdds/udp.xml ROS_DISCOVERY_SERVER=10.0.0.2:11811 swarm-drone ...
+  Use:  FASTRTPS_DEFAULT_PROFILES_FILE=deploy/fastdds/network.xml ROS_DISCOVERY_SERVER=10.0.0.2:11811 swarm-drone ...
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

@@ -1,0 +1,128 @@
+#!/usr/bin/env bash
+# Containers for real: rootful podman builds the image from deploy/docker/Dockerfile, then
+#  1. the discovery server, swarm-positioning, swarm-formation and the ten drones of cumcm-q1-3 run
+#     each in its own container on a podman network made for this test (internal: no way out), all
+#     discovery-server clients over UDP; a scorer container (`swarmctl run --attach`) must report
+#     the same rounds and final error as `swarmctl simulate` on the host; the services' health checks
+#     must pass while they run;
+#  2. deploy/compose.yaml is brought up with podman-compose and must converge.
+# Everything made here (containers, networks, the image) is removed on exit, also on failure.
+# Prints the image size, the build time and the mission time in containers and on the host.
+# Needs root; exits 77 (ctest: skipped) otherwise.
+#   podman_mission_test.sh BIN_DIR SOURCE_DIR
+set -uo pipefail
+BIN=$1 SRC=$2
+[[ $(id -u) -eq 0 ]] || { echo "skipped: rootful podman needs root"; exit 77; }
+
+T=swt$$
+WORK=$(mktemp -d /tmp/swarm-podman-XXXX)
+IMAGE=localhost/silentswarm-test:$T
+NET=${T}net
+DOMAIN=$(( 10 + $$ % 200 ))
+SCENARIO=$SRC/scenarios/cumcm-q1-3.textproto
+CLIENT=/opt/silentswarm/share/silentswarm/fastdds/discovery-client.xml
+
+fail() { echo "FAIL: $*"; exit 1; }
+now() { echo "$EPOCHREALTIME"; }
+since() { awk -v a="$1" -v b="$EPOCHREALTIME" 'BEGIN { printf "%.1f", b - a }'; }
+say() { echo "[podman test] $*"; }
+
+cleanup() {
+  podman ps -aq --filter "label=swarm-test=$T" | xargs -r podman rm -f -t 0 >/dev/null 2>&1
+  if [[ -n "${COMPOSE_UP:-}" ]]; then
+    (cd "$SRC" && podman-compose -p "$T" -f deploy/compose.yaml down -t 2 >/dev/null 2>&1)
+    podman ps -aq --filter "label=io.podman.compose.project=$T" | xargs -r podman rm -f -t 0 >/dev/null 2>&1
+  fi
+  podman network rm -f "$NET" "${T}_swarm" >/dev/null 2>&1
+  podman rmi -f "$IMAGE" >/dev/null 2>&1
+  rm -rf "$WORK"
+  return 0
+}
+trap cleanup EXIT
+
+"$SRC/tests/containers/podman_setup.sh" "$WORK/conf" || fail "podman setup"
+export CONTAINERS_CONF=$WORK/conf/containers.conf
+
+# --- the image, built as a user would build it (no layer cache kept: nothing left behind)
+say "building $IMAGE from deploy/docker/Dockerfile"
+t0=$(now)
+podman build --format docker --layers=false -q -f "$SRC/deploy/docker/Dockerfile" -t "$IMAGE" "$SRC" > "$WORK/build.log" 2>&1 \
+  || { tail -40 "$WORK/build.log"; fail "image build"; }
+build_s=$(since "$t0")
+size=$(podman image inspect "$IMAGE" --format '{{.Size}}')
+say "image built in ${build_s} s, $(( size / 1000000 )) MB"
+[[ $(podman run --rm "$IMAGE" id -u) != 0 ]] || fail "the image runs as root"
+
+# --- 1. one container per participant on the test's own network
+podman network create --internal "$NET" >/dev/null || fail "network create"
+run() {   # run NAME [podman options] -- COMMAND...
+  local name=$1; shift
+  local opts=()
+  while [[ $1 != -- ]]; do opts+=("$1"); shift; done; shift
+  podman run -d --init --name "${T}-$name" --label "swarm-test=$T" --network "$NET" \
+    -e SWARM_DOMAIN_ID=$DOMAIN -e FASTRTPS_DEFAULT_PROFILES_FILE=$CLIENT \
+    -v "$SCENARIO:/mission/scenario.textproto:ro" "${opts[@]}" "$IMAGE" "$@" >/dev/null 2>>"$WORK/podman-run.log" \
+    || { tail -5 "$WORK/podman-run.log"; fail "podman run $name"; }
+}
+S=/mission/scenario.textproto
+run ds --network-alias discovery-server -- fast-discovery-server -i 0 -p 11811
+for k in $(seq 1 50); do
+  podman exec "${T}-ds" grep -qi ':2E23 ' /proc/net/udp && break
+  sleep 0.1
+done
+t0=$(now)
+run score -- swarmctl run $S --attach --json --timeout 120
+run positioning -- swarm-positioning --scenario $S
+run formation -- swarm-formation --scenario $S
+for id in $(seq 0 9); do run drone-$id -- swarm-drone --scenario $S --id $id; done
+
+rc=$(timeout 150 podman wait "${T}-score") || fail "the scorer did not finish within 150 s"
+container_s=$(since "$t0")
+podman logs "${T}-score" > "$WORK/score.jsonl" 2> "$WORK/score.err"
+if [[ $rc != 0 ]]; then
+  for c in formation positioning drone-0; do echo "--- $c"; podman logs "${T}-$c" 2>&1 | tail -5; done
+  cat "$WORK/score.err"
+  fail "the scorer exited $rc"
+fi
+for c in positioning drone-3; do
+  podman healthcheck run "${T}-$c" >/dev/null 2>&1 || fail "health check of $c while it runs"
+done
+[[ $(podman wait "${T}-formation") == 0 ]] || fail "swarm-formation did not exit 0"
+
+# Same rounds, emitters and errors as the offline simulation (noise-free: equal to 1e-9 m).
+"$BIN/swarmctl" simulate "$SCENARIO" --json > "$WORK/simulate.jsonl" || fail "swarmctl simulate"
+rounds() { grep '"round"' "$1" | sed -E 's/.*"round":([0-9]+).*"emitters":\[([0-9,]*)\].*"max_slot_error_m":([-0-9.e+]+).*/\1 [\2] \3/'; }
+rounds "$WORK/simulate.jsonl" > "$WORK/sim.rows"
+rounds "$WORK/score.jsonl" > "$WORK/dds.rows"
+[[ -s $WORK/sim.rows ]] || fail "no rounds from swarmctl simulate"
+paste -d' ' "$WORK/sim.rows" "$WORK/dds.rows" | awk '
+  NF != 6 || $1 != $4 || $2 != $5 { bad = 1; print "round mismatch: " $0 }
+  { d = $3 - $6; if (d < 0) d = -d; if (d > 1e-9) { bad = 1; print "error mismatch: " $0 } }
+  END { exit bad }' || { cat "$WORK/score.jsonl"; fail "containers differ from swarmctl simulate"; }
+[[ $(wc -l < "$WORK/sim.rows") == $(wc -l < "$WORK/dds.rows") ]] || fail "round count differs"
+grep -q '"converged":true' "$WORK/score.jsonl" || fail "not converged in containers"
+final=$(tail -1 "$WORK/dds.rows")
+say "containers: $(wc -l < "$WORK/dds.rows") rounds (incl. round 0), final round/emitters/max error: $final, same as simulate"
+
+# The host, same scenario, loopback: the time to compare with.
+t0=$(now)
+"$BIN/swarmctl" run "$SCENARIO" --json --log-dir "$WORK/host-logs" > "$WORK/host.jsonl" || fail "swarmctl run on the host"
+host_s=$(since "$t0")
+podman ps -aq --filter "label=swarm-test=$T" | xargs -r podman rm -f -t 2 >/dev/null 2>&1
+say "mission time: containers ${container_s} s (scorer start to converged), host swarmctl run ${host_s} s"
+
+# --- 2. deploy/compose.yaml with podman-compose
+say "podman-compose up"
+export SWARM_IMAGE=$IMAGE SWARM_DOMAIN_ID=$DOMAIN
+COMPOSE_UP=1
+t0=$(now)
+(cd "$SRC" && podman-compose -p "$T" -f deploy/compose.yaml up -d > "$WORK/compose.log" 2>&1) || { tail -20 "$WORK/compose.log"; fail "compose up"; }
+formation=$(podman ps -aq --filter "label=io.podman.compose.project=$T" --filter "label=com.docker.compose.service=formation")
+[[ -n $formation ]] || fail "compose started no formation container"
+rc=$(timeout 120 podman wait "$formation") || fail "compose: the formation did not finish within 120 s"
+compose_s=$(since "$t0")
+podman logs "$formation" > "$WORK/compose-formation.log" 2>&1
+[[ $rc == 0 ]] || { tail -20 "$WORK/compose-formation.log"; fail "compose: swarm-formation exited $rc"; }
+grep -q "event=converged" "$WORK/compose-formation.log" || fail "compose: no converged event"
+say "compose: $(grep -c 'event=round ' "$WORK/compose-formation.log") rounds, converged; up to converged ${compose_s} s"
+echo "PASS"
