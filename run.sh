@@ -52,9 +52,19 @@ case "${1:-}" in
   test)
     setup
     build release
-    ctest --preset release
+    ctest --preset release --label-exclude containers
+    # The container test spends minutes compiling the image, then runs low-CPU missions: it goes
+    # alongside the asan build and tests instead of after them. Its output follows theirs.
+    log "containers: ctest -L containers in the background (log: build/containers-test.log)"
+    ctest --preset release --label-regex containers > build/containers-test.log 2>&1 &
+    containers=$!
+    trap 'kill "$containers" 2>/dev/null || true' EXIT
     build asan
     ctest --preset asan
+    rc=0
+    wait "$containers" || rc=$?
+    cat build/containers-test.log
+    exit "$rc"
     ;;
   *)
     echo "usage: $0 demo|test|setup" >&2

@@ -39,6 +39,7 @@ cleanup() {
   return 0
 }
 trap cleanup EXIT
+trap 'exit 1' INT TERM   # so that a stopped test still cleans up
 
 "$SRC/tests/containers/podman_setup.sh" "$WORK/conf" || fail "podman setup"
 export CONTAINERS_CONF=$WORK/conf/containers.conf
@@ -46,7 +47,7 @@ export CONTAINERS_CONF=$WORK/conf/containers.conf
 # --- the image, built as a user would build it (no layer cache kept: nothing left behind)
 say "building $IMAGE from deploy/docker/Dockerfile"
 t0=$(now)
-podman build --format docker --layers=false -q -f "$SRC/deploy/docker/Dockerfile" -t "$IMAGE" "$SRC" > "$WORK/build.log" 2>&1 \
+podman build --format docker --layers=false --jobs 2 -f "$SRC/deploy/docker/Dockerfile" -t "$IMAGE" "$SRC" > "$WORK/build.log" 2>&1 \
   || { tail -40 "$WORK/build.log"; fail "image build"; }
 build_s=$(since "$t0")
 size=$(podman image inspect "$IMAGE" --format '{{.Size}}')

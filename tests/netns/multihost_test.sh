@@ -29,6 +29,7 @@ cleanup() {
   return 0
 }
 trap cleanup EXIT
+trap 'exit 1' INT TERM   # so that a stopped test still cleans up
 
 # Root without CAP_NET_ADMIN (some container sandboxes) cannot make namespaces: skipped, said so.
 if ! ip netns add ${T}probe 2>/dev/null; then echo "skipped: cannot create network namespaces here"; exit 77; fi
