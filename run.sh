@@ -51,20 +51,23 @@ case "${1:-}" in
     ;;
   test)
     setup
+    # The container test needs rootful podman and a local base image (about a minute of package
+    # installs and debootstrap, mostly I/O): prepared while the release build compiles.
+    podman_setup=
+    if [[ $(id -u) -eq 0 ]]; then
+      mkdir -p build/podman-setup
+      podman_log=build/podman-setup/setup.log
+      log "podman setup for the container test in the background (log: $podman_log)"
+      tests/containers/podman_setup.sh build/podman-setup > "$podman_log" 2>&1 &
+      podman_setup=$!
+    fi
     build release
-    ctest --preset release --label-exclude containers
-    # The container test spends minutes compiling the image, then runs low-CPU missions: it goes
-    # alongside the asan build and tests instead of after them. Its output follows theirs.
-    log "containers: ctest -L containers in the background (log: build/containers-test.log)"
-    ctest --preset release --label-regex containers > build/containers-test.log 2>&1 &
-    containers=$!
-    trap 'kill "$containers" 2>/dev/null || true' EXIT
+    if [[ -n $podman_setup ]] && ! wait "$podman_setup"; then
+      log "podman setup failed; the container test will fail: $(tail -3 "$podman_log")"
+    fi
+    ctest --preset release
     build asan
     ctest --preset asan
-    rc=0
-    wait "$containers" || rc=$?
-    cat build/containers-test.log
-    exit "$rc"
     ;;
   *)
     echo "usage: $0 demo|test|setup" >&2

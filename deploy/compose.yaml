@@ -51,9 +51,35 @@ services:
     <<: *participant
     command: ["swarm-positioning", "--scenario", "/mission/scenario.textproto"]
 
+  # Last: the first round then finds every drone of the scenario (late drones would still join).
   formation:
     <<: *participant
     command: ["swarm-formation", "--scenario", "/mission/scenario.textproto"]
+    depends_on:
+      discovery-server:
+        condition: service_healthy
+      positioning:
+        condition: service_healthy
+      drone-0:
+        condition: service_healthy
+      drone-1:
+        condition: service_healthy
+      drone-2:
+        condition: service_healthy
+      drone-3:
+        condition: service_healthy
+      drone-4:
+        condition: service_healthy
+      drone-5:
+        condition: service_healthy
+      drone-6:
+        condition: service_healthy
+      drone-7:
+        condition: service_healthy
+      drone-8:
+        condition: service_healthy
+      drone-9:
+        condition: service_healthy
 
   drone-0:
     <<: *participant

@@ -43,6 +43,11 @@ trap 'exit 1' INT TERM   # so that a stopped test still cleans up
 
 "$SRC/tests/containers/podman_setup.sh" "$WORK/conf" || fail "podman setup"
 export CONTAINERS_CONF=$WORK/conf/containers.conf
+# Root inside some sandboxes cannot start containers at all: skipped, said so.
+if ! podman run --rm docker.io/library/debian:bookworm true > "$WORK/probe.log" 2>&1; then
+  echo "skipped: podman cannot run a container here: $(tail -1 "$WORK/probe.log")"
+  exit 77
+fi
 
 # --- the image, built as a user would build it (no layer cache kept: nothing left behind)
 say "building $IMAGE from deploy/docker/Dockerfile"
