@@ -2,7 +2,7 @@
 # swarm-formation and the ten drones of scenarios/cumcm-q1-3.textproto, one container each.
 #   docker build -f deploy/docker/Dockerfile -t silentswarm .
 #   docker compose -f deploy/compose.yaml up          (or: podman-compose -f deploy/compose.yaml up)
-# swarm-formation exits 0 once the formation converged (1 failed); `docker compose ... down` ends the rest.
+# swarm-formation starts last and exits 0 once the formation converged (1 failed); `down` ends the rest.
 #
 # One user-defined network; every participant is a client of the discovery server (the
 # discovery-client profile names it `discovery-server`, resolved by the network's DNS) and talks

@@ -130,5 +130,8 @@ compose_s=$(since "$t0")
 podman logs "$formation" > "$WORK/compose-formation.log" 2>&1
 [[ $rc == 0 ]] || { tail -20 "$WORK/compose-formation.log"; fail "compose: swarm-formation exited $rc"; }
 grep -q "event=converged" "$WORK/compose-formation.log" || fail "compose: no converged event"
-say "compose: $(grep -c 'event=round ' "$WORK/compose-formation.log") rounds, converged; up to converged ${compose_s} s"
+# compose starts the formation after every drone is up: the same rounds as simulate.
+compose_rounds=$(grep -c 'event=round ' "$WORK/compose-formation.log")
+[[ $compose_rounds == $(tail -1 "$WORK/sim.rows" | cut -d' ' -f1) ]] || fail "compose: $compose_rounds rounds, simulate needs $(tail -1 "$WORK/sim.rows" | cut -d' ' -f1)"
+say "compose: $compose_rounds rounds, converged; up to converged ${compose_s} s"
 echo "PASS"
