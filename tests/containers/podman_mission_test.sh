@@ -132,6 +132,7 @@ podman logs "$formation" > "$WORK/compose-formation.log" 2>&1
 grep -q "event=converged" "$WORK/compose-formation.log" || fail "compose: no converged event"
 # compose starts the formation after every drone is up: the same rounds as simulate.
 compose_rounds=$(grep -c 'event=round ' "$WORK/compose-formation.log")
-[[ $compose_rounds == $(tail -1 "$WORK/sim.rows" | cut -d' ' -f1) ]] || fail "compose: $compose_rounds rounds, simulate needs $(tail -1 "$WORK/sim.rows" | cut -d' ' -f1)"
+sim_rounds=$(tail -1 "$WORK/sim.rows" | cut -d' ' -f1)
+[[ $compose_rounds == "$sim_rounds" ]] || fail "compose: $compose_rounds rounds, simulate needs $sim_rounds"
 say "compose: $compose_rounds rounds, converged; up to converged ${compose_s} s"
 echo "PASS"

@@ -6,29 +6,34 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <mutex>
 
 namespace swarm::dds::health {
 namespace {
 
-// One health file per process; beats come from the service's one logic thread, enable/disable from main.
+using Rep = Clock::duration::rep;
+constexpr Rep kOff = std::numeric_limits<Rep>::max();
+
+// One health file per process; beats come from the service's one logic thread, enable/disable from
+// main. `due` is read on every event-loop iteration, so it is an atomic, not behind the mutex.
 struct State {
   std::mutex mutex;
   std::string path, service;
   long beats = 0;
-  Clock::time_point last{};
-  std::atomic<bool> on{false};
+  std::atomic<Rep> due{kOff};  // when the next beat is due (time since the clock's epoch); kOff: off
 };
 State& state() {
   static State s;
   return s;
 }
 
-// Write-then-rename: a reader never sees a half-written file.
+// Write-then-rename: a reader never sees a half-written file. A failed write is retried a period
+// later, not at once (the event loop would spin on it).
 void write(State& s) {
+  s.due = (Clock::now() + kPeriod).time_since_epoch().count();
   const std::string tmp = s.path + ".tmp";
   {
     std::ofstream f(tmp, std::ios::trunc);
@@ -41,7 +46,6 @@ void write(State& s) {
   std::error_code ec;
   std::filesystem::rename(tmp, s.path, ec);
   if (ec) spdlog::warn("event=health_write_failed path={} error=\"{}\"", s.path, ec.message());
-  s.last = Clock::now();
 }
 
 }  // namespace
@@ -52,31 +56,25 @@ void enable(const std::string& path, const std::string& service) {
   std::lock_guard lock(s.mutex);
   s.path = path;
   s.service = service;
-  s.last = {};  // due at once: the first beat comes from the logic thread, once it runs
-  s.on = true;
+  s.due = 0;  // due at once: the first beat comes from the logic thread, once it runs
 }
 
 void disable() {
   State& s = state();
   std::lock_guard lock(s.mutex);
-  if (!s.on) return;
-  s.on = false;
+  if (s.due == kOff) return;
+  s.due = kOff;
   std::error_code ec;
   std::filesystem::remove(s.path, ec);
 }
 
 void beat() {
   State& s = state();
-  if (!s.on) return;
+  if (Clock::now() < next_beat()) return;
   std::lock_guard lock(s.mutex);
-  if (s.on && Clock::now() - s.last >= kPeriod) write(s);
+  if (s.due != kOff && Clock::now() >= next_beat()) write(s);
 }
 
-Clock::time_point next_beat() {
-  State& s = state();
-  if (!s.on) return Clock::time_point::max();
-  std::lock_guard lock(s.mutex);
-  return s.last + kPeriod;
-}
+Clock::time_point next_beat() { return Clock::time_point(Clock::duration(state().due.load())); }
 
 }  // namespace swarm::dds::health
