@@ -19,8 +19,11 @@ add_library(swarmctl_dds
   msg_json.cpp
   run_command.cpp
   observe_command.cpp
+  recorder.cpp
+  recording_convert.cpp
+  replay_command.cpp
 )
-target_link_libraries(swarmctl_dds PUBLIC swarmctl_core swarm::dds PRIVATE fmt::fmt spdlog::spdlog swarm_flags)
+target_link_libraries(swarmctl_dds PUBLIC swarmctl_core swarm::dds swarm::recording PRIVATE fmt::fmt spdlog::spdlog swarm_flags)
 target_compile_definitions(swarmctl_dds PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(swarmctl main.cpp)

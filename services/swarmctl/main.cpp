@@ -3,6 +3,7 @@
 #include "health_command.hpp"
 #include "locate_command.hpp"
 #include "observe_command.hpp"
+#include "replay_command.hpp"
 #include "run_command.hpp"
 #include "simulate_command.hpp"
 
@@ -16,6 +17,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 namespace {
 
@@ -91,6 +93,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--log-dir", run.log_dir, "Where the services' logs go (default: a new folder under $TMPDIR)");
   run_cmd->add_option("--anonymous", anonymous, "Drones that announce their emissions without their number, e.g. 4,7");
   run_cmd->add_flag("--type-information", run.type_information, "Announce type objects in discovery (Fast DDS tools)");
+  run_cmd->add_option("--record", run.record, "Also record every topic to this .swarmrec file (see swarmctl record)");
   run_cmd->add_flag("--attach", run.attach,
                     "Start nothing: score a mission whose services run elsewhere (containers, hosts); domain default $SWARM_DOMAIN_ID");
 
@@ -108,6 +111,25 @@ int main(int argc, char** argv) {
   echo_cmd->add_option("--timeout", observe.wait_s, "Stop after this many seconds (0: until Ctrl-C)")->check(CLI::Range(0.0, 86400.0));
   echo_cmd->add_option("--profile", observe.profile, "Fast DDS XML profile");
 
+  std::string record_output;
+  auto* record_cmd = app.add_subcommand("record", "Record every topic of a mission to a .swarmrec file (length-delimited Protobuf)");
+  record_cmd->add_option("-o,--output", record_output, "The recording to write (created or replaced)")->required();
+  record_cmd->add_option("--domain", observe.domain, "DDS domain (default: $SWARM_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
+  record_cmd->add_option("--duration", observe.wait_s, "Stop after this many seconds (default: until Ctrl-C)")->check(CLI::Range(0.0, 864000.0));
+  record_cmd->add_option("--profile", observe.profile, "Fast DDS XML profile");
+
+  swarm::cli::ReplayOptions replay;
+  std::string replay_topics;
+  auto* replay_cmd = app.add_subcommand("replay", "Republish a .swarmrec recording on a domain");
+  replay_cmd->add_option("recording", replay.path, "The .swarmrec file")->required();
+  replay_cmd->add_option("--domain", replay.domain, "DDS domain (default: $SWARM_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
+  auto* speed = replay_cmd->add_option("--speed", replay.speed, "Pace relative to the recording (2 = twice as fast)")->check(CLI::Range(1e-3, 1e6));
+  replay_cmd->add_flag("--as-fast-as-possible", replay.as_fast_as_possible, "No pacing: publish every sample at once")->excludes(speed);
+  replay_cmd->add_option("--topics", replay_topics, "Only these topics, e.g. swarm/emitter_schedule,swarm/bearing_measurement");
+  replay_cmd->add_option("--wait-subscribers", replay.wait_subscribers_s, "Seconds to wait for readers before the first sample")
+      ->check(CLI::Range(0.0, 600.0));
+  replay_cmd->add_option("--profile", replay.profile, "Fast DDS XML profile");
+
   std::string health_file = std::getenv("SWARM_HEALTH_FILE") ? std::getenv("SWARM_HEALTH_FILE") : "";
   double health_max_age_s = 5;
   auto* health_cmd = app.add_subcommand("health", "Container health check: is a service's health file fresh?");
@@ -122,7 +144,7 @@ int main(int argc, char** argv) {
     }
     return swarm::cli::run_health(health_file, health_max_age_s, std::cout, std::cerr);
   }
-  if (*run_cmd || *status_cmd || *echo_cmd) {
+  if (*run_cmd || *status_cmd || *echo_cmd || *record_cmd || *replay_cmd) {
     // Before any DDS thread exists: SIGINT/SIGTERM go to a watcher that stops cleanly.
     swarm::dds::block_shutdown_signals();
     try {
@@ -131,6 +153,16 @@ int main(int argc, char** argv) {
         return swarm::cli::run_mission(run, std::cout, std::cerr);
       }
       if (*status_cmd) return swarm::cli::run_status(observe, std::cout, std::cerr);
+      if (*replay_cmd) {
+        std::stringstream list(replay_topics);
+        for (std::string t; std::getline(list, t, ',');)
+          if (!t.empty()) replay.topics.push_back(t);
+        return swarm::cli::run_replay(replay, std::cout, std::cerr);
+      }
+      if (*record_cmd) {
+        if (record_cmd->get_option("--duration")->count() == 0) observe.wait_s = 0;
+        return swarm::cli::run_record(record_output, observe, std::cout, std::cerr);
+      }
       if (echo_cmd->get_option("--timeout")->count() == 0) observe.wait_s = 0;
       return swarm::cli::run_echo(topic, observe, std::cout, std::cerr);
     } catch (const std::exception& e) {

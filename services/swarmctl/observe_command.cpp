@@ -1,6 +1,7 @@
 #include "observe_command.hpp"
 
 #include "msg_json.hpp"
+#include "recorder.hpp"
 #include "run_command.hpp"
 #include "swarm/dds/convert.hpp"
 #include "swarm/dds/event_loop.hpp"
@@ -27,12 +28,14 @@ void use_profile(const ObserveOptions& o) {
   if (const std::string p = default_profile(); !p.empty()) ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", p.c_str(), 1);
 }
 
-std::unique_ptr<dds::Participant> observer(const ObserveOptions& o, const char* name) {
+std::unique_ptr<dds::Participant> observer(const ObserveOptions& o, const char* name,
+                                           std::optional<std::chrono::milliseconds> lease = std::nullopt) {
   use_profile(o);
   dds::ParticipantOptions po;
   po.domain = dds::resolve_domain(o.domain);
   po.name = name;
   po.user_data = "swarmctl";
+  po.lease = lease;
   return std::make_unique<dds::Participant>(po);
 }
 
@@ -99,6 +102,31 @@ int run_echo(const std::string& topic, const ObserveOptions& o, std::ostream& ou
   loop.run_until(until);
   p.reset();
   return seen > 0 ? 0 : 1;
+}
+
+
+int run_record(const std::string& output, const ObserveOptions& o, std::ostream& out, std::ostream& err) {
+  dds::EventLoop loop;
+  dds::SignalWatcher watcher([&](int) { loop.stop(); });
+  // A short lease: should the recorder die, writers stop waiting for its acknowledgements quickly.
+  auto p = observer(o, "swarmctl record", dds::kLivelinessLease);
+  const int domain = dds::resolve_domain(o.domain);
+  std::unique_ptr<Recorder> recorder;
+  try {
+    recorder = std::make_unique<Recorder>(*p, output, domain, "swarmctl record");
+  } catch (const std::exception& e) {
+    err << "swarmctl record: " << e.what() << "\n";
+    return 2;
+  }
+  err << fmt::format("swarmctl record: domain {} to {} ({})\n", domain, output,
+                     o.wait_s > 0 ? fmt::format("for {} s", o.wait_s) : std::string("until Ctrl-C"));
+  const auto until = o.wait_s > 0 ? Clock::now() + std::chrono::milliseconds(static_cast<long>(o.wait_s * 1000)) : Clock::time_point::max();
+  loop.run_until(until);
+  p.reset();  // no sample arrives after this
+  out << fmt::format("recorded {} samples to {}: {}{}\n", recorder->records(), output, topic_counts(recorder->per_topic()),
+                     recorder->failed_writes() ? fmt::format(" ({} writes FAILED)", recorder->failed_writes()) : "");
+  if (recorder->failed_writes()) return 2;
+  return recorder->records() > 0 ? 0 : 1;
 }
 
 }  // namespace swarm::cli

@@ -1,7 +1,8 @@
 #pragma once
 // Watching a running mission: `swarmctl status` prints the formation's latest status (it is
 // TRANSIENT_LOCAL, so a late observer gets it at once); `swarmctl echo TOPIC` prints a topic's
-// samples as JSON lines.
+// samples as JSON lines; `swarmctl record -o FILE` writes every topic's samples to a .swarmrec
+// recording (recorder.hpp) until Ctrl-C or --duration.
 
 #include <iosfwd>
 #include <optional>
@@ -21,5 +22,9 @@ struct ObserveOptions {
 int run_status(const ObserveOptions& options, std::ostream& out, std::ostream& err);
 // 0 at least one sample (or count reached), 1 none, 2 unknown topic.
 int run_echo(const std::string& topic, const ObserveOptions& options, std::ostream& out, std::ostream& err);
+
+// record: `output` is the .swarmrec file; wait_s the duration (0 = until Ctrl-C). 0 when anything
+// was recorded, 1 nothing, 2 the file cannot be written.
+int run_record(const std::string& output, const ObserveOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace swarm::cli

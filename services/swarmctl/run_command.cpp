@@ -2,6 +2,7 @@
 
 #include "child_process.hpp"
 #include "mission_observer.hpp"
+#include "recorder.hpp"
 #include "round_report.hpp"
 #include "swarm/control/scenario_config.hpp"
 #include "swarm/dds/event_loop.hpp"
@@ -84,6 +85,13 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   auto participant = std::make_unique<dds::Participant>(po);
   participant->reader(dds::kFormationStatus, [&](const msg::FormationStatus& st, const auto&) { loop.post([&, st] { observer.on_status(st); }); });
   participant->reader(dds::kGroundTruth, [&](const msg::GroundTruth& g, const auto&) { loop.post([&, g] { observer.on_truth(g); }); });
+  std::unique_ptr<Recorder> recorder;
+  if (!o.record.empty()) try {
+      recorder = std::make_unique<Recorder>(*participant, o.record, domain, o.attach ? "swarmctl run --attach" : "swarmctl run");
+    } catch (const std::exception& e) {
+      err << "swarmctl run: " << e.what() << "\n";
+      return 2;
+    }
 
   // The children: positioning and formation first, then the drones.
   std::vector<std::unique_ptr<ChildProcess>> children;
@@ -162,6 +170,10 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
     if (status != 0 && (*it).get() != formation_process) unclean.push_back(fmt::format("{} ({})", (*it)->name(), status));
   }
   participant.reset();
+  if (recorder)
+    err << fmt::format("swarmctl run: recorded {} samples to {}: {}{}\n", recorder->records(), recorder->path(),
+                       topic_counts(recorder->per_topic()),
+                       recorder->failed_writes() ? fmt::format(" ({} writes FAILED)", recorder->failed_writes()) : "");
   if (!unclean.empty()) err << fmt::format("swarmctl run: unclean exits: {}\n", fmt::join(unclean, ", "));
 
   std::vector<int> lost;

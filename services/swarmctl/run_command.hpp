@@ -26,6 +26,7 @@ struct RunOptions {
   bool type_information = false;
   std::vector<int> anonymous;          // drones that announce without their number
   bool attach = false;                 // score a mission started elsewhere; launch nothing
+  std::string record;                  // also record every topic to this .swarmrec file
 };
 
 // 0 converged, 1 not converged (failed), 2 bad scenario or setup, 3 timeout, 130 interrupted.

@@ -4,11 +4,13 @@
 #include "swarm/control/scenario_config.hpp"
 #include "swarm/dds/convert.hpp"
 #include "swarm/scenario/scenario_file.hpp"
+#include "swarm/recording/recording_file.hpp"
 #include "swarm/sim/mission.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <csignal>
+#include <mutex>
 
 namespace swarm::test {
 namespace {
@@ -324,6 +326,126 @@ TEST(DdsMission, HealthFileBeatsWhileTheServiceRunsAndGoesStaleWhenItHangs) {
   EXPECT_TRUE(healthy) << "beats again once it runs";
   EXPECT_EQ(p.stop(), 0);
   EXPECT_FALSE(std::filesystem::exists(file)) << "a stopped service removes its health file";
+}
+
+// Every sample of a recording, by topic.
+std::map<std::string, std::vector<recording::Record>> read_recording(const std::string& path, bool expect_whole = true) {
+  recording::RecordingReader reader(path);
+  EXPECT_FALSE(reader.error()) << *reader.error();
+  std::map<std::string, std::vector<recording::Record>> by_topic;
+  recording::Record r;
+  while (reader.next(r)) by_topic[r.topic()].push_back(r);
+  EXPECT_FALSE(reader.error()) << reader.summary();
+  if (expect_whole) {
+    EXPECT_FALSE(reader.truncated()) << reader.summary();
+  }
+  return by_topic;
+}
+
+TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstimates) {
+  Harness h;
+  const std::string sc = "cumcm-q1-3.textproto", file = h.log("mission") + ".swarmrec";
+  const int recorded_domain = h.domain() + 1;  // the replay goes to h.domain(): nothing of the original run there
+  auto& run = h.start("swarmctl-run", {"swarmctl", "run", kScenarios + sc, "--json", "--record", file, "--domain",
+                                       std::to_string(recorded_domain), "--log-dir", std::filesystem::path(h.log("x")).parent_path().string()},
+                      h.log("swarmctl-run-stdout"));
+  ASSERT_EQ(Harness::wait_exit(run, 90s), std::optional<int>(0)) << h.read("swarmctl-run");
+  EXPECT_NE(h.read("swarmctl-run").find("recorded "), std::string::npos) << "run says what it recorded";
+  {
+    recording::RecordingReader reader(file);
+    ASSERT_FALSE(reader.error()) << *reader.error();
+    EXPECT_EQ(reader.header().domain(), recorded_domain);
+  }
+  auto recorded = read_recording(file);
+  const sim::MissionResult offline = sim::run_adjustment_mission(load(sc));
+  const std::size_t rounds = offline.rounds.size() - 1;  // without round 0
+  EXPECT_EQ(recorded["swarm/emitter_schedule"].size(), rounds);
+  EXPECT_EQ(recorded["swarm/position_estimate"].size(), 10 * rounds) << "one estimate per drone per round";
+  EXPECT_GE(recorded["swarm/bearing_measurement"].size(), 6 * rounds) << "every listener's measurement";
+  EXPECT_EQ(recorded["swarm/emitter_announcement"].size(), 4 * rounds);
+  EXPECT_EQ(recorded["swarm/motion_command"].size(), 10 * rounds);
+  ASSERT_FALSE(recorded["swarm/formation_status"].empty());
+  EXPECT_TRUE(recorded["swarm/formation_status"].back().formation_status().converged());
+  EXPECT_FALSE(recorded["sim/ground_truth"].empty());
+  for (const auto& [topic, records] : recorded) {
+    for (std::size_t k = 1; k < records.size(); ++k) {
+      EXPECT_GE(records[k].receive_ns(), records[k - 1].receive_ns()) << topic;
+    }
+  }
+
+  // A fresh positioning on another domain, fed the recorded inputs only.
+  std::mutex mutex;
+  std::map<std::pair<int, int>, msg::PositionEstimate> replayed;
+  dds::ParticipantOptions po;
+  po.domain = h.domain();
+  po.name = "test estimate reader";
+  auto reader = std::make_unique<dds::Participant>(po);
+  reader->reader(dds::kPositionEstimate, [&](const msg::PositionEstimate& e, const auto&) {
+    std::lock_guard lock(mutex);
+    replayed[{static_cast<int>(e.round()), e.drone()}] = e;
+  });
+  h.positioning(sc);
+  auto& replay = h.start("replay", {"swarmctl", "replay", file, "--topics", "swarm/emitter_schedule,swarm/emitter_announcement,swarm/bearing_measurement",
+                                    "--wait-subscribers", "10"},
+                         h.log("replay-stdout"));
+  ASSERT_EQ(Harness::wait_exit(replay, 60s), std::optional<int>(0)) << h.read("replay");
+  const auto until = Clock::now() + 10s;
+  while (Clock::now() < until) {
+    {
+      std::lock_guard lock(mutex);
+      if (replayed.size() >= recorded["swarm/position_estimate"].size()) break;
+    }
+    std::this_thread::sleep_for(50ms);
+  }
+  reader.reset();
+  ASSERT_EQ(replayed.size(), recorded["swarm/position_estimate"].size()) << h.read("swarm-positioning");
+  for (const auto& r : recorded["swarm/position_estimate"]) {
+    const auto& want = r.position_estimate();
+    const auto it = replayed.find({static_cast<int>(want.round()), want.drone()});
+    ASSERT_NE(it, replayed.end()) << "round " << want.round() << " drone " << want.drone();
+    EXPECT_EQ(static_cast<int>(it->second.status()), static_cast<int>(want.status()));
+    EXPECT_EQ(it->second.position().x(), want.position().x()) << "round " << want.round() << " drone " << want.drone();
+    EXPECT_EQ(it->second.position().y(), want.position().y()) << "round " << want.round() << " drone " << want.drone();
+  }
+  EXPECT_NE(h.read("replay-stdout").find("replayed "), std::string::npos);
+}
+
+TEST(DdsMission, RecorderKilledWithSigkillLeavesAReadableRecording) {
+  Harness h;
+  const std::string sc = "cumcm-q1-3.textproto", file = h.log("killed") + ".swarmrec";
+  auto& rec = h.start("record", {"swarmctl", "record", "-o", file}, h.log("record-stdout"));
+  std::this_thread::sleep_for(500ms);
+  auto& formation = start_mission(h, sc, {});
+  ASSERT_EQ(Harness::wait_exit(formation, 60s), std::optional<int>(0));
+  std::this_thread::sleep_for(300ms);
+  ::kill(rec.pid(), SIGKILL);
+  Harness::wait_exit(rec, 5s);
+  auto recorded = read_recording(file, false);  // whole records up to the kill; a cut tail is allowed
+  ASSERT_FALSE(recorded["swarm/formation_status"].empty());
+  EXPECT_TRUE(recorded["swarm/formation_status"].back().formation_status().converged()) << "the last status was on disk before the kill";
+  EXPECT_FALSE(recorded["swarm/position_estimate"].empty());
+}
+
+TEST(DdsMission, ReplayOfACorruptRecordingNamesTheByteAndStops) {
+  Harness h;
+  const std::string file = h.log("corrupt") + ".swarmrec";
+  {
+    recording::Header header;
+    recording::RecordingWriter w(file, header);
+    recording::Record r;
+    r.set_topic("swarm/formation_status");
+    r.mutable_formation_status()->set_round(1);
+    w.append(r);
+    std::ofstream(file, std::ios::binary | std::ios::app) << std::string(12, '\xff');  // a length prefix that is no varint
+  }
+  const std::uint64_t good = std::filesystem::file_size(file) - 12;
+  auto& replay = h.start("replay", {"swarmctl", "replay", file, "--as-fast-as-possible", "--wait-subscribers", "0"}, h.log("replay-stdout"));
+  EXPECT_EQ(Harness::wait_exit(replay, 30s), std::optional<int>(1));
+  EXPECT_NE(h.read("replay").find("corrupt record at byte " + std::to_string(good)), std::string::npos) << h.read("replay");
+  EXPECT_NE(h.read("replay-stdout").find("replayed 1 samples"), std::string::npos) << "the whole record before it was published";
+  auto& text = h.start("replay-text", {"swarmctl", "replay", kScenarios + "cumcm-q1-3.textproto"});
+  EXPECT_EQ(Harness::wait_exit(text, 30s), std::optional<int>(2));
+  EXPECT_NE(h.read("replay-text").find("not a SilentSwarm recording"), std::string::npos);
 }
 
 }  // namespace

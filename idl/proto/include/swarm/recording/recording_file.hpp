@@ -1,0 +1,83 @@
+#pragma once
+// .swarmrec files (idl/proto/recording.proto): length-delimited Record messages, the first one the
+// Header. The writer hands every record to the kernel as it comes (one write(2) per record), so a
+// recorder killed with -9 loses at most the record being written; the reader takes a file up to its
+// last whole record and says where it was cut, and names the byte offset of anything corrupt.
+
+#include "swarm/recording/recording.pb.h"
+
+#include <cstdint>
+#include <fstream>
+#include <optional>
+#include <string>
+
+namespace swarm::recording {
+
+inline constexpr const char* kMagic = "silentswarm-recording";
+inline constexpr std::uint32_t kVersion = 1;
+// A record larger than this is taken for a corrupt length prefix (the largest sample, a status of
+// 1024 drones, is about 60 kB).
+inline constexpr std::uint64_t kMaxRecordBytes = 16u << 20;
+
+class RecordingWriter {
+ public:
+  // Creates (or truncates) `path` and writes `header` as the first record. Throws
+  // std::runtime_error naming the file when it cannot.
+  RecordingWriter(const std::string& path, Header header);
+  ~RecordingWriter();
+  RecordingWriter(const RecordingWriter&) = delete;
+  RecordingWriter& operator=(const RecordingWriter&) = delete;
+
+  // Appends one record (one write(2) call). Throws std::runtime_error when the write fails.
+  void append(const Record& record);
+
+  [[nodiscard]] long records() const { return records_; }
+  [[nodiscard]] std::uint64_t bytes() const { return bytes_; }
+  [[nodiscard]] const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  long records_ = 0;
+  std::uint64_t bytes_ = 0;
+  std::string buffer_;
+};
+
+class RecordingReader {
+ public:
+  // Opens `path` and reads its header. Check error() before reading on.
+  explicit RecordingReader(const std::string& path);
+
+  // The next sample record; false at the end of the file, at a cut-off tail (truncated()) or at a
+  // corrupt record (error()).
+  bool next(Record& record);
+
+  [[nodiscard]] const Header& header() const { return header_; }
+  // Why reading stopped early: "FILE: corrupt record at byte N: ...", or not a recording at all.
+  [[nodiscard]] const std::optional<std::string>& error() const { return error_; }
+  // The file ends inside a record: everything up to `offset()` (the end of the last whole record)
+  // was read. Expected after a recorder was killed.
+  [[nodiscard]] bool truncated() const { return truncated_; }
+  // Byte offset just after the last whole record read.
+  [[nodiscard]] std::uint64_t offset() const { return offset_; }
+  [[nodiscard]] std::uint64_t file_bytes() const { return file_bytes_; }
+  [[nodiscard]] long records() const { return records_; }
+  // One line for a user: records read, and how the file ended.
+  [[nodiscard]] std::string summary() const;
+
+ private:
+  enum class Frame { ok, end, truncated, corrupt };
+  Frame read_frame(Record& record);
+
+  std::string path_;
+  std::ifstream in_;
+  Header header_;
+  std::optional<std::string> error_;
+  bool truncated_ = false;
+  std::uint64_t offset_ = 0;
+  std::uint64_t file_bytes_ = 0;
+  long records_ = 0;
+  std::string buffer_;
+};
+
+}  // namespace swarm::recording

@@ -1,0 +1,281 @@
+#include "recording_convert.hpp"
+
+namespace swarm::cli {
+namespace {
+
+void put(recording::Vec2* p, const msg::Vec2& v) {
+  p->set_x(v.x());
+  p->set_y(v.y());
+}
+msg::Vec2 get(const recording::Vec2& p) {
+  msg::Vec2 v;
+  v.x(p.x());
+  v.y(p.y());
+  return v;
+}
+// IDL sequences are bounded; a recording could hold more than they take (a hand-made file): the
+// excess is dropped rather than overflowing the DDS sample.
+template <class Seq, class Repeated, class F>
+void fill(Seq& out, const Repeated& in, std::size_t bound, F convert) {
+  out.clear();
+  for (const auto& x : in) {
+    if (out.size() >= bound) break;
+    out.push_back(convert(x));
+  }
+}
+const auto same = [](auto x) { return x; };
+
+}  // namespace
+
+recording::EmitterSchedule to_proto(const msg::EmitterSchedule& m) {
+  recording::EmitterSchedule p;
+  p.set_round(m.round());
+  for (auto e : m.emitters()) p.add_emitters(e);
+  for (const auto& d : m.participants()) {
+    auto* q = p.add_participants();
+    q->set_drone(d.drone());
+    put(q->mutable_position(), d.position());
+    q->set_cov_xx(d.cov_xx());
+    q->set_cov_xy(d.cov_xy());
+    q->set_cov_yy(d.cov_yy());
+    q->set_trusted(d.trusted());
+  }
+  p.set_stamp_ns(m.stamp_ns());
+  return p;
+}
+
+msg::EmitterSchedule from_proto(const recording::EmitterSchedule& p) {
+  msg::EmitterSchedule m;
+  m.round(p.round());
+  fill(m.emitters(), p.emitters(), msg::MAX_SIGNALS, same);
+  fill(m.participants(), p.participants(), msg::MAX_DRONES, [](const recording::DronePrior& q) {
+    msg::DronePrior d;
+    d.drone(q.drone());
+    d.position(get(q.position()));
+    d.cov_xx(q.cov_xx());
+    d.cov_xy(q.cov_xy());
+    d.cov_yy(q.cov_yy());
+    d.trusted(q.trusted());
+    return d;
+  });
+  m.stamp_ns(p.stamp_ns());
+  return m;
+}
+
+recording::EmitterAnnouncement to_proto(const msg::EmitterAnnouncement& m) {
+  recording::EmitterAnnouncement p;
+  p.set_round(m.round());
+  p.set_signal(m.signal());
+  p.set_emitter(m.emitter());
+  put(p.mutable_odometry(), m.odometry());
+  p.set_stamp_ns(m.stamp_ns());
+  return p;
+}
+
+msg::EmitterAnnouncement from_proto(const recording::EmitterAnnouncement& p) {
+  msg::EmitterAnnouncement m;
+  m.round(p.round());
+  m.signal(p.signal());
+  m.emitter(p.emitter());
+  m.odometry(get(p.odometry()));
+  m.stamp_ns(p.stamp_ns());
+  return m;
+}
+
+recording::BearingMeasurement to_proto(const msg::BearingMeasurement& m) {
+  recording::BearingMeasurement p;
+  p.set_receiver(m.receiver());
+  p.set_round(m.round());
+  for (const auto& b : m.bearings()) {
+    auto* q = p.add_bearings();
+    q->set_signal(b.signal());
+    q->set_rad(b.rad());
+  }
+  for (const auto& a : m.angles()) {
+    auto* q = p.add_angles();
+    q->set_signal_a(a.signal_a());
+    q->set_signal_b(a.signal_b());
+    q->set_rad(a.rad());
+  }
+  p.set_sigma_rad(m.sigma_rad());
+  put(p.mutable_odometry(), m.odometry());
+  p.set_stamp_ns(m.stamp_ns());
+  return p;
+}
+
+msg::BearingMeasurement from_proto(const recording::BearingMeasurement& p) {
+  msg::BearingMeasurement m;
+  m.receiver(p.receiver());
+  m.round(p.round());
+  fill(m.bearings(), p.bearings(), msg::MAX_MEASUREMENTS, [](const recording::SignalBearing& q) {
+    msg::SignalBearing b;
+    b.signal(q.signal());
+    b.rad(q.rad());
+    return b;
+  });
+  fill(m.angles(), p.angles(), msg::MAX_MEASUREMENTS, [](const recording::SignalPairAngle& q) {
+    msg::SignalPairAngle a;
+    a.signal_a(q.signal_a());
+    a.signal_b(q.signal_b());
+    a.rad(q.rad());
+    return a;
+  });
+  m.sigma_rad(p.sigma_rad());
+  m.odometry(get(p.odometry()));
+  m.stamp_ns(p.stamp_ns());
+  return m;
+}
+
+recording::PositionEstimate to_proto(const msg::PositionEstimate& m) {
+  recording::PositionEstimate p;
+  p.set_drone(m.drone());
+  p.set_round(m.round());
+  p.set_status(static_cast<recording::EstimateStatus>(m.status()));
+  p.set_method(static_cast<recording::EstimateMethod>(m.method()));
+  p.set_confirmed(m.confirmed());
+  put(p.mutable_position(), m.position());
+  p.set_heading_rad(m.heading_rad());
+  p.set_cov_xx(m.cov_xx());
+  p.set_cov_xy(m.cov_xy());
+  p.set_cov_yy(m.cov_yy());
+  p.set_residual_rad(m.residual_rad());
+  for (const auto& a : m.assignment()) {
+    auto* q = p.add_assignment();
+    q->set_signal(a.signal());
+    q->set_emitter(a.emitter());
+  }
+  p.set_stamp_ns(m.stamp_ns());
+  return p;
+}
+
+msg::PositionEstimate from_proto(const recording::PositionEstimate& p) {
+  msg::PositionEstimate m;
+  m.drone(p.drone());
+  m.round(p.round());
+  m.status(static_cast<msg::EstimateStatus>(p.status()));
+  m.method(static_cast<msg::EstimateMethod>(p.method()));
+  m.confirmed(p.confirmed());
+  m.position(get(p.position()));
+  m.heading_rad(p.heading_rad());
+  m.cov_xx(p.cov_xx());
+  m.cov_xy(p.cov_xy());
+  m.cov_yy(p.cov_yy());
+  m.residual_rad(p.residual_rad());
+  fill(m.assignment(), p.assignment(), msg::MAX_SIGNALS, [](const recording::SignalAssignment& q) {
+    msg::SignalAssignment a;
+    a.signal(q.signal());
+    a.emitter(q.emitter());
+    return a;
+  });
+  m.stamp_ns(p.stamp_ns());
+  return m;
+}
+
+recording::MotionCommand to_proto(const msg::MotionCommand& m) {
+  recording::MotionCommand p;
+  p.set_drone(m.drone());
+  p.set_round(m.round());
+  p.set_kind(static_cast<recording::CommandKind>(m.kind()));
+  put(p.mutable_displacement(), m.displacement());
+  put(p.mutable_velocity(), m.velocity());
+  p.set_heading_rad(m.heading_rad());
+  p.set_stamp_ns(m.stamp_ns());
+  return p;
+}
+
+msg::MotionCommand from_proto(const recording::MotionCommand& p) {
+  msg::MotionCommand m;
+  m.drone(p.drone());
+  m.round(p.round());
+  m.kind(static_cast<msg::CommandKind>(p.kind()));
+  m.displacement(get(p.displacement()));
+  m.velocity(get(p.velocity()));
+  m.heading_rad(p.heading_rad());
+  m.stamp_ns(p.stamp_ns());
+  return m;
+}
+
+recording::FormationStatus to_proto(const msg::FormationStatus& m) {
+  recording::FormationStatus p;
+  p.set_round(m.round());
+  p.set_phase(static_cast<recording::FormationPhase>(m.phase()));
+  for (auto e : m.emitters()) p.add_emitters(e);
+  for (const auto& d : m.drones()) {
+    auto* q = p.add_drones();
+    q->set_drone(d.drone());
+    q->set_state(static_cast<recording::DroneState>(d.state()));
+    put(q->mutable_estimate(), d.estimate());
+    q->set_estimated_error_m(d.estimated_error_m());
+  }
+  p.set_max_estimated_error_m(m.max_estimated_error_m());
+  p.set_emissions_total(m.emissions_total());
+  p.set_unlocated(m.unlocated());
+  p.set_cooperative(m.cooperative());
+  p.set_converged(m.converged());
+  p.set_stamp_ns(m.stamp_ns());
+  return p;
+}
+
+msg::FormationStatus from_proto(const recording::FormationStatus& p) {
+  msg::FormationStatus m;
+  m.round(p.round());
+  m.phase(static_cast<msg::FormationPhase>(p.phase()));
+  fill(m.emitters(), p.emitters(), msg::MAX_SIGNALS, same);
+  fill(m.drones(), p.drones(), msg::MAX_DRONES, [](const recording::DroneStatus& q) {
+    msg::DroneStatus d;
+    d.drone(q.drone());
+    d.state(static_cast<msg::DroneState>(q.state()));
+    d.estimate(get(q.estimate()));
+    d.estimated_error_m(q.estimated_error_m());
+    return d;
+  });
+  m.max_estimated_error_m(p.max_estimated_error_m());
+  m.emissions_total(p.emissions_total());
+  m.unlocated(p.unlocated());
+  m.cooperative(p.cooperative());
+  m.converged(p.converged());
+  m.stamp_ns(p.stamp_ns());
+  return m;
+}
+
+recording::GroundTruth to_proto(const msg::GroundTruth& m) {
+  recording::GroundTruth p;
+  p.set_drone(m.drone());
+  p.set_round(m.round());
+  p.set_emitting(m.emitting());
+  p.set_signal(m.signal());
+  p.set_x(m.x());
+  p.set_y(m.y());
+  p.set_z(m.z());
+  p.set_roll(m.roll());
+  p.set_pitch(m.pitch());
+  p.set_yaw(m.yaw());
+  p.set_stamp_ns(m.stamp_ns());
+  return p;
+}
+
+msg::GroundTruth from_proto(const recording::GroundTruth& p) {
+  msg::GroundTruth m;
+  m.drone(p.drone());
+  m.round(p.round());
+  m.emitting(p.emitting());
+  m.signal(p.signal());
+  m.x(p.x());
+  m.y(p.y());
+  m.z(p.z());
+  m.roll(p.roll());
+  m.pitch(p.pitch());
+  m.yaw(p.yaw());
+  m.stamp_ns(p.stamp_ns());
+  return m;
+}
+
+void set_sample(recording::Record& r, const msg::EmitterSchedule& m) { *r.mutable_emitter_schedule() = to_proto(m); }
+void set_sample(recording::Record& r, const msg::EmitterAnnouncement& m) { *r.mutable_emitter_announcement() = to_proto(m); }
+void set_sample(recording::Record& r, const msg::BearingMeasurement& m) { *r.mutable_bearing_measurement() = to_proto(m); }
+void set_sample(recording::Record& r, const msg::PositionEstimate& m) { *r.mutable_position_estimate() = to_proto(m); }
+void set_sample(recording::Record& r, const msg::MotionCommand& m) { *r.mutable_motion_command() = to_proto(m); }
+void set_sample(recording::Record& r, const msg::FormationStatus& m) { *r.mutable_formation_status() = to_proto(m); }
+void set_sample(recording::Record& r, const msg::GroundTruth& m) { *r.mutable_ground_truth() = to_proto(m); }
+
+}  // namespace swarm::cli

@@ -1,0 +1,36 @@
+#pragma once
+// Samples of the DDS topics (swarm.idl) to and from their recording messages (recording.proto):
+// field by field, lossless (doubles as they are, NaN included, enums by number), so a replayed
+// recording publishes exactly what was recorded.
+
+#include "swarm/msg/swarm.h"
+#include "swarm/recording/recording.pb.h"
+
+namespace swarm::cli {
+
+recording::EmitterSchedule to_proto(const msg::EmitterSchedule& m);
+recording::EmitterAnnouncement to_proto(const msg::EmitterAnnouncement& m);
+recording::BearingMeasurement to_proto(const msg::BearingMeasurement& m);
+recording::PositionEstimate to_proto(const msg::PositionEstimate& m);
+recording::MotionCommand to_proto(const msg::MotionCommand& m);
+recording::FormationStatus to_proto(const msg::FormationStatus& m);
+recording::GroundTruth to_proto(const msg::GroundTruth& m);
+
+msg::EmitterSchedule from_proto(const recording::EmitterSchedule& p);
+msg::EmitterAnnouncement from_proto(const recording::EmitterAnnouncement& p);
+msg::BearingMeasurement from_proto(const recording::BearingMeasurement& p);
+msg::PositionEstimate from_proto(const recording::PositionEstimate& p);
+msg::MotionCommand from_proto(const recording::MotionCommand& p);
+msg::FormationStatus from_proto(const recording::FormationStatus& p);
+msg::GroundTruth from_proto(const recording::GroundTruth& p);
+
+// Puts the sample into the record's oneof (the topic name is set by the caller).
+void set_sample(recording::Record& r, const msg::EmitterSchedule& m);
+void set_sample(recording::Record& r, const msg::EmitterAnnouncement& m);
+void set_sample(recording::Record& r, const msg::BearingMeasurement& m);
+void set_sample(recording::Record& r, const msg::PositionEstimate& m);
+void set_sample(recording::Record& r, const msg::MotionCommand& m);
+void set_sample(recording::Record& r, const msg::FormationStatus& m);
+void set_sample(recording::Record& r, const msg::GroundTruth& m);
+
+}  // namespace swarm::cli

@@ -1,0 +1,137 @@
+#include "replay_command.hpp"
+
+#include "recorder.hpp"
+#include "recording_convert.hpp"
+#include "run_command.hpp"
+#include "swarm/dds/participant.hpp"
+#include "swarm/dds/shutdown.hpp"
+#include "swarm/recording/recording_file.hpp"
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdlib>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <ostream>
+#include <thread>
+
+namespace swarm::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// One writer per replayed topic: publishes a record's sample, reports matches, flushes at the end.
+struct Channel {
+  std::function<bool(const recording::Record&)> publish;  // false: the record holds another topic's sample
+  std::function<int()> matched;
+  std::function<bool(std::chrono::milliseconds)> flush;
+};
+
+template <class T, class Proto>
+Channel channel(dds::Participant& p, const T& topic, const Proto& (recording::Record::*get)() const,
+                bool (recording::Record::*has)() const) {
+  auto writer = std::make_shared<dds::Participant::Writer<typename T::Type>>(p.writer(topic));
+  return Channel{[writer, get, has](const recording::Record& r) {
+                   if (!(r.*has)()) return false;
+                   writer->write(from_proto((r.*get)()));
+                   return true;
+                 },
+                 [writer] { return writer->matched(); }, [writer](std::chrono::milliseconds t) { return writer->wait_acknowledged(t); }};
+}
+
+}  // namespace
+
+int run_replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
+  if (!o.as_fast_as_possible && !(o.speed > 0)) {
+    err << "swarmctl replay: --speed must be positive\n";
+    return 2;
+  }
+  recording::RecordingReader reader(o.path);
+  if (reader.error()) {
+    err << "swarmctl replay: " << *reader.error() << "\n";
+    return 2;
+  }
+  if (!o.profile.empty()) ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", o.profile.c_str(), 1);
+  else if (const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"); !env || !*env)
+    if (const std::string d = default_profile(); !d.empty()) ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", d.c_str(), 1);
+
+  std::atomic<bool> stop{false};
+  std::mutex mutex;
+  std::condition_variable cv;
+  dds::SignalWatcher watcher([&](int) {
+    stop = true;
+    cv.notify_all();
+  });
+  dds::ParticipantOptions po;
+  po.domain = dds::resolve_domain(o.domain);
+  po.name = "swarmctl replay";
+  po.user_data = "swarmctl";
+  auto participant = std::make_unique<dds::Participant>(po);
+
+  using R = recording::Record;
+  std::map<std::string, Channel> all;
+  auto add = [&](const auto& topic, auto get, auto has) { all.emplace(std::string(topic.name), channel(*participant, topic, get, has)); };
+  const auto wanted = [&](std::string_view name) { return o.topics.empty() || std::count(o.topics.begin(), o.topics.end(), name) > 0; };
+  for (const auto& t : o.topics)
+    if (t != dds::kEmitterSchedule.name && t != dds::kEmitterAnnouncement.name && t != dds::kBearingMeasurement.name &&
+        t != dds::kPositionEstimate.name && t != dds::kMotionCommand.name && t != dds::kFormationStatus.name && t != dds::kGroundTruth.name) {
+      err << fmt::format("swarmctl replay: unknown topic '{}'\n", t);
+      return 2;
+    }
+  if (wanted(dds::kEmitterSchedule.name)) add(dds::kEmitterSchedule, &R::emitter_schedule, &R::has_emitter_schedule);
+  if (wanted(dds::kEmitterAnnouncement.name)) add(dds::kEmitterAnnouncement, &R::emitter_announcement, &R::has_emitter_announcement);
+  if (wanted(dds::kBearingMeasurement.name)) add(dds::kBearingMeasurement, &R::bearing_measurement, &R::has_bearing_measurement);
+  if (wanted(dds::kPositionEstimate.name)) add(dds::kPositionEstimate, &R::position_estimate, &R::has_position_estimate);
+  if (wanted(dds::kMotionCommand.name)) add(dds::kMotionCommand, &R::motion_command, &R::has_motion_command);
+  if (wanted(dds::kFormationStatus.name)) add(dds::kFormationStatus, &R::formation_status, &R::has_formation_status);
+  if (wanted(dds::kGroundTruth.name)) add(dds::kGroundTruth, &R::ground_truth, &R::has_ground_truth);
+
+  // Late subscribers would only get each writer's last samples: give them a moment to match first.
+  const auto match_until = Clock::now() + std::chrono::milliseconds(static_cast<long>(o.wait_subscribers_s * 1000));
+  while (Clock::now() < match_until && !stop) {
+    bool every = true;
+    for (const auto& [name, c] : all) every = every && c.matched() > 0;
+    if (every) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+
+  std::map<std::string, long> published;
+  long skipped = 0;
+  const auto start = Clock::now();
+  recording::Record r;
+  while (!stop && reader.next(r)) {
+    const auto it = all.find(r.topic());
+    if (it == all.end()) continue;
+    if (!o.as_fast_as_possible) {
+      const auto due = start + std::chrono::nanoseconds(static_cast<long long>(static_cast<double>(r.receive_ns()) / o.speed));
+      std::unique_lock lock(mutex);
+      cv.wait_until(lock, due, [&] { return stop.load(); });
+      if (stop) break;
+    }
+    if (it->second.publish(r)) ++published[r.topic()];
+    else ++skipped;  // a record whose topic and sample disagree: not published
+  }
+  for (auto& [name, c] : all) c.flush(std::chrono::seconds(5));
+  const double took = std::chrono::duration<double>(Clock::now() - start).count();
+  participant.reset();
+
+  long total = 0;
+  for (const auto& [t, n] : published) total += n;
+  out << fmt::format("replayed {} samples from {} in {:.2f} s: {}\n", total, o.path, took, topic_counts(published));
+  if (skipped) err << fmt::format("swarmctl replay: {} records skipped (sample does not match its topic)\n", skipped);
+  if (stop) {
+    err << "swarmctl replay: interrupted\n";
+    return 130;
+  }
+  if (reader.error()) {
+    err << "swarmctl replay: " << *reader.error() << "\n";
+    return 1;
+  }
+  if (reader.truncated()) err << "swarmctl replay: warning: " << reader.summary() << "\n";
+  return 0;
+}
+
+}  // namespace swarm::cli
