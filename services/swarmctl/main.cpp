@@ -128,6 +128,7 @@ int main(int argc, char** argv) {
   replay_cmd->add_option("--topics", replay_topics, "Only these topics, e.g. swarm/emitter_schedule,swarm/bearing_measurement");
   replay_cmd->add_option("--wait-subscribers", replay.wait_subscribers_s, "Seconds to wait for readers before the first sample")
       ->check(CLI::Range(0.0, 600.0));
+  replay_cmd->add_option("--delay", replay.delay_s, "Seconds between the readers matching and the first sample")->check(CLI::Range(0.0, 600.0));
   replay_cmd->add_option("--profile", replay.profile, "Fast DDS XML profile");
 
   std::string health_file = std::getenv("SWARM_HEALTH_FILE") ? std::getenv("SWARM_HEALTH_FILE") : "";

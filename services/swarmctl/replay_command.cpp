@@ -97,6 +97,13 @@ int run_replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
     if (every) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  // A writer reports a match before the reader has matched it back; samples written in between
+  // reach that reader late (with the history, after a heartbeat) and can overtake nothing they
+  // should: on another topic, the next round's schedule would arrive first and close the round.
+  {
+    std::unique_lock lock(mutex);
+    cv.wait_for(lock, std::chrono::milliseconds(static_cast<long>(o.delay_s * 1000)), [&] { return stop.load(); });
+  }
 
   std::map<std::string, long> published;
   long skipped = 0;

@@ -1,8 +1,11 @@
 #pragma once
 // `swarmctl replay FILE.swarmrec`: republishes a recording on a domain, at its recorded pace (scaled
 // by --speed) or as fast as possible, on the topics it was recorded from (or the --topics chosen).
-// Replaying a mission's schedule, announcements and measurements into a fresh swarm-positioning
-// reproduces the recorded estimates. A cut-off file is replayed up to its last whole record (a
+// DDS orders samples per writer (per topic) only: the recorded pacing keeps a round's measurements
+// ahead of the next round's schedule, as in the mission, so --as-fast-as-possible is for tools that
+// do not care about cross-topic order. Replaying a mission's
+// schedule, announcements and measurements into a fresh swarm-positioning reproduces the recorded
+// estimates. A cut-off file is replayed up to its last whole record (a
 // warning names the byte); a corrupt record stops the replay with its byte offset (exit 1).
 
 #include <iosfwd>
@@ -19,6 +22,7 @@ struct ReplayOptions {
   bool as_fast_as_possible = false;
   std::vector<std::string> topics;    // empty: every recorded topic
   double wait_subscribers_s = 2.0;    // before the first sample: until every writer has a reader, at most this long
+  double delay_s = 0.5;               // then this long, so that the readers have matched back
   std::string profile;
 };
 

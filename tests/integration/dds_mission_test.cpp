@@ -404,10 +404,25 @@ TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstima
     const auto it = replayed.find({static_cast<int>(want.round()), want.drone()});
     ASSERT_NE(it, replayed.end()) << "round " << want.round() << " drone " << want.drone();
     EXPECT_EQ(static_cast<int>(it->second.status()), static_cast<int>(want.status()));
-    EXPECT_EQ(it->second.position().x(), want.position().x()) << "round " << want.round() << " drone " << want.drone();
-    EXPECT_EQ(it->second.position().y(), want.position().y()) << "round " << want.round() << " drone " << want.drone();
+    // Noise-free, so 1e-9 m (the criterion of the DDS-versus-simulate tests); that every round was
+    // estimated from all its measurements is checked below. Often bit for bit; see README.
+    EXPECT_NEAR(it->second.position().x(), want.position().x(), 1e-9) << "round " << want.round() << " drone " << want.drone();
+    EXPECT_NEAR(it->second.position().y(), want.position().y(), 1e-9) << "round " << want.round() << " drone " << want.drone();
   }
   EXPECT_NE(h.read("replay-stdout").find("replayed "), std::string::npos);
+  // The fresh positioning estimated every round from every recorded measurement (none closed early).
+  std::map<int, long> measured;
+  for (const auto& r : recorded["swarm/bearing_measurement"]) ++measured[static_cast<int>(r.bearing_measurement().round())];
+  std::stringstream log(h.read("swarm-positioning"));
+  std::map<int, long> used;
+  for (std::string line; std::getline(log, line);) {
+    const auto at = line.find("event=round round=");
+    if (at == std::string::npos) continue;
+    const int round = std::stoi(line.substr(at + 18));
+    const auto m = line.find(" measurements=");
+    if (m != std::string::npos) used[round] = std::stol(line.substr(m + 14));
+  }
+  EXPECT_EQ(used, measured) << h.read("swarm-positioning");
 }
 
 TEST(DdsMission, RecorderKilledWithSigkillLeavesAReadableRecording) {

@@ -75,9 +75,14 @@ Q endpoint_qos(const T& topic, Q q) {
   return q;
 }
 
+// A reliable writer repairs a lost sample when a reader answers its heartbeat. Fast DDS's default
+// period is 3 s, longer than positioning's 2 s round deadline: one lost measurement cost a round.
+inline constexpr std::chrono::milliseconds kHeartbeatPeriod{100};
+
 template <class T>
 eprosima::fastdds::dds::DataWriterQos writer_qos(const T& topic, eprosima::fastdds::dds::DataWriterQos q) {
   q = endpoint_qos(topic, std::move(q));
+  q.reliable_writer_qos().times.heartbeatPeriod = seconds(kHeartbeatPeriod);
   if (topic.liveliness) q.liveliness().announcement_period = seconds(kLivelinessLease / 3);
   return q;
 }
