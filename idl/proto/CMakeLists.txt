@@ -31,6 +31,7 @@ add_custom_command(
 add_library(swarm_recording
   ${SWARM_PROTO_OUT}/swarm/recording/recording.pb.cc
   recording_file.cpp
+  production_order.cpp
 )
 add_library(swarm::recording ALIAS swarm_recording)
 target_include_directories(swarm_recording PUBLIC ${SWARM_PROTO_OUT} ${CMAKE_CURRENT_SOURCE_DIR}/include)

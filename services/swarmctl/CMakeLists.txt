@@ -15,6 +15,7 @@ target_link_libraries(swarmctl_core PUBLIC swarm::positioning swarm::control swa
 
 add_library(swarmctl_dds
   child_process.cpp
+  info_command.cpp
   mission_observer.cpp
   msg_json.cpp
   run_command.cpp

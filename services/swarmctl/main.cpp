@@ -1,6 +1,7 @@
 // swarmctl: the one command a SilentSwarm user types.
 #include "analyze_command.hpp"
 #include "health_command.hpp"
+#include "info_command.hpp"
 #include "locate_command.hpp"
 #include "observe_command.hpp"
 #include "replay_command.hpp"
@@ -129,7 +130,16 @@ int main(int argc, char** argv) {
   replay_cmd->add_option("--wait-subscribers", replay.wait_subscribers_s, "Seconds to wait for readers before the first sample")
       ->check(CLI::Range(0.0, 600.0));
   replay_cmd->add_option("--delay", replay.delay_s, "Seconds between the readers matching and the first sample")->check(CLI::Range(0.0, 600.0));
+  replay_cmd->add_option("--reorder-window", replay.reorder_window_s, "Seconds a sample may have reached the recorder late and still be replayed when it was produced")
+      ->check(CLI::Range(0.0, 3600.0));
   replay_cmd->add_option("--profile", replay.profile, "Fast DDS XML profile");
+
+  std::string info_path;
+  bool info_samples = false, info_json = false;
+  auto* info_cmd = app.add_subcommand("info", "What a .swarmrec recording holds (or --samples: every record as a JSON line)");
+  info_cmd->add_option("recording", info_path, "The .swarmrec file")->required();
+  info_cmd->add_flag("--samples", info_samples, "Every record as a JSON line: receive_ns, topic, sample");
+  info_cmd->add_flag("--json", info_json, "The summary as one JSON object");
 
   std::string health_file = std::getenv("SWARM_HEALTH_FILE") ? std::getenv("SWARM_HEALTH_FILE") : "";
   double health_max_age_s = 5;
@@ -171,6 +181,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (*info_cmd) return swarm::cli::run_info(info_path, info_samples, info_json, std::cout, std::cerr);
   if (*unknown) return swarm::cli::run_analyze_unknown_emitters(analyze, std::cout);
   if (*locate) return run_locate(input);
   if (*simulate) {

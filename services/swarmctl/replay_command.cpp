@@ -5,6 +5,7 @@
 #include "run_command.hpp"
 #include "swarm/dds/participant.hpp"
 #include "swarm/dds/shutdown.hpp"
+#include "swarm/recording/production_order.hpp"
 #include "swarm/recording/recording_file.hpp"
 
 #include <fmt/format.h>
@@ -108,12 +109,14 @@ int run_replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
   std::map<std::string, long> published;
   long skipped = 0;
   const auto start = Clock::now();
+  recording::ProductionOrder order(reader, static_cast<std::int64_t>(o.reorder_window_s * 1e9));
   recording::Record r;
-  while (!stop && reader.next(r)) {
+  std::int64_t due_ns = 0;
+  while (!stop && order.next(r, due_ns)) {
     const auto it = all.find(r.topic());
     if (it == all.end()) continue;
     if (!o.as_fast_as_possible) {
-      const auto due = start + std::chrono::nanoseconds(static_cast<long long>(static_cast<double>(r.receive_ns()) / o.speed));
+      const auto due = start + std::chrono::nanoseconds(static_cast<long long>(static_cast<double>(due_ns) / o.speed));
       std::unique_lock lock(mutex);
       cv.wait_until(lock, due, [&] { return stop.load(); });
       if (stop) break;

@@ -1,0 +1,79 @@
+#include "info_command.hpp"
+
+#include "msg_json.hpp"
+#include "recording_convert.hpp"
+#include "swarm/recording/recording_file.hpp"
+
+#include <fmt/format.h>
+
+#include <map>
+#include <ostream>
+
+namespace swarm::cli {
+
+nlohmann::ordered_json record_sample_json(const recording::Record& r) {
+  using R = recording::Record;
+  switch (r.sample_case()) {
+    case R::kEmitterSchedule: return to_json(from_proto(r.emitter_schedule()));
+    case R::kEmitterAnnouncement: return to_json(from_proto(r.emitter_announcement()));
+    case R::kBearingMeasurement: return to_json(from_proto(r.bearing_measurement()));
+    case R::kPositionEstimate: return to_json(from_proto(r.position_estimate()));
+    case R::kMotionCommand: return to_json(from_proto(r.motion_command()));
+    case R::kFormationStatus: return to_json(from_proto(r.formation_status()));
+    case R::kGroundTruth: return to_json(from_proto(r.ground_truth()));
+    case R::kHeader:
+    case R::SAMPLE_NOT_SET: break;
+  }
+  return nullptr;
+}
+
+int run_info(const std::string& path, bool samples, bool json, std::ostream& out, std::ostream& err) {
+  recording::RecordingReader reader(path);
+  if (reader.error()) {  // before any sample: not a recording (or an unreadable header)
+    err << "swarmctl info: " << *reader.error() << "\n";
+    return 2;
+  }
+  const auto& h = reader.header();
+  std::map<std::string, long> per_topic;
+  long first_ns = -1, last_ns = -1;
+  recording::Record r;
+  while (reader.next(r)) {
+    ++per_topic[r.topic()];
+    if (first_ns < 0) first_ns = r.receive_ns();
+    last_ns = r.receive_ns();
+    if (samples) {
+      nlohmann::ordered_json line{{"receive_ns", r.receive_ns()}, {"topic", r.topic()}, {"sample", record_sample_json(r)}};
+      out << line.dump() << "\n";
+    }
+  }
+  const double span_s = first_ns < 0 ? 0.0 : static_cast<double>(last_ns - first_ns) * 1e-9;
+  if (!samples) {
+    if (json) {
+      nlohmann::ordered_json j{{"path", path},
+                               {"version", h.version()},
+                               {"domain", h.domain()},
+                               {"recorder", h.recorder()},
+                               {"start_unix_ns", h.start_unix_ns()},
+                               {"records", reader.records()},
+                               {"span_s", span_s},
+                               {"bytes", reader.offset()},
+                               {"truncated", reader.truncated()},
+                               {"error", reader.error() ? nlohmann::ordered_json(*reader.error()) : nlohmann::ordered_json(nullptr)},
+                               {"topics", per_topic}};
+      out << j.dump() << "\n";
+    } else {
+      out << fmt::format("{}: recording v{} of domain {} by \"{}\"\n", path, h.version(), h.domain(), h.recorder());
+      out << fmt::format("  {} samples over {:.3f} s, {} bytes\n", reader.records(), span_s, reader.offset());
+      for (const auto& [topic, n] : per_topic) out << fmt::format("  {:<28} {}\n", topic, n);
+      out << "  " << reader.summary() << "\n";
+    }
+  }
+  if (reader.error()) {
+    err << "swarmctl info: " << *reader.error() << "\n";
+    return 1;
+  }
+  if (reader.truncated()) err << "swarmctl info: warning: " << reader.summary() << "\n";
+  return 0;
+}
+
+}  // namespace swarm::cli
