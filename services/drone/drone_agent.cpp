@@ -13,6 +13,7 @@ namespace {
 
 using Clock = dds::EventLoop::Clock;
 constexpr auto kTick = std::chrono::milliseconds(20);
+constexpr auto kMusterPeriod = std::chrono::milliseconds(250);
 
 }  // namespace
 
@@ -91,6 +92,7 @@ void DroneAgent::on_ground_truth(const msg::GroundTruth& g) {
 
 void DroneAgent::on_schedule(const msg::EmitterSchedule& s) {
   const int round = static_cast<int>(s.round());
+  if (round >= 1) started_ = true;
   for (auto& [id, h] : hosted_) {
     if (round <= h.last_participated || !dds::find_participant(s, id)) continue;
     if (h.pending && h.pending->round() >= s.round()) continue;
@@ -190,11 +192,31 @@ void DroneAgent::on_command(const msg::MotionCommand& c) {
   advance(h);
 }
 
+// The muster (see swarm.idl): an empty round-0 measurement per hosted drone. Positioning answers
+// with a round-0 estimate, and the formation starts once it has heard every drone that way, so round 1
+// cannot be lost to a discovery that is still under way. Repeated until round 1: a positioning
+// service that joins (or matches this writer) late still hears it.
+void DroneAgent::muster() {
+  for (const auto& [id, h] : hosted_) {
+    msg::BearingMeasurement m;
+    m.receiver(id);
+    m.round(0);
+    m.stamp_ns(dds::now_ns());
+    measurements_->write(m);
+  }
+}
+
 int DroneAgent::run() {
   for (auto& [id, h] : hosted_) publish_pose(h, 0, false, 0);
   spdlog::info("event=start drones={} domain={}", fmt::join(options_.ids, ","), options_.domain);
-  while (loop_.run_until(Clock::now() + kTick))
+  auto next_muster = Clock::now();
+  while (loop_.run_until(Clock::now() + kTick)) {
+    if (!started_ && Clock::now() >= next_muster) {
+      muster();
+      next_muster = Clock::now() + kMusterPeriod;
+    }
     for (auto& [id, h] : hosted_) advance(h);
+  }
   spdlog::info("event=stop measurements={} emissions={} commands={}", measurements_sent_, emissions_, commands_flown_);
   return 0;
 }

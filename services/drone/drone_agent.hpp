@@ -51,6 +51,7 @@ class DroneAgent {
   void emit(Hosted& h, const msg::EmitterSchedule& s);
   void listen(Hosted& h, const msg::EmitterSchedule& s);
   void publish_pose(const Hosted& h, int round, bool emitting, std::uint32_t signal);
+  void muster();                        // until round 1: tell positioning this drone can be heard
   std::uint32_t signal_of(int drone, int round) const;
 
   DroneAgentOptions options_;
@@ -64,6 +65,7 @@ class DroneAgent {
   std::optional<dds::Participant::Writer<msg::BearingMeasurement>> measurements_;
   std::optional<dds::Participant::Writer<msg::GroundTruth>> truth_;
   long measurements_sent_ = 0, emissions_ = 0, commands_flown_ = 0;
+  bool started_ = false;  // a schedule of round 1 or later has arrived: the muster is over
 };
 
 }  // namespace swarm::drone

@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <iterator>
 #include <stdexcept>
 #include <thread>
 
@@ -92,6 +93,10 @@ void FormationService::on_peer(const dds::PeerEvent& e) {
 }
 
 void FormationService::on_estimate(const msg::PositionEstimate& e) {
+  if (e.round() == 0) {  // the muster's answer: positioning hears this drone
+    heard_.insert(e.drone());
+    return;
+  }
   if (static_cast<int>(e.round()) != round_ || !participants_.count(e.drone())) return;  // stale, or not asked for
   estimates_[e.drone()] = e;
 }
@@ -123,8 +128,27 @@ bool FormationService::wait_for_start() {
     }
     if (!wait(Clock::now() + std::chrono::milliseconds(20))) return false;
   }
-  // Endpoints of the last peers may still be matching: a short settle keeps the first commands safe.
-  wait(Clock::now() + std::chrono::milliseconds(200));
+  // The matches above are this side's view only. A peer that has not yet matched our writers back
+  // (its discovery of us lost a packet: Fast DDS repairs endpoint discovery on a 1 s heartbeat) drops
+  // what we send and ignores our heartbeats until it does, so round 1 would reach it seconds late.
+  // A reader acknowledges only writers it has matched: the muster, a round-0 schedule that nobody
+  // acts on, is acknowledged once every peer can hear us (after 3 s the mission starts as is).
+  // The other way round, positioning answers each drone's round-0 measurement with a round-0
+  // estimate (drone -> positioning -> formation): the links round 1 needs, all matched both ways.
+  publish_schedule(0, {});
+  const auto muster_until = Clock::now() + std::chrono::seconds(3);
+  auto all_heard = [&] { return std::includes(heard_.begin(), heard_.end(), present_.begin(), present_.end()); };
+  bool acknowledged = false;
+  while (!((acknowledged = schedules_->wait_acknowledged(std::chrono::milliseconds(0))) && all_heard()) && Clock::now() < muster_until)
+    if (!wait(Clock::now() + std::chrono::milliseconds(20))) return false;
+  if (!acknowledged) spdlog::warn("event=muster_timeout detail=\"some readers did not acknowledge the round-0 schedule; starting anyway\"");
+  if (!all_heard()) {
+    std::vector<int> unheard;
+    std::set_difference(present_.begin(), present_.end(), heard_.begin(), heard_.end(), std::back_inserter(unheard));
+    spdlog::warn("event=muster_timeout unheard={} detail=\"positioning did not answer these drones' musters; starting anyway\"", fmt::join(unheard, ","));
+  }
+  // Commands go out on another writer: a short settle for the last endpoint matches.
+  wait(Clock::now() + std::chrono::milliseconds(100));
   return !loop_.stopped();
 }
 

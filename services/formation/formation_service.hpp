@@ -59,6 +59,7 @@ class FormationService {
   // Membership, from discovery.
   std::map<std::string, std::vector<int>> drones_by_peer_;  // participant GUID → drones it hosts
   std::set<int> present_, lost_;
+  std::set<int> heard_;  // drones positioning answered the muster of (round-0 estimates)
   bool positioning_present_ = false;
   std::set<int> planned_;  // the drones the controller plans with
 

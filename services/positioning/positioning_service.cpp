@@ -84,6 +84,7 @@ std::optional<std::pair<std::string, std::string>> PositioningService::validate(
 }
 
 void PositioningService::on_measurement(const msg::BearingMeasurement& m) {
+  if (m.round() == 0) return on_muster(m);
   if (const auto why = validate(m)) {
     reject(why->first, m.receiver(), static_cast<long>(m.round()), why->second);
     return;
@@ -91,6 +92,35 @@ void PositioningService::on_measurement(const msg::BearingMeasurement& m) {
   ++counters_.accepted;
   rounds_[static_cast<int>(m.round())].measurements.emplace(m.receiver(), m);
   process_ready(false);
+}
+
+// A drone's muster (swarm.idl): answered with a round-0 estimate that holds no position, so the
+// formation knows this service hears the drone before it schedules round 1. The drone repeats its
+// muster until round 1; the answer is written once and stays in the topic's durable history.
+void PositioningService::on_muster(const msg::BearingMeasurement& m) {
+  if (!formation_.slot(m.receiver())) {
+    reject("unknown_receiver", m.receiver(), 0, fmt::format("muster of drone {}, which is not in the formation", m.receiver()));
+    return;
+  }
+  if (!m.bearings().empty() || !m.angles().empty()) {
+    reject("malformed", m.receiver(), 0, "a round-0 measurement is a muster and carries no bearings or angles");
+    return;
+  }
+  ++counters_.musters;
+  if (!mustered_.insert(m.receiver()).second) return;  // answered already: a formation joining later reads it from history
+  msg::PositionEstimate e;
+  e.drone(m.receiver());
+  e.round(0);
+  e.status(msg::ESTIMATE_NO_MEASUREMENT);
+  e.method(msg::METHOD_NONE);
+  e.position(dds::to_msg(positioning::Vec2(positioning::Vec2::Constant(std::nan("")))));
+  e.heading_rad(std::nan(""));
+  e.cov_xx(std::nan(""));
+  e.cov_xy(std::nan(""));
+  e.cov_yy(std::nan(""));
+  e.residual_rad(std::nan(""));
+  e.stamp_ns(dds::now_ns());
+  estimates_->write(e);
 }
 
 void PositioningService::on_announcement(const msg::EmitterAnnouncement& a) {
@@ -233,8 +263,8 @@ int PositioningService::run() {
     rejected += fmt::format(" rejected_{}={}", reason, n);
     total += n;
   }
-  spdlog::info("event=stop rounds={} accepted={} estimates={} rejected={}{}", counters_.rounds, counters_.accepted, counters_.estimates, total,
-               rejected);
+  spdlog::info("event=stop rounds={} musters={} accepted={} estimates={} rejected={}{}", counters_.rounds, counters_.musters, counters_.accepted,
+               counters_.estimates, total, rejected);
   return 0;
 }
 

@@ -17,6 +17,7 @@
 
 #include <chrono>
 #include <map>
+#include <set>
 #include <memory>
 #include <optional>
 #include <string>
@@ -31,6 +32,7 @@ struct PositioningOptions {
 
 struct Counters {
   long accepted = 0;
+  long musters = 0;  // round-0 measurements answered (not counted as accepted)
   std::map<std::string, long> rejected;  // reason → samples
   long rounds = 0;
   long estimates = 0;
@@ -60,6 +62,7 @@ class PositioningService {
   void on_schedule(const msg::EmitterSchedule& s);
   void on_announcement(const msg::EmitterAnnouncement& a);
   void on_measurement(const msg::BearingMeasurement& m);
+  void on_muster(const msg::BearingMeasurement& m);
   void reject(const std::string& reason, int receiver, long round, const std::string& detail);
   // Why a measurement cannot be used, or nullopt.
   std::optional<std::pair<std::string, std::string>> validate(const msg::BearingMeasurement& m) const;
@@ -75,6 +78,7 @@ class PositioningService {
   int last_done_ = 0;            // rounds up to this one are estimated: later samples are stale
   int last_scheduled_ = 0;
   Counters counters_;
+  std::set<int> mustered_;  // drones whose muster was answered (once: the answer stays in the topic's durable history)
   dds::EventLoop loop_;
   std::unique_ptr<dds::Participant> participant_;
   std::optional<dds::Participant::Writer<msg::PositionEstimate>> estimates_;

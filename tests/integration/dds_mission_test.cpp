@@ -9,8 +9,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <csignal>
 #include <mutex>
+#include <set>
 
 namespace swarm::test {
 namespace {
@@ -195,7 +197,8 @@ TEST(DdsMission, StatusAndEchoObserveARunningMission) {
   // Mid-mission: round 1 is done, round 2 is six seconds away.
   ASSERT_TRUE(w.pump_until([&] { return w.last_status() && w.last_status()->round() >= 1; }, 20s)) << h.read("swarm-formation");
   const std::string domain = std::to_string(h.domain());
-  auto& echo = h.start("echo", {"swarmctl", "echo", "swarm/position_estimate", "--domain", domain, "--count", "5", "--timeout", "30"},
+  // The durable history: per drone the muster's answer (round 0) and round 1's estimate.
+  auto& echo = h.start("echo", {"swarmctl", "echo", "swarm/position_estimate", "--domain", domain, "--count", "20", "--timeout", "30"},
                        h.log("echo-stdout"));
   auto& status = h.start("status", {"swarmctl", "status", "--json", "--domain", domain, "--wait", "20"}, h.log("status-stdout"));
   EXPECT_EQ(Harness::wait_exit(echo, 30s), std::optional<int>(0)) << h.read("echo");
@@ -204,12 +207,16 @@ TEST(DdsMission, StatusAndEchoObserveARunningMission) {
 
   std::ifstream echoed(h.log("echo-stdout"));
   int lines = 0;
+  std::set<int> estimated;  // drones with a round-1 estimate
   for (std::string line; std::getline(echoed, line); ++lines) {
     const auto j = nlohmann::json::parse(line);
     EXPECT_TRUE(j.contains("drone") && j.contains("status") && j.contains("position")) << line;
-    EXPECT_GE(j["round"].get<int>(), 1);
+    EXPECT_LE(j["round"].get<int>(), 1) << line;
+    if (j["round"].get<int>() == 0) EXPECT_EQ(j["status"], "no_measurement") << "the muster's answer: " << line;
+    else estimated.insert(j["drone"].get<int>());
   }
-  EXPECT_EQ(lines, 5);
+  EXPECT_EQ(lines, 20);
+  EXPECT_EQ(estimated.size(), 10u) << "every drone's round-1 estimate";
   std::ifstream st(h.log("status-stdout"));
   const auto j = nlohmann::json::parse(st);
   EXPECT_GE(j["round"].get<int>(), 1);
@@ -359,8 +366,8 @@ TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstima
   auto recorded = read_recording(file);
   const sim::MissionResult offline = sim::run_adjustment_mission(load(sc));
   const std::size_t rounds = offline.rounds.size() - 1;  // without round 0
-  EXPECT_EQ(recorded["swarm/emitter_schedule"].size(), rounds);
-  EXPECT_EQ(recorded["swarm/position_estimate"].size(), 10 * rounds) << "one estimate per drone per round";
+  EXPECT_EQ(recorded["swarm/emitter_schedule"].size(), rounds + 1) << "the rounds and the muster";
+  EXPECT_EQ(recorded["swarm/position_estimate"].size(), 10 * (rounds + 1)) << "one estimate per drone per round, and the muster's answers";
   EXPECT_GE(recorded["swarm/bearing_measurement"].size(), 6 * rounds) << "every listener's measurement";
   EXPECT_EQ(recorded["swarm/emitter_announcement"].size(), 4 * rounds);
   EXPECT_EQ(recorded["swarm/motion_command"].size(), 10 * rounds);
@@ -404,6 +411,10 @@ TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstima
     const auto it = replayed.find({static_cast<int>(want.round()), want.drone()});
     ASSERT_NE(it, replayed.end()) << "round " << want.round() << " drone " << want.drone();
     EXPECT_EQ(static_cast<int>(it->second.status()), static_cast<int>(want.status()));
+    if (want.round() == 0) {  // the muster's answer holds no position
+      EXPECT_TRUE(std::isnan(it->second.position().x()) && std::isnan(want.position().x())) << "drone " << want.drone();
+      continue;
+    }
     // Noise-free, so 1e-9 m (the criterion of the DDS-versus-simulate tests); that every round was
     // estimated from all its measurements is checked below. Often bit for bit; see README.
     EXPECT_NEAR(it->second.position().x(), want.position().x(), 1e-9) << "round " << want.round() << " drone " << want.drone();
@@ -412,7 +423,8 @@ TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstima
   EXPECT_NE(h.read("replay-stdout").find("replayed "), std::string::npos);
   // The fresh positioning estimated every round from every recorded measurement (none closed early).
   std::map<int, long> measured;
-  for (const auto& r : recorded["swarm/bearing_measurement"]) ++measured[static_cast<int>(r.bearing_measurement().round())];
+  for (const auto& r : recorded["swarm/bearing_measurement"])
+    if (r.bearing_measurement().round() > 0) ++measured[static_cast<int>(r.bearing_measurement().round())];  // not the musters
   std::stringstream log(h.read("swarm-positioning"));
   std::map<int, long> used;
   for (std::string line; std::getline(log, line);) {
