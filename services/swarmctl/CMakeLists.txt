@@ -20,8 +20,10 @@ add_library(swarmctl_dds
   msg_json.cpp
   run_command.cpp
   observe_command.cpp
+  plot_command.cpp
   recorder.cpp
   recording_convert.cpp
+  recording_mission.cpp
   replay_command.cpp
 )
 target_link_libraries(swarmctl_dds PUBLIC swarmctl_core swarm::dds swarm::recording PRIVATE fmt::fmt spdlog::spdlog swarm_flags)

@@ -4,6 +4,7 @@
 #include "info_command.hpp"
 #include "locate_command.hpp"
 #include "observe_command.hpp"
+#include "plot_command.hpp"
 #include "replay_command.hpp"
 #include "run_command.hpp"
 #include "simulate_command.hpp"
@@ -118,6 +119,9 @@ int main(int argc, char** argv) {
   record_cmd->add_option("--domain", observe.domain, "DDS domain (default: $SWARM_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
   record_cmd->add_option("--duration", observe.wait_s, "Stop after this many seconds (default: until Ctrl-C)")->check(CLI::Range(0.0, 864000.0));
   record_cmd->add_option("--profile", observe.profile, "Fast DDS XML profile");
+  std::string record_scenario;
+  record_cmd->add_option("--scenario", record_scenario, "The mission's scenario file, kept in the recording for `swarmctl plot`")
+      ->check(CLI::ExistingFile);
 
   swarm::cli::ReplayOptions replay;
   std::string replay_topics;
@@ -140,6 +144,12 @@ int main(int argc, char** argv) {
   info_cmd->add_option("recording", info_path, "The .swarmrec file")->required();
   info_cmd->add_flag("--samples", info_samples, "Every record as a JSON line: receive_ns, topic, sample");
   info_cmd->add_flag("--json", info_json, "The summary as one JSON object");
+
+  swarm::cli::PlotOptions plot;
+  auto* plot_cmd = app.add_subcommand("plot", "Draw a recorded mission as SVG: trajectories, error per round, emitters, snapshots");
+  plot_cmd->add_option("recording", plot.input, "The .swarmrec file")->required();
+  plot_cmd->add_option("-o,--output", plot.output, "The SVG to write")->required();
+  plot_cmd->add_option("--scenario", plot.scenario, "The mission's scenario (default: the one stored in the recording)")->check(CLI::ExistingFile);
 
   std::string health_file = std::getenv("SWARM_HEALTH_FILE") ? std::getenv("SWARM_HEALTH_FILE") : "";
   double health_max_age_s = 5;
@@ -172,7 +182,7 @@ int main(int argc, char** argv) {
       }
       if (*record_cmd) {
         if (record_cmd->get_option("--duration")->count() == 0) observe.wait_s = 0;
-        return swarm::cli::run_record(record_output, observe, std::cout, std::cerr);
+        return swarm::cli::run_record(record_output, record_scenario, observe, std::cout, std::cerr);
       }
       if (echo_cmd->get_option("--timeout")->count() == 0) observe.wait_s = 0;
       return swarm::cli::run_echo(topic, observe, std::cout, std::cerr);
@@ -181,6 +191,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (*plot_cmd) return swarm::cli::run_plot(plot, std::cout, std::cerr);
   if (*info_cmd) return swarm::cli::run_info(info_path, info_samples, info_json, std::cout, std::cerr);
   if (*unknown) return swarm::cli::run_analyze_unknown_emitters(analyze, std::cout);
   if (*locate) return run_locate(input);

@@ -105,7 +105,7 @@ int run_echo(const std::string& topic, const ObserveOptions& o, std::ostream& ou
 }
 
 
-int run_record(const std::string& output, const ObserveOptions& o, std::ostream& out, std::ostream& err) {
+int run_record(const std::string& output, const std::string& scenario_path, const ObserveOptions& o, std::ostream& out, std::ostream& err) {
   dds::EventLoop loop;
   dds::SignalWatcher watcher([&](int) { loop.stop(); });
   // A short lease: should the recorder die, writers stop waiting for its acknowledgements quickly.
@@ -113,7 +113,7 @@ int run_record(const std::string& output, const ObserveOptions& o, std::ostream&
   const int domain = dds::resolve_domain(o.domain);
   std::unique_ptr<Recorder> recorder;
   try {
-    recorder = std::make_unique<Recorder>(*p, output, domain, "swarmctl record");
+    recorder = std::make_unique<Recorder>(*p, output, domain, "swarmctl record", scenario_path);
   } catch (const std::exception& e) {
     err << "swarmctl record: " << e.what() << "\n";
     return 2;

@@ -23,8 +23,10 @@ int run_status(const ObserveOptions& options, std::ostream& out, std::ostream& e
 // 0 at least one sample (or count reached), 1 none, 2 unknown topic.
 int run_echo(const std::string& topic, const ObserveOptions& options, std::ostream& out, std::ostream& err);
 
-// record: `output` is the .swarmrec file; wait_s the duration (0 = until Ctrl-C). 0 when anything
-// was recorded, 1 nothing, 2 the file cannot be written.
-int run_record(const std::string& output, const ObserveOptions& options, std::ostream& out, std::ostream& err);
+// record: `output` is the .swarmrec file; wait_s the duration (0 = until Ctrl-C); `scenario_path`
+// (optional) is stored in the header. 0 when anything was recorded, 1 nothing, 2 the file (or the
+// scenario) cannot be read or written.
+int run_record(const std::string& output, const std::string& scenario_path, const ObserveOptions& options, std::ostream& out,
+               std::ostream& err);
 
 }  // namespace swarm::cli

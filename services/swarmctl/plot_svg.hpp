@@ -1,6 +1,8 @@
 #pragma once
-// SVG pictures of a mission: trajectories from initial to final positions over the slots, emitters
-// of each round marked, and the error per round on a log scale.
+// The picture of a mission, for `swarmctl simulate --plot` and `swarmctl plot FILE.swarmrec` alike:
+// trajectories over the slots (where emitters stood ringed), the true slot error per round on a log
+// scale with the controller's own estimate beside it, which drones emitted in which round, and a
+// snapshot of the formation after each round (up to 16, spread over the mission).
 
 #include "swarm/sim/mission.hpp"
 
@@ -8,6 +10,7 @@
 
 namespace swarm::cli {
 
-std::string render_mission_svg(const sim::MissionResult& mission);
+// `source` is a line under the title saying where the data comes from (may be empty).
+std::string render_mission_svg(const sim::MissionResult& mission, const std::string& source = "");
 
 }  // namespace swarm::cli

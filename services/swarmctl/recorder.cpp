@@ -5,21 +5,35 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
 namespace swarm::cli {
 namespace {
 
-recording::Header make_header(int domain, const std::string& recorder_name) {
+recording::Header make_header(int domain, const std::string& recorder_name, const std::string& scenario_path) {
   recording::Header h;
   h.set_domain(domain);
   h.set_recorder(recorder_name);
+  if (!scenario_path.empty()) {
+    std::ifstream in(scenario_path);
+    if (!in) throw std::runtime_error(fmt::format("cannot read scenario {}", scenario_path));
+    std::stringstream text;
+    text << in.rdbuf();
+    h.set_scenario_name(std::filesystem::path(scenario_path).filename().string());
+    h.set_scenario_text(text.str());
+  }
   h.set_start_unix_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
   return h;
 }
 
 }  // namespace
 
-Recorder::Recorder(dds::Participant& participant, const std::string& path, int domain, const std::string& recorder_name)
-    : path_(path), start_(Clock::now()), writer_(path, make_header(domain, recorder_name)) {
+Recorder::Recorder(dds::Participant& participant, const std::string& path, int domain, const std::string& recorder_name,
+                   const std::string& scenario_path)
+    : path_(path), start_(Clock::now()), writer_(path, make_header(domain, recorder_name, scenario_path)) {
   subscribe(participant, dds::kEmitterSchedule);
   subscribe(participant, dds::kEmitterAnnouncement);
   subscribe(participant, dds::kBearingMeasurement);

@@ -16,8 +16,10 @@ namespace swarm::cli {
 
 class Recorder {
  public:
-  // Creates the file (throws std::runtime_error naming it when it cannot) and subscribes.
-  Recorder(dds::Participant& participant, const std::string& path, int domain, const std::string& recorder_name);
+  // Creates the file (throws std::runtime_error naming it when it cannot) and subscribes. With a
+  // scenario file, its text goes into the header (for `swarmctl plot`).
+  Recorder(dds::Participant& participant, const std::string& path, int domain, const std::string& recorder_name,
+           const std::string& scenario_path = "");
 
   [[nodiscard]] long records() const;
   [[nodiscard]] long failed_writes() const;

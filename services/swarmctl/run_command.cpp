@@ -87,7 +87,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   participant->reader(dds::kGroundTruth, [&](const msg::GroundTruth& g, const auto&) { loop.post([&, g] { observer.on_truth(g); }); });
   std::unique_ptr<Recorder> recorder;
   if (!o.record.empty()) try {
-      recorder = std::make_unique<Recorder>(*participant, o.record, domain, o.attach ? "swarmctl run --attach" : "swarmctl run");
+      recorder = std::make_unique<Recorder>(*participant, o.record, domain, o.attach ? "swarmctl run --attach" : "swarmctl run", o.scenario_path);
     } catch (const std::exception& e) {
       err << "swarmctl run: " << e.what() << "\n";
       return 2;

@@ -103,7 +103,7 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
         err << "swarmctl simulate: cannot write " << options.plot_path << "\n";
         return 2;
       }
-      svg << render_mission_svg(m);
+      svg << render_mission_svg(m, fmt::format("swarmctl simulate {} (offline, seed {})", options.scenario_path, base_seed));
       err << "plot written to " << options.plot_path << "\n";
     }
     return m.converged ? 0 : 1;
