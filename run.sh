@@ -13,6 +13,8 @@ PACKAGES=(
   libprotobuf-dev protobuf-compiler
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools iproute2 iptables procps
   libgtest-dev libgmock-dev libbenchmark-dev
+  cyclonedds-dev cyclonedds-tools zlib1g-dev
+  chromium-headless-shell fonts-dejavu-core
 )
 
 log() { printf '\033[1m[run.sh]\033[0m %s\n' "$*" >&2; }

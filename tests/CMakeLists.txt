@@ -30,8 +30,9 @@ endif()
 # one at a time (they share /dev/shm and the loopback ports).
 if(NOT SWARM_SANITIZE)
   add_executable(dds_mission_test integration/dds_mission_test.cpp integration/firewall_test.cpp)
-  target_include_directories(dds_mission_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
-  target_link_libraries(dds_mission_test PRIVATE swarmctl_dds swarm::sim GTest::gtest_main swarm_flags)
+  find_package(ZLIB REQUIRED)  # test support: reading the browser's PNG screenshots
+  target_include_directories(dds_mission_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(dds_mission_test PRIVATE swarmctl_dds swarm::sim GTest::gtest_main ZLIB::ZLIB fmt::fmt swarm_flags)
   target_compile_definitions(dds_mission_test PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(dds_mission_test swarm-drone swarm-positioning swarm-formation swarmctl)
   gtest_discover_tests(dds_mission_test PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60)

@@ -1,17 +1,21 @@
 // The DDS mission end to end: real processes (swarm-drone ×N, swarm-positioning, swarm-formation,
 // swarmctl run) on the loopback-only profile, each test on its own domain.
 #include "mission_harness.hpp"
+#include "png_pixels.hpp"
 #include "swarm/control/scenario_config.hpp"
 #include "swarm/dds/convert.hpp"
 #include "swarm/scenario/scenario_file.hpp"
 #include "swarm/recording/recording_file.hpp"
 #include "swarm/sim/mission.hpp"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <csignal>
+#include <iterator>
 #include <mutex>
+#include <regex>
 #include <set>
 
 namespace swarm::test {
@@ -335,6 +339,44 @@ TEST(DdsMission, HealthFileBeatsWhileTheServiceRunsAndGoesStaleWhenItHangs) {
   EXPECT_FALSE(std::filesystem::exists(file)) << "a stopped service removes its health file";
 }
 
+// Chromium (headless) screenshots the SVG; the pixels must show the picture's marks: the background,
+// the emitter rings, both error series and text. A malformed SVG renders as Chromium's XML error page.
+void expect_renders_in_chromium(Harness& h, const std::string& svg, const std::string& png) {
+  const std::string browser = "/usr/bin/chromium-headless-shell";
+  ASSERT_TRUE(std::filesystem::exists(browser)) << "./run.sh setup installs chromium-headless-shell";
+  std::ifstream in(svg);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::smatch size;
+  ASSERT_TRUE(std::regex_search(text, size, std::regex(R"re(<svg [^>]*width="(\d+)" height="(\d+)")re"))) << "the SVG states its size";
+  const int width = std::stoi(size[1]), height = std::stoi(size[2]);
+  // No network, no profile: the flags keep Chromium from reaching out (it has nowhere to go here).
+  auto& chromium = h.start_external(
+      "chromium", {browser, "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+                   "--disable-component-update", "--disable-sync", "--hide-scrollbars", "--user-data-dir=" + h.log("chromium-profile"),
+                   fmt::format("--window-size={},{}", width, height), "--screenshot=" + png, "file://" + svg});
+  ASSERT_EQ(Harness::wait_exit(chromium, 60s), std::optional<int>(0)) << h.read("chromium");
+  const Image image = read_png(png);
+  ASSERT_EQ(image.width, width);
+  ASSERT_EQ(image.height, height);
+  auto count = [&](std::array<int, 3> want, int tolerance) {
+    long n = 0;
+    for (const auto& p : image.rgb)
+      if (std::abs(p[0] - want[0]) <= tolerance && std::abs(p[1] - want[1]) <= tolerance && std::abs(p[2] - want[2]) <= tolerance) ++n;
+    return n;
+  };
+  const long all = static_cast<long>(image.rgb.size());
+  EXPECT_LT(count({0xff, 0xdd, 0xdd}, 3), 1000) << "Chromium's banner for malformed XML (it renders up to the error)";
+  EXPECT_GT(count({0xf6, 0xf7, 0xf9}, 2), all / 10) << "the page background";
+  EXPECT_GT(count({0xff, 0xff, 0xff}, 2), all / 4) << "the panels";
+  EXPECT_GT(count({0xf0, 0x8c, 0x00}, 40), 300) << "emitter rings and the emitter raster";
+  EXPECT_GT(count({0xd6, 0x33, 0x6c}, 40), 100) << "the max slot error series";
+  EXPECT_GT(count({0x1c, 0x7e, 0xd6}, 40), 100) << "the rms slot error series";
+  long dark = 0;
+  for (const auto& p : image.rgb)
+    if (p[0] < 90 && p[1] < 90 && p[2] < 90) ++dark;
+  EXPECT_GT(dark, 2000) << "text";
+}
+
 // Every sample of a recording, by topic.
 std::map<std::string, std::vector<recording::Record>> read_recording(const std::string& path, bool expect_whole = true) {
   recording::RecordingReader reader(path);
@@ -435,6 +477,14 @@ TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstima
     if (m != std::string::npos) used[round] = std::stol(line.substr(m + 14));
   }
   EXPECT_EQ(used, measured) << h.read("swarm-positioning");
+
+  // The same recording, plotted (the scenario comes from the recording's header) ...
+  const std::string svg = h.log("mission") + ".svg", png = h.log("mission") + ".png";
+  auto& plot = h.start("plot", {"swarmctl", "plot", file, "-o", svg}, h.log("plot-stdout"));
+  ASSERT_EQ(Harness::wait_exit(plot, 30s), std::optional<int>(0)) << h.read("plot");
+  EXPECT_NE(h.read("plot-stdout").find(fmt::format("({} rounds, converged)", rounds)), std::string::npos) << h.read("plot-stdout");
+  // ... and rendered by a real browser.
+  expect_renders_in_chromium(h, svg, png);
 }
 
 TEST(DdsMission, RecorderKilledWithSigkillLeavesAReadableRecording) {

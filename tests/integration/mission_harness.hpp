@@ -53,6 +53,11 @@ class Harness {
     children_.push_back(std::make_unique<cli::ChildProcess>(argv, env_, log(log_name), stdout_path));
     return *children_.back();
   }
+  // A program that is not ours (argv[0] is a path), e.g. a browser.
+  cli::ChildProcess& start_external(const std::string& log_name, std::vector<std::string> argv, const std::string& stdout_path = "") {
+    children_.push_back(std::make_unique<cli::ChildProcess>(argv, env_, log(log_name), stdout_path));
+    return *children_.back();
+  }
   cli::ChildProcess& positioning(const std::string& scenario, std::vector<std::string> extra = {}) {
     std::vector<std::string> a{"swarm-positioning", "--scenario", kScenarios + scenario};
     a.insert(a.end(), extra.begin(), extra.end());
