@@ -2,16 +2,22 @@
 # SilentSwarm's two entry points.
 #   ./run.sh demo   set up, build, run the main job
 #   ./run.sh test   set up, build, run every test (release, then the unit tests under asan)
-#   ./run.sh setup  only install the Debian packages (the container image's build stage uses it)
+#   ./run.sh setup  only install the Debian packages (--build-only: not the test tools; the container
+#                   image's build stage uses that)
 set -euo pipefail
 cd "$(dirname "$0")"
 
-# Debian packages the build needs. Keep this list the only place they are named.
+# Debian packages. Keep these lists the only place they are named.
+# What the services and swarmctl need to build:
 PACKAGES=(
   cmake g++ ninja-build pkg-config
   libeigen3-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libprotobuf-dev protobuf-compiler
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools iproute2 iptables procps
+)
+# ... and the tests and benchmarks: GoogleTest, Google Benchmark, a second DDS vendor for the interop
+# tests (Cyclone DDS and its idlc), a browser for the plot's render test.
+TEST_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   cyclonedds-dev cyclonedds-tools zlib1g-dev
   chromium-headless-shell fonts-dejavu-core
@@ -19,9 +25,10 @@ PACKAGES=(
 
 log() { printf '\033[1m[run.sh]\033[0m %s\n' "$*" >&2; }
 
-setup() {
-  local missing=()
-  for p in "${PACKAGES[@]}"; do
+setup() {   # setup [--build-only]
+  local wanted=("${PACKAGES[@]}") missing=()
+  [[ "${1:-}" == --build-only ]] || wanted+=("${TEST_PACKAGES[@]}")
+  for p in "${wanted[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
   done
   if ((${#missing[@]})); then
@@ -49,7 +56,7 @@ case "${1:-}" in
     build/bin/swarmctl run scenarios/cumcm-q1-3.textproto
     ;;
   setup)
-    setup
+    setup "${2:-}"
     ;;
   test)
     setup

@@ -11,7 +11,7 @@
 FROM debian:bookworm AS build
 WORKDIR /src
 COPY run.sh ./
-RUN ./run.sh setup
+RUN ./run.sh setup --build-only
 COPY . .
 RUN cmake --preset deploy -G Ninja -DSWARM_WERROR=OFF \
  && cmake --build --preset deploy \
