@@ -38,6 +38,11 @@ if(NOT SWARM_SANITIZE)
   gtest_discover_tests(dds_mission_test PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 endif()
 
+# A second DDS vendor (Cyclone DDS) on our topics, both ways.
+if(NOT SWARM_SANITIZE)
+  add_subdirectory(interop)
+endif()
+
 # Several hosts: network namespaces and a discovery server (root only; skipped otherwise).
 add_test(NAME multihost_discovery_server
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns/multihost_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
