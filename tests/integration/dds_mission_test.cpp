@@ -8,9 +8,14 @@
 #include "swarm/recording/recording_file.hpp"
 #include "swarm/sim/mission.hpp"
 
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/statistics/topic_names.hpp>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <iterator>
@@ -485,6 +490,58 @@ TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstima
   EXPECT_NE(h.read("plot-stdout").find(fmt::format("({} rounds, converged)", rounds)), std::string::npos) << h.read("plot-stdout");
   // ... and rendered by a real browser.
   expect_renders_in_chromium(h, svg, png);
+}
+
+// Fast DDS Monitor's view: deploy/fastdds/statistics.xml makes a service publish the
+// _fastdds_statistics_* topics; the default loopback profile does not.
+class WriterTopics : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    std::lock_guard lock(mutex_);
+    topics_.insert(info.info.topicName().to_string());
+  }
+  std::set<std::string> topics() {
+    std::lock_guard lock(mutex_);
+    return topics_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::set<std::string> topics_;
+};
+
+std::set<std::string> writer_topics_of_a_positioning_service(Harness& h, const std::string& profile) {
+  using namespace eprosima::fastdds::dds;
+  WriterTopics listener;
+  auto* factory = DomainParticipantFactory::get_instance();
+  DomainParticipant* p = factory->create_participant(h.domain(), factory->get_default_participant_qos(), &listener, StatusMask::none());
+  EXPECT_NE(p, nullptr);
+  auto& positioning = h.start("swarm-positioning", {"swarm-positioning", "--scenario", kScenarios + std::string("cumcm-q1-3.textproto")}, "",
+                              {{"FASTRTPS_DEFAULT_PROFILES_FILE", profile}});
+  // Its own topic first (discovery done), then a moment for anything else it has.
+  const auto until = Clock::now() + 15s;
+  while (Clock::now() < until && !listener.topics().count(std::string(dds::kPositionEstimate.name))) std::this_thread::sleep_for(50ms);
+  std::this_thread::sleep_for(1s);
+  positioning.stop();
+  if (p) {
+    p->set_listener(nullptr);
+    factory->delete_participant(p);
+  }
+  return listener.topics();
+}
+
+TEST(DdsMission, StatisticsProfileOpensTheFastDdsMonitorTopics) {
+  Harness h;
+  const std::string deploy = std::string(SWARM_SOURCE_DIR) + "/deploy/fastdds/";
+  const auto plain = writer_topics_of_a_positioning_service(h, deploy + "loopback.xml");
+  ASSERT_TRUE(plain.count(std::string(dds::kPositionEstimate.name)));
+  EXPECT_FALSE(std::any_of(plain.begin(), plain.end(), [](const auto& t) { return t.rfind("_fastdds_statistics_", 0) == 0; }));
+  const auto with = writer_topics_of_a_positioning_service(h, deploy + "statistics.xml");
+  ASSERT_TRUE(with.count(std::string(dds::kPositionEstimate.name)));
+  for (const char* t : {eprosima::fastdds::statistics::HISTORY_LATENCY_TOPIC, eprosima::fastdds::statistics::NETWORK_LATENCY_TOPIC,
+                        eprosima::fastdds::statistics::PUBLICATION_THROUGHPUT_TOPIC, eprosima::fastdds::statistics::RTPS_LOST_TOPIC,
+                        eprosima::fastdds::statistics::DISCOVERY_TOPIC, eprosima::fastdds::statistics::PHYSICAL_DATA_TOPIC})
+    EXPECT_TRUE(with.count(t)) << t;
 }
 
 TEST(DdsMission, RecorderKilledWithSigkillLeavesAReadableRecording) {

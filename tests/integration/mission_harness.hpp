@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -48,9 +49,13 @@ class Harness {
   [[nodiscard]] int domain() const { return domain_; }
   [[nodiscard]] std::string log(const std::string& name) const { return (log_dir_ / (name + ".log")).string(); }
 
-  cli::ChildProcess& start(const std::string& log_name, std::vector<std::string> argv, const std::string& stdout_path = "") {
+  // `env` adds to (or overrides) the harness's environment for this child.
+  cli::ChildProcess& start(const std::string& log_name, std::vector<std::string> argv, const std::string& stdout_path = "",
+                           const std::map<std::string, std::string>& env = {}) {
     argv[0] = kBin + "/" + argv[0];
-    children_.push_back(std::make_unique<cli::ChildProcess>(argv, env_, log(log_name), stdout_path));
+    std::map<std::string, std::string> all = env;
+    all.insert(env_.begin(), env_.end());  // insert keeps the entries of `env`
+    children_.push_back(std::make_unique<cli::ChildProcess>(argv, all, log(log_name), stdout_path));
     return *children_.back();
   }
   // A program that is not ours (argv[0] is a path), e.g. a browser.
