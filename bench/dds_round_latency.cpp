@@ -3,7 +3,9 @@
 //     RELIABLE, KEEP_LAST, same participant setup and loopback profile),
 //   * the mission: schedule published → all estimates received, as swarm-formation measures it each
 //     round, p50/p99 for 10 drones (one process each) and 100 drones (10 processes of 10),
-//   * CPU time and peak RSS per drone agent.
+//   * CPU time and peak RSS per drone agent,
+//   * the same missions with `swarmctl record` subscribed to every topic (the recording overhead:
+//     one more reliable reader per topic, one write(2) per sample), next to the runs without.
 // Usage: dds_round_latency [--pings N] [--quick]   (prints a table and one JSON line)
 #include "child_process.hpp"
 #include "swarm/dds/event_loop.hpp"
@@ -23,6 +25,7 @@
 #include <regex>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 namespace {
 
@@ -110,17 +113,28 @@ ProcessUsage usage(pid_t pid) {
 
 struct MissionNumbers {
   int drones = 0, per_process = 0, rounds = 0;
+  bool recorded = false;
+  long recorded_bytes = 0;
+  double recorder_cpu_s = 0;
   double p50_ms = 0, p99_ms = 0, mean_ms = 0;
   double cpu_ms_per_drone_round = 0, rss_mb_per_drone = 0, rss_mb_per_process = 0;
 };
 
 MissionNumbers mission(const std::string& scenario, int drones, int per_process, int domain, const std::map<std::string, std::string>& env,
-                       const std::string& dir) {
+                       const std::string& dir, bool record) {
   MissionNumbers n;
   n.drones = drones;
   n.per_process = per_process;
+  n.recorded = record;
   const std::string sc = kSource + "/bench/scenarios/" + scenario;
   std::vector<std::unique_ptr<ChildProcess>> ps;
+  const std::string recording = dir + "/bench.swarmrec";
+  std::unique_ptr<ChildProcess> recorder;
+  if (record) {
+    recorder = std::make_unique<ChildProcess>(std::vector<std::string>{kBin + "/swarmctl", "record", "--domain", std::to_string(domain), "-o", recording},
+                                              env, dir + "/record.log");
+    std::this_thread::sleep_for(500ms);  // subscribed before the services start, as `swarmctl run --record` is
+  }
   auto common = [&](std::vector<std::string> a) {
     a.insert(a.end(), {"--scenario", sc, "--domain", std::to_string(domain)});
     return a;
@@ -144,6 +158,11 @@ MissionNumbers mission(const std::string& scenario, int drones, int per_process,
   }
   formation->stop();
   for (auto it = ps.rbegin(); it != ps.rend(); ++it) (*it)->stop();
+  if (recorder) {
+    n.recorder_cpu_s = usage(recorder->pid()).cpu_s;
+    recorder->stop();
+    n.recorded_bytes = static_cast<long>(std::filesystem::file_size(recording));
+  }
   std::ifstream log(dir + "/formation.log");
   std::vector<double> ms;
   const std::regex re("latency_ms=([0-9.]+)");
@@ -179,22 +198,26 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(dir);
 
   const std::vector<double> one_way = ping(domain, quick ? 200 : pings, env, dir + "/pong.log");
-  const MissionNumbers m10 = mission("latency-10.textproto", 10, 1, domain, env, dir + "");
-  const MissionNumbers m100 = mission("latency-100.textproto", 100, 10, domain, env, dir + "");
+  // Each mission without and with the recorder, interleaved so that both see the same machine.
+  std::vector<MissionNumbers> runs;
+  for (const auto& [scenario, drones, per] : {std::tuple{"latency-10.textproto", 10, 1}, std::tuple{"latency-100.textproto", 100, 10}})
+    for (bool record : {false, true}) runs.push_back(mission(scenario, drones, per, domain, env, dir, record));
 
   std::cout << fmt::format("bare Fast DDS ping-pong (2 processes, reliable, loopback profile): one-way p50 {:.1f} us, p99 {:.1f} us ({} samples)\n",
                            percentile(one_way, 0.5), percentile(one_way, 0.99), one_way.size());
-  std::cout << fmt::format("{:>7} {:>10} {:>7} {:>10} {:>10} {:>10} {:>16} {:>14} {:>15}\n", "drones", "drones/pr", "rounds", "p50 (ms)", "p99 (ms)",
-                           "mean (ms)", "CPU/drone/round", "RSS/drone (MB)", "RSS/process (MB)");
-  for (const MissionNumbers& n : {m10, m100})
-    std::cout << fmt::format("{:>7} {:>10} {:>7} {:>10.2f} {:>10.2f} {:>10.2f} {:>13.3f} ms {:>14.1f} {:>15.1f}\n", n.drones, n.per_process, n.rounds,
-                             n.p50_ms, n.p99_ms, n.mean_ms, n.cpu_ms_per_drone_round, n.rss_mb_per_drone, n.rss_mb_per_process);
+  std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10} {:>10} {:>10} {:>16} {:>14} {:>15} {:>22}\n", "drones", "drones/pr", "recorder", "rounds",
+                           "p50 (ms)", "p99 (ms)", "mean (ms)", "CPU/drone/round", "RSS/drone (MB)", "RSS/process (MB)", "recording (kB, CPU s)");
+  for (const MissionNumbers& n : runs)
+    std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10.2f} {:>10.2f} {:>10.2f} {:>13.3f} ms {:>14.1f} {:>15.1f} {:>22}\n", n.drones, n.per_process,
+                             n.recorded ? "yes" : "no", n.rounds, n.p50_ms, n.p99_ms, n.mean_ms, n.cpu_ms_per_drone_round, n.rss_mb_per_drone,
+                             n.rss_mb_per_process, n.recorded ? fmt::format("{:.1f}, {:.2f}", static_cast<double>(n.recorded_bytes) / 1024.0, n.recorder_cpu_s) : "-");
   nlohmann::ordered_json j;
   j["ping_one_way_us"] = {{"p50", percentile(one_way, 0.5)}, {"p99", percentile(one_way, 0.99)}, {"samples", one_way.size()}};
-  for (const MissionNumbers& n : {m10, m100})
-    j[fmt::format("mission_{}", n.drones)] = {{"drones_per_process", n.per_process}, {"rounds", n.rounds}, {"p50_ms", n.p50_ms}, {"p99_ms", n.p99_ms},
-                                               {"mean_ms", n.mean_ms}, {"cpu_ms_per_drone_round", n.cpu_ms_per_drone_round},
-                                               {"rss_mb_per_drone", n.rss_mb_per_drone}, {"rss_mb_per_process", n.rss_mb_per_process}};
+  for (const MissionNumbers& n : runs)
+    j[fmt::format("mission_{}{}", n.drones, n.recorded ? "_recorded" : "")] = {
+        {"drones_per_process", n.per_process}, {"rounds", n.rounds}, {"p50_ms", n.p50_ms}, {"p99_ms", n.p99_ms}, {"mean_ms", n.mean_ms},
+        {"cpu_ms_per_drone_round", n.cpu_ms_per_drone_round}, {"rss_mb_per_drone", n.rss_mb_per_drone}, {"rss_mb_per_process", n.rss_mb_per_process},
+        {"recording_bytes", n.recorded_bytes}, {"recorder_cpu_s", n.recorder_cpu_s}};
   std::cout << j.dump() << "\n";
   std::filesystem::remove_all(dir);
   return 0;
