@@ -38,9 +38,10 @@ if(NOT SWARM_SANITIZE)
   gtest_discover_tests(dds_mission_test PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 endif()
 
-# A second DDS vendor (Cyclone DDS) on our topics, both ways.
+# A second DDS vendor (Cyclone DDS) on our topics, both ways; and swarmctl's recording commands.
 if(NOT SWARM_SANITIZE)
   add_subdirectory(interop)
+  add_subdirectory(recording)
 endif()
 
 # Several hosts: network namespaces and a discovery server (root only; skipped otherwise).
