@@ -4,6 +4,11 @@
   they find each other (deploy/fastdds/loopback.xml): no multicast, unicast discovery to 127.0.0.1
   for participant indices 0..119 (the same RTPS port mapping). Nothing leaves the machine.
 
+  SPDPInterval: Fast DDS learns of a participant only from its SPDP announcements, and Cyclone's
+  default period is 30 s: an observer started before the services (its first announcements went to
+  ports nobody had bound yet) stayed unknown to them for up to 30 s, and missed a mission that took
+  one second (seen in the interop test: 3 runs in 4). Every 0.5 s, 120 ports, on loopback only.
+
   Use:  CYCLONEDDS_URI=file://$PWD/deploy/cyclonedds/loopback.xml <a Cyclone DDS program>
 -->
 <CycloneDDS xmlns="https://cdds.io/config">
@@ -16,6 +21,7 @@
     </General>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
+      <SPDPInterval>500ms</SPDPInterval>
       <MaxAutoParticipantIndex>119</MaxAutoParticipantIndex>
       <Peers>
         <Peer address="127.0.0.1"/>

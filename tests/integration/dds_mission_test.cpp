@@ -124,7 +124,7 @@ TEST(DdsMission, KilledDroneIsMarkedLostAndTheOthersConverge) {
   for (int id = 0; id <= 9; ++id) drones[id] = &h.drone(sc, id);
   ASSERT_TRUE(w.pump_until([&] { return w.last_status() && w.last_status()->round() >= 1; }, 20s)) << h.read("swarm-formation");
   ASSERT_EQ(w.last_status()->round(), 1u) << "the test kills FY06 mid-mission, before round 2 ends";
-  ::kill(drones[6]->pid(), SIGKILL);
+  h.sigkill(drones[6]->pid());
   ASSERT_EQ(Harness::wait_exit(formation, 40s), std::optional<int>(0)) << h.read("swarm-formation");
   ASSERT_TRUE(w.pump_until([&] { return w.observer().last_phase() == msg::PHASE_CONVERGED; }, 10s));
   const auto& last = *w.last_status();
@@ -552,7 +552,7 @@ TEST(DdsMission, RecorderKilledWithSigkillLeavesAReadableRecording) {
   auto& formation = start_mission(h, sc, {});
   ASSERT_EQ(Harness::wait_exit(formation, 60s), std::optional<int>(0));
   std::this_thread::sleep_for(300ms);
-  ::kill(rec.pid(), SIGKILL);
+  h.sigkill(rec.pid());
   Harness::wait_exit(rec, 5s);
   auto recorded = read_recording(file, false);  // whole records up to the kill; a cut tail is allowed
   ASSERT_FALSE(recorded["swarm/formation_status"].empty());

@@ -12,12 +12,14 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -39,8 +41,30 @@ class Harness {
     std::filesystem::create_directories(log_dir_);
     env_ = {{"SWARM_DOMAIN_ID", std::to_string(domain_)}, {"FASTRTPS_DEFAULT_PROFILES_FILE", kProfile}};
     ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", kProfile.c_str(), 1);  // this process's own participants too
+    shm_before_ = shm_segments();
   }
-  ~Harness() { stop_all(); }
+
+  // Fast DDS's entries in /dev/shm.
+  static std::set<std::string> shm_segments() {
+    std::set<std::string> out;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator("/dev/shm", ec)) {
+      const std::string name = e.path().filename().string();
+      if (name.find("fastrtps_") != std::string::npos || name.find("fast_datasharing_") != std::string::npos) out.insert(name);
+    }
+    return out;
+  }
+  ~Harness() {
+    stop_all();
+    if (sigkilled_) remove_segments_left_by_the_killed();
+  }
+  // Sends SIGKILL to a child. A killed process cannot delete its Fast DDS shared-memory segments
+  // (transport ports, data-sharing pools): the harness removes the ones that appeared during the
+  // test once every child is stopped (DDS tests run one at a time, so nobody else owns them).
+  void sigkill(pid_t pid) {
+    sigkilled_ = true;
+    ::kill(pid, SIGKILL);
+  }
   // Stops every child, last started first (SIGTERM, then SIGKILL after the grace).
   void stop_all() {
     for (auto it = children_.rbegin(); it != children_.rend(); ++it) (*it)->stop();
@@ -105,7 +129,15 @@ class Harness {
   }
 
  private:
+  void remove_segments_left_by_the_killed() const {
+    std::error_code ec;
+    for (const auto& name : shm_segments())
+      if (!shm_before_.count(name)) std::filesystem::remove(std::filesystem::path("/dev/shm") / name, ec);
+  }
+
   int domain_;
+  std::set<std::string> shm_before_;
+  bool sigkilled_ = false;
   std::filesystem::path log_dir_;
   std::map<std::string, std::string> env_;
   std::vector<std::unique_ptr<cli::ChildProcess>> children_;

@@ -45,11 +45,13 @@ std::vector<recording::Record> records_of(const std::string& path, const std::st
   return out;
 }
 
-// `swarmctl run SCENARIO --json --record FILE` on `domain`; returns its JSON lines.
-std::vector<nlohmann::json> run_recorded(Harness& h, const std::string& scenario, const std::string& file, int domain) {
-  auto& run = h.start("swarmctl-run", {"swarmctl", "run", kScenarios + scenario, "--json", "--record", file, "--domain", std::to_string(domain),
-                                       "--log-dir", std::filesystem::path(h.log("x")).parent_path().string()},
-                      h.log("swarmctl-run-stdout"));
+// `swarmctl run SCENARIO --json --record FILE` on `domain` (and `extra` options); returns its JSON lines.
+std::vector<nlohmann::json> run_recorded(Harness& h, const std::string& scenario, const std::string& file, int domain,
+                                         const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> argv{"swarmctl", "run", kScenarios + scenario, "--json", "--record", file, "--domain", std::to_string(domain),
+                                "--log-dir", std::filesystem::path(h.log("x")).parent_path().string()};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  auto& run = h.start("swarmctl-run", argv, h.log("swarmctl-run-stdout"));
   EXPECT_EQ(Harness::wait_exit(run, 90s), std::optional<int>(0)) << h.read("swarmctl-run");
   return json_lines(h.read("swarmctl-run-stdout"));
 }
@@ -64,7 +66,9 @@ TEST_F(Interop, CycloneObserverSeesTheEstimatesAndStatusesSwarmctlReports) {
   const std::string file = h.log("mission") + ".swarmrec";
   auto& observer = h.start_external("cyclone-observer", {kBin + "/cyclone_observer", "--domain", std::to_string(h.domain()), "--timeout", "90"},
                                     h.log("cyclone-observer-stdout"));
-  const auto rows = run_recorded(h, "cumcm-q1-3.textproto", file, h.domain());
+  // A noise-free mission takes about a second; rounds 1 s apart leave discovery of the observer
+  // (SPDP every 0.5 s, deploy/cyclonedds/loopback.xml) a margin before the formation's last status.
+  const auto rows = run_recorded(h, "cumcm-q1-3.textproto", file, h.domain(), {"--round-period-ms", "1000"});
   ASSERT_EQ(Harness::wait_exit(observer, 30s), std::optional<int>(0)) << h.read("cyclone-observer");
 
   std::map<int, nlohmann::json> statuses;                    // by round
