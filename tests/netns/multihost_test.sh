@@ -16,6 +16,11 @@ ip route | grep -q "^$NET\." && { echo "subnet $NET.0/24 in use on this machine"
 LOGS=$(mktemp -d /tmp/swarm-multihost-XXXX)
 SCENARIO=$SRC/scenarios/cumcm-q1-3.textproto
 
+# The discovery server has no SIGTERM handler and dies without deleting its Fast DDS shared memory;
+# what appears in /dev/shm during this test (it runs alone) is removed at the end.
+fastdds_shm() { ls /dev/shm 2>/dev/null | grep -E 'fastrtps_|fast_datasharing_' | sort; }
+SHM_BEFORE=$(fastdds_shm)
+
 cleanup() {
   for n in a b c; do
     ip netns pids ${T}$n 2>/dev/null | xargs -r kill -TERM 2>/dev/null
@@ -26,6 +31,7 @@ cleanup() {
     ip netns del ${T}$n 2>/dev/null
   done
   ip link del ${T}br 2>/dev/null
+  comm -13 <(echo "$SHM_BEFORE") <(fastdds_shm) | while read -r seg; do [[ -n $seg ]] && rm -f "/dev/shm/$seg"; done
   return 0
 }
 trap cleanup EXIT
