@@ -138,10 +138,10 @@ bool FormationService::wait_for_start() {
   publish_schedule(0, {});
   const auto muster_until = Clock::now() + std::chrono::seconds(3);
   auto all_heard = [&] { return std::includes(heard_.begin(), heard_.end(), present_.begin(), present_.end()); };
-  bool acknowledged = false;
-  while (!((acknowledged = schedules_->wait_acknowledged(std::chrono::milliseconds(0))) && all_heard()) && Clock::now() < muster_until)
+  auto acknowledged = [&] { return schedules_->wait_acknowledged(std::chrono::milliseconds(0)); };
+  while (!(acknowledged() && all_heard()) && Clock::now() < muster_until)
     if (!wait(Clock::now() + std::chrono::milliseconds(20))) return false;
-  if (!acknowledged) spdlog::warn("event=muster_timeout detail=\"some readers did not acknowledge the round-0 schedule; starting anyway\"");
+  if (!acknowledged()) spdlog::warn("event=muster_timeout detail=\"some readers did not acknowledge the round-0 schedule; starting anyway\"");
   if (!all_heard()) {
     std::vector<int> unheard;
     std::set_difference(present_.begin(), present_.end(), heard_.begin(), heard_.end(), std::back_inserter(unheard));

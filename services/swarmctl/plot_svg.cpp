@@ -38,6 +38,14 @@ std::string colour(int k) {
   return fmt::format("hsl({:.0f},62%,42%)", std::fmod(k * 137.508, 360.0));
 }
 
+// Each drone's colour, in the order of the initial positions (the map and the snapshots agree).
+std::map<int, std::string> colours_of(const sim::MissionResult& m) {
+  std::map<int, std::string> out;
+  int k = 0;
+  for (const auto& [id, p] : m.rounds.front().positions) out[id] = colour(k++);
+  return out;
+}
+
 // Square bounds of the slots and every position of every round, with a margin.
 struct View {
   double cx = 0, cy = 0, span = 1;
@@ -119,9 +127,9 @@ void draw_map(Svg& svg, const sim::MissionResult& m, const View& v, double x0, d
     for (int id : m.rounds[k].emitters)
       if (const auto it = m.rounds[k - 1].positions.find(id); it != m.rounds[k - 1].positions.end())
         svg.emitter_mark(v.x(it->second.x(), px0, ps), v.y(it->second.y(), py0, ps), 7.5);
-  int c = 0;
+  const auto colours = colours_of(m);
   for (const auto& [id, p0] : m.rounds.front().positions) {
-    const std::string col = colour(c++);
+    const std::string& col = colours.at(id);
     std::string path;
     for (const auto& r : m.rounds)
       if (const auto it = r.positions.find(id); it != r.positions.end())
@@ -260,9 +268,7 @@ void draw_snapshots(Svg& svg, const sim::MissionResult& m, const View& v, double
             k > 1 ? fmt::format("Formation after each round: drones (dots) against their slots (crosses), emitters ringed; displacements from the slots ×{:g}", k)
                   : "Formation after each round: drones (dots) against their slots (crosses), emitters ringed",
             13, "#222", "start", "bold");
-  std::map<int, std::string> colours;
-  int c = 0;
-  for (const auto& [id, p] : m.rounds.front().positions) colours[id] = colour(c++);
+  const auto colours = colours_of(m);
   for (std::size_t i = 0; i < shown.size(); ++i) {
     const sim::RoundRecord& r = m.rounds[shown[i]];
     const double x = kMargin + static_cast<double>(i % per_row) * (cell + gap), y = y0 + static_cast<double>(i / per_row) * (cell + 44);
@@ -286,7 +292,7 @@ void draw_snapshots(Svg& svg, const sim::MissionResult& m, const View& v, double
     for (const auto& [id, pos] : r.positions) {
       const Eigen::Vector2d p = shown_at(id, pos);
       svg.add(fmt::format(R"(<circle cx="{:.1f}" cy="{:.1f}" r="2.6" fill="{}"/>)", v.x(p.x(), x, cell), v.y(p.y(), y, cell),
-                          colours.count(id) ? colours[id] : "#555"));
+                          colours.count(id) ? colours.at(id) : "#555"));
     }
     svg.label(x + 4, y + cell + 15, r.round == 0 ? "initial" : fmt::format("round {}", r.round), 11, "#222", "start", "bold");
     svg.label(x + 4, y + cell + 29, fmt::format("max {}", format_m(r.score.max_slot_error_m)), 10, "#68717a");

@@ -16,6 +16,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <set>
 #include <ostream>
 #include <thread>
 
@@ -74,21 +75,24 @@ int run_replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
 
   using R = recording::Record;
   std::map<std::string, Channel> all;
-  auto add = [&](const auto& topic, auto get, auto has) { all.emplace(std::string(topic.name), channel(*participant, topic, get, has)); };
-  const auto wanted = [&](std::string_view name) { return o.topics.empty() || std::count(o.topics.begin(), o.topics.end(), name) > 0; };
+  std::set<std::string_view> known;
+  auto add = [&](const auto& topic, auto get, auto has) {
+    known.insert(topic.name);
+    if (o.topics.empty() || std::count(o.topics.begin(), o.topics.end(), topic.name) > 0)
+      all.emplace(std::string(topic.name), channel(*participant, topic, get, has));
+  };
+  add(dds::kEmitterSchedule, &R::emitter_schedule, &R::has_emitter_schedule);
+  add(dds::kEmitterAnnouncement, &R::emitter_announcement, &R::has_emitter_announcement);
+  add(dds::kBearingMeasurement, &R::bearing_measurement, &R::has_bearing_measurement);
+  add(dds::kPositionEstimate, &R::position_estimate, &R::has_position_estimate);
+  add(dds::kMotionCommand, &R::motion_command, &R::has_motion_command);
+  add(dds::kFormationStatus, &R::formation_status, &R::has_formation_status);
+  add(dds::kGroundTruth, &R::ground_truth, &R::has_ground_truth);
   for (const auto& t : o.topics)
-    if (t != dds::kEmitterSchedule.name && t != dds::kEmitterAnnouncement.name && t != dds::kBearingMeasurement.name &&
-        t != dds::kPositionEstimate.name && t != dds::kMotionCommand.name && t != dds::kFormationStatus.name && t != dds::kGroundTruth.name) {
+    if (!known.count(t)) {
       err << fmt::format("swarmctl replay: unknown topic '{}'\n", t);
       return 2;
     }
-  if (wanted(dds::kEmitterSchedule.name)) add(dds::kEmitterSchedule, &R::emitter_schedule, &R::has_emitter_schedule);
-  if (wanted(dds::kEmitterAnnouncement.name)) add(dds::kEmitterAnnouncement, &R::emitter_announcement, &R::has_emitter_announcement);
-  if (wanted(dds::kBearingMeasurement.name)) add(dds::kBearingMeasurement, &R::bearing_measurement, &R::has_bearing_measurement);
-  if (wanted(dds::kPositionEstimate.name)) add(dds::kPositionEstimate, &R::position_estimate, &R::has_position_estimate);
-  if (wanted(dds::kMotionCommand.name)) add(dds::kMotionCommand, &R::motion_command, &R::has_motion_command);
-  if (wanted(dds::kFormationStatus.name)) add(dds::kFormationStatus, &R::formation_status, &R::has_formation_status);
-  if (wanted(dds::kGroundTruth.name)) add(dds::kGroundTruth, &R::ground_truth, &R::has_ground_truth);
 
   // Late subscribers would only get each writer's last samples: give them a moment to match first.
   const auto match_until = Clock::now() + std::chrono::milliseconds(static_cast<long>(o.wait_subscribers_s * 1000));

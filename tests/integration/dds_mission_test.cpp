@@ -2,6 +2,7 @@
 // swarmctl run) on the loopback-only profile, each test on its own domain.
 #include "mission_harness.hpp"
 #include "png_pixels.hpp"
+#include "recorded_mission.hpp"
 #include "swarm/control/scenario_config.hpp"
 #include "swarm/dds/convert.hpp"
 #include "swarm/scenario/scenario_file.hpp"
@@ -36,13 +37,6 @@ scenario::Scenario load(const std::string& name) {
 }
 
 control::Formation formation_of(const std::string& name) { return control::formation_from_spec(load(name).formation()); }
-
-std::vector<nlohmann::json> json_lines(const std::string& path) {
-  std::vector<nlohmann::json> lines;
-  std::ifstream in(path);
-  for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
-  return lines;
-}
 
 // positioning, formation (with `formation_args`) and the ten drones of `scenario` except `skip`.
 cli::ChildProcess& start_mission(Harness& h, const std::string& scenario, std::vector<std::string> formation_args, int skip = -1) {
@@ -382,20 +376,6 @@ void expect_renders_in_chromium(Harness& h, const std::string& svg, const std::s
   EXPECT_GT(dark, 2000) << "text";
 }
 
-// Every sample of a recording, by topic.
-std::map<std::string, std::vector<recording::Record>> read_recording(const std::string& path, bool expect_whole = true) {
-  recording::RecordingReader reader(path);
-  EXPECT_FALSE(reader.error()) << *reader.error();
-  std::map<std::string, std::vector<recording::Record>> by_topic;
-  recording::Record r;
-  while (reader.next(r)) by_topic[r.topic()].push_back(r);
-  EXPECT_FALSE(reader.error()) << reader.summary();
-  if (expect_whole) {
-    EXPECT_FALSE(reader.truncated()) << reader.summary();
-  }
-  return by_topic;
-}
-
 TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstimates) {
   Harness h;
   const std::string sc = "cumcm-q1-3.textproto", file = h.log("mission") + ".swarmrec";
@@ -428,30 +408,13 @@ TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstima
   }
 
   // A fresh positioning on another domain, fed the recorded inputs only.
-  std::mutex mutex;
-  std::map<std::pair<int, int>, msg::PositionEstimate> replayed;
-  dds::ParticipantOptions po;
-  po.domain = h.domain();
-  po.name = "test estimate reader";
-  auto reader = std::make_unique<dds::Participant>(po);
-  reader->reader(dds::kPositionEstimate, [&](const msg::PositionEstimate& e, const auto&) {
-    std::lock_guard lock(mutex);
-    replayed[{static_cast<int>(e.round()), e.drone()}] = e;
-  });
+  EstimateCollector collector(h.domain());
   h.positioning(sc);
   auto& replay = h.start("replay", {"swarmctl", "replay", file, "--topics", "swarm/emitter_schedule,swarm/emitter_announcement,swarm/bearing_measurement",
                                     "--wait-subscribers", "10"},
                          h.log("replay-stdout"));
   ASSERT_EQ(Harness::wait_exit(replay, 60s), std::optional<int>(0)) << h.read("replay");
-  const auto until = Clock::now() + 10s;
-  while (Clock::now() < until) {
-    {
-      std::lock_guard lock(mutex);
-      if (replayed.size() >= recorded["swarm/position_estimate"].size()) break;
-    }
-    std::this_thread::sleep_for(50ms);
-  }
-  reader.reset();
+  const auto replayed = collector.wait_for(recorded["swarm/position_estimate"].size(), 10s);
   ASSERT_EQ(replayed.size(), recorded["swarm/position_estimate"].size()) << h.read("swarm-positioning");
   for (const auto& r : recorded["swarm/position_estimate"]) {
     const auto& want = r.position_estimate();
@@ -469,18 +432,8 @@ TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstima
   }
   EXPECT_NE(h.read("replay-stdout").find("replayed "), std::string::npos);
   // The fresh positioning estimated every round from every recorded measurement (none closed early).
-  std::map<int, long> measured;
-  for (const auto& r : recorded["swarm/bearing_measurement"])
-    if (r.bearing_measurement().round() > 0) ++measured[static_cast<int>(r.bearing_measurement().round())];  // not the musters
-  std::stringstream log(h.read("swarm-positioning"));
-  std::map<int, long> used;
-  for (std::string line; std::getline(log, line);) {
-    const auto at = line.find("event=round round=");
-    if (at == std::string::npos) continue;
-    const int round = std::stoi(line.substr(at + 18));
-    const auto m = line.find(" measurements=");
-    if (m != std::string::npos) used[round] = std::stol(line.substr(m + 14));
-  }
+  const std::map<int, long> measured = measurements_per_round(recorded["swarm/bearing_measurement"]);
+  const std::map<int, long> used = measurements_used_per_round(h.read("swarm-positioning"));
   EXPECT_EQ(used, measured) << h.read("swarm-positioning");
 
   // The same recording, plotted (the scenario comes from the recording's header) ...

@@ -9,6 +9,7 @@
 #include "swarm/dds/participant.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <chrono>
@@ -32,6 +33,15 @@ inline const std::string kScenarios = std::string(SWARM_SOURCE_DIR) + "/scenario
 inline const std::string kProfile = std::string(SWARM_SOURCE_DIR) + "/deploy/fastdds/loopback.xml";
 
 using Clock = std::chrono::steady_clock;
+
+// A file of JSON lines (swarmctl --json output), parsed; empty lines skipped.
+inline std::vector<nlohmann::json> json_lines(const std::string& path) {
+  std::vector<nlohmann::json> lines;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(nlohmann::json::parse(line));
+  return lines;
+}
 
 class Harness {
  public:
@@ -77,14 +87,14 @@ class Harness {
   cli::ChildProcess& start(const std::string& log_name, std::vector<std::string> argv, const std::string& stdout_path = "",
                            const std::map<std::string, std::string>& env = {}) {
     argv[0] = kBin + "/" + argv[0];
+    return start_external(log_name, std::move(argv), stdout_path, env);
+  }
+  // A program that is not ours (argv[0] is a path), e.g. a browser.
+  cli::ChildProcess& start_external(const std::string& log_name, std::vector<std::string> argv, const std::string& stdout_path = "",
+                                    const std::map<std::string, std::string>& env = {}) {
     std::map<std::string, std::string> all = env;
     all.insert(env_.begin(), env_.end());  // insert keeps the entries of `env`
     children_.push_back(std::make_unique<cli::ChildProcess>(argv, all, log(log_name), stdout_path));
-    return *children_.back();
-  }
-  // A program that is not ours (argv[0] is a path), e.g. a browser.
-  cli::ChildProcess& start_external(const std::string& log_name, std::vector<std::string> argv, const std::string& stdout_path = "") {
-    children_.push_back(std::make_unique<cli::ChildProcess>(argv, env_, log(log_name), stdout_path));
     return *children_.back();
   }
   cli::ChildProcess& positioning(const std::string& scenario, std::vector<std::string> extra = {}) {

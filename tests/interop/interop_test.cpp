@@ -7,6 +7,7 @@
 // Both stay on loopback: Fast DDS with deploy/fastdds/loopback.xml, Cyclone with
 // deploy/cyclonedds/loopback.xml.
 #include "mission_harness.hpp"
+#include "recorded_mission.hpp"
 #include "swarm/recording/recording_file.hpp"
 #include "swarm/sim/mission.hpp"
 #include "swarm/scenario/scenario_file.hpp"
@@ -26,25 +27,6 @@ namespace {
 using namespace std::chrono_literals;
 const std::string kCycloneProfile = "file://" + std::string(SWARM_SOURCE_DIR) + "/deploy/cyclonedds/loopback.xml";
 
-std::vector<nlohmann::json> json_lines(const std::string& text) {
-  std::vector<nlohmann::json> out;
-  std::stringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) out.push_back(nlohmann::json::parse(line));
-  return out;
-}
-
-std::vector<recording::Record> records_of(const std::string& path, const std::string& topic) {
-  recording::RecordingReader reader(path);
-  EXPECT_FALSE(reader.error()) << *reader.error();
-  std::vector<recording::Record> out;
-  recording::Record r;
-  while (reader.next(r))
-    if (r.topic() == topic) out.push_back(r);
-  EXPECT_FALSE(reader.error() || reader.truncated()) << reader.summary();
-  return out;
-}
-
 // `swarmctl run SCENARIO --json --record FILE` on `domain` (and `extra` options); returns its JSON lines.
 std::vector<nlohmann::json> run_recorded(Harness& h, const std::string& scenario, const std::string& file, int domain,
                                          const std::vector<std::string>& extra = {}) {
@@ -53,7 +35,7 @@ std::vector<nlohmann::json> run_recorded(Harness& h, const std::string& scenario
   argv.insert(argv.end(), extra.begin(), extra.end());
   auto& run = h.start("swarmctl-run", argv, h.log("swarmctl-run-stdout"));
   EXPECT_EQ(Harness::wait_exit(run, 90s), std::optional<int>(0)) << h.read("swarmctl-run");
-  return json_lines(h.read("swarmctl-run-stdout"));
+  return json_lines(h.log("swarmctl-run-stdout"));
 }
 
 class Interop : public ::testing::Test {
@@ -73,7 +55,7 @@ TEST_F(Interop, CycloneObserverSeesTheEstimatesAndStatusesSwarmctlReports) {
 
   std::map<int, nlohmann::json> statuses;                    // by round
   std::map<std::pair<int, int>, nlohmann::json> estimates;   // by (round, drone)
-  for (const auto& j : json_lines(h.read("cyclone-observer-stdout"))) {
+  for (const auto& j : json_lines(h.log("cyclone-observer-stdout"))) {
     if (j["topic"] == "swarm/formation_status") statuses[j["round"].get<int>()] = j;
     else estimates[{j["round"].get<int>(), j["drone"].get<int>()}] = j;
   }
@@ -97,7 +79,7 @@ TEST_F(Interop, CycloneObserverSeesTheEstimatesAndStatusesSwarmctlReports) {
     EXPECT_EQ(s["drones"].get<int>(), 10);
   }
   // Every estimate the Fast DDS recorder of swarmctl got, Cyclone got with the same values.
-  const auto recorded = records_of(file, "swarm/position_estimate");
+  const auto recorded = read_recording(file)["swarm/position_estimate"];
   EXPECT_EQ(recorded.size(), static_cast<std::size_t>(10 * (rounds + 1))) << "ten per round and the muster's answers";
   EXPECT_EQ(estimates.size(), recorded.size());
   for (const auto& r : recorded) {
@@ -119,24 +101,14 @@ TEST_F(Interop, PositioningAcceptsBearingMeasurementsWrittenWithCyclone) {
   const std::string sc = "cumcm-q1-3.textproto", file = h.log("mission") + ".swarmrec";
   const auto rows = run_recorded(h, sc, file, h.domain() + 1);  // recorded on another domain
   ASSERT_FALSE(rows.empty());
-  const auto measurements = records_of(file, "swarm/bearing_measurement");
-  const auto recorded = records_of(file, "swarm/position_estimate");
-  std::map<int, long> measured;  // listeners' measurements per round (not the musters)
-  for (const auto& r : measurements)
-    if (r.bearing_measurement().round() > 0) ++measured[static_cast<int>(r.bearing_measurement().round())];
+  auto recording = read_recording(file);
+  const auto& measurements = recording["swarm/bearing_measurement"];
+  const auto& recorded = recording["swarm/position_estimate"];
+  const std::map<int, long> measured = measurements_per_round(measurements);
   ASSERT_FALSE(measured.empty());
 
   // A fresh positioning (Fast DDS) on h.domain(): measurements from Cyclone, the rest replayed.
-  std::mutex mutex;
-  std::map<std::pair<int, int>, msg::PositionEstimate> got;
-  dds::ParticipantOptions po;
-  po.domain = h.domain();
-  po.name = "test estimate reader";
-  auto reader = std::make_unique<dds::Participant>(po);
-  reader->reader(dds::kPositionEstimate, [&](const msg::PositionEstimate& e, const auto&) {
-    std::lock_guard lock(mutex);
-    got[{static_cast<int>(e.round()), e.drone()}] = e;
-  });
+  EstimateCollector collector(h.domain());
   auto& positioning = h.positioning(sc);
   auto& writer = h.start_external("cyclone-writer", {kBin + "/cyclone_measurement_writer", file, "--domain", std::to_string(h.domain())},
                                   h.log("cyclone-writer-stdout"));
@@ -148,25 +120,12 @@ TEST_F(Interop, PositioningAcceptsBearingMeasurementsWrittenWithCyclone) {
   auto& replay = h.start("replay", {"swarmctl", "replay", file, "--topics", "swarm/emitter_schedule,swarm/emitter_announcement", "--wait-subscribers", "10"},
                          h.log("replay-stdout"));
   ASSERT_EQ(Harness::wait_exit(replay, 60s), std::optional<int>(0)) << h.read("replay");
-  const auto until = Clock::now() + 10s;
-  while (Clock::now() < until) {
-    {
-      std::lock_guard lock(mutex);
-      if (got.size() >= recorded.size()) break;
-    }
-    std::this_thread::sleep_for(50ms);
-  }
-  reader.reset();
+  const auto got = collector.wait_for(recorded.size(), 10s);
   positioning.stop();
   EXPECT_EQ(h.field("swarm-positioning", "stop", "accepted"), measurements.size() - h.field("swarm-positioning", "stop", "musters"))
       << h.read("swarm-positioning");
   EXPECT_EQ(h.field("swarm-positioning", "stop", "rejected"), 0) << h.read("swarm-positioning");
-  std::map<int, long> used;
-  std::stringstream log(h.read("swarm-positioning"));
-  for (std::string line; std::getline(log, line);)
-    if (const auto at = line.find("event=round round="); at != std::string::npos)
-      used[std::stoi(line.substr(at + 18))] = std::stol(line.substr(line.find(" measurements=") + 14));
-  EXPECT_EQ(used, measured) << "every round estimated from every Cyclone measurement";
+  EXPECT_EQ(measurements_used_per_round(h.read("swarm-positioning")), measured) << "every round estimated from every Cyclone measurement";
   ASSERT_EQ(got.size(), recorded.size()) << h.read("swarm-positioning");
   for (const auto& r : recorded) {
     const auto& want = r.position_estimate();
