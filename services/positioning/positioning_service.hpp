@@ -32,7 +32,7 @@ struct PositioningOptions {
 
 struct Counters {
   long accepted = 0;
-  long musters = 0;  // round-0 measurements answered (not counted as accepted)
+  long musters = 0;  // round-0 measurements received (answered once per drone; not counted as accepted)
   std::map<std::string, long> rejected;  // reason → samples
   long rounds = 0;
   long estimates = 0;
