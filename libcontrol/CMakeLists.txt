@@ -7,6 +7,7 @@ add_library(swarm_control
   src/formation.cpp
   src/flight_controller.cpp
   src/frames.cpp
+  src/mission.cpp
   src/pid.cpp
   src/scenario_config.cpp
 )

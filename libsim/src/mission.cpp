@@ -1,6 +1,7 @@
 #include "swarm/sim/mission.hpp"
 
 #include "swarm/control/adjustment.hpp"
+#include "swarm/control/mission.hpp"
 #include "swarm/control/scenario_config.hpp"
 #include "swarm/positioning/crlb.hpp"
 
@@ -98,18 +99,33 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
   if (overrides.individual) config.estimation = *overrides.individual ? control::Estimation::individual : control::Estimation::cooperative;
   if (overrides.fixed_schedule)
     config.policy = *overrides.fixed_schedule ? control::PolicyKind::fixed_schedule : control::PolicyKind::crlb_greedy;
-  control::AdjustmentController controller(formation, config);
+
+  // The coordinator swarm-formation runs, on a virtual clock; everyone is present from the start and
+  // every link is up, so no timeout ever fires. The estimator is positioning's.
+  control::MissionTiming timing;
+  timing.muster_settle = std::chrono::milliseconds(0);
+  control::Mission mission(formation, config, s.stop().max_rounds(), timing);
+  control::SwarmEstimator estimator(formation, config);
+  for (int id : formation.ids()) {
+    mission.drone_joined(id);
+    mission.muster_answered(id);
+  }
+  mission.positioning_present(true);
+  mission.links_ready(true);
+  mission.muster_acknowledged(true);
 
   // Truth: bodies at their initial positions, level, with seeded unknown headings.
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> heading(-std::numbers::pi, std::numbers::pi);
   std::map<int, Body> bodies;
+  std::map<int, Eigen::Vector2d> odometry;  // what each drone flew since the start, as its airframe reports it
   for (const auto& [id, p] : initial_positions(s, formation, seed)) {
     Body b;
     b.id = id;
     b.position = Eigen::Vector3d(p.x(), p.y(), s.kinematics().altitude_m());
     b.attitude.z() = heading(rng);
     bodies[id] = b;
+    odometry[id] = Eigen::Vector2d::Zero();
   }
   const BearingSensor sensor(sensing);
   const KinematicLimits limits = kinematic_limits(s);
@@ -117,7 +133,7 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
   MissionResult result;
   result.scenario = s.name();
   result.formation = formation;
-  result.policy = controller.policy_name();
+  result.policy = mission.controller().policy_name();
   result.estimation = config.estimation == control::Estimation::cooperative ? "cooperative" : "individual";
   result.snapshots_per_round = s.snapshots_per_round();
   RoundRecord initial;
@@ -125,33 +141,54 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
   initial.score = score(formation, initial.positions);
   result.rounds.push_back(initial);
 
-  std::vector<int> last_emitters;
-  for (int round = 1; round <= s.stop().max_rounds(); ++round) {
-    const control::RoundMeasurements m = measure_round(round, controller.schedule(round), bodies, sensor, rng);
-
-    const control::RoundOutcome outcome = controller.update(m);
-    for (const control::MotionCommand& c : outcome.commands) {
-      Body& b = bodies.at(c.drone);
-      const Eigen::Vector3d target = b.position + Eigen::Vector3d(c.displacement.x(), c.displacement.y(), 0.0);
-      b.position = move_towards(b.position, target, s.kinematics().round_duration_s(), limits);
+  auto on_report = [&](const control::RoundReport& report) {
+    for (const auto& [id, displacement] : report.commands) {
+      Body& b = bodies.at(id);
+      const Eigen::Vector3d from = b.position;
+      b.position = move_towards(from, from + Eigen::Vector3d(displacement.x(), displacement.y(), 0.0), s.kinematics().round_duration_s(), limits);
+      odometry[id] += (b.position - from).head<2>();
     }
-    result.emissions_total += static_cast<int>(m.emitters.size());
     RoundRecord r;
-    r.round = round;
-    r.emitters = m.emitters;
+    r.round = report.round;
+    r.emitters = report.emitters;
     r.positions = planar(bodies);
     r.score = score(formation, r.positions);
-    r.emissions_total = result.emissions_total;
-    r.max_estimated_error_m = outcome.max_estimated_error_m;
-    for (const auto& [code, n] : outcome.rejected) r.rejected += n;
-    r.rejected_by_code = outcome.rejected;
-    r.cooperative = outcome.cooperative;
+    r.emissions_total = report.emissions_total;
+    r.max_estimated_error_m = report.outcome.max_estimated_error_m;
+    for (const auto& [code, n] : report.outcome.rejected) r.rejected += n;
+    r.rejected_by_code = report.outcome.rejected;
+    r.cooperative = report.outcome.cooperative;
     result.rounds.push_back(r);
-    result.rounds_used = round;
-    last_emitters = m.emitters;
-    if (outcome.converged) {
-      result.converged = true;
-      break;
+    result.rounds_used = report.round;
+    result.emissions_total = report.emissions_total;
+  };
+
+  control::MissionTime now{};
+  std::vector<int> last_emitters;
+  for (bool running = true; running;) {
+    const control::Mission::Action a = mission.next(now);
+    switch (a.what) {
+      case control::Mission::Do::wait:
+        now = std::max(now + std::chrono::milliseconds(1), a.until);
+        break;
+      case control::Mission::Do::muster:
+        break;
+      case control::Mission::Do::schedule: {
+        control::RoundMeasurements m = measure_round(a.plan.round, a.plan.emitters, bodies, sensor, rng);
+        m.odometry = odometry;
+        for (const control::EstimateReport& r : control::reports_for(estimator.estimate(m, a.plan.participants), a.plan.participants))
+          mission.estimate(r);
+        last_emitters = a.plan.emitters;
+        break;
+      }
+      case control::Mission::Do::report:
+        on_report(*a.report);
+        break;
+      case control::Mission::Do::finished:
+        if (a.report && a.reason != "join_timeout") on_report(*a.report);
+        result.converged = a.exit_code == 0;
+        running = false;
+        break;
     }
   }
   result.final_crlb_max_m = final_crlb(bodies, last_emitters, config.model, sigma_rad);

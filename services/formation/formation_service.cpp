@@ -9,9 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <iterator>
 #include <stdexcept>
-#include <thread>
 
 namespace swarm::formation_service {
 namespace {
@@ -29,13 +27,41 @@ std::vector<int> drone_ids(const std::string& user_data) {
   }
 }
 
+control::MissionTiming timing(const FormationOptions& o) {
+  control::MissionTiming t;
+  t.start_timeout = o.start_timeout;
+  t.join_timeout = o.join_timeout;
+  t.round_timeout = o.round_timeout;
+  t.round_period = o.round_period;
+  return t;
+}
+
+msg::FormationPhase to_msg(control::MissionPhase p) {
+  switch (p) {
+    case control::MissionPhase::waiting_for_drones: return msg::PHASE_WAITING_FOR_DRONES;
+    case control::MissionPhase::adjusting: return msg::PHASE_ADJUSTING;
+    case control::MissionPhase::converged: return msg::PHASE_CONVERGED;
+    case control::MissionPhase::failed: return msg::PHASE_FAILED;
+  }
+  return msg::PHASE_FAILED;
+}
+
+msg::DroneState to_msg(control::MemberState s) {
+  switch (s) {
+    case control::MemberState::ok: return msg::DRONE_OK;
+    case control::MemberState::unlocated: return msg::DRONE_UNLOCATED;
+    case control::MemberState::lost: return msg::DRONE_LOST;
+    case control::MemberState::absent: return msg::DRONE_ABSENT;
+  }
+  return msg::DRONE_ABSENT;
+}
+
 }  // namespace
 
 FormationService::FormationService(const scenario::Scenario& scenario, FormationOptions options)
-    : scenario_(scenario),
-      controller_(control::formation_from_spec(scenario.formation()), control::adjustment_config(scenario)),
-      options_(options),
-      max_rounds_(scenario.stop().max_rounds()) {
+    : mission_(control::formation_from_spec(scenario.formation()), control::adjustment_config(scenario), scenario.stop().max_rounds(),
+               timing(options)),
+      options_(options) {
   dds::ParticipantOptions po;
   po.domain = options_.domain;
   po.name = "swarm-formation";
@@ -46,8 +72,6 @@ FormationService::FormationService(const scenario::Scenario& scenario, Formation
   commands_.emplace(participant_->writer(dds::kMotionCommand));
   status_.emplace(participant_->writer(dds::kFormationStatus));
   participant_->reader(dds::kPositionEstimate, [this](const msg::PositionEstimate& e, const auto&) { loop_.post([this, e] { on_estimate(e); }); });
-  // Nobody is planned with until discovery shows them.
-  for (int id : controller_.formation().ids()) controller_.remove_drone(id);
 }
 
 FormationService::~FormationService() {
@@ -62,250 +86,159 @@ FormationService::~FormationService() {
 }
 
 void FormationService::on_peer(const dds::PeerEvent& e) {
+  const bool joined = e.kind == dds::PeerEvent::joined;
   if (e.user_data == "swarm-positioning") {
-    positioning_present_ = e.kind == dds::PeerEvent::joined;
-    spdlog::info("event=positioning_{} guid={}", e.kind == dds::PeerEvent::joined ? "joined" : "left", e.guid);
+    mission_.positioning_present(joined);
+    spdlog::info("event=positioning_{} guid={}", joined ? "joined" : "left", e.guid);
     return;
   }
   const std::vector<int> ids = drone_ids(e.user_data);
   if (ids.empty()) return;
-  if (e.kind == dds::PeerEvent::joined) {
+  if (joined) {
     drones_by_peer_[e.guid] = ids;
     for (int id : ids) {
-      if (!controller_.formation().slot(id)) {
-        spdlog::warn("event=unknown_drone drone={} guid={} detail=\"not in the formation; ignored\"", id, e.guid);
+      const bool back = mission_.lost().count(id) > 0;
+      if (!mission_.drone_joined(id)) {
+        if (!mission_.formation().slot(id)) spdlog::warn("event=unknown_drone drone={} guid={} detail=\"not in the formation; ignored\"", id, e.guid);
         continue;
       }
-      present_.insert(id);
-      if (lost_.erase(id)) spdlog::info("event=drone_back drone={}", id);
+      if (back) spdlog::info("event=drone_back drone={}", id);
       spdlog::info("event=drone_joined drone={} guid={}", id, e.guid);
     }
   } else {
     const auto it = drones_by_peer_.find(e.guid);
     if (it == drones_by_peer_.end()) return;
-    for (int id : it->second) {
-      if (!present_.erase(id)) continue;
-      lost_.insert(id);
-      spdlog::warn("event=drone_lost drone={} round={} guid={}", id, round_, e.guid);
-    }
+    for (int id : it->second)
+      if (mission_.drone_lost(id)) spdlog::warn("event=drone_lost drone={} round={} guid={}", id, mission_.round(), e.guid);
     drones_by_peer_.erase(it);
   }
 }
 
 void FormationService::on_estimate(const msg::PositionEstimate& e) {
   if (e.round() == 0) {  // the muster's answer: positioning hears this drone
-    heard_.insert(e.drone());
+    mission_.muster_answered(e.drone());
     return;
   }
-  if (static_cast<int>(e.round()) != round_ || !participants_.count(e.drone())) return;  // stale, or not asked for
-  estimates_[e.drone()] = e;
-}
-
-bool FormationService::wait(Clock::time_point until) { return loop_.run_until(until); }
-
-bool FormationService::references_present() const {
-  const auto& trusted = controller_.config().trusted;
-  return std::all_of(trusted.begin(), trusted.end(), [&](int id) { return present_.count(id) > 0; });
-}
-
-bool FormationService::wait_for_start() {
-  const auto deadline = Clock::now() + options_.start_timeout;
-  const std::size_t all = controller_.formation().ids().size();
-  auto ready = [&] {
-    // Everyone (or, after the start timeout, the references) discovered, and their endpoints matched:
-    // a drone whose command reader is not matched yet would miss its commands.
-    const std::size_t peers = drones_by_peer_.size();
-    const bool matched = commands_->matched() >= static_cast<int>(peers) && schedules_->matched() >= static_cast<int>(peers) + 1;
-    return positioning_present_ && matched && (present_.size() == all || (Clock::now() >= deadline && references_present()));
-  };
-  publish_status(0, msg::PHASE_WAITING_FOR_DRONES, {}, nullptr);
-  const auto give_up = deadline + options_.join_timeout;
-  while (!ready()) {
-    if (Clock::now() >= give_up) {
-      spdlog::error("event=start_failed positioning={} drones_present={} references_present={}", positioning_present_, present_.size(),
-                    references_present());
-      return false;
-    }
-    if (!wait(Clock::now() + std::chrono::milliseconds(20))) return false;
+  control::EstimateReport r;
+  r.drone = e.drone();
+  r.round = static_cast<int>(e.round());
+  if (e.status() == msg::ESTIMATE_OK) {
+    r.kind = control::EstimateReport::Kind::fix;
+    r.fix = dds::from_msg(e, mission_.formation());
+  } else if (e.status() == msg::ESTIMATE_REFERENCE) {
+    r.kind = control::EstimateReport::Kind::reference;
+  } else {
+    r.code = std::string(dds::status_name(e.status()));
   }
-  // The matches above are this side's view only. A peer that has not yet matched our writers back
-  // (its discovery of us lost a packet: Fast DDS repairs endpoint discovery on a 1 s heartbeat) drops
-  // what we send and ignores our heartbeats until it does, so round 1 would reach it seconds late.
-  // A reader acknowledges only writers it has matched: the muster, a round-0 schedule that nobody
-  // acts on, is acknowledged once every peer can hear us (after 3 s the mission starts as is).
-  // The other way round, positioning answers each drone's round-0 measurement with a round-0
-  // estimate (drone -> positioning -> formation): the links round 1 needs, all matched both ways.
-  publish_schedule(0, {});
-  const auto muster_until = Clock::now() + std::chrono::seconds(3);
-  auto all_heard = [&] { return std::includes(heard_.begin(), heard_.end(), present_.begin(), present_.end()); };
-  auto acknowledged = [&] { return schedules_->wait_acknowledged(std::chrono::milliseconds(0)); };
-  while (!(acknowledged() && all_heard()) && Clock::now() < muster_until)
-    if (!wait(Clock::now() + std::chrono::milliseconds(20))) return false;
-  if (!acknowledged()) spdlog::warn("event=muster_timeout detail=\"some readers did not acknowledge the round-0 schedule; starting anyway\"");
-  if (!all_heard()) {
-    std::vector<int> unheard;
-    std::set_difference(present_.begin(), present_.end(), heard_.begin(), heard_.end(), std::back_inserter(unheard));
-    spdlog::warn("event=muster_timeout unheard={} detail=\"positioning did not answer these drones' musters; starting anyway\"", fmt::join(unheard, ","));
-  }
-  // Commands go out on another writer: a short settle for the last endpoint matches.
-  wait(Clock::now() + std::chrono::milliseconds(100));
-  return !loop_.stopped();
+  mission_.estimate(r);  // stale or not asked for: ignored
 }
 
-void FormationService::apply_membership() {
-  for (int id : lost_)
-    if (planned_.erase(id)) controller_.remove_drone(id);
-  for (int id : present_)
-    if (planned_.insert(id).second) {
-      controller_.add_drone(id);
-      if (round_ > 0) spdlog::info("event=drone_added drone={} round={}", id, round_ + 1);
-    }
+bool FormationService::links_ready() const {
+  // Every discovered peer's endpoints matched on this side: a drone whose command reader is not
+  // matched yet would miss its commands (positioning is the schedule's one extra reader).
+  const auto peers = static_cast<int>(drones_by_peer_.size());
+  return commands_->matched() >= peers && schedules_->matched() >= peers + 1;
 }
 
-void FormationService::publish_schedule(int round, const std::vector<int>& emitters) {
+void FormationService::publish_plan(const control::RoundPlan& plan) {
   msg::EmitterSchedule s;
-  s.round(static_cast<std::uint32_t>(round));
-  s.emitters(std::vector<std::int32_t>(emitters.begin(), emitters.end()));
-  for (const auto& [id, b] : controller_.belief()) s.participants().push_back(dds::to_msg(id, b));
+  s.round(static_cast<std::uint32_t>(plan.round));
+  s.emitters(std::vector<std::int32_t>(plan.emitters.begin(), plan.emitters.end()));
+  for (const auto& [id, b] : plan.participants) s.participants().push_back(dds::to_msg(id, b));
   s.stamp_ns(dds::now_ns());
   schedules_->write(s);
 }
 
-void FormationService::publish_status(int round, msg::FormationPhase phase, const std::vector<int>& emitters, const control::RoundOutcome* outcome) {
+void FormationService::publish_status(int round, msg::FormationPhase phase, const std::vector<int>& emitters, const control::RoundReport* report) {
   msg::FormationStatus st;
   st.round(static_cast<std::uint32_t>(round));
   st.phase(phase);
   st.emitters(std::vector<std::int32_t>(emitters.begin(), emitters.end()));
-  const auto& belief = controller_.belief();
-  for (int id : controller_.formation().ids()) {
+  const auto& belief = mission_.controller().belief();
+  const auto states = report ? report->states : mission_.states();
+  for (const auto& [id, state] : states) {
     msg::DroneStatus d;
     d.drone(id);
-    msg::DroneState state = msg::DRONE_ABSENT;
-    if (lost_.count(id)) state = msg::DRONE_LOST;
-    else if (const auto it = last_state_.find(id); it != last_state_.end() && belief.count(id)) state = it->second;
-    else if (belief.count(id)) state = msg::DRONE_UNLOCATED;
-    d.state(state);
+    d.state(to_msg(state));
     if (const auto b = belief.find(id); b != belief.end()) {
       d.estimate(dds::to_msg(b->second.position));
-      d.estimated_error_m((*controller_.formation().slot(id) - b->second.position).norm());
+      d.estimated_error_m((*mission_.formation().slot(id) - b->second.position).norm());
     }
     st.drones().push_back(d);
   }
-  if (outcome) {
-    st.max_estimated_error_m(outcome->max_estimated_error_m);
-    st.cooperative(outcome->cooperative);
-    st.converged(outcome->converged);
+  if (report) {
+    st.max_estimated_error_m(report->outcome.max_estimated_error_m);
+    st.cooperative(report->outcome.cooperative);
+    st.converged(report->outcome.converged);
+    st.unlocated(static_cast<std::uint32_t>(report->unlocated));
   }
-  st.emissions_total(static_cast<std::uint32_t>(emissions_total_));
-  st.unlocated(static_cast<std::uint32_t>(std::count_if(last_state_.begin(), last_state_.end(), [&](const auto& kv) {
-    return participants_.count(kv.first) && kv.second == msg::DRONE_UNLOCATED;
-  })));
+  st.emissions_total(static_cast<std::uint32_t>(mission_.emissions_total()));
   st.stamp_ns(dds::now_ns());
   status_->write(st);
 }
 
-int FormationService::run() {
-  spdlog::info("event=start domain={} formation=\"{}\" drones={} max_rounds={}", options_.domain, controller_.formation().describe(),
-               controller_.formation().ids().size(), max_rounds_);
-  if (!wait_for_start()) return loop_.stopped() ? 3 : 1;
-  apply_membership();
-  auto join_deadline = Clock::now() + options_.join_timeout;
-  std::vector<int> emitters;
-  for (int round = 1; round <= max_rounds_; ++round) {
-    const auto round_start = Clock::now();
-    round_ = round;
-    emitters = controller_.schedule(round);
-    participants_.clear();
-    for (const auto& [id, b] : controller_.belief()) participants_.insert(id);
-    estimates_.clear();
-    publish_schedule(round, emitters);
-    emissions_total_ += static_cast<int>(emitters.size());
-
-    // One estimate per participant, or the timeout. The round latency runs from the schedule's
-    // write to the last estimate's arrival (what bench/dds_round_latency reports).
-    const auto scheduled = Clock::now();
-    const auto timeout = scheduled + options_.round_timeout;
-    if (!loop_.run_until(timeout, [&] { return estimates_.size() >= participants_.size(); })) return 3;
-    const double latency_ms = std::chrono::duration<double, std::milli>(Clock::now() - scheduled).count();
-
-    control::RoundEstimates est;
-    est.round = round;
-    last_state_.clear();
-    for (int id : participants_) {
-      const auto it = estimates_.find(id);
-      if (it == estimates_.end()) {
-        last_state_[id] = msg::DRONE_UNLOCATED;
-        ++est.rejected["no_estimate"];
-        continue;
-      }
-      const msg::PositionEstimate& e = it->second;
-      if (e.status() == msg::ESTIMATE_OK) {
-        est.fixes.push_back(dds::from_msg(e, controller_.formation()));
-        est.cooperative = est.cooperative || e.method() == msg::METHOD_COOPERATIVE;
-        last_state_[id] = msg::DRONE_OK;
-      } else if (e.status() == msg::ESTIMATE_REFERENCE) {
-        last_state_[id] = msg::DRONE_OK;
-      } else {
-        last_state_[id] = msg::DRONE_UNLOCATED;
-        ++est.rejected[std::string(dds::status_name(e.status()))];
-      }
-    }
-    const control::RoundOutcome outcome = controller_.apply(est);
-
-    // Every participant gets a command (zero = hold), so each drone knows its round is over.
-    std::map<int, positioning::Vec2> displacement;
-    for (const control::MotionCommand& c : outcome.commands) displacement[c.drone] = c.displacement;
-    for (int id : participants_) {
-      msg::MotionCommand c;
-      c.drone(id);
-      c.round(static_cast<std::uint32_t>(round));
-      c.kind(msg::COMMAND_DISPLACEMENT);
-      const auto it = displacement.find(id);
-      c.displacement(dds::to_msg(it == displacement.end() ? positioning::Vec2(positioning::Vec2::Zero()) : it->second));
-      c.heading_rad(0.0);
-      c.stamp_ns(dds::now_ns());
-      commands_->write(c);
-    }
-
-    apply_membership();  // lost drones leave the plan, late ones join it, from the next round on
-    const std::size_t absent = controller_.formation().ids().size() - present_.size() - lost_.size();
-    const bool converged = outcome.converged && !controller_.belief().empty();
-    const bool references = references_present();
-    msg::FormationPhase phase = msg::PHASE_ADJUSTING;
-    if (!references) phase = msg::PHASE_FAILED;
-    else if (converged && absent == 0) phase = msg::PHASE_CONVERGED;
-    else if (round == max_rounds_) phase = msg::PHASE_FAILED;
-    publish_status(round, phase, emitters, &outcome);
-    spdlog::info("event=round round={} emitters={} estimates={}/{} latency_ms={:.3f} max_estimated_error_m={:.3e} cooperative={} converged={} "
-                 "lost={} absent={}",
-                 round, fmt::join(emitters, ","), estimates_.size(), participants_.size(), latency_ms, outcome.max_estimated_error_m,
-                 outcome.cooperative, outcome.converged, lost_.size(), absent);
-    if (phase == msg::PHASE_CONVERGED) {
-      spdlog::info("event=converged round={} emissions={} lost={}", round, emissions_total_, fmt::join(lost_, ","));
-      return 0;
-    }
-    if (phase == msg::PHASE_FAILED) {
-      spdlog::error("event=failed round={} references_present={}", round, references);
-      return 1;
-    }
-    // Converged but someone has not shown up yet: stay silent (no emissions) until they do.
-    if (converged && absent > 0) {
-      spdlog::info("event=holding absent={} detail=\"converged; waiting for absent drones before the next round\"", absent);
-      while (controller_.formation().ids().size() - present_.size() - lost_.size() > 0 && Clock::now() < join_deadline) {
-        if (!wait(Clock::now() + std::chrono::milliseconds(20))) return 3;
-        apply_membership();
-        if (planned_.size() > participants_.size()) break;
-      }
-      if (Clock::now() >= join_deadline && planned_.size() == participants_.size()) {
-        spdlog::warn("event=join_timeout absent={}", controller_.formation().ids().size() - present_.size() - lost_.size());
-        publish_status(round, msg::PHASE_CONVERGED, emitters, &outcome);
-        return 0;
-      }
-    }
-    if (!wait(round_start + options_.round_period)) return 3;
-    apply_membership();
+void FormationService::publish_report(const control::RoundReport& r) {
+  for (const auto& [id, displacement] : r.commands) {
+    msg::MotionCommand c;
+    c.drone(id);
+    c.round(static_cast<std::uint32_t>(r.round));
+    c.kind(msg::COMMAND_DISPLACEMENT);
+    c.displacement(dds::to_msg(displacement));
+    c.stamp_ns(dds::now_ns());
+    commands_->write(c);
   }
-  return 1;
+  publish_status(r.round, to_msg(r.phase), r.emitters, &r);
+  spdlog::info("event=round round={} emitters={} estimates={}/{} latency_ms={:.3f} max_estimated_error_m={:.3e} cooperative={} converged={} "
+               "lost={} absent={}",
+               r.round, fmt::join(r.emitters, ","), r.estimates_received, r.participants, r.latency_ms, r.outcome.max_estimated_error_m,
+               r.outcome.cooperative, r.outcome.converged, r.lost, r.absent);
+}
+
+int FormationService::run() {
+  spdlog::info("event=start domain={} formation=\"{}\" drones={} max_rounds={}", options_.domain, mission_.formation().describe(),
+               mission_.formation().ids().size(), mission_.max_rounds());
+  publish_status(0, msg::PHASE_WAITING_FOR_DRONES, {}, nullptr);
+  while (true) {
+    mission_.links_ready(links_ready());
+    if (mustering_) mission_.muster_acknowledged(schedules_->wait_acknowledged(std::chrono::milliseconds(0)));
+    const control::Mission::Action a = mission_.next(Clock::now());
+    for (int id : mission_.take_added()) spdlog::info("event=drone_added drone={} round={}", id, mission_.round() + (a.what == control::Mission::Do::schedule ? 0 : 1));
+    switch (a.what) {
+      case control::Mission::Do::wait:
+        if (!a.reason.empty()) spdlog::warn("event={}", a.reason);
+        if (!a.unheard.empty())
+          spdlog::warn("event=muster_timeout unheard={} detail=\"positioning did not answer these drones' musters; starting anyway\"",
+                       fmt::join(a.unheard, ","));
+        // Sleep until the mission's next deadline, or until an event may let it progress. Timeouts it
+        // does not hear of (discovery matches, the muster's acknowledgement) are polled.
+        if (!loop_.run_until(std::min(a.until, Clock::now() + std::chrono::milliseconds(20)), [this] { return mission_.changed(); })) return 3;
+        break;
+      case control::Mission::Do::muster:
+        publish_plan(a.plan);
+        mustering_ = true;
+        break;
+      case control::Mission::Do::schedule:
+        mustering_ = false;
+        publish_plan(a.plan);
+        break;
+      case control::Mission::Do::report:
+        publish_report(*a.report);
+        if (!a.reason.empty()) spdlog::info("event={}", a.reason);
+        break;
+      case control::Mission::Do::finished:
+        if (a.report) {
+          if (a.reason == "join_timeout") {
+            spdlog::warn("event=join_timeout absent={}", a.report->absent);
+            publish_status(a.report->round, msg::PHASE_CONVERGED, a.report->emitters, &*a.report);
+          } else {
+            publish_report(*a.report);
+          }
+        }
+        if (a.exit_code == 0) spdlog::info("event=converged round={} emissions={} lost={}", mission_.round(), mission_.emissions_total(), fmt::join(mission_.lost(), ","));
+        else spdlog::error("event=failed round={} reason={} references_present={}", mission_.round(), a.reason, mission_.references_present());
+        return a.exit_code;
+    }
+  }
 }
 
 }  // namespace swarm::formation_service

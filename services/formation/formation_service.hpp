@@ -1,17 +1,16 @@
 #pragma once
-// swarm-formation: runs the adjustment mission of a scenario over DDS.
+// swarm-formation: runs a scenario's mission over DDS. The mission's logic (rounds, membership,
+// phases, timeouts, convergence) is control::Mission, the same coordinator `swarmctl simulate` runs;
+// this service only translates between it and the topics:
 //
-//   wait for the drones (discovery: participants whose user data names their drone ids)
-//   each round: libcontrol schedules the emitters → EmitterSchedule (with the beliefs positioning needs)
-//               → wait for one PositionEstimate per participant (or the round timeout)
-//               → AdjustmentController::apply → one MotionCommand per participant (zero = hold)
-//               → FormationStatus
-//   a drone whose participant lease lapses is marked lost and planned without; a drone that appears
-//   late is added; the mission ends when every drone still in the formation is converged.
+//   discovery (participants whose user data names their drone ids) → Mission::drone_joined / lost
+//   Mission "schedule"  → EmitterSchedule (with the beliefs positioning needs)
+//   PositionEstimate    → Mission::estimate
+//   Mission "report"    → one MotionCommand per participant (zero = hold), FormationStatus
 //
 // Never links libsim, never reads sim/ topics.
 
-#include "swarm/control/adjustment.hpp"
+#include "swarm/control/mission.hpp"
 #include "swarm/dds/event_loop.hpp"
 #include "swarm/dds/participant.hpp"
 #include "swarm/scenario/scenario.pb.h"
@@ -44,31 +43,17 @@ class FormationService {
  private:
   void on_peer(const dds::PeerEvent& e);
   void on_estimate(const msg::PositionEstimate& e);
-  bool wait(dds::EventLoop::Clock::time_point until);  // false when stopped
-  bool wait_for_start();
-  void apply_membership();
-  void publish_schedule(int round, const std::vector<int>& emitters);
-  void publish_status(int round, msg::FormationPhase phase, const std::vector<int>& emitters, const control::RoundOutcome* outcome);
-  [[nodiscard]] bool references_present() const;
+  [[nodiscard]] bool links_ready() const;
+  void publish_plan(const control::RoundPlan& plan);
+  void publish_report(const control::RoundReport& report);
+  void publish_status(int round, msg::FormationPhase phase, const std::vector<int>& emitters, const control::RoundReport* report);
 
-  scenario::Scenario scenario_;
-  control::AdjustmentController controller_;
+  control::Mission mission_;
   FormationOptions options_;
-  int max_rounds_;
+  bool mustering_ = false;  // the round-0 plan is out and round 1 is not: watch its acknowledgement
 
-  // Membership, from discovery.
-  std::map<std::string, std::vector<int>> drones_by_peer_;  // participant GUID → drones it hosts
-  std::set<int> present_, lost_;
-  std::set<int> heard_;  // drones positioning answered the muster of (round-0 estimates)
-  bool positioning_present_ = false;
-  std::set<int> planned_;  // the drones the controller plans with
-
-  // The round being collected.
-  int round_ = 0;
-  std::set<int> participants_;
-  std::map<int, msg::PositionEstimate> estimates_;
-  std::map<int, msg::DroneState> last_state_;
-  int emissions_total_ = 0;
+  // Membership, from discovery: participant GUID → drones it hosts.
+  std::map<std::string, std::vector<int>> drones_by_peer_;
 
   dds::EventLoop loop_;
   std::unique_ptr<dds::Participant> participant_;

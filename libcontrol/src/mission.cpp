@@ -1,0 +1,289 @@
+#include "swarm/control/mission.hpp"
+
+#include <algorithm>
+#include <iterator>
+#include <utility>
+
+namespace swarm::control {
+namespace {
+
+using positioning::Vec2;
+
+}  // namespace
+
+std::vector<EstimateReport> reports_for(const RoundEstimates& estimates, const SwarmBelief& participants) {
+  std::map<int, EstimateReport> by_drone;
+  for (const DroneFix& f : estimates.fixes) {
+    EstimateReport r;
+    r.drone = f.estimate.drone;
+    r.round = estimates.round;
+    r.kind = EstimateReport::Kind::fix;
+    r.fix = f;
+    by_drone[r.drone] = r;
+  }
+  for (const auto& [id, b] : participants) {
+    if (by_drone.count(id)) continue;
+    EstimateReport r;
+    r.drone = id;
+    r.round = estimates.round;
+    const auto why = estimates.unlocated.find(id);
+    if (b.trusted) r.kind = EstimateReport::Kind::reference;
+    else r.code = why != estimates.unlocated.end() ? why->second : "no_measurement";
+    by_drone[id] = r;
+  }
+  std::vector<EstimateReport> out;
+  for (auto& [id, r] : by_drone) out.push_back(std::move(r));
+  return out;
+}
+
+Mission::Mission(Formation formation, AdjustmentConfig config, int max_rounds, MissionTiming timing)
+    : controller_(std::move(formation), std::move(config)), timing_(timing), max_rounds_(max_rounds) {
+  // Nobody is planned with until they are seen.
+  for (int id : controller_.formation().ids()) controller_.remove_drone(id);
+}
+
+bool Mission::drone_joined(int drone) {
+  if (!controller_.formation().slot(drone)) return false;
+  changed_ = true;
+  lost_.erase(drone);
+  return present_.insert(drone).second;
+}
+
+bool Mission::drone_lost(int drone) {
+  if (!present_.erase(drone)) return false;
+  changed_ = true;
+  lost_.insert(drone);
+  return true;
+}
+
+void Mission::positioning_present(bool present) {
+  changed_ = changed_ || positioning_ != present;
+  positioning_ = present;
+}
+
+void Mission::links_ready(bool ready) {
+  changed_ = changed_ || links_ != ready;
+  links_ = ready;
+}
+
+void Mission::muster_acknowledged(bool acknowledged) {
+  changed_ = changed_ || acknowledged_ != acknowledged;
+  acknowledged_ = acknowledged;
+}
+
+bool Mission::muster_answered(int drone) {
+  if (!heard_.insert(drone).second) return false;
+  changed_ = true;
+  return true;
+}
+
+bool Mission::estimate(const EstimateReport& r) {
+  if (stage_ != Stage::collecting || r.round != round_ || !participants_.count(r.drone)) return false;  // stale, or not asked for
+  estimates_[r.drone] = r;
+  changed_ = true;
+  return true;
+}
+
+bool Mission::references_present() const {
+  const auto& trusted = controller_.config().trusted;
+  return std::all_of(trusted.begin(), trusted.end(), [&](int id) { return present_.count(id) > 0; });
+}
+
+int Mission::absent() const {
+  return static_cast<int>(controller_.formation().ids().size() - present_.size() - lost_.size());
+}
+
+void Mission::apply_membership() {
+  for (int id : lost_)
+    if (planned_.erase(id)) controller_.remove_drone(id);
+  for (int id : present_)
+    if (planned_.insert(id).second) {
+      controller_.add_drone(id);
+      if (round_ > 0) added_.push_back(id);
+    }
+}
+
+std::vector<int> Mission::take_added() { return std::exchange(added_, {}); }
+
+MissionPhase Mission::phase() const {
+  if (last_report_) return last_report_->phase;
+  return round_ == 0 ? MissionPhase::waiting_for_drones : MissionPhase::adjusting;
+}
+
+std::map<int, MemberState> Mission::states() const {
+  const SwarmBelief& belief = controller_.belief();
+  std::map<int, MemberState> out;
+  for (int id : controller_.formation().ids()) {
+    MemberState s = MemberState::absent;
+    if (lost_.count(id)) s = MemberState::lost;
+    else if (const auto it = round_states_.find(id); it != round_states_.end() && belief.count(id)) s = it->second;
+    else if (belief.count(id)) s = MemberState::unlocated;
+    out[id] = s;
+  }
+  return out;
+}
+
+RoundReport Mission::finish_round(MissionTime now) {
+  RoundEstimates est;
+  est.round = round_;
+  round_states_.clear();
+  for (int id : participants_) {
+    const auto it = estimates_.find(id);
+    if (it == estimates_.end()) {
+      round_states_[id] = MemberState::unlocated;
+      ++est.rejected["no_estimate"];
+      continue;
+    }
+    const EstimateReport& e = it->second;
+    switch (e.kind) {
+      case EstimateReport::Kind::fix:
+        est.fixes.push_back(e.fix);
+        est.cooperative = est.cooperative || e.fix.cooperative;
+        round_states_[id] = MemberState::ok;
+        break;
+      case EstimateReport::Kind::reference:
+        round_states_[id] = MemberState::ok;
+        break;
+      case EstimateReport::Kind::failed:
+        round_states_[id] = MemberState::unlocated;
+        ++est.rejected[e.code];
+        break;
+    }
+  }
+  RoundReport report;
+  report.round = round_;
+  report.emitters = emitters_;
+  report.outcome = controller_.apply(est);
+  // Every participant gets a command (zero = hold), so each drone knows its round is over.
+  for (int id : participants_) report.commands[id] = Vec2::Zero();
+  for (const MotionCommand& c : report.outcome.commands)
+    if (participants_.count(c.drone)) report.commands[c.drone] = c.displacement;
+  report.estimates_received = static_cast<int>(estimates_.size());
+  report.participants = static_cast<int>(participants_.size());
+  report.latency_ms = std::chrono::duration<double, std::milli>(now - scheduled_at_).count();
+
+  apply_membership();  // lost drones leave the plan, late ones join it, from the next round on
+  // A drone that joined during the round is not converged, whatever the round said.
+  const auto& belief = controller_.belief();
+  const double tolerance = controller_.config().tolerance_m;
+  const bool converged = report.outcome.converged && !belief.empty() &&
+                         std::all_of(belief.begin(), belief.end(), [&](const auto& kv) { return kv.second.trusted || kv.second.last_error_m < tolerance; });
+  converged_ = converged;
+  const bool references = references_present();
+  report.phase = MissionPhase::adjusting;
+  if (!references) report.phase = MissionPhase::failed;
+  else if (converged && absent() == 0) report.phase = MissionPhase::converged;
+  else if (round_ >= max_rounds_) report.phase = MissionPhase::failed;
+  report.states = states();
+  report.unlocated = static_cast<int>(std::count_if(round_states_.begin(), round_states_.end(),
+                                                    [](const auto& kv) { return kv.second == MemberState::unlocated; }));
+  report.emissions_total = emissions_total_;
+  report.lost = static_cast<int>(lost_.size());
+  report.absent = absent();
+  last_report_ = report;
+  return report;
+}
+
+Mission::Action Mission::next(MissionTime now) {
+  changed_ = false;
+  if (!started_) started_ = now;
+  constexpr auto kPoll = std::chrono::milliseconds(20);  // conditions the driver does not signal (timeouts)
+  switch (stage_) {
+    case Stage::starting: {
+      const MissionTime start_deadline = *started_ + timing_.start_timeout;
+      const bool everyone = present_.size() == controller_.formation().ids().size();
+      if (positioning_ && links_ && (everyone || (now >= start_deadline && references_present()))) {
+        // The muster: a round-0 plan that nobody acts on. Its acknowledgement by every reader, and
+        // positioning's answer to every drone's round-0 measurement, show that every link round 1
+        // needs is matched at both ends.
+        stage_ = Stage::mustering;
+        deadline_ = now + timing_.muster_timeout;
+        return Action{Do::muster, {}, RoundPlan{0, {}, {}}, std::nullopt, 0, {}, {}};
+      }
+      if (now >= start_deadline + timing_.join_timeout) {
+        stage_ = Stage::done;
+        Action a{Do::finished, {}, {}, std::nullopt, 1, "start_failed", {}};
+        return a;
+      }
+      return wait_until(now + kPoll);
+    }
+    case Stage::mustering: {
+      const bool all_heard = std::includes(heard_.begin(), heard_.end(), present_.begin(), present_.end());
+      if (!(acknowledged_ && all_heard) && now < deadline_) return wait_until(std::min(deadline_, now + kPoll));
+      Action a = wait_until(now + timing_.muster_settle);
+      if (!acknowledged_) a.reason = "muster_timeout: some readers did not acknowledge the round-0 schedule; starting anyway";
+      std::set_difference(present_.begin(), present_.end(), heard_.begin(), heard_.end(), std::back_inserter(a.unheard));
+      stage_ = Stage::settling;
+      deadline_ = a.until;
+      return a;
+    }
+    case Stage::settling:
+      if (now < deadline_) return wait_until(deadline_);
+      apply_membership();
+      join_deadline_ = now + timing_.join_timeout;
+      round_start_ = now;
+      stage_ = Stage::scheduling;
+      [[fallthrough]];
+    case Stage::scheduling: {
+      if (now < round_start_) return wait_until(round_start_);
+      apply_membership();
+      if (round_ >= max_rounds_) {
+        stage_ = Stage::done;
+        return Action{Do::finished, {}, {}, std::nullopt, 1, "max_rounds", {}};
+      }
+      ++round_;
+      round_start_ = now;
+      emitters_ = controller_.schedule(round_);
+      participants_.clear();
+      for (const auto& [id, b] : controller_.belief()) participants_.insert(id);
+      estimates_.clear();
+      emissions_total_ += static_cast<int>(emitters_.size());
+      scheduled_at_ = now;
+      deadline_ = now + timing_.round_timeout;
+      stage_ = Stage::collecting;
+      return Action{Do::schedule, {}, RoundPlan{round_, emitters_, controller_.belief()}, std::nullopt, 0, {}, {}};
+    }
+    case Stage::collecting: {
+      if (estimates_.size() < participants_.size() && now < deadline_) return wait_until(deadline_);
+      Action a{Do::report, {}, {}, finish_round(now), 0, {}, {}};
+      const RoundReport& r = *a.report;
+      if (r.phase != MissionPhase::adjusting) {
+        stage_ = Stage::done;
+        a.what = Do::finished;
+        a.exit_code = r.phase == MissionPhase::converged ? 0 : 1;
+        a.reason = r.phase == MissionPhase::converged ? "converged" : !references_present() ? "references_lost" : "max_rounds";
+        return a;
+      }
+      stage_ = converged_ && r.absent > 0 ? Stage::holding : Stage::scheduling;
+      if (stage_ == Stage::holding) a.reason = "holding: converged; waiting for absent drones before the next round";
+      round_start_ += timing_.round_period;
+      return a;
+    }
+    case Stage::holding: {
+      // Converged but someone has not shown up yet: stay silent (no emissions) until they do.
+      apply_membership();
+      if (planned_.size() > participants_.size()) {
+        stage_ = Stage::scheduling;
+        return next(now);
+      }
+      if (absent() == 0) {
+        stage_ = Stage::scheduling;
+        return next(now);
+      }
+      if (now >= join_deadline_) {
+        stage_ = Stage::done;
+        RoundReport again = *last_report_;
+        again.phase = MissionPhase::converged;
+        again.commands.clear();
+        last_report_ = again;
+        return Action{Do::finished, {}, {}, again, 0, "join_timeout", {}};
+      }
+      return wait_until(std::min(join_deadline_, now + kPoll));
+    }
+    case Stage::done:
+      return Action{Do::finished, {}, {}, std::nullopt, phase() == MissionPhase::converged ? 0 : 1, "done", {}};
+  }
+  return wait_until(now + kPoll);
+}
+
+}  // namespace swarm::control
