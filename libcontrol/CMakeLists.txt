@@ -6,6 +6,7 @@ add_library(swarm_control
   src/estimator.cpp
   src/formation.cpp
   src/flight_controller.cpp
+  src/flight_mission.cpp
   src/frames.cpp
   src/mission.cpp
   src/pid.cpp

@@ -1,6 +1,7 @@
 # libsim: the simulator, the only place where truth exists: bodies and their kinematics, the bearing
 # sensor, scoring against truth, and the offline missions that drive libcontrol through measurements.
 add_library(swarm_sim
+  src/airframe.cpp
   src/flight.cpp
   src/kinematics.cpp
   src/mission.cpp

@@ -1,7 +1,6 @@
 #include "swarm/control/flight_controller.hpp"
 
 #include "swarm/positioning/geometry.hpp"
-#include "swarm/positioning/locate.hpp"
 
 #include <Eigen/Geometry>
 
@@ -9,36 +8,22 @@
 
 namespace swarm::control {
 
-FlightController::FlightController(Formation formation, FlightGains gains, positioning::MeasurementModel model, double sigma_rad)
-    : formation_(std::move(formation)), gains_(gains), model_(model), sigma_rad_(sigma_rad) {
+FlightController::FlightController(Formation formation, FlightGains gains) : formation_(std::move(formation)), gains_(gains) {
   for (const Slot& s : formation_.slots())
     if (s.id != formation_.origin_id()) followers_.emplace(s.id, Follower{std::nullopt, DiscretePid(gains.speed), DiscretePid(gains.heading)});
 }
 
-int FlightController::on_round(const RoundMeasurements& round, const std::map<int, double>& heading_to_track) {
-  std::vector<positioning::Emitter> emitters;
-  for (int id : round.emitters) emitters.push_back({id, *formation_.slot(id)});
-  int located = 0;
-  for (const ReceiverMeasurement& m : round.receivers) {
-    const auto it = followers_.find(m.receiver);
-    if (it == followers_.end()) continue;
-    positioning::LocateRequest r;
-    r.emitters = emitters;
-    r.angles = m.angles;
-    r.bearings = m.bearings;
-    r.sigma_rad = sigma_rad_ > 0 ? sigma_rad_ : 1.7453292519943295e-3;
-    r.prior = positioning::Prior{it->second.position.value_or(*formation_.slot(m.receiver)), 0.4 * formation_.spacing_m()};
-    const auto fix = positioning::locate(r);
-    if (!fix) continue;
-    positioning::Vec2 p = fix->position;
-    if (const auto h = heading_to_track.find(m.receiver); h != heading_to_track.end() && fix->heading_rad) {
-      const double rotation = positioning::wrap_angle(*fix->heading_rad - h->second);
-      p = Eigen::Rotation2Dd(-rotation) * p;  // about the leader, the frame's origin
-    }
-    it->second.position = p;
-    ++located;
+bool FlightController::on_fix(int id, const positioning::Vec2& position, std::optional<double> fix_heading_rad,
+                              std::optional<double> heading_to_track_rad) {
+  const auto it = followers_.find(id);
+  if (it == followers_.end()) return false;
+  positioning::Vec2 p = position;
+  if (fix_heading_rad && heading_to_track_rad) {
+    const double rotation = positioning::wrap_angle(*fix_heading_rad - *heading_to_track_rad);
+    p = Eigen::Rotation2Dd(-rotation) * p;  // about the leader, the frame's origin
   }
-  return located;
+  it->second.position = p;
+  return true;
 }
 
 FlightCommand FlightController::step(int id, const FlightState& s, double dt_s) {

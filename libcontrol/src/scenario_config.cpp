@@ -33,7 +33,25 @@ AdjustmentConfig adjustment_config(const scenario::Scenario& s) {
   c.gain = s.controller().gain();
   c.tolerance_m = s.stop().tolerance_m();
   c.trusted.assign(s.trusted_reference().begin(), s.trusted_reference().end());
+  // Flying, every follower is located alone each round: the cooperative window offsets past rounds by
+  // odometry in a frame that does not move, and a flying formation's frame does.
+  if (s.has_flight_plan()) c.estimation = Estimation::individual;
   return c;
+}
+
+namespace {
+PidGains pid_gains(const scenario::PidGains& g) { return {g.kp(), g.ki(), g.kd(), g.integral_limit(), g.output_limit()}; }
+ErrorWeights weights(const scenario::PidGains& g) { return {g.position_weight(), g.rate_weight(), g.offset()}; }
+}  // namespace
+
+FlightGains flight_gains(const scenario::Scenario& s) {
+  FlightGains g;
+  g.speed = pid_gains(s.controller().speed_pid());
+  g.speed_error = weights(s.controller().speed_pid());
+  g.heading = pid_gains(s.controller().heading_pid());
+  g.heading_error = weights(s.controller().heading_pid());
+  g.correction = s.controller().correction();
+  return g;
 }
 
 }  // namespace swarm::control

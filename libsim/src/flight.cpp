@@ -1,9 +1,9 @@
 #include "swarm/sim/flight.hpp"
 
-#include "swarm/control/emitter_policy.hpp"
-#include "swarm/control/flight_controller.hpp"
+#include "swarm/control/estimator.hpp"
 #include "swarm/control/frames.hpp"
 #include "swarm/control/scenario_config.hpp"
+#include "swarm/sim/airframe.hpp"
 #include "swarm/sim/body.hpp"
 #include "swarm/sim/sensor.hpp"
 
@@ -13,52 +13,80 @@
 #include <random>
 
 namespace swarm::sim {
-namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
+FlightScorer::FlightScorer(control::Formation formation, const scenario::FlightPlan& plan)
+    : formation_(std::move(formation)),
+      legs_(control::leg_spans(plan)),
+      dt_(plan.time_step_s()),
+      threshold_m_(0.05 * formation_.spacing_m()) {}  // 2.5 m for the 50 m cell
 
-control::PidGains pid_gains(const scenario::PidGains& g) {
-  return {g.kp(), g.ki(), g.kd(), g.integral_limit(), g.output_limit()};
+void FlightScorer::add(int step, const std::map<int, Eigen::Vector3d>& positions, double leader_yaw_rad) {
+  const auto leader = positions.find(formation_.origin_id());
+  if (leader == positions.end()) return;
+  std::map<int, Eigen::Vector2d> in_formation;
+  for (const auto& [id, p] : positions)
+    in_formation[id] = control::to_formation(p.head<2>(), leader->second.head<2>(), leader_yaw_rad);
+  const FormationScore sc = score(formation_, in_formation);
+  samples_.push_back({(step + 1) * dt_, sc.max_slot_error_m, sc.rms_slot_error_m});
+  steps_.push_back(step);
 }
-control::ErrorWeights weights(const scenario::PidGains& g) { return {g.position_weight(), g.rate_weight(), g.offset()}; }
 
-}  // namespace
+void FlightScorer::finish(FlightResult& out) const {
+  out.samples = samples_;
+  out.settle_threshold_m = threshold_m_;
+  out.legs.clear();
+  double sum_sq = 0.0;
+  for (const FlightSample& s : samples_) sum_sq += s.rms_slot_error_m * s.rms_slot_error_m;
+  out.rms_error_m = samples_.empty() ? 0.0 : std::sqrt(sum_sq / static_cast<double>(samples_.size()));
+  for (const control::LegSpan& leg : legs_) {
+    LegReport r{leg.first_step * dt_, leg.speed_mps, leg.turn_rate_rad_s * 180.0 / std::numbers::pi, 0.0, std::nullopt};
+    const double end = (leg.first_step + leg.steps) * dt_;
+    double last_above = r.start_s;
+    for (std::size_t k = 0; k < samples_.size(); ++k) {
+      if (steps_[k] < leg.first_step || steps_[k] >= leg.first_step + leg.steps) continue;
+      r.peak_rms_error_m = std::max(r.peak_rms_error_m, samples_[k].rms_slot_error_m);
+      if (samples_[k].rms_slot_error_m > threshold_m_) last_above = samples_[k].t_s;
+    }
+    if (last_above < end - 1e-9) r.settling_s = last_above - r.start_s;
+    out.legs.push_back(r);
+  }
+}
 
 FlightResult run_flight_mission(const scenario::Scenario& s, const MissionOverrides& overrides, std::optional<bool> correction) {
   const std::uint64_t seed = overrides.seed.value_or(s.seed());
   const control::Formation formation = control::formation_from_spec(s.formation());
   const int leader = formation.origin_id();
   const SensorModel sensing = sensor_model(s, overrides);
+  control::FlightGains gains = control::flight_gains(s);
+  if (correction) gains.correction = *correction;
 
-  control::FlightGains gains;
-  gains.speed = pid_gains(s.controller().speed_pid());
-  gains.speed_error = weights(s.controller().speed_pid());
-  gains.heading = pid_gains(s.controller().heading_pid());
-  gains.heading_error = weights(s.controller().heading_pid());
-  gains.correction = correction.value_or(s.controller().correction());
-  control::FlightController controller(formation, gains, sensing.model, sensing.sigma_rad);
-  control::FixedSchedulePolicy schedule(formation, s.emitter_policy().max_emitters());
+  // The control loop swarm-formation runs, and positioning's estimator.
+  control::FlightMission mission(formation, gains, s.flight_plan(), s.emitter_policy().max_emitters());
+  control::AdjustmentConfig estimation = control::adjustment_config(s);
+  estimation.sigma_rad = sensing.sigma_rad;
+  control::SwarmEstimator estimator(formation, estimation);
 
-  // Truth: everyone at its slot (plus the scenario's initial deviations), heading along +x.
+  // Truth: everyone at its slot (plus the scenario's initial deviations), heading along +x at the
+  // first leg's speed. Each drone has its own sensor and IMU noise streams, as its own process has.
   std::map<int, Body> bodies;
+  std::map<int, std::mt19937_64> sensor_rng, imu_rng;
   for (const auto& [id, p] : initial_positions(s, formation, seed)) {
     Body b;
     b.id = id;
     b.position = Eigen::Vector3d(p.x(), p.y(), s.kinematics().altitude_m());
     b.speed_mps = s.flight_plan().leg(0).speed_mps();
     bodies[id] = b;
+    sensor_rng.emplace(id, sensor_stream(seed, id));
+    imu_rng.emplace(id, imu_stream(seed, id));
   }
   const BearingSensor sensor(sensing);
   const KinematicLimits limits = kinematic_limits(s);
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> unit(0.0, 1.0);
+  const double yaw_jitter = sensing.attitude_jitter_rad.z();
 
   FlightResult result;
   result.scenario = s.name();
   result.correction = gains.correction;
-  result.settle_threshold_m = 0.05 * formation.spacing_m();  // 2.5 m for the 50 m cell
-  const double dt = s.flight_plan().time_step_s();
-  const int steps_per_round = std::max(1, static_cast<int>(std::lround(s.flight_plan().round_period_s() / dt)));
+  FlightScorer scorer(formation, s.flight_plan());
 
   auto truth_in_formation = [&] {
     const Body& l = bodies.at(leader);
@@ -67,60 +95,46 @@ FlightResult run_flight_mission(const scenario::Scenario& s, const MissionOverri
     return out;
   };
 
-  double t = 0.0, sum_sq = 0.0;
-  long samples = 0;
-  int step = 0, round = 0;
-  for (const scenario::Leg& leg : s.flight_plan().leg()) {
-    LegReport report{t, leg.speed_mps(), leg.turn_rate_deg_s(), 0.0, std::nullopt};
-    double last_above = t;
-    const int leg_steps = static_cast<int>(std::lround(leg.duration_s() / dt));
-    for (int k = 0; k < leg_steps; ++k, ++step) {
-      Body& l = bodies.at(leader);
-      if (step % steps_per_round == 0) {
-        // An emission round: the schedule emits, every other drone measures its bearings.
-        ++round;
-        const control::RoundMeasurements m = measure_round(round, schedule.select(round, {}), bodies, sensor, rng);
-        // What each follower knows of its heading relative to the leader's track: its IMU (with the
-        // yaw jitter) minus the track the leader announces.
-        std::map<int, double> heading_to_track;
-        for (const auto& [id, b] : bodies)
-          heading_to_track[id] = b.attitude.z() + sensing.attitude_jitter_rad.z() * unit(rng) - l.attitude.z();
-        controller.on_round(m, heading_to_track);
-        result.emissions_total += static_cast<int>(m.emitters.size());
-        RoundRecord r;
-        r.round = round;
-        r.emitters = m.emitters;
-        r.positions = truth_in_formation();
-        r.score = score(formation, r.positions);
-        r.emissions_total = result.emissions_total;
-        result.rounds.push_back(r);
-      }
-      // Leader flies the plan; followers fly their commands (their IMU heading carries the yaw jitter).
-      const double leader_rate = leg.turn_rate_deg_s() * kDegToRad;
-      fly(l, leg.speed_mps(), leader_rate, dt, limits);
-      for (auto& [id, b] : bodies) {
-        if (id == leader) continue;
-        control::FlightState st;
-        st.own_speed_mps = b.speed_mps;
-        st.own_heading_rad = b.attitude.z() + sensing.attitude_jitter_rad.z() * unit(rng);
-        st.leader_speed_mps = l.speed_mps;
-        st.leader_heading_rad = l.attitude.z();
-        st.leader_turn_rate_rad_s = leader_rate;
-        const control::FlightCommand c = controller.step(id, st, dt);
-        fly(b, c.speed_mps, c.yaw_rate_rad_s, dt, limits);
-      }
-      t += dt;
-      const FormationScore sc = score(formation, truth_in_formation());
-      result.samples.push_back({t, sc.max_slot_error_m, sc.rms_slot_error_m});
-      sum_sq += sc.rms_slot_error_m * sc.rms_slot_error_m;
-      ++samples;
-      report.peak_rms_error_m = std::max(report.peak_rms_error_m, sc.rms_slot_error_m);
-      if (sc.rms_slot_error_m > result.settle_threshold_m) last_above = t;
+  for (int step = 0; step < mission.steps(); ++step) {
+    // Every drone reads its IMU at the start of the step.
+    std::map<int, control::ImuState> imu;
+    for (auto& [id, b] : bodies) {
+      imu[id] = read_imu(b, yaw_jitter, imu_rng.at(id));
+      if (id != leader) mission.imu(id, step, imu[id]);
     }
-    if (last_above < t - 1e-9) report.settling_s = last_above - report.start_s;
-    result.legs.push_back(report);
+    const control::LegSpan& leg = leg_at(mission.legs(), step);
+    if (mission.emission_step(step)) {
+      // An emission round: the leader announces its track with its emission; the scheduled drones
+      // emit, every other drone measures its bearings with its own sensor.
+      const control::RoundPlan plan = mission.plan(step);
+      mission.leader_track(leader_track(step, imu.at(leader), leg, limits));
+      control::RoundMeasurements m;
+      m.round = plan.round;
+      m.emitters = plan.emitters;
+      std::vector<const Body*> emitting;
+      for (int id : plan.emitters) emitting.push_back(&bodies.at(id));
+      for (auto& [id, body] : bodies)
+        if (std::find(plan.emitters.begin(), plan.emitters.end(), id) == plan.emitters.end())
+          m.receivers.push_back(sensor.measure(body, emitting, sensor_rng.at(id)));
+      mission.estimates(plan.round, control::reports_for(estimator.estimate(m, plan.participants), plan.participants));
+      RoundRecord r;
+      r.round = plan.round;
+      r.emitters = plan.emitters;
+      r.positions = truth_in_formation();
+      r.score = score(formation, r.positions);
+      r.emissions_total = mission.emissions_total();
+      result.rounds.push_back(r);
+    }
+    // The leader flies its plan; followers fly their commands.
+    const std::vector<control::VelocityCommand> commands = mission.step(step);
+    fly(bodies.at(leader), leg.speed_mps, leg.turn_rate_rad_s, mission.dt_s(), limits);
+    for (const control::VelocityCommand& c : commands) fly(bodies.at(c.drone), c.speed_mps, c.yaw_rate_rad_s, mission.dt_s(), limits);
+    std::map<int, Eigen::Vector3d> positions;
+    for (const auto& [id, b] : bodies) positions[id] = b.position;
+    scorer.add(step, positions, bodies.at(leader).attitude.z());
   }
-  result.rms_error_m = samples ? std::sqrt(sum_sq / static_cast<double>(samples)) : 0.0;
+  scorer.finish(result);
+  result.emissions_total = mission.emissions_total();
   return result;
 }
 

@@ -49,7 +49,7 @@ TEST(DiscretePid, IntegralIsBoundedWhileTheOutputSaturates) {
 TEST(FlightController, WithoutAFixOrCorrectionFollowersCopyTheLeader) {
   FlightGains g;
   g.correction = false;
-  FlightController c(Formation::hexagon(50), g, positioning::MeasurementModel::bearings, 0.0);
+  FlightController c(Formation::hexagon(50), g);
   const FlightCommand cmd = c.step(2, {10, 0.2, 12, 0.1, 0.05}, 0.1);
   EXPECT_EQ(cmd.speed_mps, 12);
   EXPECT_EQ(cmd.yaw_rate_rad_s, 0.05);

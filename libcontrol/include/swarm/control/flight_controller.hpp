@@ -5,7 +5,6 @@
 // velocity, and corrects its speed (seed eqs. (22)-(23)) and heading (eqs. (24)-(26)).
 
 #include "swarm/control/formation.hpp"
-#include "swarm/control/measurements.hpp"
 #include "swarm/control/pid.hpp"
 
 #include <map>
@@ -38,15 +37,14 @@ struct FlightCommand {
 
 class FlightController {
  public:
-  FlightController(Formation formation, FlightGains gains, positioning::MeasurementModel model, double sigma_rad);
+  FlightController(Formation formation, FlightGains gains);
 
-  // A round's bearings: each receiver's fix in the formation frame (emitters believed at their slots).
-  // Angles cannot see the formation's rotation about the leader, so with bearings each fix's heading
-  // (in the frame the emitters' slots define) is compared with what the follower knows of its heading
-  // relative to the leader's track (own IMU minus the announced track): the difference is that
-  // frame's rotation, and the fix is turned back by it. `heading_to_track` holds ψ_i - φ_l per drone.
-  // Returns how many followers were located.
-  int on_round(const RoundMeasurements& round, const std::map<int, double>& heading_to_track = {});
+  // A follower's fix of this round in the formation frame its emitters' slots define. Angles cannot
+  // see the formation's rotation about the leader, so with bearings the fix's heading (in that frame)
+  // is compared with what the follower knows of its heading relative to the leader's track (own IMU
+  // minus the announced track): the difference is that frame's rotation, and the fix is turned back
+  // by it. Returns false for a drone that is not a follower.
+  bool on_fix(int id, const positioning::Vec2& position, std::optional<double> fix_heading_rad, std::optional<double> heading_to_track_rad);
 
   // One control step of length dt for follower `id`.
   FlightCommand step(int id, const FlightState& state, double dt_s);
@@ -61,8 +59,6 @@ class FlightController {
   };
   Formation formation_;
   FlightGains gains_;
-  positioning::MeasurementModel model_;
-  double sigma_rad_;
   std::map<int, Follower> followers_;
 };
 

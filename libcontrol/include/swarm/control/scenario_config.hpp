@@ -4,6 +4,7 @@
 // other truth are read by the simulator only.
 
 #include "swarm/control/adjustment.hpp"
+#include "swarm/control/flight_controller.hpp"
 #include "swarm/control/formation.hpp"
 #include "swarm/scenario/scenario.pb.h"
 
@@ -12,5 +13,7 @@ namespace swarm::control {
 Formation formation_from_spec(const scenario::Formation& spec);
 positioning::MeasurementModel measurement_model(const scenario::Scenario& s);
 AdjustmentConfig adjustment_config(const scenario::Scenario& s);
+// Flying scenarios: the PID gains and error weights of seed eqs. (22)-(26), and whether to correct.
+FlightGains flight_gains(const scenario::Scenario& s);
 
 }  // namespace swarm::control

@@ -1,0 +1,27 @@
+#pragma once
+// The simulated airframe of a flying drone, shared by the offline flight and swarm-drone's simulated
+// drone so both draw the same noise: each drone has its own random streams (its sensor's and its
+// IMU's), seeded from the scenario's seed and its number, so a drone measures the same in its own
+// process as in the offline mission.
+
+#include "swarm/control/flight_mission.hpp"
+#include "swarm/sim/body.hpp"
+
+#include <cstdint>
+#include <random>
+
+namespace swarm::sim {
+
+std::mt19937_64 sensor_stream(std::uint64_t seed, int drone);
+std::mt19937_64 imu_stream(std::uint64_t seed, int drone);
+
+// What the drone's IMU reports: its speed, and its heading with the yaw jitter (σ in rad).
+control::ImuState read_imu(const Body& body, double yaw_jitter_rad, std::mt19937_64& rng);
+
+// What the leader announces with its emission at `step`: its IMU, and the plan's leg it is flying.
+control::LeaderTrack leader_track(int step, const control::ImuState& imu, const control::LegSpan& leg, const KinematicLimits& limits);
+
+// The leg of the plan that `step` belongs to (the last one after the end).
+const control::LegSpan& leg_at(const std::vector<control::LegSpan>& legs, int step);
+
+}  // namespace swarm::sim

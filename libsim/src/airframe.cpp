@@ -1,0 +1,32 @@
+#include "swarm/sim/airframe.hpp"
+
+namespace swarm::sim {
+namespace {
+
+constexpr std::uint64_t kGolden = 0x9e3779b97f4a7c15ULL;
+
+}  // namespace
+
+std::mt19937_64 sensor_stream(std::uint64_t seed, int drone) { return std::mt19937_64(seed ^ (kGolden * static_cast<std::uint64_t>(drone + 1))); }
+
+std::mt19937_64 imu_stream(std::uint64_t seed, int drone) {
+  return std::mt19937_64((seed ^ 0x1a2b3c4d5e6f7081ULL) ^ (kGolden * static_cast<std::uint64_t>(drone + 1)));
+}
+
+control::ImuState read_imu(const Body& body, double yaw_jitter_rad, std::mt19937_64& rng) {
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const double jitter = yaw_jitter_rad > 0.0 ? yaw_jitter_rad * unit(rng) : 0.0;
+  return {body.speed_mps, body.attitude.z() + jitter};
+}
+
+control::LeaderTrack leader_track(int step, const control::ImuState& imu, const control::LegSpan& leg, const KinematicLimits& limits) {
+  return {step, imu.speed_mps, leg.speed_mps, limits.max_accel_mps2, imu.heading_rad, leg.turn_rate_rad_s};
+}
+
+const control::LegSpan& leg_at(const std::vector<control::LegSpan>& legs, int step) {
+  for (const control::LegSpan& l : legs)
+    if (step < l.first_step + l.steps) return l;
+  return legs.back();
+}
+
+}  // namespace swarm::sim
