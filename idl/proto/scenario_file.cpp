@@ -144,11 +144,19 @@ std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
   for (const auto& [value, name] : {std::pair{kin.max_speed_mps(), "max_speed_mps"}, {kin.max_accel_mps2(), "max_accel_mps2"},
                                     {kin.round_duration_s(), "round_duration_s"}, {kin.max_turn_rate_deg_s(), "max_turn_rate_deg_s"}})
     if (!finite_positive(value)) return at.error(s, {{"kinematics"}, {name}}, "must be positive");
+  for (const auto& [value, name] : {std::pair{s.controller().dead_reckoning_noise_m(), "dead_reckoning_noise_m"}, {s.controller().fix_noise_floor_m(), "fix_noise_floor_m"}})
+    if (!(value >= 0.0 && std::isfinite(value))) return at.error(s, {{"controller"}, {name}}, "must be a finite number >= 0");
   if (s.has_flight_plan()) {
     const FlightPlan& plan = s.flight_plan();
     if (plan.leg_size() == 0) return at.error(s, {{"flight_plan"}}, "a flight plan needs at least one leg");
     if (!finite_positive(plan.time_step_s()) || !finite_positive(plan.round_period_s()) || plan.round_period_s() < plan.time_step_s())
       return at.error(s, {{"flight_plan"}, {"round_period_s"}}, "time_step_s and round_period_s must be positive, period >= step");
+    for (const auto& [value, name] : {std::pair{plan.leader_accel_mps2(), "leader_accel_mps2"}, {plan.leader_turn_accel_deg_s2(), "leader_turn_accel_deg_s2"}})
+      if (!(value >= 0.0 && std::isfinite(value))) return at.error(s, {{"flight_plan"}, {name}}, "must be a finite number >= 0 (0: the airframe's limit)");
+    double total_s = 0.0;
+    for (const Leg& leg : plan.leg()) total_s += leg.duration_s();
+    if (!(total_s / plan.time_step_s() <= 1e7))
+      return at.error(s, {{"flight_plan"}, {"time_step_s"}}, "the plan has more than 10 million steps of time_step_s");
     for (int i = 0; i < plan.leg_size(); ++i) {
       const Leg& leg = plan.leg(i);
       if (!finite_positive(leg.duration_s())) return at.error(s, {{"flight_plan"}, {"leg", i}, {"duration_s"}}, "duration_s must be positive");

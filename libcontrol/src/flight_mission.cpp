@@ -59,9 +59,10 @@ RoundPlan FlightMission::plan(int step) {
   p.emitters = policy_.select(p.round, planned);
   for (int id : present_) {
     DroneBelief b;
-    const bool emits = std::find(p.emitters.begin(), p.emitters.end(), id) != p.emitters.end();
-    // Emitters define the frame at their slots; a receiver's own estimate is its prior.
-    b.position = emits || id == leader_ ? *formation_.slot(id) : controller_.estimate(id).value_or(*formation_.slot(id));
+    // Every drone where the filter has it: an emitter's position for the receivers, a receiver's own
+    // prior. (With emitters at their slots, the groups the schedule alternates between are located
+    // against each other's errors and chase them.)
+    b.position = id == leader_ ? *formation_.slot(id) : controller_.estimate(id).value_or(*formation_.slot(id));
     b.trusted = id == leader_;
     p.participants[id] = b;
   }
@@ -73,46 +74,63 @@ RoundPlan FlightMission::plan(int step) {
 void FlightMission::leader_track(const LeaderTrack& track) { track_ = track; }
 
 LeaderTrack FlightMission::track_at(int step) const {
-  if (!track_) return LeaderTrack{step, 0.0, 0.0, 0.0, 0.0, 0.0};
+  if (!track_) return LeaderTrack{step, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   LeaderTrack t = *track_;
-  const double elapsed = (step - t.step) * dt_;
-  t.step = step;
-  t.heading_rad = positioning::wrap_angle(t.heading_rad + t.turn_rate_rad_s * elapsed);
-  // The speed ramps towards the commanded speed at the announced rate, step by step as the
-  // airframe's limiter does.
-  const double gap = t.commanded_speed_mps - t.speed_mps;
-  t.speed_mps += std::clamp(gap, -t.accel_mps2 * elapsed, t.accel_mps2 * elapsed);
+  // Step by step, in the order the airframe flies (sim::fly): speed, then turn rate, then heading.
+  for (; t.step < step; ++t.step) {
+    t.speed_mps += std::clamp(t.commanded_speed_mps - t.speed_mps, -t.accel_mps2 * dt_, t.accel_mps2 * dt_);
+    if (t.turn_accel_rad_s2 > 0.0)
+      t.turn_rate_rad_s += std::clamp(t.commanded_turn_rate_rad_s - t.turn_rate_rad_s, -t.turn_accel_rad_s2 * dt_, t.turn_accel_rad_s2 * dt_);
+    else
+      t.turn_rate_rad_s = t.commanded_turn_rate_rad_s;
+    t.heading_rad = positioning::wrap_angle(t.heading_rad + t.turn_rate_rad_s * dt_);
+  }
   return t;
 }
 
+FlightState FlightMission::state_at(int drone, const LeaderTrack& l) const {
+  const auto imu = imu_.find(drone);
+  FlightState st;
+  st.own_speed_mps = imu == imu_.end() ? l.speed_mps : imu->second.speed_mps;
+  st.own_heading_rad = imu == imu_.end() ? l.heading_rad : imu->second.heading_rad;
+  st.leader_speed_mps = l.speed_mps;
+  st.leader_heading_rad = l.heading_rad;
+  st.leader_turn_rate_rad_s = l.turn_rate_rad_s;
+  return st;
+}
+
+void FlightMission::propagate_to(int step) {
+  if (step <= propagated_) return;
+  // The IMU read at the start of `step` describes the motion of the step before it.
+  const LeaderTrack l = track_at(step);
+  for (int id : present_)
+    if (id != leader_) controller_.propagate(id, state_at(id, l), dt_ * (step - propagated_));
+  propagated_ = step;
+}
+
 int FlightMission::estimates(int round, const std::vector<EstimateReport>& reports) {
+  const int step = (round - 1) * steps_per_round_;
+  propagate_to(step);
   const auto headings = round_heading_.find(round);
-  const std::optional<double> track =
-      track_ ? std::optional<double>(track_at((round - 1) * steps_per_round_).heading_rad) : std::nullopt;
+  const std::optional<double> track = track_ ? std::optional<double>(track_at(step).heading_rad) : std::nullopt;
   int taken = 0;
   for (const EstimateReport& r : reports) {
     if (r.kind != EstimateReport::Kind::fix || !present_.count(r.drone)) continue;
     std::optional<double> heading_to_track;
     if (headings != round_heading_.end() && track)
       if (const auto h = headings->second.find(r.drone); h != headings->second.end()) heading_to_track = h->second - *track;
-    taken += controller_.on_fix(r.drone, r.fix.estimate.position, r.fix.heading_rad, heading_to_track) ? 1 : 0;
+    taken += controller_.on_fix(r.drone, r.fix.estimate.position, r.fix.estimate.covariance, r.fix.heading_rad, heading_to_track) ? 1 : 0;
   }
   return taken;
 }
 
 std::vector<VelocityCommand> FlightMission::step(int step) {
+  propagate_to(step);
   const LeaderTrack l = track_at(step);
   std::vector<VelocityCommand> out;
   for (int id : present_) {
     if (id == leader_) continue;
-    const auto imu = imu_.find(id);
-    FlightState st;
-    st.own_speed_mps = imu == imu_.end() ? l.speed_mps : imu->second.speed_mps;
-    st.own_heading_rad = imu == imu_.end() ? l.heading_rad : imu->second.heading_rad;
-    st.leader_speed_mps = l.speed_mps;
-    st.leader_heading_rad = l.heading_rad;
-    st.leader_turn_rate_rad_s = l.turn_rate_rad_s;
-    const FlightCommand c = controller_.step(id, st, dt_);
+    const FlightCommand c = controller_.step(id, state_at(id, l));
     out.push_back({id, c.speed_mps, c.yaw_rate_rad_s});
   }
   return out;

@@ -51,6 +51,8 @@ FlightGains flight_gains(const scenario::Scenario& s) {
   g.heading = pid_gains(s.controller().heading_pid());
   g.heading_error = weights(s.controller().heading_pid());
   g.correction = s.controller().correction();
+  g.dead_reckoning_noise_m = s.controller().dead_reckoning_noise_m();
+  g.fix_noise_floor_m = s.controller().fix_noise_floor_m();
   return g;
 }
 

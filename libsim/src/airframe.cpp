@@ -1,5 +1,8 @@
 #include "swarm/sim/airframe.hpp"
 
+#include <algorithm>
+#include <numbers>
+
 namespace swarm::sim {
 namespace {
 
@@ -19,8 +22,24 @@ control::ImuState read_imu(const Body& body, double yaw_jitter_rad, std::mt19937
   return {body.speed_mps, body.attitude.z() + jitter};
 }
 
-control::LeaderTrack leader_track(int step, const control::ImuState& imu, const control::LegSpan& leg, const KinematicLimits& limits) {
-  return {step, imu.speed_mps, leg.speed_mps, limits.max_accel_mps2, imu.heading_rad, leg.turn_rate_rad_s};
+control::LeaderTrack leader_track(int step, const Body& leader, const control::ImuState& imu, const control::LegSpan& leg,
+                                  const LeaderLimits& limits) {
+  return {step, imu.speed_mps, leg.speed_mps, limits.accel_mps2, imu.heading_rad, leader.turn_rate_rad_s, leg.turn_rate_rad_s,
+          limits.turn_accel_rad_s2};
+}
+
+LeaderLimits leader_limits(const scenario::Scenario& s) {
+  const auto& p = s.flight_plan();
+  LeaderLimits l;
+  l.accel_mps2 = p.leader_accel_mps2() > 0 ? std::min(p.leader_accel_mps2(), s.kinematics().max_accel_mps2()) : s.kinematics().max_accel_mps2();
+  l.turn_accel_rad_s2 = p.leader_turn_accel_deg_s2() * std::numbers::pi / 180.0;
+  return l;
+}
+
+void fly_leader(Body& leader, const control::LegSpan& leg, double dt_s, const KinematicLimits& limits, const LeaderLimits& leader_limits) {
+  KinematicLimits l = limits;
+  l.max_accel_mps2 = leader_limits.accel_mps2;
+  fly(leader, leg.speed_mps, leg.turn_rate_rad_s, dt_s, l, leader_limits.turn_accel_rad_s2);
 }
 
 const control::LegSpan& leg_at(const std::vector<control::LegSpan>& legs, int step) {

@@ -82,6 +82,7 @@ FlightResult run_flight_mission(const scenario::Scenario& s, const MissionOverri
   const BearingSensor sensor(sensing);
   const KinematicLimits limits = kinematic_limits(s);
   const double yaw_jitter = sensing.attitude_jitter_rad.z();
+  const LeaderLimits leading = leader_limits(s);
 
   FlightResult result;
   result.scenario = s.name();
@@ -107,7 +108,7 @@ FlightResult run_flight_mission(const scenario::Scenario& s, const MissionOverri
       // An emission round: the leader announces its track with its emission; the scheduled drones
       // emit, every other drone measures its bearings with its own sensor.
       const control::RoundPlan plan = mission.plan(step);
-      mission.leader_track(leader_track(step, imu.at(leader), leg, limits));
+      mission.leader_track(leader_track(step, bodies.at(leader), imu.at(leader), leg, leading));
       control::RoundMeasurements m;
       m.round = plan.round;
       m.emitters = plan.emitters;
@@ -127,7 +128,7 @@ FlightResult run_flight_mission(const scenario::Scenario& s, const MissionOverri
     }
     // The leader flies its plan; followers fly their commands.
     const std::vector<control::VelocityCommand> commands = mission.step(step);
-    fly(bodies.at(leader), leg.speed_mps, leg.turn_rate_rad_s, mission.dt_s(), limits);
+    fly_leader(bodies.at(leader), leg, mission.dt_s(), limits, leading);
     for (const control::VelocityCommand& c : commands) fly(bodies.at(c.drone), c.speed_mps, c.yaw_rate_rad_s, mission.dt_s(), limits);
     std::map<int, Eigen::Vector3d> positions;
     for (const auto& [id, b] : bodies) positions[id] = b.position;

@@ -50,7 +50,7 @@ TEST(FlightController, WithoutAFixOrCorrectionFollowersCopyTheLeader) {
   FlightGains g;
   g.correction = false;
   FlightController c(Formation::hexagon(50), g);
-  const FlightCommand cmd = c.step(2, {10, 0.2, 12, 0.1, 0.05}, 0.1);
+  const FlightCommand cmd = c.step(2, {10, 0.2, 12, 0.1, 0.05});
   EXPECT_EQ(cmd.speed_mps, 12);
   EXPECT_EQ(cmd.yaw_rate_rad_s, 0.05);
 }

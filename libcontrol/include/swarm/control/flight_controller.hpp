@@ -1,11 +1,14 @@
 #pragma once
-// PID correction while flying (seed §2.3). The leader FY00 flies its plan and announces its speed and
-// heading with its emissions; every follower locates itself in the formation frame from bearings
-// (libpositioning, emitters at their slots), dead-reckons between fixes with its own and the leader's
-// velocity, and corrects its speed (seed eqs. (22)-(23)) and heading (eqs. (24)-(26)).
+// PID correction while flying (seed §2.3). The leader FY00 flies its plan and announces its track with
+// its emissions; every follower's position in the leader's track frame is tracked by a Kalman filter
+// (dead reckoning from its own IMU and the leader's track between fixes, each round's bearing fix
+// weighed by its covariance), and its speed (seed eqs. (22)-(23)) and heading (eqs. (24)-(26)) are
+// corrected around the slot's rigid-motion feedforward.
 
 #include "swarm/control/formation.hpp"
 #include "swarm/control/pid.hpp"
+
+#include <Eigen/Core>
 
 #include <map>
 #include <optional>
@@ -13,15 +16,20 @@
 namespace swarm::control {
 
 struct FlightGains {
-  PidGains speed;          // k_pv, k_iv, k_dv
+  PidGains speed;              // k_pv, k_iv, k_dv
   ErrorWeights speed_error;    // I_x, I_v, E_i
-  PidGains heading;        // k_pp, k_pd (k_i unused, as in the seed)
+  PidGains heading;            // k_pp, k_ip, k_dp
   ErrorWeights heading_error;  // I_y, I_ρ, H_i
-  bool correction = true;  // false: copy the leader's speed and turn rate (the uncorrected baseline)
+  bool correction = true;      // false: copy the leader's speed and turn rate (the uncorrected baseline)
+  // The position filter: how fast dead reckoning drifts (1-σ, m per √s: IMU heading jitter, the
+  // leader's extrapolated track), and the least 1-σ error of a fix (its emitters' own errors, the frame
+  // rotation from the IMU heading), added to the covariance positioning reports.
+  double dead_reckoning_noise_m = 0.1;
+  double fix_noise_floor_m = 0.5;
 };
 
 // What a follower knows about itself and the leader at a control step: its own speed and heading
-// (its IMU), and the leader's announced speed, heading and turn rate.
+// (its IMU), and the leader's announced speed, heading and turn rate, all at the same instant.
 struct FlightState {
   double own_speed_mps = 0.0;
   double own_heading_rad = 0.0;
@@ -39,21 +47,28 @@ class FlightController {
  public:
   FlightController(Formation formation, FlightGains gains);
 
-  // A follower's fix of this round in the formation frame its emitters' slots define. Angles cannot
-  // see the formation's rotation about the leader, so with bearings the fix's heading (in that frame)
-  // is compared with what the follower knows of its heading relative to the leader's track (own IMU
-  // minus the announced track): the difference is that frame's rotation, and the fix is turned back
-  // by it. Returns false for a drone that is not a follower.
-  bool on_fix(int id, const positioning::Vec2& position, std::optional<double> fix_heading_rad, std::optional<double> heading_to_track_rad);
+  // Dead reckoning over the step just flown: `state` is read after it (the airframe moved with that
+  // speed and heading), so the estimate follows what was flown, not what was commanded.
+  void propagate(int id, const FlightState& state, double dt_s);
 
-  // One control step of length dt for follower `id`.
-  FlightCommand step(int id, const FlightState& state, double dt_s);
+  // A follower's fix of this round in the formation frame its emitters define, with its covariance.
+  // Angles cannot see the formation's rotation about the leader, so with bearings the fix's heading
+  // (in that frame) is compared with what the follower knows of its heading relative to the leader's
+  // track (own IMU minus the announced track): the difference is that frame's rotation, and the fix is
+  // turned back by it. Returns false for a drone that is not a follower.
+  bool on_fix(int id, const positioning::Vec2& position, const Eigen::Matrix2d& covariance, std::optional<double> fix_heading_rad,
+              std::optional<double> heading_to_track_rad);
+
+  // The command of follower `id` for the step starting now.
+  FlightCommand step(int id, const FlightState& state);
 
   [[nodiscard]] std::optional<positioning::Vec2> estimate(int id) const;
+  [[nodiscard]] std::optional<Eigen::Matrix2d> covariance(int id) const;
 
  private:
   struct Follower {
-    std::optional<positioning::Vec2> position;  // formation frame, dead-reckoned between fixes
+    std::optional<positioning::Vec2> position;  // track frame, filtered
+    Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
     DiscretePid speed;
     DiscretePid heading;
   };

@@ -33,6 +33,8 @@ struct LeaderTrack {
   double accel_mps2 = 0.0;           // the magnitude of its speed change per second until then
   double heading_rad = 0.0;
   double turn_rate_rad_s = 0.0;
+  double commanded_turn_rate_rad_s = 0.0;  // the leg's turn rate; reached at turn_accel_rad_s2
+  double turn_accel_rad_s2 = 0.0;          // 0: the turn rate changes at once
 };
 
 // A follower's own IMU at a step.
@@ -87,8 +89,11 @@ class FlightMission {
   [[nodiscard]] bool correction() const { return gains_.correction; }
 
  private:
-  // The leader's track extrapolated to the start of `step`.
+  // The leader's track extrapolated to the start of `step`, as its airframe flies it.
   [[nodiscard]] LeaderTrack track_at(int step) const;
+  [[nodiscard]] FlightState state_at(int drone, const LeaderTrack& track) const;
+  // Dead reckoning of every follower up to the start of `step` (once per step).
+  void propagate_to(int step);
 
   Formation formation_;
   FlightGains gains_;
@@ -103,6 +108,7 @@ class FlightMission {
   std::map<int, ImuState> imu_;           // the latest IMU reading of each follower
   std::map<int, std::map<int, double>> round_heading_;  // round → follower → IMU heading at its measurement
   std::optional<LeaderTrack> track_;
+  int propagated_ = 0;  // dead reckoning is done up to the start of this step
   int emissions_total_ = 0;
 };
 

@@ -11,6 +11,7 @@ struct Body {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   Eigen::Vector3d attitude = Eigen::Vector3d::Zero();  // roll, pitch, yaw (rad)
   double speed_mps = 0.0;                               // flying scenarios: along the yaw direction
+  double turn_rate_rad_s = 0.0;                         // flying scenarios: the yaw rate of the last step
 };
 
 struct KinematicLimits {
@@ -26,7 +27,9 @@ Eigen::Vector3d move_towards(const Eigen::Vector3d& from, const Eigen::Vector3d&
                              const KinematicLimits& limits);
 
 // Unicycle step for flying scenarios: speed and yaw approach their commands within the acceleration
-// and turn-rate limits, then the body advances along its yaw.
-void fly(Body& body, double speed_command_mps, double yaw_rate_command_rad_s, double dt_s, const KinematicLimits& limits);
+// and turn-rate limits, then the body advances along its yaw. With `turn_accel_rad_s2` > 0 the yaw
+// rate itself changes at most that fast (a leader that eases into its turns); 0: at once.
+void fly(Body& body, double speed_command_mps, double yaw_rate_command_rad_s, double dt_s, const KinematicLimits& limits,
+         double turn_accel_rad_s2 = 0.0);
 
 }  // namespace swarm::sim
