@@ -144,7 +144,8 @@ std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
   for (const auto& [value, name] : {std::pair{kin.max_speed_mps(), "max_speed_mps"}, {kin.max_accel_mps2(), "max_accel_mps2"},
                                     {kin.round_duration_s(), "round_duration_s"}, {kin.max_turn_rate_deg_s(), "max_turn_rate_deg_s"}})
     if (!finite_positive(value)) return at.error(s, {{"kinematics"}, {name}}, "must be positive");
-  for (const auto& [value, name] : {std::pair{s.controller().dead_reckoning_noise_m(), "dead_reckoning_noise_m"}, {s.controller().fix_noise_floor_m(), "fix_noise_floor_m"}})
+  for (const auto& [value, name] : {std::pair{s.controller().dead_reckoning_noise_m(), "dead_reckoning_noise_m"}, {s.controller().fix_noise_floor_m(), "fix_noise_floor_m"},
+                                    {s.controller().correct_below_m(), "correct_below_m"}})
     if (!(value >= 0.0 && std::isfinite(value))) return at.error(s, {{"controller"}, {name}}, "must be a finite number >= 0");
   if (s.has_flight_plan()) {
     const FlightPlan& plan = s.flight_plan();

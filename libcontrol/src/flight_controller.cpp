@@ -64,7 +64,8 @@ bool FlightController::on_fix(int id, const Vec2& position, const Eigen::Matrix2
 
 FlightCommand FlightController::step(int id, const FlightState& s) {
   Follower& f = followers_.at(id);
-  if (!gains_.correction || !f.position) return {s.leader_speed_mps, s.leader_turn_rate_rad_s};
+  if (!gains_.correction || !f.position || std::sqrt(f.covariance.trace()) > gains_.correct_below_m)
+    return {s.leader_speed_mps, s.leader_turn_rate_rad_s};
   const double omega = s.leader_turn_rate_rad_s;
   const Vec2 slot = *formation_.slot(id);
   // The slot's own motion while the formation turns as a rigid body about the leader: ground velocity

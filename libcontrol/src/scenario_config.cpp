@@ -53,6 +53,7 @@ FlightGains flight_gains(const scenario::Scenario& s) {
   g.correction = s.controller().correction();
   g.dead_reckoning_noise_m = s.controller().dead_reckoning_noise_m();
   g.fix_noise_floor_m = s.controller().fix_noise_floor_m();
+  g.correct_below_m = s.controller().correct_below_m();
   return g;
 }
 

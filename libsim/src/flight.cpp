@@ -28,11 +28,13 @@ void FlightScorer::add(int step, const std::map<int, Eigen::Vector3d>& positions
     in_formation[id] = control::to_formation(p.head<2>(), leader->second.head<2>(), leader_yaw_rad);
   const FormationScore sc = score(formation_, in_formation);
   samples_.push_back({(step + 1) * dt_, sc.max_slot_error_m, sc.rms_slot_error_m});
+  for (const auto& [id, p] : positions) tracks_[id].push_back(p.head<2>());
   steps_.push_back(step);
 }
 
 void FlightScorer::finish(FlightResult& out) const {
   out.samples = samples_;
+  out.tracks = tracks_;
   out.settle_threshold_m = threshold_m_;
   out.legs.clear();
   double sum_sq = 0.0;

@@ -8,6 +8,9 @@ add_library(swarmctl_core
   health_command.cpp
   plot_svg.cpp
   simulate_command.cpp
+  flight_report.cpp
+  flight_plot_svg.cpp
+  tune_command.cpp
   round_report.cpp
 )
 target_include_directories(swarmctl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -8,6 +8,7 @@
 #include "replay_command.hpp"
 #include "run_command.hpp"
 #include "simulate_command.hpp"
+#include "tune_command.hpp"
 
 #include "swarm/dds/service_main.hpp"
 #include "swarm/dds/shutdown.hpp"
@@ -70,6 +71,14 @@ int main(int argc, char** argv) {
   auto* sigma_opt = simulate->add_option("--sigma-deg", sigma_deg, "Override the bearing noise σ (degrees)")->check(CLI::Range(0.0, 10.0));
   simulate->add_option("--estimation", estimation, "cooperative | individual")->check(CLI::IsMember({"cooperative", "individual"}));
   simulate->add_option("--policy", policy, "crlb-greedy | fixed-schedule")->check(CLI::IsMember({"crlb-greedy", "fixed-schedule"}));
+
+  swarm::cli::TuneOptions tune;
+  auto* tune_cmd = app.add_subcommand("tune", "Tune a flying scenario's PID gains and position filter over seeds (coordinate descent)");
+  tune_cmd->add_option("scenario", tune.scenario_path, "Flying scenario file")->required();
+  tune_cmd->add_option("--seeds", tune.seeds, "Seeds to evaluate every candidate on")->capture_default_str()->check(CLI::Range(1, 10000));
+  tune_cmd->add_option("--seed", tune.first_seed, "First seed")->capture_default_str();
+  tune_cmd->add_option("--passes", tune.passes, "Passes over the parameters")->capture_default_str()->check(CLI::Range(1, 100));
+  tune_cmd->add_option("--threads", tune.threads, "Threads (seeds are split between them)")->capture_default_str()->check(CLI::Range(1, 64));
 
   swarm::cli::AnalyzeOptions analyze;
   auto* analyze_cmd = app.add_subcommand("analyze", "Analyses backed by exhaustive evidence");
@@ -193,6 +202,7 @@ int main(int argc, char** argv) {
   }
   if (*plot_cmd) return swarm::cli::run_plot(plot, std::cout, std::cerr);
   if (*info_cmd) return swarm::cli::run_info(info_path, info_samples, info_json, std::cout, std::cerr);
+  if (*tune_cmd) return swarm::cli::run_tune(tune, std::cout, std::cerr);
   if (*unknown) return swarm::cli::run_analyze_unknown_emitters(analyze, std::cout);
   if (*locate) return run_locate(input);
   if (*simulate) {

@@ -66,10 +66,11 @@ J to_json(const msg::PositionEstimate& m) {
 J to_json(const msg::MotionCommand& m) {
   return {{"drone", m.drone()},
           {"round", m.round()},
-          {"kind", m.kind() == msg::COMMAND_DISPLACEMENT ? "displacement" : "velocity"},
+          {"kind", m.kind() == msg::COMMAND_DISPLACEMENT ? "displacement" : m.kind() == msg::COMMAND_VELOCITY ? "velocity" : "flight_plan"},
           {"displacement", vec(m.displacement())},
-          {"velocity", vec(m.velocity())},
-          {"heading_rad", m.heading_rad()},
+          {"step", m.step()},
+          {"speed_mps", m.speed_mps()},
+          {"yaw_rate_rad_s", m.yaw_rate_rad_s()},
           {"stamp_ns", m.stamp_ns()}};
 }
 

@@ -30,6 +30,7 @@ const auto same = [](auto x) { return x; };
 recording::EmitterSchedule to_proto(const msg::EmitterSchedule& m) {
   recording::EmitterSchedule p;
   p.set_round(m.round());
+  p.set_step(m.step());
   for (auto e : m.emitters()) p.add_emitters(e);
   for (const auto& d : m.participants()) {
     auto* q = p.add_participants();
@@ -47,6 +48,7 @@ recording::EmitterSchedule to_proto(const msg::EmitterSchedule& m) {
 msg::EmitterSchedule from_proto(const recording::EmitterSchedule& p) {
   msg::EmitterSchedule m;
   m.round(p.round());
+  m.step(p.step());
   fill(m.emitters(), p.emitters(), msg::MAX_SIGNALS, same);
   fill(m.participants(), p.participants(), msg::MAX_DRONES, [](const recording::DronePrior& q) {
     msg::DronePrior d;
@@ -68,6 +70,16 @@ recording::EmitterAnnouncement to_proto(const msg::EmitterAnnouncement& m) {
   p.set_signal(m.signal());
   p.set_emitter(m.emitter());
   put(p.mutable_odometry(), m.odometry());
+  p.set_leads(m.leads());
+  auto* t = p.mutable_track();
+  t->set_step(m.track().step());
+  t->set_speed_mps(m.track().speed_mps());
+  t->set_commanded_speed_mps(m.track().commanded_speed_mps());
+  t->set_accel_mps2(m.track().accel_mps2());
+  t->set_heading_rad(m.track().heading_rad());
+  t->set_turn_rate_rad_s(m.track().turn_rate_rad_s());
+  t->set_commanded_turn_rate_rad_s(m.track().commanded_turn_rate_rad_s());
+  t->set_turn_accel_rad_s2(m.track().turn_accel_rad_s2());
   p.set_stamp_ns(m.stamp_ns());
   return p;
 }
@@ -78,6 +90,15 @@ msg::EmitterAnnouncement from_proto(const recording::EmitterAnnouncement& p) {
   m.signal(p.signal());
   m.emitter(p.emitter());
   m.odometry(get(p.odometry()));
+  m.leads(p.leads());
+  m.track().step(p.track().step());
+  m.track().speed_mps(p.track().speed_mps());
+  m.track().commanded_speed_mps(p.track().commanded_speed_mps());
+  m.track().accel_mps2(p.track().accel_mps2());
+  m.track().heading_rad(p.track().heading_rad());
+  m.track().turn_rate_rad_s(p.track().turn_rate_rad_s());
+  m.track().commanded_turn_rate_rad_s(p.track().commanded_turn_rate_rad_s());
+  m.track().turn_accel_rad_s2(p.track().turn_accel_rad_s2());
   m.stamp_ns(p.stamp_ns());
   return m;
 }
@@ -177,8 +198,9 @@ recording::MotionCommand to_proto(const msg::MotionCommand& m) {
   p.set_round(m.round());
   p.set_kind(static_cast<recording::CommandKind>(m.kind()));
   put(p.mutable_displacement(), m.displacement());
-  put(p.mutable_velocity(), m.velocity());
-  p.set_heading_rad(m.heading_rad());
+  p.set_step(m.step());
+  p.set_speed_mps(m.speed_mps());
+  p.set_yaw_rate_rad_s(m.yaw_rate_rad_s());
   p.set_stamp_ns(m.stamp_ns());
   return p;
 }
@@ -189,8 +211,9 @@ msg::MotionCommand from_proto(const recording::MotionCommand& p) {
   m.round(p.round());
   m.kind(static_cast<msg::CommandKind>(p.kind()));
   m.displacement(get(p.displacement()));
-  m.velocity(get(p.velocity()));
-  m.heading_rad(p.heading_rad());
+  m.step(p.step());
+  m.speed_mps(p.speed_mps());
+  m.yaw_rate_rad_s(p.yaw_rate_rad_s());
   m.stamp_ns(p.stamp_ns());
   return m;
 }
@@ -250,6 +273,7 @@ recording::GroundTruth to_proto(const msg::GroundTruth& m) {
   p.set_roll(m.roll());
   p.set_pitch(m.pitch());
   p.set_yaw(m.yaw());
+  p.set_step(m.step());
   p.set_stamp_ns(m.stamp_ns());
   return p;
 }
@@ -266,6 +290,7 @@ msg::GroundTruth from_proto(const recording::GroundTruth& p) {
   m.roll(p.roll());
   m.pitch(p.pitch());
   m.yaw(p.yaw());
+  m.step(p.step());
   m.stamp_ns(p.stamp_ns());
   return m;
 }

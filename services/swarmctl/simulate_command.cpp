@@ -1,6 +1,9 @@
 #include "simulate_command.hpp"
 
+#include "flight_plot_svg.hpp"
+#include "flight_report.hpp"
 #include "plot_svg.hpp"
+#include "swarm/control/scenario_config.hpp"
 #include "round_report.hpp"
 #include "swarm/scenario/scenario_file.hpp"
 #include "swarm/sim/flight.hpp"
@@ -23,43 +26,68 @@ double percentile(std::vector<double> v, double p) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
-// Flying scenarios: the PID run and, for comparison, the same flight without correction.
-int run_flight(const scenario::Scenario& s, const SimulateOptions& options, std::ostream& out) {
+// Flying scenarios: the PID run and, for comparison, the same flight (same seed, same noise) without
+// correction.
+int run_flight(const scenario::Scenario& s, const SimulateOptions& options, std::ostream& out, std::ostream& err) {
+  const std::uint64_t base_seed = options.overrides.seed.value_or(s.seed());
+  if (options.runs > 1) {
+    std::vector<double> rms_pid, rms_none;
+    int beating = 0, settle_misses = 0;
+    for (int k = 0; k < options.runs; ++k) {
+      sim::MissionOverrides o = options.overrides;
+      o.seed = base_seed + static_cast<std::uint64_t>(k);
+      const sim::FlightResult pid = sim::run_flight_mission(s, o, true);
+      const sim::FlightResult none = sim::run_flight_mission(s, o, false);
+      rms_pid.push_back(pid.rms_error_m);
+      rms_none.push_back(none.rms_error_m);
+      beating += pid_beats_none_every_leg(pid, none) ? 1 : 0;
+      for (std::size_t l = 1; l < pid.legs.size(); ++l) settle_misses += pid.legs[l].settling_s.value_or(1e9) > 10.0 ? 1 : 0;
+    }
+    double mean = 0, none_mean = 0;
+    for (int k = 0; k < options.runs; ++k) {
+      mean += rms_pid[k] / options.runs;
+      none_mean += rms_none[k] / options.runs;
+    }
+    const double p95 = percentile(rms_pid, 0.95), worst = *std::max_element(rms_pid.begin(), rms_pid.end());
+    if (options.json) {
+      nlohmann::ordered_json j;
+      j["flying"] = true;
+      j["runs"] = options.runs;
+      j["rms_pid_m"] = {{"mean", mean}, {"p95", p95}, {"worst", worst}};
+      j["rms_none_m_mean"] = none_mean;
+      j["runs_pid_beats_none_every_leg"] = beating;
+      j["manoeuvres_settling_after_10_s"] = settle_misses;
+      out << nlohmann::ordered_json{{"monte_carlo", j}}.dump() << "\n";
+    } else {
+      out << fmt::format("scenario {}: flying, {} runs (seeds {}..{})\n", s.name(), options.runs, base_seed,
+                         base_seed + static_cast<std::uint64_t>(options.runs) - 1);
+      out << fmt::format("RMS formation error with PID: mean {:.3f} m, p95 {:.3f} m, worst {:.3f} m (without correction: mean {:.3f} m)\n", mean,
+                         p95, worst, none_mean);
+      out << fmt::format("PID beats no correction on every leg in {}/{} runs; {} manoeuvres settled later than 10 s\n", beating, options.runs,
+                         settle_misses);
+    }
+    return beating == options.runs ? 0 : 1;
+  }
   const sim::FlightResult pid = sim::run_flight_mission(s, options.overrides, true);
   const sim::FlightResult none = sim::run_flight_mission(s, options.overrides, false);
-  auto legs_json = [](const sim::FlightResult& r) {
-    nlohmann::ordered_json legs = nlohmann::ordered_json::array();
-    for (const auto& l : r.legs)
-      legs.push_back({{"start_s", l.start_s}, {"speed_mps", l.speed_mps}, {"turn_rate_deg_s", l.turn_rate_deg_s},
-                      {"peak_rms_error_m", l.peak_rms_error_m},
-                      {"settling_s", l.settling_s ? nlohmann::ordered_json(*l.settling_s) : nlohmann::ordered_json()}});
-    return legs;
-  };
   if (options.json) {
-    for (const sim::RoundRecord& r : pid.rounds) out << round_json(r).dump() << "\n";
-    nlohmann::ordered_json summary;
-    summary["rms_error_pid_m"] = pid.rms_error_m;
-    summary["rms_error_uncorrected_m"] = none.rms_error_m;
-    summary["settle_threshold_m"] = pid.settle_threshold_m;
-    summary["legs_pid"] = legs_json(pid);
-    summary["legs_uncorrected"] = legs_json(none);
-    summary["rounds"] = static_cast<int>(pid.rounds.size());
-    summary["emissions_total"] = pid.emissions_total;
-    out << nlohmann::ordered_json{{"summary", summary}}.dump() << "\n";
+    for (const auto& row : flight_leg_rows(pid, none)) out << row.dump() << "\n";
+    out << nlohmann::ordered_json{{"summary", flight_summary(pid, none)}}.dump() << "\n";
   } else {
-    out << fmt::format("scenario {}: flying, {} rounds, {} emissions\n", s.name(), pid.rounds.size(), pid.emissions_total);
-    out << fmt::format("{:>4} {:>8} {:>8} {:>10} | {:>14} {:>12} | {:>14} {:>12}\n", "leg", "start s", "v (m/s)", "turn (°/s)",
-                       "PID peak rms", "PID settle", "none peak rms", "none settle");
-    for (std::size_t k = 0; k < pid.legs.size(); ++k) {
-      auto settle = [](const sim::LegReport& l) { return l.settling_s ? fmt::format("{:.1f} s", *l.settling_s) : std::string("never"); };
-      out << fmt::format("{:>4} {:>8.1f} {:>8.1f} {:>10.1f} | {:>12.3f} m {:>12} | {:>12.3f} m {:>12}\n", k + 1, pid.legs[k].start_s,
-                         pid.legs[k].speed_mps, pid.legs[k].turn_rate_deg_s, pid.legs[k].peak_rms_error_m, settle(pid.legs[k]),
-                         none.legs[k].peak_rms_error_m, settle(none.legs[k]));
-    }
-    out << fmt::format("RMS formation error over the flight: {:.3f} m with PID, {:.3f} m without correction (settled = RMS below {:.2f} m)\n",
-                       pid.rms_error_m, none.rms_error_m, pid.settle_threshold_m);
+    print_flight_table(fmt::format("scenario {}: flying, {} rounds, {} emissions (seed {})", s.name(), pid.rounds.size(), pid.emissions_total, base_seed),
+                       pid, none, out);
   }
-  return pid.rms_error_m < none.rms_error_m ? 0 : 1;
+  if (!options.plot_path.empty()) {
+    std::ofstream svg(options.plot_path);
+    if (!svg) {
+      err << "swarmctl simulate: cannot write " << options.plot_path << "\n";
+      return 2;
+    }
+    svg << render_flight_svg(pid, none, control::formation_from_spec(s.formation()).origin_id(),
+                             fmt::format("swarmctl simulate {} (offline, seed {})", options.scenario_path, base_seed));
+    err << "plot written to " << options.plot_path << "\n";
+  }
+  return pid_beats_none_every_leg(pid, none) ? 0 : 1;
 }
 
 }  // namespace
@@ -70,13 +98,7 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
     err << "swarmctl simulate: " << e->what() << "\n";
     return 2;
   }
-  if (s.has_flight_plan()) {
-    if (!options.plot_path.empty() || options.runs > 1) {
-      err << "swarmctl simulate: --plot and --runs are not supported for flying scenarios yet\n";
-      return 2;
-    }
-    return run_flight(s, options, out);
-  }
+  if (s.has_flight_plan()) return run_flight(s, options, out, err);
   const std::uint64_t base_seed = options.overrides.seed.value_or(s.seed());
 
   if (options.runs <= 1) {

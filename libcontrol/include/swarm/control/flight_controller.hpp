@@ -26,6 +26,10 @@ struct FlightGains {
   // rotation from the IMU heading), added to the covariance positioning reports.
   double dead_reckoning_noise_m = 0.1;
   double fix_noise_floor_m = 0.5;
+  // Correct only once the filter knows the follower this well (1-σ, m); until then copy the leader.
+  // The first fixes are located against emitters believed on their slots, which they are not: acting
+  // on them at once makes the formation worse before it makes it better.
+  double correct_below_m = 1.0;
 };
 
 // What a follower knows about itself and the leader at a control step: its own speed and heading

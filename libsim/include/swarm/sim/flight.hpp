@@ -38,6 +38,7 @@ struct FlightResult {
   double rms_error_m = 0.0;              // RMS over followers and time
   double settle_threshold_m = 0.0;
   int emissions_total = 0;
+  std::map<int, std::vector<Eigen::Vector2d>> tracks;  // true ground positions after each step
 };
 
 // Scores a flight from the true poses after each step: the slot error of every scored drone in the
@@ -59,6 +60,7 @@ class FlightScorer {
   double threshold_m_;
   std::vector<FlightSample> samples_;
   std::vector<int> steps_;
+  std::map<int, std::vector<Eigen::Vector2d>> tracks_;
 };
 
 // `correction` overrides the scenario's controller.correction when given.

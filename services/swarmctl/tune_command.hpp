@@ -1,0 +1,23 @@
+#pragma once
+// `swarmctl tune SCENARIO`: tunes a flying scenario's PID gains and position filter over seeds, by
+// coordinate descent on one objective (see tune_command.cpp), and prints the tuned `controller`
+// block with its evaluation. The README's gains come from this command.
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+
+namespace swarm::cli {
+
+struct TuneOptions {
+  std::string scenario_path;
+  int seeds = 50;
+  std::uint64_t first_seed = 1;
+  int passes = 4;
+  int threads = 2;
+};
+
+// 0 tuned (the result meets every flight target), 1 tuned but a target is missed, 2 bad input.
+int run_tune(const TuneOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace swarm::cli
