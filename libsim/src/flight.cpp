@@ -114,8 +114,12 @@ FlightResult run_flight_mission(const scenario::Scenario& s, const MissionOverri
       control::RoundMeasurements m;
       m.round = plan.round;
       m.emitters = plan.emitters;
+      // Each receiver measures the emitters in the order of their numbers (as swarm-drone's simulated
+      // sensor does, so both draw the same noise for the same emitter).
+      std::vector<int> by_number = plan.emitters;
+      std::sort(by_number.begin(), by_number.end());
       std::vector<const Body*> emitting;
-      for (int id : plan.emitters) emitting.push_back(&bodies.at(id));
+      for (int id : by_number) emitting.push_back(&bodies.at(id));
       for (auto& [id, body] : bodies)
         if (std::find(plan.emitters.begin(), plan.emitters.end(), id) == plan.emitters.end())
           m.receivers.push_back(sensor.measure(body, emitting, sensor_rng.at(id)));

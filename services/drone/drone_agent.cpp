@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace swarm::drone {
 namespace {
@@ -17,13 +18,7 @@ constexpr auto kMusterPeriod = std::chrono::milliseconds(250);
 
 }  // namespace
 
-DroneAgent::DroneAgent(const scenario::Scenario& scenario, DroneAgentOptions options) : options_(std::move(options)) {
-  for (int id : options_.ids) {
-    Hosted h;
-    h.id = id;
-    h.drone = std::make_unique<SimulatedDrone>(scenario, id, options_.seed, field_);
-    hosted_.emplace(id, std::move(h));
-  }
+DroneAgent::DroneAgent(DroneAgentOptions options, const HardwareFactory& make_hardware) : options_(std::move(options)) {
   dds::ParticipantOptions po;
   po.domain = options_.domain;
   po.name = fmt::format("swarm-drone {}", fmt::join(options_.ids, ","));
@@ -31,27 +26,30 @@ DroneAgent::DroneAgent(const scenario::Scenario& scenario, DroneAgentOptions opt
   po.type_information = options_.type_information;
   po.lease = dds::kLivelinessLease;  // a dead drone's participant is dropped after this
   participant_ = std::make_unique<dds::Participant>(po);
+  hardware_ = make_hardware(*participant_, [this] { signal_arrived(); });
+  for (const HostedDrone& d : hardware_->drones()) {
+    Hosted h;
+    h.hw = d;
+    hosted_.emplace(d.id, h);
+  }
   announcements_.emplace(participant_->writer(dds::kEmitterAnnouncement));
   measurements_.emplace(participant_->writer(dds::kBearingMeasurement));
-  truth_.emplace(participant_->writer(dds::kGroundTruth));
+  if (options_.flying) imu_.emplace(participant_->writer(dds::kImuState));
   participant_->reader(dds::kEmitterSchedule, [this](const msg::EmitterSchedule& s, const auto&) { loop_.post([this, s] { on_schedule(s); }); });
-  // A content filter: only the emitting drones' truth (the simulated signal) is sent to the drones,
-  // not everyone's per-round pose. (Filtering motion commands by drone id was measured slower at
-  // 100 drones, 263 ms against 200 ms p50 round latency: the writer evaluates every reader's filter.)
+  // (Filtering motion commands by drone id was measured slower at 100 drones, 263 ms against 200 ms
+  // p50 round latency: the writer evaluates every reader's filter.)
   participant_->reader(dds::kMotionCommand, [this](const msg::MotionCommand& c, const auto&) { loop_.post([this, c] { on_command(c); }); });
-  participant_->reader(
-      dds::kGroundTruth, [this](const msg::GroundTruth& g, const auto&) { loop_.post([this, g] { on_ground_truth(g); }); }, {},
-      {"emitting = TRUE", {}});
 }
 
 DroneAgent::~DroneAgent() {
-  // The final poses must reach the scorer.
-  truth_->wait_acknowledged(std::chrono::milliseconds(1000));
-  // Writers and readers go with the participant (before the state their listeners post into).
+  hardware_->flush();
+  // Writers and readers go with the participant (before the state their listeners post into), then
+  // the hardware whose writers the participant held.
   announcements_.reset();
   measurements_.reset();
-  truth_.reset();
+  imu_.reset();
   participant_.reset();
+  hardware_.reset();
 }
 
 std::uint32_t DroneAgent::signal_of(int drone, int round) const {
@@ -60,34 +58,6 @@ std::uint32_t DroneAgent::signal_of(int drone, int round) const {
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
   return static_cast<std::uint32_t>((z ^ (z >> 31)) & 0x7fffffffU);
-}
-
-void DroneAgent::publish_pose(const Hosted& h, int round, bool emitting, std::uint32_t signal) {
-  const sim::Body& b = h.drone->body();
-  msg::GroundTruth g;
-  g.drone(h.id);
-  g.round(static_cast<std::uint32_t>(round));
-  g.emitting(emitting);
-  g.signal(signal);
-  g.x(b.position.x());
-  g.y(b.position.y());
-  g.z(b.position.z());
-  g.roll(b.attitude.x());
-  g.pitch(b.attitude.y());
-  g.yaw(b.attitude.z());
-  g.stamp_ns(dds::now_ns());
-  truth_->write(g);
-}
-
-void DroneAgent::on_ground_truth(const msg::GroundTruth& g) {
-  if (!g.emitting()) return;
-  sim::Body b;
-  b.id = g.drone();
-  b.position = Eigen::Vector3d(g.x(), g.y(), g.z());
-  b.attitude = Eigen::Vector3d(g.roll(), g.pitch(), g.yaw());
-  field_->add(static_cast<int>(g.round()), g.signal(), b);
-  signals_by_emitter_[static_cast<int>(g.round())][g.drone()] = g.signal();
-  for (auto& [id, h] : hosted_) advance(h);
 }
 
 void DroneAgent::on_schedule(const msg::EmitterSchedule& s) {
@@ -100,26 +70,29 @@ void DroneAgent::on_schedule(const msg::EmitterSchedule& s) {
     h.pending_since = Clock::now();
     advance(h);
   }
-  field_->forget_before(round - 2);
-  signals_by_emitter_.erase(signals_by_emitter_.begin(), signals_by_emitter_.lower_bound(round - 2));
 }
 
-void DroneAgent::advance(Hosted& h) {
+void DroneAgent::advance_all() {
+  for (auto& [id, h] : hosted_) advance(h);
+}
+
+void DroneAgent::advance(Hosted& h, bool now) {
   if (!h.pending) return;
   const msg::EmitterSchedule& s = *h.pending;
   const auto waited = Clock::now() - h.pending_since;
-  // Fly the previous round's command first: the estimator assumes this round's measurement is taken
-  // from where that command put the drone.
-  if (h.last_participated > h.last_commanded && waited < options_.command_timeout) return;
-  if (h.last_participated > h.last_commanded)
-    spdlog::warn("event=command_missing drone={} round={} waited_ms={}", h.id, h.last_participated, options_.command_timeout.count());
-  if (dds::emits(s, h.id)) {
+  // Adjusting, fly the previous round's command first: the estimator assumes this round's measurement
+  // is taken from where that command put the drone. (Flying, the schedule of a step only comes once
+  // every drone has flown up to it.)
+  if (!options_.flying && h.last_participated > h.last_commanded && waited < options_.command_timeout && !now) return;
+  if (!options_.flying && h.last_participated > h.last_commanded)
+    spdlog::warn("event=command_missing drone={} round={} waited_ms={}", h.hw.id, h.last_participated, options_.command_timeout.count());
+  if (dds::emits(s, h.hw.id)) {
     emit(h, s);
   } else {
-    // Listen until every scheduled emitter's signal is in (or the timeout: measure what was heard).
-    const auto& emitted = signals_by_emitter_[static_cast<int>(s.round())];
-    const bool all = std::all_of(s.emitters().begin(), s.emitters().end(), [&](int e) { return emitted.count(e) > 0; });
-    if (!all && waited < options_.listen_timeout) return;
+    // Listen until the sensor has heard as many signals as the schedule names (or the timeout:
+    // measure what was heard).
+    const bool all = h.hw.sensor->heard(static_cast<int>(s.round())).size() >= s.emitters().size();
+    if (!all && waited < options_.listen_timeout && !now) return;
     listen(h, s);
   }
   h.last_participated = static_cast<int>(s.round());
@@ -128,33 +101,42 @@ void DroneAgent::advance(Hosted& h) {
 
 void DroneAgent::emit(Hosted& h, const msg::EmitterSchedule& s) {
   const int round = static_cast<int>(s.round());
-  const std::uint32_t signal = signal_of(h.id, round);
+  const std::uint32_t signal = signal_of(h.hw.id, round);
   msg::EmitterAnnouncement a;
   a.round(s.round());
   a.signal(signal);
-  a.emitter(options_.anonymous ? -1 : h.id);
-  a.odometry(dds::to_msg(options_.anonymous ? positioning::Vec2(positioning::Vec2::Constant(std::nan(""))) : h.drone->odometry()));
+  a.emitter(options_.anonymous ? -1 : h.hw.id);
+  a.odometry(dds::to_msg(options_.anonymous ? positioning::Vec2(positioning::Vec2::Constant(std::nan(""))) : h.hw.airframe->odometry()));
+  if (options_.flying)
+    if (const auto t = h.hw.airframe->track(static_cast<int>(s.step()), h.imu)) {
+      a.leads(true);
+      a.track().step(s.step());
+      a.track().speed_mps(t->speed_mps);
+      a.track().commanded_speed_mps(t->commanded_speed_mps);
+      a.track().accel_mps2(t->accel_mps2);
+      a.track().heading_rad(t->heading_rad);
+      a.track().turn_rate_rad_s(t->turn_rate_rad_s);
+      a.track().commanded_turn_rate_rad_s(t->commanded_turn_rate_rad_s);
+      a.track().turn_accel_rad_s2(t->turn_accel_rad_s2);
+    }
   a.stamp_ns(dds::now_ns());
+  h.hw.airframe->transmit(round, static_cast<int>(s.step()), signal);
   announcements_->write(a);
-  publish_pose(h, round, true, signal);  // the simulated signal itself
   ++emissions_;
-  spdlog::debug("event=emit drone={} round={} signal={}", h.id, round, signal);
+  spdlog::debug("event=emit drone={} round={} signal={}", h.hw.id, round, signal);
 }
 
 void DroneAgent::listen(Hosted& h, const msg::EmitterSchedule& s) {
   const int round = static_cast<int>(s.round());
-  std::vector<std::uint32_t> signals;  // schedule order
-  const auto& emitted = signals_by_emitter_[round];
-  for (int e : s.emitters())
-    if (const auto it = emitted.find(e); it != emitted.end()) signals.push_back(it->second);
-  const control::ReceiverMeasurement m = h.drone->measure(round, signals);
+  const control::ReceiverMeasurement m = h.hw.sensor->measure(round);
   if (m.bearings.empty() && m.angles.empty()) {
     // Nothing usable heard (no pair angle from fewer than two signals): positioning reports it unlocated.
-    spdlog::warn("event=nothing_heard drone={} round={} signals={} scheduled={}", h.id, round, signals.size(), s.emitters().size());
+    spdlog::warn("event=nothing_heard drone={} round={} signals={} scheduled={}", h.hw.id, round, h.hw.sensor->heard(round).size(),
+                 s.emitters().size());
     return;
   }
   msg::BearingMeasurement out;
-  out.receiver(h.id);
+  out.receiver(h.hw.id);
   out.round(s.round());
   for (const auto& b : m.bearings) {
     msg::SignalBearing sb;
@@ -169,26 +151,54 @@ void DroneAgent::listen(Hosted& h, const msg::EmitterSchedule& s) {
     pa.rad(a.rad);
     out.angles().push_back(pa);
   }
-  out.sigma_rad(h.drone->sigma_rad());
-  out.odometry(dds::to_msg(h.drone->odometry()));
+  out.sigma_rad(h.hw.sensor->sigma_rad());
+  out.odometry(dds::to_msg(h.hw.airframe->odometry()));
   out.stamp_ns(dds::now_ns());
   measurements_->write(out);
   ++measurements_sent_;
-  spdlog::debug("event=measure drone={} round={} signals={}", h.id, round, signals.size());
+}
+
+void DroneAgent::publish_imu(const Hosted& h) {
+  msg::ImuState s;
+  s.drone(h.hw.id);
+  s.step(static_cast<std::uint32_t>(h.next_step));
+  s.speed_mps(h.imu.speed_mps);
+  s.heading_rad(h.imu.heading_rad);
+  s.stamp_ns(dds::now_ns());
+  imu_->write(s);
+}
+
+void DroneAgent::fly_step(Hosted& h, const msg::MotionCommand& c) {
+  const int step = static_cast<int>(c.step());
+  if (step < h.next_step) return;  // a repeat, or the topic's history
+  // A schedule still pending for a round measured at or before this step: act on it now, from here.
+  if (h.pending && static_cast<int>(h.pending->step()) <= step) advance(h, true);
+  if (step > h.next_step) spdlog::warn("event=steps_missed drone={} from={} to={}", h.hw.id, h.next_step, step - 1);
+  // Missed steps (a lost command) are flown with this one: the airframe keeps flying meanwhile.
+  for (; h.next_step <= step; ++h.next_step) {
+    if (c.kind() == msg::COMMAND_FLIGHT_PLAN) h.hw.airframe->fly_plan(h.next_step);
+    else h.hw.airframe->fly(h.next_step, c.speed_mps(), c.yaw_rate_rad_s());
+    ++steps_flown_;
+  }
+  h.imu = h.hw.airframe->imu();
+  publish_imu(h);
 }
 
 void DroneAgent::on_command(const msg::MotionCommand& c) {
   const auto it = hosted_.find(c.drone());
   if (it == hosted_.end()) return;
   Hosted& h = it->second;
+  if (options_.flying) {
+    if (c.kind() == msg::COMMAND_VELOCITY || c.kind() == msg::COMMAND_FLIGHT_PLAN) fly_step(h, c);
+    return;
+  }
   const int round = static_cast<int>(c.round());
   // Only the command answering the round this drone took part in (a restarted drone receives the
   // last commands from the topic's history, and a repeat is not flown twice).
   if (round <= h.last_commanded || round != h.last_participated) return;
-  if (c.kind() == msg::COMMAND_DISPLACEMENT) h.drone->move_by(dds::from_msg(c.displacement()));
+  if (c.kind() == msg::COMMAND_DISPLACEMENT) h.hw.airframe->move_by(round, dds::from_msg(c.displacement()));
   h.last_commanded = round;
   ++commands_flown_;
-  publish_pose(h, round, false, 0);  // for scoring outside the estimator
   advance(h);
 }
 
@@ -207,17 +217,21 @@ void DroneAgent::muster() {
 }
 
 int DroneAgent::run() {
-  for (auto& [id, h] : hosted_) publish_pose(h, 0, false, 0);
-  spdlog::info("event=start drones={} domain={}", fmt::join(options_.ids, ","), options_.domain);
+  if (options_.flying)
+    for (auto& [id, h] : hosted_) {  // the state before the first step
+      h.imu = h.hw.airframe->imu();
+      publish_imu(h);
+    }
+  spdlog::info("event=start drones={} domain={} flying={}", fmt::join(options_.ids, ","), options_.domain, options_.flying);
   auto next_muster = Clock::now();
   while (loop_.run_until(Clock::now() + kTick)) {
     if (!started_ && Clock::now() >= next_muster) {
       muster();
       next_muster = Clock::now() + kMusterPeriod;
     }
-    for (auto& [id, h] : hosted_) advance(h);
+    advance_all();
   }
-  spdlog::info("event=stop measurements={} emissions={} commands={}", measurements_sent_, emissions_, commands_flown_);
+  spdlog::info("event=stop measurements={} emissions={} commands={} steps={}", measurements_sent_, emissions_, commands_flown_, steps_flown_);
   return 0;
 }
 

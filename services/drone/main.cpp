@@ -1,15 +1,56 @@
-// swarm-drone: the agent on (simulated) drones; see drone_agent.hpp.
+// swarm-drone: the drone agent (drone_agent.hpp) on the simulator's drones, or on a recorded sensor.
 #include "drone_agent.hpp"
+#include "replay_sensor.hpp"
+#include "simulated_drone.hpp"
 #include "swarm/dds/participant.hpp"
 #include "swarm/dds/service_main.hpp"
 
 #include <iostream>
 
+namespace {
+
+// The simulator's drones of this process: one simulated sky, one SimulatedDrone per id.
+class SimulatedHardware : public swarm::drone::DroneHardware {
+ public:
+  SimulatedHardware(const swarm::scenario::Scenario& s, const std::vector<int>& ids, std::uint64_t seed, swarm::dds::Participant& p,
+                    std::function<void()> signal_arrived)
+      : sky_(p, std::move(signal_arrived)) {
+    for (int id : ids) {
+      drones_.push_back(std::make_unique<swarm::drone::SimulatedDrone>(s, id, seed, sky_));
+      drones_.back()->publish_pose(0, 0);  // the truth before anything moves, for scoring
+    }
+  }
+  std::vector<swarm::drone::HostedDrone> drones() override {
+    std::vector<swarm::drone::HostedDrone> out;
+    for (auto& d : drones_) out.push_back({d->id(), d.get(), d.get()});
+    return out;
+  }
+  void flush() override { sky_.flush(); }
+
+ private:
+  swarm::drone::SimulatedSky sky_;
+  std::vector<std::unique_ptr<swarm::drone::SimulatedDrone>> drones_;
+};
+
+// One drone whose sensor replays a recorded bearing log and whose airframe flies nothing.
+class ReplayHardware : public swarm::drone::DroneHardware {
+ public:
+  ReplayHardware(int id, swarm::drone::ReplayBearingSource source) : id_(id), sensor_(std::move(source)) {}
+  std::vector<swarm::drone::HostedDrone> drones() override { return {{id_, &sensor_, &airframe_}}; }
+
+ private:
+  int id_;
+  swarm::drone::ReplayBearingSource sensor_;
+  swarm::drone::StillAirframe airframe_;
+};
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  CLI::App app{"swarm-drone: a SilentSwarm drone agent (simulated airframe and direction finder)"};
+  CLI::App app{"swarm-drone: a SilentSwarm drone agent (simulated airframe and direction finder, or a recorded sensor)"};
   swarm::dds::CommonOptions common;
   swarm::dds::add_common_options(app, common);
-  std::string scenario_path, ids_text;
+  std::string scenario_path, ids_text, sensor = "sim";
   int id = -1;
   std::optional<std::uint64_t> seed;
   bool anonymous = false;
@@ -18,9 +59,20 @@ int main(int argc, char** argv) {
   app.add_option("--ids", ids_text, "several simulated drones in one process: 1-9, 0,2,5")->excludes(one);
   app.add_option("--seed", seed, "truth seed (default: the scenario's)");
   app.add_flag("--anonymous", anonymous, "announce emissions without the emitter number");
+  app.add_option("--sensor", sensor, "sim (the simulator's drone), or replay:FILE (recorded bearings as JSON lines; flies nothing)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (id < 0 && ids_text.empty()) {
     std::cerr << "swarm-drone: give --id N or --ids LIST\n";
+    return 2;
+  }
+  const bool replay = sensor.rfind("replay:", 0) == 0;
+  if (!replay && sensor != "sim") {
+    std::cerr << "swarm-drone: --sensor must be sim or replay:FILE, not " << sensor << "\n";
+    return 2;
+  }
+  if (replay && id < 0) {
+    std::cerr << "swarm-drone: --sensor replay:FILE is one drone's log: give --id N\n";
     return 2;
   }
   return swarm::dds::run_service("swarm-drone", common, [&](swarm::dds::StopHook& stop) {
@@ -30,8 +82,18 @@ int main(int argc, char** argv) {
     o.ids = id >= 0 ? std::vector<int>{id} : swarm::dds::parse_id_list(ids_text);
     o.seed = seed.value_or(s.seed());
     o.anonymous = anonymous;
+    o.flying = s.has_flight_plan();
     o.type_information = common.type_information;
-    swarm::drone::DroneAgent agent(s, o);
+    swarm::drone::DroneAgent::HardwareFactory make;
+    if (replay) {
+      auto source = swarm::drone::ReplayBearingSource::load(sensor.substr(7));  // throws with the file's line on bad input
+      make = [&, source](swarm::dds::Participant&, std::function<void()>) { return std::make_unique<ReplayHardware>(id, source); };
+    } else {
+      make = [&](swarm::dds::Participant& p, std::function<void()> signal_arrived) {
+        return std::make_unique<SimulatedHardware>(s, o.ids, o.seed, p, std::move(signal_arrived));
+      };
+    }
+    swarm::drone::DroneAgent agent(o, make);
     stop.set([&agent] { agent.stop(); });
     const int rc = agent.run();
     stop.clear();

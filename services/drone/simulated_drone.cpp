@@ -1,38 +1,70 @@
 #include "simulated_drone.hpp"
 
 #include "swarm/control/scenario_config.hpp"
+#include "swarm/dds/convert.hpp"
 #include "swarm/sim/mission.hpp"
 
+#include <algorithm>
 #include <numbers>
 
 namespace swarm::drone {
 
-void SignalField::add(int round, std::uint32_t signal, const sim::Body& emitter) { rounds_[round][signal] = emitter; }
-
-std::size_t SignalField::count(int round) const {
-  const auto it = rounds_.find(round);
-  return it == rounds_.end() ? 0 : it->second.size();
+SimulatedSky::SimulatedSky(dds::Participant& participant, std::function<void()> on_signal) {
+  truth_.emplace(participant.writer(dds::kGroundTruth));
+  // A content filter: only the emitting drones' truth (the simulated signal) is sent to the drones,
+  // not everyone's per-step pose.
+  participant.reader(
+      dds::kGroundTruth,
+      [this, on_signal](const msg::GroundTruth& g, const auto&) {
+        if (!g.emitting()) return;
+        sim::Body b;
+        b.id = g.drone();
+        b.position = Eigen::Vector3d(g.x(), g.y(), g.z());
+        b.attitude = Eigen::Vector3d(g.roll(), g.pitch(), g.yaw());
+        {
+          std::lock_guard lock(mutex_);
+          rounds_[static_cast<int>(g.round())][g.signal()] = b;
+        }
+        if (on_signal) on_signal();
+      },
+      {}, {"emitting = TRUE", {}});
 }
 
-const sim::Body* SignalField::find(int round, std::uint32_t signal) const {
+void SimulatedSky::flush() { truth_->wait_acknowledged(std::chrono::milliseconds(1000)); }
+
+void SimulatedSky::publish(const msg::GroundTruth& g) { truth_->write(g); }
+
+std::vector<std::pair<std::uint32_t, sim::Body>> SimulatedSky::signals(int round) const {
+  std::lock_guard lock(mutex_);
   const auto it = rounds_.find(round);
-  if (it == rounds_.end()) return nullptr;
-  const auto s = it->second.find(signal);
-  return s == it->second.end() ? nullptr : &s->second;
+  if (it == rounds_.end()) return {};
+  return {it->second.begin(), it->second.end()};
 }
 
-void SignalField::forget_before(int round) { rounds_.erase(rounds_.begin(), rounds_.lower_bound(round)); }
+void SimulatedSky::forget_before(int round) {
+  std::lock_guard lock(mutex_);
+  rounds_.erase(rounds_.begin(), rounds_.lower_bound(round));
+}
 
-SimulatedDrone::SimulatedDrone(const scenario::Scenario& s, int id, std::uint64_t seed, std::shared_ptr<const SignalField> field)
-    : sensing_(sim::sensor_model(s)),
+SimulatedDrone::SimulatedDrone(const scenario::Scenario& s, int id, std::uint64_t seed, SimulatedSky& sky)
+    : id_(id),
+      sensing_(sim::sensor_model(s)),
       sensor_(sensing_),
       limits_(sim::kinematic_limits(s)),
+      leader_limits_(sim::leader_limits(s)),
       round_duration_s_(s.kinematics().round_duration_s()),
-      rng_(seed ^ (0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(id + 1))),
-      field_(std::move(field)) {
-  // As sim::run_adjustment_mission: positions from the scenario, headings from one generator drawn
-  // in drone order, so the same seed gives the same truth.
+      sensor_rng_(sim::sensor_stream(seed, id)),
+      imu_rng_(sim::imu_stream(seed, id)),
+      sky_(sky) {
   const control::Formation formation = control::formation_from_spec(s.formation());
+  leader_ = id == formation.origin_id();
+  const bool flying = s.has_flight_plan();
+  if (flying) {
+    legs_ = control::leg_spans(s.flight_plan());
+    dt_s_ = s.flight_plan().time_step_s();
+  }
+  // As the offline missions: positions from the scenario; adjusting, headings from one generator
+  // drawn in drone order; flying, everyone along +x at the first leg's speed.
   std::mt19937_64 headings(seed);
   std::uniform_real_distribution<double> heading(-std::numbers::pi, std::numbers::pi);
   for (const auto& [other, p] : sim::initial_positions(s, formation, seed)) {
@@ -40,30 +72,98 @@ SimulatedDrone::SimulatedDrone(const scenario::Scenario& s, int id, std::uint64_
     if (other != id) continue;
     body_.id = id;
     body_.position = Eigen::Vector3d(p.x(), p.y(), s.kinematics().altitude_m());
-    body_.attitude.z() = yaw;
+    body_.attitude.z() = flying ? 0.0 : yaw;
+    if (flying) body_.speed_mps = s.flight_plan().leg(0).speed_mps();
   }
 }
 
-control::ReceiverMeasurement SimulatedDrone::measure(int round, const std::vector<std::uint32_t>& signals) {
-  std::vector<sim::Body> heard;
-  for (std::uint32_t signal : signals)
-    if (const sim::Body* e = field_->find(round, signal)) {
-      sim::Body b = *e;
-      b.id = static_cast<int>(signal);  // the sensor names what it hears by signal
-      heard.push_back(b);
-    }
-  std::vector<const sim::Body*> emitters;
-  for (const sim::Body& b : heard) emitters.push_back(&b);
-  return sensor_.measure(body_, emitters, rng_);
+std::vector<std::uint32_t> SimulatedDrone::heard(int round) const {
+  std::vector<std::uint32_t> out;
+  for (const auto& [signal, body] : sky_.signals(round)) out.push_back(signal);
+  return out;
 }
 
-positioning::Vec2 SimulatedDrone::move_by(const positioning::Vec2& d) {
+control::ReceiverMeasurement SimulatedDrone::measure(int round) {
+  sky_.forget_before(round - 2);
+  // In the order of the emitters' numbers (the simulator's own knowledge), as the offline missions
+  // measure, so both draw the same noise for the same emitter.
+  auto heard = sky_.signals(round);
+  std::sort(heard.begin(), heard.end(), [](const auto& a, const auto& b) { return a.second.id < b.second.id; });
+  std::vector<sim::Body> bodies;
+  for (auto& [signal, b] : heard) {
+    b.id = static_cast<int>(signal);  // the sensor names what it hears by signal
+    bodies.push_back(b);
+  }
+  std::vector<const sim::Body*> emitters;
+  for (const sim::Body& b : bodies) emitters.push_back(&b);
+  control::ReceiverMeasurement m = sensor_.measure(body_, emitters, sensor_rng_);
+  m.receiver = id_;
+  return m;
+}
+
+void SimulatedDrone::publish_pose(int round, int step) {
+  msg::GroundTruth g;
+  g.drone(id_);
+  g.round(static_cast<std::uint32_t>(round));
+  g.step(static_cast<std::uint32_t>(step));
+  g.emitting(false);
+  g.x(body_.position.x());
+  g.y(body_.position.y());
+  g.z(body_.position.z());
+  g.roll(body_.attitude.x());
+  g.pitch(body_.attitude.y());
+  g.yaw(body_.attitude.z());
+  g.stamp_ns(dds::now_ns());
+  sky_.publish(g);
+}
+
+void SimulatedDrone::transmit(int round, int step, std::uint32_t signal) {
+  // The simulated signal itself: the emitter's true pose.
+  msg::GroundTruth g;
+  g.drone(id_);
+  g.round(static_cast<std::uint32_t>(round));
+  g.step(static_cast<std::uint32_t>(step));
+  g.emitting(true);
+  g.signal(signal);
+  g.x(body_.position.x());
+  g.y(body_.position.y());
+  g.z(body_.position.z());
+  g.roll(body_.attitude.x());
+  g.pitch(body_.attitude.y());
+  g.yaw(body_.attitude.z());
+  g.stamp_ns(dds::now_ns());
+  sky_.publish(g);
+}
+
+positioning::Vec2 SimulatedDrone::move_by(int round, const positioning::Vec2& d) {
   const Eigen::Vector3d from = body_.position;
   body_.position = sim::move_towards(from, from + Eigen::Vector3d(d.x(), d.y(), 0.0), round_duration_s_, limits_);
   // Noise-free dead reckoning: what the airframe flew.
   const positioning::Vec2 flown = (body_.position - from).head<2>();
   odometry_ += flown;
+  publish_pose(round, 0);  // for scoring outside the estimator
   return flown;
+}
+
+void SimulatedDrone::fly(int step, double speed_mps, double yaw_rate_rad_s) {
+  sim::fly(body_, speed_mps, yaw_rate_rad_s, dt_s_, limits_);
+  publish_pose(0, step + 1);
+}
+
+void SimulatedDrone::fly_plan(int step) {
+  if (!legs_.empty()) sim::fly_leader(body_, sim::leg_at(legs_, step), dt_s_, limits_, leader_limits_);
+  publish_pose(0, step + 1);
+}
+
+Imu SimulatedDrone::imu() {
+  const control::ImuState s = sim::read_imu(body_, sensing_.attitude_jitter_rad.z(), imu_rng_);
+  return {s.speed_mps, s.heading_rad};
+}
+
+std::optional<Track> SimulatedDrone::track(int step, const Imu& reading) const {
+  if (!leader_ || legs_.empty()) return std::nullopt;
+  const control::LeaderTrack t = sim::leader_track(step, body_, {reading.speed_mps, reading.heading_rad}, sim::leg_at(legs_, step), leader_limits_);
+  return Track{t.speed_mps, t.commanded_speed_mps, t.accel_mps2, t.heading_rad, t.turn_rate_rad_s, t.commanded_turn_rate_rad_s, t.turn_accel_rad_s2};
 }
 
 }  // namespace swarm::drone

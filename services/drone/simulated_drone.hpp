@@ -1,54 +1,80 @@
 #pragma once
-// A drone of the simulator: a libsim body that flies commands within the scenario's kinematic
-// limits, and a simulated sensor that measures the emitters' true poses as received on
-// sim/ground_truth (the simulated signal). The truth stays here, in the drone's own process.
+// A drone of the simulator: a libsim body that flies commands within the scenario's kinematic limits,
+// a simulated sensor that measures the emitters' true poses as received on sim/ground_truth (the
+// simulated signal), and an IMU with the scenario's yaw jitter. It publishes its own truth (the
+// signal when it emits, its pose after every move for scoring); the truth stays in this process.
+// Noise comes from per-drone streams (libsim airframe.hpp), so it measures what the offline mission
+// measures.
 
-#include "bearing_source.hpp"
+#include "hardware.hpp"
+#include "swarm/control/flight_mission.hpp"
+#include "swarm/dds/participant.hpp"
 #include "swarm/scenario/scenario.pb.h"
+#include "swarm/sim/airframe.hpp"
 #include "swarm/sim/body.hpp"
 #include "swarm/sim/sensor.hpp"
 
+#include <functional>
 #include <map>
+#include <mutex>
 #include <memory>
+#include <optional>
 #include <random>
 
 namespace swarm::drone {
 
-// The signals of one process's simulated sky: every emitter's true pose per round, by signal.
-class SignalField {
+// The simulated sky of one process: every emitter's true pose per round, by signal, from
+// sim/ground_truth; and the writer the simulated drones publish their truth with.
+class SimulatedSky {
  public:
-  void add(int round, std::uint32_t signal, const sim::Body& emitter);
-  [[nodiscard]] std::size_t count(int round) const;
-  [[nodiscard]] const sim::Body* find(int round, std::uint32_t signal) const;
+  // `on_signal` runs (on the reader's thread) whenever a signal arrives, so the agent can act.
+  SimulatedSky(dds::Participant& participant, std::function<void()> on_signal);
+  void publish(const msg::GroundTruth& g);
+  void flush();  // the final poses must reach the scorer before the participant goes
+  [[nodiscard]] std::vector<std::pair<std::uint32_t, sim::Body>> signals(int round) const;
   void forget_before(int round);
 
  private:
+  mutable std::mutex mutex_;
   std::map<int, std::map<std::uint32_t, sim::Body>> rounds_;
+  std::optional<dds::Participant::Writer<msg::GroundTruth>> truth_;
 };
 
 class SimulatedDrone : public BearingSource, public Airframe {
  public:
-  // The initial pose and heading are drawn exactly as `swarmctl simulate` draws them.
-  SimulatedDrone(const scenario::Scenario& s, int id, std::uint64_t seed, std::shared_ptr<const SignalField> field);
+  // The initial pose is drawn exactly as `swarmctl simulate` draws it.
+  SimulatedDrone(const scenario::Scenario& s, int id, std::uint64_t seed, SimulatedSky& sky);
 
-  [[nodiscard]] std::size_t heard(int round) const override { return field_->count(round); }
-  control::ReceiverMeasurement measure(int round, const std::vector<std::uint32_t>& signals) override;
+  [[nodiscard]] std::vector<std::uint32_t> heard(int round) const override;
+  control::ReceiverMeasurement measure(int round) override;
   [[nodiscard]] double sigma_rad() const override { return sensing_.sigma_rad; }
 
-  positioning::Vec2 move_by(const positioning::Vec2& displacement) override;
+  positioning::Vec2 move_by(int round, const positioning::Vec2& displacement) override;
   [[nodiscard]] positioning::Vec2 odometry() const override { return odometry_; }
+  void transmit(int round, int step, std::uint32_t signal) override;
+  void fly(int step, double speed_mps, double yaw_rate_rad_s) override;
+  void fly_plan(int step) override;
+  [[nodiscard]] Imu imu() override;
+  [[nodiscard]] std::optional<Track> track(int step, const Imu& reading) const override;
 
-  [[nodiscard]] const sim::Body& body() const { return body_; }
+  // Its pose now, for scoring (round, or control step when flying).
+  void publish_pose(int round, int step);
+  [[nodiscard]] int id() const { return id_; }
 
  private:
+  int id_;
+  bool leader_;
   sim::Body body_;
   sim::SensorModel sensing_;
   sim::BearingSensor sensor_;
   sim::KinematicLimits limits_;
+  sim::LeaderLimits leader_limits_;
+  std::vector<control::LegSpan> legs_;
+  double dt_s_ = 0.1;
   double round_duration_s_;
-  std::mt19937_64 rng_;
+  std::mt19937_64 sensor_rng_, imu_rng_;
   positioning::Vec2 odometry_ = positioning::Vec2::Zero();
-  std::shared_ptr<const SignalField> field_;
+  SimulatedSky& sky_;
 };
 
 }  // namespace swarm::drone

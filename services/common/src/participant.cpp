@@ -154,6 +154,9 @@ void Participant::create_reader(std::string_view topic_name, const DataReaderQos
   StatusMask mask = StatusMask::data_available() << StatusMask::liveliness_changed();
   TopicDescription* description = topic(topic_name, std::move(type));
   if (!filter.expression.empty()) {
+    // The SQL filter reads the type's description from the local type-object registry; registering
+    // is local (what discovery announces is set per type in topic()) and idempotent.
+    registerswarmTypes();
     const std::string name = fmt::format("{}/filtered{}", topic_name, reader_listeners_.size());
     description = participant_->create_contentfilteredtopic(name, static_cast<eprosima::fastdds::dds::Topic*>(description), filter.expression,
                                                             filter.parameters);

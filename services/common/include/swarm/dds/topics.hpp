@@ -13,6 +13,7 @@
 // reader (seen: a round-1 measurement missing, positioning waiting for its deadline). Stale rounds
 // a late reader receives are discarded by round number.
 //   swarm/formation_status      formation → all          RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
+//   swarm/imu_state             drone → formation        RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 4 per drone, liveliness lease
 //   sim/ground_truth            simulated drone → sim    RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 8 per drone
 
 #include "swarm/msg/swarmPubSubTypes.h"
@@ -46,6 +47,8 @@ inline constexpr Topic<msg::PositionEstimate, msg::PositionEstimatePubSubType> k
 inline constexpr Topic<msg::MotionCommand, msg::MotionCommandPubSubType> kMotionCommand{"swarm/motion_command", 4, true, false};
 inline constexpr Topic<msg::FormationStatus, msg::FormationStatusPubSubType> kFormationStatus{"swarm/formation_status", 1, true, false};
 inline constexpr Topic<msg::GroundTruth, msg::GroundTruthPubSubType> kGroundTruth{"sim/ground_truth", 8, true, false};
+// Flying: every drone's IMU after each control step (the formation's control loop waits for them).
+inline constexpr Topic<msg::ImuState, msg::ImuStatePubSubType> kImuState{"swarm/imu_state", 4, true, true};
 
 // Room for one instance per drone of the largest formation (Fast DDS defaults to 10 instances).
 inline constexpr int kMaxInstances = 1024;
