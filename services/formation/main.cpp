@@ -1,4 +1,5 @@
 // swarm-formation: runs the rounds of a scenario's mission; see formation_service.hpp.
+#include "flight_service.hpp"
 #include "formation_service.hpp"
 #include "swarm/dds/participant.hpp"
 #include "swarm/dds/service_main.hpp"
@@ -9,15 +10,30 @@ int main(int argc, char** argv) {
   swarm::dds::add_common_options(app, common);
   std::string scenario_path;
   int start_ms = 10000, join_ms = 30000, round_ms = 5000, period_ms = 0;
+  double time_scale = 1.0;
   app.add_option("--scenario", scenario_path, "scenario file (formation, emitter policy, controller, stop criteria)")->required()->check(CLI::ExistingFile);
   app.add_option("--start-timeout-ms", start_ms, "start with the drones present by then")->capture_default_str()->check(CLI::Range(0, 3600000));
   app.add_option("--join-timeout-ms", join_ms, "give up on drones not seen by then")->capture_default_str()->check(CLI::Range(0, 3600000));
   app.add_option("--round-timeout-ms", round_ms, "wait this long for a round's estimates")->capture_default_str()->check(CLI::Range(10, 3600000));
   app.add_option("--round-period-ms", period_ms, "minimum time between rounds")->capture_default_str()->check(CLI::Range(0, 3600000));
+  app.add_option("--time-scale", time_scale, "flying: mission time runs this many times faster than real time")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 1000.0));
   CLI11_PARSE(app, argc, argv);
   return swarm::dds::run_service("swarm-formation", common, [&](swarm::dds::StopHook& stop) {
     const swarm::scenario::Scenario s = swarm::dds::load_scenario_or_throw(scenario_path);
-    if (s.has_flight_plan()) throw std::runtime_error("flying scenarios are not run over DDS yet (use swarmctl simulate)");
+    if (s.has_flight_plan()) {
+      swarm::formation_service::FlightOptions o;
+      o.domain = swarm::dds::resolve_domain(common.domain);
+      o.type_information = common.type_information;
+      o.time_scale = time_scale;
+      o.start_timeout = std::chrono::milliseconds(start_ms);
+      swarm::formation_service::FlightService service(s, o);
+      stop.set([&service] { service.stop(); });
+      const int rc = service.run();
+      stop.clear();
+      return rc;
+    }
     swarm::formation_service::FormationOptions o;
     o.domain = swarm::dds::resolve_domain(common.domain);
     o.type_information = common.type_information;

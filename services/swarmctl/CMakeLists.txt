@@ -20,6 +20,7 @@ add_library(swarmctl_dds
   child_process.cpp
   info_command.cpp
   mission_observer.cpp
+  flight_observer.cpp
   msg_json.cpp
   run_command.cpp
   observe_command.cpp

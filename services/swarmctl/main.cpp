@@ -100,6 +100,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--profile", run.profile, "Fast DDS XML profile (default: $FASTRTPS_DEFAULT_PROFILES_FILE, else deploy/fastdds/loopback.xml)");
   run_cmd->add_option("--drones-per-process", run.drones_per_process, "Simulated drones hosted per swarm-drone process")->check(CLI::Range(1, 1024));
   run_cmd->add_option("--round-period-ms", run.round_period_ms, "Minimum time between rounds")->check(CLI::Range(0, 600000));
+  run_cmd->add_option("--time-scale", run.time_scale, "Flying: mission time runs this many times faster than real time (default 1)")
+      ->check(CLI::Range(0.01, 1000.0));
   run_cmd->add_option("--timeout", run.timeout_s, "Give up after this many seconds")->check(CLI::Range(1, 86400));
   run_cmd->add_option("--log-dir", run.log_dir, "Where the services' logs go (default: a new folder under $TMPDIR)");
   run_cmd->add_option("--anonymous", anonymous, "Drones that announce their emissions without their number, e.g. 4,7");

@@ -1,6 +1,8 @@
 #include "run_command.hpp"
 
 #include "child_process.hpp"
+#include "flight_observer.hpp"
+#include "flight_report.hpp"
 #include "mission_observer.hpp"
 #include "recorder.hpp"
 #include "round_report.hpp"
@@ -30,6 +32,80 @@ using Clock = std::chrono::steady_clock;
 
 int fresh_domain() { return 100 + static_cast<int>(::getpid() % 100); }
 
+// Stop in reverse order (drones, formation, positioning) and reap everyone.
+void stop_children(std::vector<std::unique_ptr<ChildProcess>>& children, const ChildProcess* formation_process, std::ostream& err) {
+  std::vector<std::string> unclean;
+  for (auto it = children.rbegin(); it != children.rend(); ++it) {
+    const int status = (*it)->stop();
+    if (status != 0 && (*it).get() != formation_process) unclean.push_back(fmt::format("{} ({})", (*it)->name(), status));
+  }
+  if (!unclean.empty()) err << fmt::format("swarmctl run: unclean exits: {}\n", fmt::join(unclean, ", "));
+}
+
+void report_recording(const Recorder* recorder, std::ostream& err) {
+  if (!recorder) return;
+  err << fmt::format("swarmctl run: recorded {} samples to {}: {}{}\n", recorder->records(), recorder->path(), topic_counts(recorder->per_topic()),
+                     recorder->failed_writes() ? fmt::format(" ({} writes FAILED)", recorder->failed_writes()) : "");
+}
+
+// A flying mission: wait for the formation to complete the plan, then score the true poses (the PID
+// flight as flown) and, for comparison, the same flight without correction, simulated offline with
+// the same seed (a flight cannot be flown twice).
+int fly(const scenario::Scenario& s, const RunOptions& o, int domain, dds::EventLoop& loop, FlightObserver& observer,
+        ChildProcess* formation_process, std::size_t processes, const std::string& log_dir, std::ostream& out, std::ostream& err) {
+  if (!o.json)
+    out << fmt::format("scenario {}: flying over DDS domain {}, {} processes, time scale {} (logs in {})\n", s.name(), domain, processes, o.time_scale,
+                       log_dir)
+        << std::flush;
+  const auto deadline = Clock::now() + std::chrono::seconds(o.timeout_s);
+  std::optional<int> formation_rc;
+  std::optional<Clock::time_point> formation_exit;
+  int rc = 3;
+  while (true) {
+    if (!loop.run_until(Clock::now() + std::chrono::milliseconds(20))) break;
+    const auto phase = observer.last_phase();
+    if (phase == msg::PHASE_COMPLETED || phase == msg::PHASE_FAILED) {
+      rc = phase == msg::PHASE_COMPLETED ? 0 : 1;
+      // The last poses may still be on their way: a moment for them.
+      loop.run_until(Clock::now() + std::chrono::milliseconds(300));
+      break;
+    }
+    if (formation_process && !formation_rc) {
+      formation_rc = formation_process->poll();
+      if (formation_rc) formation_exit = Clock::now();
+    }
+    if (formation_exit && Clock::now() - *formation_exit > std::chrono::seconds(3)) {
+      err << fmt::format("swarmctl run: swarm-formation exited with {} (log {})\n", *formation_rc, formation_process->log_path());
+      rc = *formation_rc == 0 ? 1 : *formation_rc;
+      break;
+    }
+    if (Clock::now() > deadline) {
+      err << fmt::format("swarmctl run: timeout after {} s (logs in {})\n", o.timeout_s, log_dir);
+      rc = 3;
+      break;
+    }
+  }
+  const sim::FlightResult pid = observer.result();
+  const sim::FlightResult none = sim::run_flight_mission(s, {}, false);
+  if (o.json) {
+    for (const auto& row : flight_leg_rows(pid, none)) out << row.dump() << "\n";
+    nlohmann::ordered_json summary = flight_summary(pid, none);
+    summary["completed"] = rc == 0;
+    summary["steps_scored"] = pid.samples.size();
+    summary["lost"] = std::vector<int>(observer.lost().begin(), observer.lost().end());
+    summary["domain"] = domain;
+    out << nlohmann::ordered_json{{"summary", summary}}.dump() << "\n";
+  } else {
+    print_flight_table(fmt::format("{} of {} steps flown and scored; {} rounds; no correction simulated offline (same seed)", pid.samples.size(),
+                                   control::leg_spans(s.flight_plan()).empty() ? 0 : control::leg_spans(s.flight_plan()).back().first_step +
+                                                                                          control::leg_spans(s.flight_plan()).back().steps,
+                                   observer.rounds()),
+                       pid, none, out);
+    if (!observer.lost().empty()) out << fmt::format("lost: {}\n", fmt::join(observer.lost(), " "));
+  }
+  return rc;
+}
+
 }  // namespace
 
 std::string executable_dir() { return fs::read_symlink("/proc/self/exe").parent_path().string(); }
@@ -48,10 +124,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
     err << "swarmctl run: " << e->what() << "\n";
     return 2;
   }
-  if (s.has_flight_plan()) {
-    err << "swarmctl run: flying scenarios are not run over DDS yet (use swarmctl simulate)\n";
-    return 2;
-  }
+  const bool flying = s.has_flight_plan();
   const control::Formation formation = control::formation_from_spec(s.formation());
   const int domain = o.domain.value_or(o.attach ? dds::resolve_domain(std::nullopt) : fresh_domain());
   std::string profile = o.profile;
@@ -83,8 +156,19 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   po.user_data = "swarmctl";
   po.type_information = o.type_information;
   auto participant = std::make_unique<dds::Participant>(po);
-  participant->reader(dds::kFormationStatus, [&](const msg::FormationStatus& st, const auto&) { loop.post([&, st] { observer.on_status(st); }); });
-  participant->reader(dds::kGroundTruth, [&](const msg::GroundTruth& g, const auto&) { loop.post([&, g] { observer.on_truth(g); }); });
+  FlightObserver flight_observer(s);
+  participant->reader(dds::kFormationStatus, [&](const msg::FormationStatus& st, const auto&) {
+    loop.post([&, st] {
+      if (flying) flight_observer.on_status(st);
+      else observer.on_status(st);
+    });
+  });
+  participant->reader(dds::kGroundTruth, [&](const msg::GroundTruth& g, const auto&) {
+    loop.post([&, g] {
+      if (flying) flight_observer.on_truth(g);
+      else observer.on_truth(g);
+    });
+  });
   std::unique_ptr<Recorder> recorder;
   if (!o.record.empty()) try {
       recorder = std::make_unique<Recorder>(*participant, o.record, domain, o.attach ? "swarmctl run --attach" : "swarmctl run", o.scenario_path);
@@ -104,7 +188,8 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   if (!o.attach) try {
     children.push_back(std::make_unique<ChildProcess>(common({bin + "/swarm-positioning"}), env, log_dir + "/swarm-positioning.log"));
     children.push_back(std::make_unique<ChildProcess>(
-        common({bin + "/swarm-formation", "--round-period-ms", std::to_string(o.round_period_ms)}), env, log_dir + "/swarm-formation.log"));
+        common({bin + "/swarm-formation", "--round-period-ms", std::to_string(o.round_period_ms), "--time-scale", fmt::format("{}", o.time_scale)}),
+        env, log_dir + "/swarm-formation.log"));
     formation_process = children.back().get();
     const std::vector<int> ids = formation.ids();
     const int per = std::max(1, o.drones_per_process);
@@ -119,6 +204,14 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
     return 2;
   }
 
+  if (flying) {
+    const int rc = fly(s, o, domain, loop, flight_observer, formation_process, children.size(), log_dir, out, err);
+    stop_children(children, formation_process, err);
+    participant.reset();
+    report_recording(recorder.get(), err);
+    if (interrupted) err << "swarmctl run: interrupted; stopping the mission\n";
+    return interrupted ? 130 : rc;
+  }
   if (!o.json) {
     if (o.attach)
       out << fmt::format("scenario {}: {} over DDS domain {}, attached (services run elsewhere)\n", s.name(), formation.describe(), domain);
@@ -163,18 +256,9 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
     err << "swarmctl run: interrupted; stopping the mission\n";
     rc = 130;
   }
-  // Stop in reverse order (drones, formation, positioning) and reap everyone.
-  std::vector<std::string> unclean;
-  for (auto it = children.rbegin(); it != children.rend(); ++it) {
-    const int status = (*it)->stop();
-    if (status != 0 && (*it).get() != formation_process) unclean.push_back(fmt::format("{} ({})", (*it)->name(), status));
-  }
+  stop_children(children, formation_process, err);
   participant.reset();
-  if (recorder)
-    err << fmt::format("swarmctl run: recorded {} samples to {}: {}{}\n", recorder->records(), recorder->path(),
-                       topic_counts(recorder->per_topic()),
-                       recorder->failed_writes() ? fmt::format(" ({} writes FAILED)", recorder->failed_writes()) : "");
-  if (!unclean.empty()) err << fmt::format("swarmctl run: unclean exits: {}\n", fmt::join(unclean, ", "));
+  report_recording(recorder.get(), err);
 
   std::vector<int> lost;
   for (const auto& [id, state] : observer.last_states())

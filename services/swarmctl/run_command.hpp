@@ -27,6 +27,7 @@ struct RunOptions {
   std::vector<int> anonymous;          // drones that announce without their number
   bool attach = false;                 // score a mission started elsewhere; launch nothing
   std::string record;                  // also record every topic to this .swarmrec file
+  double time_scale = 1.0;             // flying: mission time per real time
 };
 
 // 0 converged, 1 not converged (failed), 2 bad scenario or setup, 3 timeout, 130 interrupted.

@@ -1,0 +1,310 @@
+#include "flight_service.hpp"
+
+#include "swarm/control/scenario_config.hpp"
+#include "swarm/dds/convert.hpp"
+#include "swarm/dds/service_main.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace swarm::formation_service {
+namespace {
+
+using Clock = dds::EventLoop::Clock;
+
+std::vector<int> drone_ids(const std::string& user_data) {
+  constexpr std::string_view prefix = "swarm-drone ids=";
+  if (user_data.rfind(prefix, 0) != 0) return {};
+  try {
+    return dds::parse_id_list(user_data.substr(prefix.size()));
+  } catch (const std::invalid_argument&) {
+    return {};
+  }
+}
+
+double ms_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+}  // namespace
+
+FlightService::FlightService(const scenario::Scenario& s, FlightOptions options)
+    : mission_(control::formation_from_spec(s.formation()), control::flight_gains(s), s.flight_plan(), s.emitter_policy().max_emitters()),
+      options_(options),
+      leader_(mission_.formation().origin_id()) {
+  dds::ParticipantOptions po;
+  po.domain = options_.domain;
+  po.name = "swarm-formation";
+  po.user_data = "swarm-formation";
+  po.type_information = options_.type_information;
+  participant_ = std::make_unique<dds::Participant>(po, [this](const dds::PeerEvent& e) { loop_.post([this, e] { on_peer(e); }); });
+  schedules_.emplace(participant_->writer(dds::kEmitterSchedule));
+  commands_.emplace(participant_->writer(dds::kMotionCommand));
+  status_.emplace(participant_->writer(dds::kFormationStatus));
+  participant_->reader(dds::kPositionEstimate, [this](const msg::PositionEstimate& e, const auto&) {
+    loop_.post([this, e] {
+      if (e.round() == 0) {
+        heard_.insert(e.drone());
+        return;
+      }
+      if (static_cast<int>(e.round()) != round_ || !participants_.count(e.drone())) return;  // stale, or not asked for
+      control::EstimateReport r;
+      r.drone = e.drone();
+      r.round = round_;
+      if (e.status() == msg::ESTIMATE_OK) {
+        r.kind = control::EstimateReport::Kind::fix;
+        r.fix = dds::from_msg(e, mission_.formation());
+      } else if (e.status() == msg::ESTIMATE_REFERENCE) {
+        r.kind = control::EstimateReport::Kind::reference;
+      } else {
+        r.code = std::string(dds::status_name(e.status()));
+      }
+      estimates_[r.drone] = r;
+    });
+  });
+  participant_->reader(dds::kEmitterAnnouncement, [this](const msg::EmitterAnnouncement& a, const auto&) {
+    if (!a.leads()) return;
+    const auto& t = a.track();
+    const control::LeaderTrack track{static_cast<int>(t.step()), t.speed_mps(), t.commanded_speed_mps(), t.accel_mps2(), t.heading_rad(),
+                                     t.turn_rate_rad_s(), t.commanded_turn_rate_rad_s(), t.turn_accel_rad_s2()};
+    const int round = static_cast<int>(a.round());
+    loop_.post([this, round, track] { tracks_[round] = track; });
+  });
+  participant_->reader(dds::kImuState, [this](const msg::ImuState& m, const auto&) {
+    loop_.post([this, m] {
+      const int step = static_cast<int>(m.step());
+      if (!mission_.formation().slot(m.drone())) return;
+      imu_[step][m.drone()] = {m.speed_mps(), m.heading_rad()};
+      imu_step_[m.drone()] = std::max(imu_step_[m.drone()], step);
+    });
+  });
+}
+
+FlightService::~FlightService() {
+  constexpr auto kFlush = std::chrono::milliseconds(2000);
+  const bool delivered = commands_->wait_acknowledged(kFlush) && status_->wait_acknowledged(kFlush) && schedules_->wait_acknowledged(kFlush);
+  if (!delivered) spdlog::warn("event=flush_timeout detail=\"some reader did not acknowledge the last samples\"");
+  schedules_.reset();
+  commands_.reset();
+  status_.reset();
+  participant_.reset();
+}
+
+void FlightService::on_peer(const dds::PeerEvent& e) {
+  const bool joined = e.kind == dds::PeerEvent::joined;
+  if (e.user_data == "swarm-positioning") {
+    positioning_ = joined;
+    return;
+  }
+  const std::vector<int> ids = drone_ids(e.user_data);
+  if (ids.empty()) return;
+  if (joined) {
+    drones_by_peer_[e.guid] = ids;
+    for (int id : ids)
+      if (mission_.formation().slot(id) && !lost_.count(id)) present_.insert(id);
+    return;
+  }
+  const auto it = drones_by_peer_.find(e.guid);
+  if (it == drones_by_peer_.end()) return;
+  for (int id : it->second)
+    if (present_.erase(id)) {
+      lost_.insert(id);
+      mission_.drone_lost(id);
+      spdlog::warn("event=drone_lost drone={} round={}", id, round_);
+    }
+  drones_by_peer_.erase(it);
+}
+
+bool FlightService::wait(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
+  const auto until = Clock::now() + timeout;
+  while (!done()) {
+    if (Clock::now() >= until) return false;
+    if (!loop_.run_until(std::min(until, Clock::now() + std::chrono::milliseconds(20)), done)) return false;
+  }
+  return true;
+}
+
+bool FlightService::start() {
+  const auto all = mission_.formation().ids().size();
+  const auto deadline = Clock::now() + options_.start_timeout;
+  auto ready = [&] {
+    const auto peers = static_cast<int>(drones_by_peer_.size());
+    const bool matched = commands_->matched() >= peers && schedules_->matched() >= peers + 1;
+    return positioning_ && matched && (present_.size() == all || (Clock::now() >= deadline && present_.count(leader_)));
+  };
+  publish_status(0, msg::PHASE_WAITING_FOR_DRONES, {});
+  if (!wait(ready, options_.start_timeout * 2)) {
+    spdlog::error("event=start_failed positioning={} drones_present={}", positioning_, present_.size());
+    return false;
+  }
+  for (int id : mission_.formation().ids())
+    if (!present_.count(id)) {
+      mission_.drone_lost(id);
+      spdlog::warn("event=absent_at_start drone={} detail=\"flying without it\"", id);
+    }
+  // The muster (see swarm.idl), as the adjusting mission has it.
+  msg::EmitterSchedule muster;
+  muster.stamp_ns(dds::now_ns());
+  schedules_->write(muster);
+  const bool mustered = wait(
+      [&] {
+        return schedules_->wait_acknowledged(std::chrono::milliseconds(0)) && std::includes(heard_.begin(), heard_.end(), present_.begin(), present_.end());
+      },
+      std::chrono::milliseconds(3000));
+  if (!mustered) spdlog::warn("event=muster_timeout detail=\"starting anyway\"");
+  loop_.run_until(Clock::now() + std::chrono::milliseconds(100));
+  return !loop_.stopped();
+}
+
+void FlightService::publish_status(int round, msg::FormationPhase phase, const std::vector<int>& emitters) {
+  msg::FormationStatus st;
+  st.round(static_cast<std::uint32_t>(round));
+  st.phase(phase);
+  st.emitters(std::vector<std::int32_t>(emitters.begin(), emitters.end()));
+  double worst = 0.0;
+  for (int id : mission_.formation().ids()) {
+    msg::DroneStatus d;
+    d.drone(id);
+    d.state(lost_.count(id) ? msg::DRONE_LOST : present_.count(id) ? msg::DRONE_OK : msg::DRONE_ABSENT);
+    const auto slot = *mission_.formation().slot(id);
+    const auto estimate = id == leader_ ? std::optional<positioning::Vec2>(slot) : mission_.estimate(id);
+    if (estimate) {
+      d.estimate(dds::to_msg(*estimate));
+      d.estimated_error_m((slot - *estimate).norm());
+      if (present_.count(id)) worst = std::max(worst, d.estimated_error_m());
+    } else if (present_.count(id) && round > 0) {
+      d.state(msg::DRONE_UNLOCATED);
+    }
+    st.drones().push_back(d);
+  }
+  st.max_estimated_error_m(worst);
+  st.emissions_total(static_cast<std::uint32_t>(mission_.emissions_total()));
+  st.stamp_ns(dds::now_ns());
+  status_->write(st);
+}
+
+int FlightService::run() {
+  spdlog::info("event=start domain={} formation=\"{}\" flying=true steps={} time_scale={}", options_.domain, mission_.formation().describe(),
+               mission_.steps(), options_.time_scale);
+  if (!start()) return loop_.stopped() ? 3 : 1;
+  const auto t0 = Clock::now();
+  const auto step_wall = std::chrono::duration<double>(mission_.dt_s() / options_.time_scale);
+  std::vector<int> emitters;
+  for (int k = 0; k < mission_.steps(); ++k) {
+    if (!present_.count(leader_)) {
+      spdlog::error("event=failed step={} reason=leader_lost", k);
+      publish_status(round_, msg::PHASE_FAILED, emitters);
+      return 1;
+    }
+    // The mission clock: step k starts no earlier than k steps of scaled time after the start.
+    const auto due = t0 + std::chrono::duration_cast<Clock::duration>(step_wall * k);
+    if (!loop_.run_until(due)) return 3;
+    // Every present drone's state at the start of step k.
+    auto states_in = [&] {
+      return std::all_of(present_.begin(), present_.end(), [&](int id) { return imu_[k].count(id) > 0; });
+    };
+    if (!wait(states_in, options_.step_timeout)) {
+      if (loop_.stopped()) return 3;
+      ++late_steps_;
+      std::vector<int> late;
+      for (int id : present_)
+        if (!imu_[k].count(id)) late.push_back(id);
+      spdlog::warn("event=imu_late step={} drones={}", k, fmt::join(late, ","));
+    }
+    const auto states_at = Clock::now();
+    for (const auto& [id, s] : imu_[k])
+      if (id != leader_) mission_.imu(id, k, s);
+    if (mission_.emission_step(k)) {
+      const control::RoundPlan plan = mission_.plan(k);
+      round_ = plan.round;
+      emitters = plan.emitters;
+      participants_.clear();
+      estimates_.clear();
+      for (const auto& [id, b] : plan.participants) participants_.insert(id);
+      msg::EmitterSchedule sc;
+      sc.round(static_cast<std::uint32_t>(plan.round));
+      sc.step(static_cast<std::uint32_t>(k));
+      sc.emitters(std::vector<std::int32_t>(plan.emitters.begin(), plan.emitters.end()));
+      for (const auto& [id, b] : plan.participants) sc.participants().push_back(dds::to_msg(id, b));
+      sc.stamp_ns(dds::now_ns());
+      schedules_->write(sc);
+      // The leader's track and one estimate per participant (or the timeout).
+      auto round_in = [&] { return tracks_.count(round_) && estimates_.size() >= participants_.size(); };
+      if (!wait(round_in, options_.round_timeout)) {
+        if (loop_.stopped()) return 3;
+        spdlog::warn("event=round_late round={} track={} estimates={}/{}", round_, tracks_.count(round_) > 0, estimates_.size(), participants_.size());
+      }
+      const auto estimates_at = Clock::now();
+      if (const auto t = tracks_.find(round_); t != tracks_.end()) mission_.leader_track(t->second);
+      std::vector<control::EstimateReport> reports;
+      for (const auto& [id, r] : estimates_) reports.push_back(r);
+      const int fixes = mission_.estimates(round_, reports);
+      tracks_.erase(tracks_.begin(), tracks_.lower_bound(round_ - 2));
+      const std::vector<control::VelocityCommand> commands = mission_.step(k);
+      for (const auto& c : commands) {
+        msg::MotionCommand m;
+        m.drone(c.drone);
+        m.round(static_cast<std::uint32_t>(round_));
+        m.kind(msg::COMMAND_VELOCITY);
+        m.step(static_cast<std::uint32_t>(k));
+        m.speed_mps(c.speed_mps);
+        m.yaw_rate_rad_s(c.yaw_rate_rad_s);
+        m.stamp_ns(dds::now_ns());
+        commands_->write(m);
+      }
+      times_.estimate_to_command_ms.push_back(ms_between(estimates_at, Clock::now()));
+      times_.step_ms.push_back(ms_between(states_at, Clock::now()));
+      msg::MotionCommand lead;
+      lead.drone(leader_);
+      lead.round(static_cast<std::uint32_t>(round_));
+      lead.kind(msg::COMMAND_FLIGHT_PLAN);
+      lead.step(static_cast<std::uint32_t>(k));
+      lead.stamp_ns(dds::now_ns());
+      commands_->write(lead);
+      publish_status(round_, msg::PHASE_FLYING, emitters);
+      spdlog::info("event=round round={} step={} emitters={} estimates={}/{} fixes={} control_ms={:.3f}", round_, k, fmt::join(emitters, ","),
+                   estimates_.size(), participants_.size(), fixes, times_.estimate_to_command_ms.back());
+    } else {
+      for (const auto& c : mission_.step(k)) {
+        msg::MotionCommand m;
+        m.drone(c.drone);
+        m.round(static_cast<std::uint32_t>(round_));
+        m.kind(msg::COMMAND_VELOCITY);
+        m.step(static_cast<std::uint32_t>(k));
+        m.speed_mps(c.speed_mps);
+        m.yaw_rate_rad_s(c.yaw_rate_rad_s);
+        m.stamp_ns(dds::now_ns());
+        commands_->write(m);
+      }
+      times_.step_ms.push_back(ms_between(states_at, Clock::now()));
+      msg::MotionCommand lead;
+      lead.drone(leader_);
+      lead.round(static_cast<std::uint32_t>(round_));
+      lead.kind(msg::COMMAND_FLIGHT_PLAN);
+      lead.step(static_cast<std::uint32_t>(k));
+      lead.stamp_ns(dds::now_ns());
+      commands_->write(lead);
+    }
+    imu_.erase(imu_.begin(), imu_.lower_bound(k));
+  }
+  // The last step flown by everyone (their final poses are then out for scoring).
+  const int end = mission_.steps();
+  wait([&] { return std::all_of(present_.begin(), present_.end(), [&](int id) { return imu_[end].count(id) > 0; }); }, options_.step_timeout);
+  publish_status(round_, msg::PHASE_COMPLETED, emitters);
+  auto pct = [](std::vector<double> v, double p) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(std::floor(p * static_cast<double>(v.size() - 1)))];
+  };
+  spdlog::info("event=completed steps={} rounds={} emissions={} lost={} late_steps={} control_ms_p50={:.3f} control_ms_p99={:.3f} step_ms_p50={:.3f} "
+               "step_ms_p99={:.3f} wall_s={:.2f}",
+               end, round_, mission_.emissions_total(), fmt::join(lost_, ","), late_steps_, pct(times_.estimate_to_command_ms, 0.5),
+               pct(times_.estimate_to_command_ms, 0.99), pct(times_.step_ms, 0.5), pct(times_.step_ms, 0.99),
+               std::chrono::duration<double>(Clock::now() - t0).count());
+  return 0;
+}
+
+}  // namespace swarm::formation_service

@@ -1,0 +1,40 @@
+#include "flight_observer.hpp"
+
+#include "swarm/control/scenario_config.hpp"
+
+namespace swarm::cli {
+
+FlightObserver::FlightObserver(const scenario::Scenario& s) : scenario_(s), formation_(control::formation_from_spec(s.formation())) {}
+
+void FlightObserver::on_truth(const msg::GroundTruth& g) {
+  if (g.emitting() || g.step() == 0) return;  // signals, and the poses before the flight
+  poses_[static_cast<int>(g.step())][g.drone()] = {Eigen::Vector3d(g.x(), g.y(), g.z()), g.yaw()};
+}
+
+void FlightObserver::on_status(const msg::FormationStatus& st) {
+  phase_ = st.phase();
+  rounds_ = static_cast<int>(st.round());
+  emissions_ = static_cast<int>(st.emissions_total());
+  for (const auto& d : st.drones())
+    if (d.state() == msg::DRONE_LOST) lost_.insert(d.drone());
+}
+
+sim::FlightResult FlightObserver::result() const {
+  sim::FlightResult r;
+  r.scenario = scenario_.name();
+  r.correction = true;
+  sim::FlightScorer scorer(formation_, scenario_.flight_plan());
+  const int leader = formation_.origin_id();
+  for (const auto& [step, drones] : poses_) {
+    const auto l = drones.find(leader);
+    if (l == drones.end()) continue;
+    std::map<int, Eigen::Vector3d> positions;
+    for (const auto& [id, p] : drones) positions[id] = p.position;
+    scorer.add(step - 1, positions, l->second.yaw);  // the pose at the start of `step` is the one after step - 1
+  }
+  scorer.finish(r);
+  r.emissions_total = emissions_;
+  return r;
+}
+
+}  // namespace swarm::cli
