@@ -6,7 +6,10 @@
 //   * CPU time and peak RSS per drone agent,
 //   * the same missions with `swarmctl record` subscribed to every topic (the recording overhead:
 //     one more reliable reader per topic, one write(2) per sample), next to the runs without.
-// Usage: dds_round_latency [--pings N] [--quick]   (prints a table and one JSON line)
+//   * --flight: the flying missions instead (bench/scenarios/flight-*.textproto, real time, 10 Hz):
+//     the control loop's latency, the round's last estimate in → the step's velocity commands out,
+//     and a whole step, every drone's IMU state in → commands out, with 7 and 100 drones.
+// Usage: dds_round_latency [--pings N] [--quick] [--flight]   (prints a table and one JSON line)
 #include "child_process.hpp"
 #include "swarm/dds/event_loop.hpp"
 #include "swarm/dds/participant.hpp"
@@ -165,7 +168,7 @@ MissionNumbers mission(const std::string& scenario, int drones, int per_process,
   }
   std::ifstream log(dir + "/formation.log");
   std::vector<double> ms;
-  const std::regex re("latency_ms=([0-9.]+)");
+  const std::regex re(" latency_ms=([0-9.]+)");
   for (std::string line; std::getline(log, line);) {
     std::smatch m;
     if (std::regex_search(line, m, re)) ms.push_back(std::stod(m[1]));
@@ -180,15 +183,99 @@ MissionNumbers mission(const std::string& scenario, int drones, int per_process,
   return n;
 }
 
+struct FlightNumbers {
+  int drones = 0, per_process = 1, rounds = 0;
+  double control_p50_ms = 0, control_p99_ms = 0, step_p50_ms = 0, step_p99_ms = 0, round_p50_ms = 0, round_p99_ms = 0;
+  double cpu_ms_per_drone_step = 0;
+  int late_steps = 0;
+};
+
+// A flying mission in real time: what swarm-formation logs of its control loop.
+FlightNumbers flight(const std::string& scenario, int drones, int per_process, int domain, const std::map<std::string, std::string>& env,
+                     const std::string& dir) {
+  FlightNumbers n;
+  n.drones = drones;
+  n.per_process = per_process;
+  const std::string sc = kSource + "/bench/scenarios/" + scenario;
+  auto common = [&](std::vector<std::string> a) {
+    a.insert(a.end(), {"--scenario", sc, "--domain", std::to_string(domain)});
+    return a;
+  };
+  std::vector<std::unique_ptr<ChildProcess>> ps;
+  ps.push_back(std::make_unique<ChildProcess>(common({kBin + "/swarm-positioning"}), env, dir + "/positioning.log"));
+  auto formation = std::make_unique<ChildProcess>(common({kBin + "/swarm-formation", "--start-timeout-ms", "60000", "--time-scale", "1"}), env,
+                                                  dir + "/flight-formation.log");
+  std::vector<ChildProcess*> agents;
+  for (int k = 0; k < drones; k += per_process) {
+    ps.push_back(std::make_unique<ChildProcess>(common({kBin + "/swarm-drone", "--ids", fmt::format("{}-{}", k, std::min(drones, k + per_process) - 1)}),
+                                                env, fmt::format("{}/drone-{}.log", dir, k)));
+    agents.push_back(ps.back().get());
+  }
+  const auto until = Clock::now() + 600s;
+  while (!formation->poll() && Clock::now() < until) std::this_thread::sleep_for(50ms);
+  double cpu = 0;
+  for (ChildProcess* a : agents) cpu += usage(a->pid()).cpu_s;
+  formation->stop();
+  for (auto it = ps.rbegin(); it != ps.rend(); ++it) (*it)->stop();
+  std::ifstream log(dir + "/flight-formation.log");
+  std::vector<double> control, round;
+  const std::regex per_round(R"(event=round .* latency_ms=([0-9.]+) control_ms=([0-9.]+))");
+  const std::regex done(R"(steps=(\d+) .*late_steps=(\d+) .*step_ms_p50=([0-9.]+) step_ms_p99=([0-9.]+))");
+  int steps = 0;
+  for (std::string line; std::getline(log, line);) {
+    std::smatch m;
+    if (std::regex_search(line, m, per_round)) {
+      round.push_back(std::stod(m[1]));
+      control.push_back(std::stod(m[2]));
+    } else if (std::regex_search(line, m, done)) {
+      steps = std::stoi(m[1]);
+      n.late_steps = std::stoi(m[2]);
+      n.step_p50_ms = std::stod(m[3]);
+      n.step_p99_ms = std::stod(m[4]);
+    }
+  }
+  n.rounds = static_cast<int>(control.size());
+  n.control_p50_ms = percentile(control, 0.5);
+  n.control_p99_ms = percentile(control, 0.99);
+  n.round_p50_ms = percentile(round, 0.5);
+  n.round_p99_ms = percentile(round, 0.99);
+  n.cpu_ms_per_drone_step = steps ? 1000.0 * cpu / drones / steps : 0.0;
+  return n;
+}
+
+int run_flights(const std::vector<double>& one_way, int domain, const std::map<std::string, std::string>& env, const std::string& dir) {
+  std::vector<FlightNumbers> runs;
+  for (const auto& [scenario, drones, per] : {std::tuple{"flight-7.textproto", 7, 1}, std::tuple{"flight-100.textproto", 100, 10}})
+    runs.push_back(flight(scenario, drones, per, domain, env, dir));
+  std::cout << fmt::format("bare Fast DDS ping-pong: one-way p50 {:.1f} us, p99 {:.1f} us ({} samples)\n", percentile(one_way, 0.5),
+                           percentile(one_way, 0.99), one_way.size());
+  std::cout << fmt::format("{:>7} {:>10} {:>7} {:>22} {:>22} {:>22} {:>16} {:>11}\n", "drones", "drones/pr", "rounds", "control p50/p99 (ms)",
+                           "step p50/p99 (ms)", "round p50/p99 (ms)", "CPU/drone/step", "late steps");
+  nlohmann::ordered_json j;
+  j["ping_one_way_us"] = {{"p50", percentile(one_way, 0.5)}, {"p99", percentile(one_way, 0.99)}};
+  for (const FlightNumbers& n : runs) {
+    std::cout << fmt::format("{:>7} {:>10} {:>7} {:>10.3f} / {:>9.3f} {:>10.3f} / {:>9.3f} {:>10.2f} / {:>9.2f} {:>13.3f} ms {:>11}\n", n.drones,
+                             n.per_process, n.rounds, n.control_p50_ms, n.control_p99_ms, n.step_p50_ms, n.step_p99_ms, n.round_p50_ms, n.round_p99_ms,
+                             n.cpu_ms_per_drone_step, n.late_steps);
+    j[fmt::format("flight_{}", n.drones)] = {{"rounds", n.rounds}, {"control_p50_ms", n.control_p50_ms}, {"control_p99_ms", n.control_p99_ms},
+                                             {"step_p50_ms", n.step_p50_ms}, {"step_p99_ms", n.step_p99_ms}, {"round_p50_ms", n.round_p50_ms},
+                                             {"round_p99_ms", n.round_p99_ms}, {"cpu_ms_per_drone_step", n.cpu_ms_per_drone_step},
+                                             {"late_steps", n.late_steps}};
+  }
+  std::cout << j.dump() << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc == 3 && std::string(argv[1]) == "--pong") return pong(std::stoi(argv[2]));
   int pings = 2000;
-  bool quick = false;
+  bool quick = false, flying = false;
   for (int k = 1; k < argc; ++k) {
     if (std::string(argv[k]) == "--pings" && k + 1 < argc) pings = std::stoi(argv[++k]);
     if (std::string(argv[k]) == "--quick") quick = true;
+    if (std::string(argv[k]) == "--flight") flying = true;
   }
   const std::string profile = kSource + "/deploy/fastdds/loopback.xml";
   ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
@@ -198,6 +285,11 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(dir);
 
   const std::vector<double> one_way = ping(domain, quick ? 200 : pings, env, dir + "/pong.log");
+  if (flying) {
+    const int rc = run_flights(one_way, domain, env, dir);
+    std::filesystem::remove_all(dir);
+    return rc;
+  }
   // Each mission without and with the recorder, interleaved so that both see the same machine.
   std::vector<MissionNumbers> runs;
   for (const auto& [scenario, drones, per] : {std::tuple{"latency-10.textproto", 10, 1}, std::tuple{"latency-100.textproto", 100, 10}})

@@ -11,7 +11,7 @@ foreach(source IN LISTS SWARM_UNIT_TESTS)
   add_dependencies(unit_tests ${name})
   add_executable(${name} ${source})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
-  target_link_libraries(${name} PRIVATE swarm::positioning swarm::control swarm::sim swarm::recording swarmctl_core GTest::gtest_main fmt::fmt swarm_flags)
+  target_link_libraries(${name} PRIVATE swarm::positioning swarm::control swarm::sim swarm::recording swarmctl_core swarm_drone_replay GTest::gtest_main fmt::fmt swarm_flags)
   target_compile_definitions(${name} PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endforeach()
@@ -29,7 +29,7 @@ endif()
 # Multi-process DDS tests: the real binaries on the loopback-only profile, one domain per test, run
 # one at a time (they share /dev/shm and the loopback ports).
 if(NOT SWARM_SANITIZE)
-  add_executable(dds_mission_test integration/dds_mission_test.cpp integration/firewall_test.cpp)
+  add_executable(dds_mission_test integration/dds_mission_test.cpp integration/dds_flight_test.cpp integration/firewall_test.cpp)
   find_package(ZLIB REQUIRED)  # test support: reading the browser's PNG screenshots
   target_include_directories(dds_mission_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(dds_mission_test PRIVATE swarmctl_dds swarm::sim GTest::gtest_main ZLIB::ZLIB fmt::fmt swarm_flags)

@@ -231,6 +231,7 @@ int FlightService::run() {
       for (const auto& [id, b] : plan.participants) sc.participants().push_back(dds::to_msg(id, b));
       sc.stamp_ns(dds::now_ns());
       schedules_->write(sc);
+      const auto scheduled_at = Clock::now();
       // The leader's track and one estimate per participant (or the timeout).
       auto round_in = [&] { return tracks_.count(round_) && estimates_.size() >= participants_.size(); };
       if (!wait(round_in, options_.round_timeout)) {
@@ -238,6 +239,7 @@ int FlightService::run() {
         spdlog::warn("event=round_late round={} track={} estimates={}/{}", round_, tracks_.count(round_) > 0, estimates_.size(), participants_.size());
       }
       const auto estimates_at = Clock::now();
+      const double round_ms = ms_between(scheduled_at, estimates_at);
       if (const auto t = tracks_.find(round_); t != tracks_.end()) mission_.leader_track(t->second);
       std::vector<control::EstimateReport> reports;
       for (const auto& [id, r] : estimates_) reports.push_back(r);
@@ -265,8 +267,8 @@ int FlightService::run() {
       lead.stamp_ns(dds::now_ns());
       commands_->write(lead);
       publish_status(round_, msg::PHASE_FLYING, emitters);
-      spdlog::info("event=round round={} step={} emitters={} estimates={}/{} fixes={} control_ms={:.3f}", round_, k, fmt::join(emitters, ","),
-                   estimates_.size(), participants_.size(), fixes, times_.estimate_to_command_ms.back());
+      spdlog::info("event=round round={} step={} emitters={} estimates={}/{} fixes={} latency_ms={:.3f} control_ms={:.3f}", round_, k,
+                   fmt::join(emitters, ","), estimates_.size(), participants_.size(), fixes, round_ms, times_.estimate_to_command_ms.back());
     } else {
       for (const auto& c : mission_.step(k)) {
         msg::MotionCommand m;

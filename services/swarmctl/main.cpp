@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
 
   swarm::cli::TuneOptions tune;
   auto* tune_cmd = app.add_subcommand("tune", "Tune a flying scenario's PID gains and position filter over seeds (coordinate descent)");
-  tune_cmd->add_option("scenario", tune.scenario_path, "Flying scenario file")->required();
+  tune_cmd->add_option("scenarios", tune.scenario_paths, "Flying scenario files (one set of gains for all)")->required();
   tune_cmd->add_option("--seeds", tune.seeds, "Seeds to evaluate every candidate on")->capture_default_str()->check(CLI::Range(1, 10000));
   tune_cmd->add_option("--seed", tune.first_seed, "First seed")->capture_default_str();
   tune_cmd->add_option("--passes", tune.passes, "Passes over the parameters")->capture_default_str()->check(CLI::Range(1, 100));

@@ -111,34 +111,67 @@ std::string describe(const Evaluation& e, int runs) {
 }  // namespace
 
 int run_tune(const TuneOptions& o, std::ostream& out, std::ostream& err) {
-  scenario::Scenario s;
-  if (const auto e = scenario::load_scenario(o.scenario_path, s)) {
-    err << "swarmctl tune: " << e->what() << "\n";
+  // One set of gains for every scenario: each flies with them, the objective is the mean.
+  std::vector<scenario::Scenario> flights;
+  for (const std::string& path : o.scenario_paths) {
+    scenario::Scenario s;
+    if (const auto e = scenario::load_scenario(path, s)) {
+      err << "swarmctl tune: " << e->what() << "\n";
+      return 2;
+    }
+    if (!s.has_flight_plan()) {
+      err << "swarmctl tune: " << path << " has no flight_plan: only flying scenarios have PID gains to tune\n";
+      return 2;
+    }
+    flights.push_back(s);
+  }
+  if (flights.empty()) {
+    err << "swarmctl tune: give at least one flying scenario\n";
     return 2;
   }
-  if (!s.has_flight_plan()) {
-    err << "swarmctl tune: " << o.scenario_path << " has no flight_plan: only flying scenarios have PID gains to tune\n";
-    return 2;
-  }
+  scenario::Scenario gains = flights.front();  // the parameters live in its controller
+  auto with_gains = [&](const scenario::Scenario& g) {
+    std::vector<scenario::Scenario> out = flights;
+    for (auto& f : out) *f.mutable_controller() = g.controller();
+    return out;
+  };
   std::vector<std::uint64_t> seeds;
   for (int k = 0; k < o.seeds; ++k) seeds.push_back(o.first_seed + static_cast<std::uint64_t>(k));
-  // No correction does not depend on the gains: once per seed.
-  std::vector<sim::FlightResult> none;
-  for (std::uint64_t seed : seeds) {
-    sim::MissionOverrides ov;
-    ov.seed = seed;
-    none.push_back(sim::run_flight_mission(s, ov, false));
-  }
+  // No correction does not depend on the gains: once per scenario and seed.
+  std::vector<std::vector<sim::FlightResult>> none(flights.size());
+  for (std::size_t f = 0; f < flights.size(); ++f)
+    for (std::uint64_t seed : seeds) {
+      sim::MissionOverrides ov;
+      ov.seed = seed;
+      none[f].push_back(sim::run_flight_mission(flights[f], ov, false));
+    }
   const int threads = std::max(1, o.threads);
-  Evaluation best = evaluate(s, seeds, none, threads);
-  out << fmt::format("start  {}\n", describe(best, o.seeds)) << std::flush;
+  auto evaluate_all = [&](const scenario::Scenario& g, std::vector<Evaluation>* each = nullptr) {
+    const auto fs = with_gains(g);
+    Evaluation total;
+    for (std::size_t f = 0; f < fs.size(); ++f) {
+      const Evaluation e = evaluate(fs[f], seeds, none[f], threads);
+      if (each) each->push_back(e);
+      total.objective += e.objective / static_cast<double>(fs.size());
+      total.rms_mean += e.rms_mean / static_cast<double>(fs.size());
+      total.rms_p95 = std::max(total.rms_p95, e.rms_p95);
+      total.rms_worst = std::max(total.rms_worst, e.rms_worst);
+      total.runs_beating_every_leg += e.runs_beating_every_leg;
+      total.settle_misses += e.settle_misses;
+      total.worst_settle_s = std::max(total.worst_settle_s, e.worst_settle_s);
+    }
+    return total;
+  };
+  const int runs = o.seeds * static_cast<int>(flights.size());
+  Evaluation best = evaluate_all(gains);
+  out << fmt::format("start  {}\n", describe(best, runs)) << std::flush;
   // Coordinate descent: each parameter in turn tries a set of multiples (and zero where zero is
-  // allowed); the best move is kept; the step shrinks when a pass finds nothing.
+  // allowed); the best move is kept; the steps shrink when a pass finds nothing.
   std::vector<double> factors{0.5, 0.7, 1.4, 2.0};
   for (int pass = 1; pass <= o.passes; ++pass) {
     bool improved = false;
     for (const Parameter& p : parameters()) {
-      const double now = p.get(s);
+      const double now = p.get(gains);
       std::vector<double> candidates;
       for (double f : factors) candidates.push_back(std::clamp(now * f, p.lower, p.upper));
       if (now == 0.0 && p.lower == 0.0) candidates = {p.upper * 0.01, p.upper * 0.05, p.upper * 0.2};
@@ -146,18 +179,18 @@ int run_tune(const TuneOptions& o, std::ostream& out, std::ostream& err) {
       double best_value = now;
       for (double v : candidates) {
         if (v == now) continue;
-        scenario::Scenario trial = s;
+        scenario::Scenario trial = gains;
         p.set(trial, v);
-        const Evaluation e = evaluate(trial, seeds, none, threads);
+        const Evaluation e = evaluate_all(trial);
         if (e.objective < best.objective - 1e-6) {
           best = e;
           best_value = v;
         }
       }
       if (best_value != now) {
-        p.set(s, best_value);
+        p.set(gains, best_value);
         improved = true;
-        out << fmt::format("pass {} {} = {:.6g}: {}\n", pass, p.name, best_value, describe(best, o.seeds)) << std::flush;
+        out << fmt::format("pass {} {} = {:.6g}: {}\n", pass, p.name, best_value, describe(best, runs)) << std::flush;
       }
     }
     if (!improved) factors = {0.8, 0.9, 1.1, 1.25};
@@ -165,10 +198,16 @@ int run_tune(const TuneOptions& o, std::ostream& out, std::ostream& err) {
   std::string text;
   google::protobuf::TextFormat::Printer printer;
   printer.SetInitialIndentLevel(1);
-  printer.PrintToString(s.controller(), &text);
+  printer.PrintToString(gains.controller(), &text);
   out << "tuned controller (seeds " << o.first_seed << ".." << o.first_seed + static_cast<std::uint64_t>(o.seeds) - 1 << "):\ncontroller {\n"
-      << text << "}\n" << describe(best, o.seeds) << "\n";
-  const bool met = best.rms_mean <= 1.5 && best.runs_beating_every_leg == o.seeds && best.settle_misses == 0;
+      << text << "}\n";
+  std::vector<Evaluation> each;
+  best = evaluate_all(gains, &each);
+  bool met = true;
+  for (std::size_t f = 0; f < flights.size(); ++f) {
+    out << o.scenario_paths[f] << ": " << describe(each[f], o.seeds) << "\n";
+    met = met && each[f].rms_mean <= 1.5 && each[f].runs_beating_every_leg == o.seeds && each[f].settle_misses == 0;
+  }
   return met ? 0 : 1;
 }
 

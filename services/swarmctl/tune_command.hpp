@@ -1,16 +1,17 @@
 #pragma once
-// `swarmctl tune SCENARIO`: tunes a flying scenario's PID gains and position filter over seeds, by
+// `swarmctl tune SCENARIO...`: tunes flying scenarios' PID gains and position filter over seeds, by
 // coordinate descent on one objective (see tune_command.cpp), and prints the tuned `controller`
 // block with its evaluation. The README's gains come from this command.
 
 #include <cstdint>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 namespace swarm::cli {
 
 struct TuneOptions {
-  std::string scenario_path;
+  std::vector<std::string> scenario_paths;  // one set of gains for all of them (the first one's are the start)
   int seeds = 50;
   std::uint64_t first_seed = 1;
   int passes = 4;

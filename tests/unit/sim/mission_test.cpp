@@ -86,15 +86,37 @@ TEST(Mission, SameSeedSameMission) {
   for (std::size_t k = 0; k < a.rounds.size(); ++k) EXPECT_EQ(a.rounds[k].score.max_slot_error_m, b.rounds[k].score.max_slot_error_m);
 }
 
-TEST(FlightMission, PidReducesTheFormationErrorOfTheFlight) {
+TEST(Flight, PidBeatsNoCorrectionOnEveryManoeuvreAndSettles) {
+  // flight-pid at its own seed, with the scenario's noise and attitude jitter.
   const scenario::Scenario s = load("flight-pid");
   const FlightResult pid = run_flight_mission(s, {}, true);
   const FlightResult none = run_flight_mission(s, {}, false);
-  EXPECT_LT(pid.rms_error_m, 0.5 * none.rms_error_m) << pid.rms_error_m << " vs " << none.rms_error_m;
   ASSERT_EQ(pid.legs.size(), 5u);
-  // In the turns the uncorrected formation is left behind by tens of metres; PID keeps it within a few.
-  EXPECT_GT(none.legs[1].peak_rms_error_m, 20.0);
-  EXPECT_LT(pid.legs[1].peak_rms_error_m, 10.0);
+  ASSERT_EQ(pid.samples.size(), 1280u);
+  EXPECT_EQ(pid.emissions_total, 128 * 4);
+  // Measured 0.69 m (no correction: 38.3 m, the turns leave it tens of metres behind).
+  EXPECT_LT(pid.rms_error_m, 1.0);
+  EXPECT_GT(none.rms_error_m, 30.0);
+  // The first leg starts from the initial deviation, which no correction can undo at the first
+  // sample: the PID must not exceed it. Every later leg, the PID's peak is below no correction's,
+  // and every manoeuvre settles below 5 % of the spacing within 10 s.
+  EXPECT_LE(pid.legs[0].peak_rms_error_m, none.legs[0].peak_rms_error_m + 1e-9);
+  for (std::size_t k = 1; k < pid.legs.size(); ++k) {
+    EXPECT_LT(pid.legs[k].peak_rms_error_m, none.legs[k].peak_rms_error_m) << "leg " << k + 1;
+    ASSERT_TRUE(pid.legs[k].settling_s.has_value()) << "leg " << k + 1;
+    EXPECT_LE(*pid.legs[k].settling_s, 10.0) << "leg " << k + 1;
+  }
+}
+
+TEST(Flight, TheSameSeedFliesTheSameFlight) {
+  const scenario::Scenario s = load("flight-pid");
+  MissionOverrides o;
+  o.seed = 3;
+  const FlightResult a = run_flight_mission(s, o, true), b = run_flight_mission(s, o, true);
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  for (std::size_t k = 0; k < a.samples.size(); ++k) ASSERT_EQ(a.samples[k].rms_slot_error_m, b.samples[k].rms_slot_error_m);
+  o.seed = 4;
+  EXPECT_NE(run_flight_mission(s, o, true).rms_error_m, a.rms_error_m) << "another seed, other noise";
 }
 
 TEST(Kinematics, ReachableTargetsAreReachedExactly) {

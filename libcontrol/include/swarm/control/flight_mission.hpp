@@ -86,11 +86,11 @@ class FlightMission {
 
   [[nodiscard]] std::optional<positioning::Vec2> estimate(int drone) const { return controller_.estimate(drone); }
   [[nodiscard]] int emissions_total() const { return emissions_total_; }
+  // The leader's track extrapolated to the start of `step`, as its airframe flies it.
+  [[nodiscard]] LeaderTrack track_at(int step) const;
   [[nodiscard]] bool correction() const { return gains_.correction; }
 
  private:
-  // The leader's track extrapolated to the start of `step`, as its airframe flies it.
-  [[nodiscard]] LeaderTrack track_at(int step) const;
   [[nodiscard]] FlightState state_at(int drone, const LeaderTrack& track) const;
   // Dead reckoning of every follower up to the start of `step` (once per step).
   void propagate_to(int step);

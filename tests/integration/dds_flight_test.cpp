@@ -1,0 +1,107 @@
+// The flying mission as processes: swarm-formation's control loop on its mission clock, the drones
+// flying control steps, positioning locating every round; scored by swarmctl run from the truth.
+#include "mission_harness.hpp"
+#include "swarm/scenario/scenario_file.hpp"
+#include "swarm/sim/flight.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <regex>
+
+namespace swarm::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+scenario::Scenario load_flight(const std::string& name) {
+  scenario::Scenario s;
+  const auto e = scenario::load_scenario(kScenarios + name, s);
+  EXPECT_FALSE(e.has_value()) << (e ? e->what() : "");
+  return s;
+}
+
+// The leg rows of `swarmctl run|simulate --json`, then the summary.
+std::vector<nlohmann::json> legs_of(const std::vector<nlohmann::json>& lines) {
+  std::vector<nlohmann::json> out;
+  for (const auto& l : lines)
+    if (l.contains("leg")) out.push_back(l);
+  return out;
+}
+
+TEST(DdsFlight, FlownOverDdsEqualsSimulateLegByLegWithTheScenariosNoise) {
+  // Every drone draws its sensor and IMU noise from its own stream, in its own process as offline,
+  // and the control loop is one class: the same seed gives the same flight, noise included.
+  Harness h;
+  const std::string sc = "flight-pid.textproto";
+  const std::string run_out = h.log("run-stdout"), sim_out = h.log("simulate-stdout");
+  auto& run = h.start("swarmctl-run", {"swarmctl", "run", kScenarios + sc, "--json", "--time-scale", "40", "--domain", std::to_string(h.domain()),
+                                       "--log-dir", std::filesystem::path(h.log("x")).parent_path().string()},
+                      run_out);
+  ASSERT_EQ(Harness::wait_exit(run, 110s), std::optional<int>(0)) << h.read("swarmctl-run") << h.read("swarm-formation");
+  auto& simulate = h.start("swarmctl-simulate", {"swarmctl", "simulate", kScenarios + sc, "--json"}, sim_out);
+  ASSERT_EQ(Harness::wait_exit(simulate, 30s), std::optional<int>(0));
+  const auto dds = json_lines(run_out), offline = json_lines(sim_out);
+  const auto dds_legs = legs_of(dds), offline_legs = legs_of(offline);
+  ASSERT_EQ(dds_legs.size(), 5u);
+  ASSERT_EQ(offline_legs.size(), 5u);
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_NEAR(dds_legs[k]["pid_peak_rms_m"].get<double>(), offline_legs[k]["pid_peak_rms_m"].get<double>(), 1e-6) << "leg " << k + 1;
+    EXPECT_EQ(dds_legs[k]["pid_settle_s"], offline_legs[k]["pid_settle_s"]) << "leg " << k + 1;
+    EXPECT_NEAR(dds_legs[k]["none_peak_rms_m"].get<double>(), offline_legs[k]["none_peak_rms_m"].get<double>(), 1e-9);
+  }
+  const auto& d = dds.back()["summary"];
+  const auto& o = offline.back()["summary"];
+  EXPECT_NEAR(d["rms_pid_m"].get<double>(), o["rms_pid_m"].get<double>(), 1e-6);
+  EXPECT_EQ(d["emissions_total"], o["emissions_total"]);
+  EXPECT_EQ(d["steps_scored"].get<int>(), 1280) << "every step of the 128 s plan flown and scored";
+  EXPECT_TRUE(d["completed"].get<bool>());
+  EXPECT_TRUE(d["lost"].empty());
+  // The velocity commands are what the drones flew: the formation's log reports its control loop.
+  EXPECT_NE(h.read("swarm-formation").find("event=completed steps=1280 rounds=128"), std::string::npos) << h.read("swarm-formation");
+}
+
+TEST(DdsFlight, AKilledFollowerIsLostAndTheOthersKeepFormationThroughTheTurn) {
+  // FY03 emits every other round; it is killed at about 20 s of mission time, before the leader's
+  // first turn (30 s): the turn is flown with one emitter lost.
+  Harness h;
+  const std::string sc = "flight-pid.textproto";
+  const std::string run_out = h.log("attached-stdout");
+  auto& scorer = h.start("swarmctl-run", {"swarmctl", "run", kScenarios + sc, "--attach", "--json", "--domain", std::to_string(h.domain())}, run_out);
+  h.positioning(sc);
+  auto& formation = h.formation(sc, {"--time-scale", "10"});
+  std::map<int, cli::ChildProcess*> drones;
+  for (int id = 0; id <= 6; ++id) drones[id] = &h.drone(sc, id);
+  Watcher w(h.domain(), control::Formation::hexagon(50));
+  ASSERT_TRUE(w.pump_until([&] { return w.last_status() && w.last_status()->round() >= 20; }, 60s)) << h.read("swarm-formation");
+  ASSERT_LT(w.last_status()->round(), 30u) << "the kill must come before the turn at 30 s";
+  h.sigkill(drones[3]->pid());
+  ASSERT_EQ(Harness::wait_exit(formation, 90s), std::optional<int>(0)) << h.read("swarm-formation");
+  ASSERT_EQ(Harness::wait_exit(scorer, 20s), std::optional<int>(0)) << h.read("swarmctl-run");
+  const auto lines = json_lines(run_out);
+  ASSERT_FALSE(lines.empty());
+  const auto& summary = lines.back()["summary"];
+  EXPECT_EQ(summary["lost"], nlohmann::json::array({3}));
+  const auto legs = legs_of(lines);
+  ASSERT_EQ(legs.size(), 5u);
+  // The remaining five keep formation through both turns and both speed changes: every leg's peak
+  // RMS error stays below the settling threshold (5 % of the 50 m spacing); the flight with everyone
+  // peaks at about 1 m per leg.
+  for (std::size_t k = 1; k < legs.size(); ++k)
+    EXPECT_LT(legs[k]["pid_peak_rms_m"].get<double>(), 2.5) << "leg " << k + 1;
+  EXPECT_LT(summary["rms_pid_m"].get<double>(), 1.5);
+  // FY03 is not scheduled once it is lost.
+  const std::string log = h.read("swarm-formation");
+  const auto lost_at = log.find("event=drone_lost drone=3");
+  ASSERT_NE(lost_at, std::string::npos);
+  const std::regex emitters(R"(event=round round=(\d+) step=\d+ emitters=([0-9,]+))");
+  int after = 0;
+  for (auto it = std::sregex_iterator(log.begin() + static_cast<long>(lost_at), log.end(), emitters); it != std::sregex_iterator(); ++it) {
+    const std::string list = "," + (*it)[2].str() + ",";
+    EXPECT_EQ(list.find(",3,"), std::string::npos) << "round " << (*it)[1];
+    ++after;
+  }
+  EXPECT_GT(after, 90) << "rounds flown after the loss";
+}
+
+}  // namespace
+}  // namespace swarm::test

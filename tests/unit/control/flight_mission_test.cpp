@@ -1,0 +1,130 @@
+// control::FlightMission and FlightController: the flying mission's coordinator and its filter, as
+// swarm-formation and the offline flight both run them.
+#include "swarm/control/flight_mission.hpp"
+#include "swarm/scenario/scenario_file.hpp"
+#include "swarm/sim/airframe.hpp"
+#include "swarm/sim/body.hpp"
+#include "swarm/sim/mission.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace swarm::control {
+namespace {
+
+scenario::Scenario load(const std::string& name) {
+  scenario::Scenario s;
+  const auto e = scenario::load_scenario(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".textproto", s);
+  EXPECT_FALSE(e.has_value()) << (e ? e->what() : "");
+  return s;
+}
+
+FlightMission mission_of(const scenario::Scenario& s) {
+  FlightGains g;
+  return FlightMission(Formation::hexagon(50), g, s.flight_plan(), s.emitter_policy().max_emitters());
+}
+
+TEST(FlightMission, TheFlightPlanInStepsAndRounds) {
+  const scenario::Scenario s = load("flight-pid");
+  const FlightMission m = mission_of(s);
+  ASSERT_EQ(m.legs().size(), 5u);
+  EXPECT_EQ(m.legs()[1].first_step, 300);
+  EXPECT_EQ(m.legs()[1].steps, 180);
+  EXPECT_NEAR(m.legs()[1].turn_rate_rad_s, 5.0 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_EQ(m.steps(), 1280);
+  EXPECT_EQ(m.steps_per_round(), 10);
+  EXPECT_TRUE(m.emission_step(0));
+  EXPECT_FALSE(m.emission_step(5));
+  EXPECT_EQ(m.round_of(10), 2);
+}
+
+TEST(FlightMission, TheExtrapolatedTrackIsWhereTheLeaderFlies) {
+  // The leader eases through every leg change; announced only at emissions, its track extrapolated to
+  // every step in between must be exactly what it flew (noise-free IMU).
+  const scenario::Scenario s = load("flight-pid");
+  FlightMission m = mission_of(s);
+  const sim::KinematicLimits limits = sim::kinematic_limits(s);
+  const sim::LeaderLimits leading = sim::leader_limits(s);
+  sim::Body leader;
+  leader.speed_mps = s.flight_plan().leg(0).speed_mps();
+  double worst_heading = 0, worst_speed = 0;
+  for (int step = 0; step < m.steps(); ++step) {
+    const LegSpan& leg = sim::leg_at(m.legs(), step);
+    if (m.emission_step(step)) m.leader_track(sim::leader_track(step, leader, {leader.speed_mps, leader.attitude.z()}, leg, leading));
+    const LeaderTrack t = m.track_at(step);
+    worst_heading = std::max(worst_heading, std::abs(std::remainder(t.heading_rad - leader.attitude.z(), 2 * std::numbers::pi)));
+    worst_speed = std::max(worst_speed, std::abs(t.speed_mps - leader.speed_mps));
+    sim::fly_leader(leader, leg, m.dt_s(), limits, leading);
+  }
+  EXPECT_LT(worst_heading, 1e-12);
+  EXPECT_LT(worst_speed, 1e-12);
+}
+
+TEST(FlightMission, ALostFollowerIsNeitherScheduledNorCommanded) {
+  const scenario::Scenario s = load("flight-pid");
+  FlightMission m = mission_of(s);
+  m.drone_lost(2);
+  for (int round = 1; round <= 4; ++round) {
+    const RoundPlan p = m.plan((round - 1) * m.steps_per_round());
+    EXPECT_EQ(p.emitters.front(), 0);
+    EXPECT_EQ(std::count(p.emitters.begin(), p.emitters.end(), 2), 0) << "round " << round;
+    EXPECT_EQ(p.participants.count(2), 0u);
+    EXPECT_TRUE(p.participants.at(0).trusted);
+  }
+  for (const VelocityCommand& c : m.step(0)) EXPECT_NE(c.drone, 2);
+  EXPECT_EQ(m.step(0).size(), 5u);  // the other five followers; the leader flies its plan
+}
+
+TEST(FlightController, AFixIsTurnedBackByTheFramesRotation) {
+  FlightGains g;
+  g.fix_noise_floor_m = 0.0;
+  FlightController c(Formation::hexagon(50), g);
+  // The fix says heading 0.1 rad in the emitters' frame, the IMU says 0 relative to the track: that
+  // frame is rotated by 0.1 rad about the leader, and the fix is turned back by it.
+  ASSERT_TRUE(c.on_fix(1, {50.0, 0.0}, Eigen::Matrix2d::Identity() * 1e-6, 0.1, 0.0));
+  EXPECT_NEAR(c.estimate(1)->x(), 50.0 * std::cos(0.1), 1e-9);
+  EXPECT_NEAR(c.estimate(1)->y(), -50.0 * std::sin(0.1), 1e-9);
+  EXPECT_FALSE(c.on_fix(0, {0, 0}, Eigen::Matrix2d::Identity(), 0.0, 0.0)) << "the leader is not a follower";
+}
+
+TEST(FlightController, FixesAreWeighedByTheirCovariance) {
+  FlightGains g;
+  g.fix_noise_floor_m = 0.0;
+  FlightController c(Formation::hexagon(50), g);
+  c.on_fix(2, {10.0, 0.0}, Eigen::Matrix2d::Identity(), std::nullopt, std::nullopt);
+  c.on_fix(2, {12.0, 0.0}, Eigen::Matrix2d::Identity(), std::nullopt, std::nullopt);  // as good: halfway
+  EXPECT_NEAR(c.estimate(2)->x(), 11.0, 1e-12);
+  EXPECT_NEAR(c.covariance(2)->trace(), 1.0, 1e-12);  // two unit-variance fixes: 1/2 each axis
+  c.on_fix(2, {20.0, 0.0}, Eigen::Matrix2d::Identity() * 1e6, std::nullopt, std::nullopt);  // a poor fix barely moves it
+  EXPECT_NEAR(c.estimate(2)->x(), 11.0, 1e-4);
+}
+
+TEST(FlightController, DeadReckoningFollowsWhatWasFlown) {
+  FlightGains g;
+  FlightController c(Formation::hexagon(50), g);
+  c.on_fix(1, {50.0, 0.0}, Eigen::Matrix2d::Identity() * 0.01, std::nullopt, std::nullopt);
+  // Flying 1 m/s faster than the leader on a straight track for one second: +1 m along the track.
+  FlightState s{11.0, 0.0, 10.0, 0.0, 0.0};
+  for (int k = 0; k < 10; ++k) c.propagate(1, s, 0.1);
+  EXPECT_NEAR(c.estimate(1)->x(), 51.0, 1e-12);
+  EXPECT_NEAR(c.estimate(1)->y(), 0.0, 1e-12);
+  EXPECT_GT(c.covariance(1)->trace(), 0.02) << "dead reckoning adds uncertainty";
+}
+
+TEST(FlightController, NoCorrectionUntilTheFilterIsSure) {
+  FlightGains g;
+  g.speed = {1.0, 0.0, 0.0, 1e9, 1e9};
+  g.correct_below_m = 0.5;
+  g.fix_noise_floor_m = 0.0;
+  FlightController c(Formation::hexagon(50), g);
+  c.on_fix(1, {45.0, 0.0}, Eigen::Matrix2d::Identity() * 1.0, std::nullopt, std::nullopt);  // 5 m behind, but ±1.4 m
+  const FlightState s{10.0, 0.0, 10.0, 0.0, 0.0};
+  EXPECT_EQ(c.step(1, s).speed_mps, 10.0) << "copies the leader";
+  for (int k = 0; k < 8; ++k) c.on_fix(1, {45.0, 0.0}, Eigen::Matrix2d::Identity() * 1.0, std::nullopt, std::nullopt);
+  EXPECT_GT(c.step(1, s).speed_mps, 10.0) << "sure now: speeds up towards its slot";
+}
+
+}  // namespace
+}  // namespace swarm::control
