@@ -90,6 +90,7 @@ int fly(const scenario::Scenario& s, const RunOptions& o, int domain, dds::Event
   if (o.json) {
     for (const auto& row : flight_leg_rows(pid, none)) out << row.dump() << "\n";
     nlohmann::ordered_json summary = flight_summary(pid, none);
+    summary["rounds"] = observer.rounds();
     summary["completed"] = rc == 0;
     summary["steps_scored"] = pid.samples.size();
     summary["lost"] = std::vector<int>(observer.lost().begin(), observer.lost().end());
