@@ -178,6 +178,14 @@ std::string LoadError::what() const {
   return fmt::format("{}: {}{}", where, field.empty() ? "" : field + ": ", message);
 }
 
+Scenario mission_only(const Scenario& s) {
+  Scenario m = s;
+  m.clear_initial();
+  m.mutable_noise()->clear_attitude_jitter_deg();
+  m.clear_seed();
+  return m;
+}
+
 std::vector<int> formation_ids(const Formation& f) {
   std::vector<int> ids;
   switch (f.shape_case()) {

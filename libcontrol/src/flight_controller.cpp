@@ -55,8 +55,15 @@ bool FlightController::on_fix(int id, const Vec2& position, const Eigen::Matrix2
     f.covariance = r;
     return true;
   }
-  // Kalman update: the fix weighed against the dead-reckoned estimate by their covariances.
-  const Eigen::Matrix2d k = f.covariance * (f.covariance + r).inverse();
+  // Kalman update: the fix weighed against the dead-reckoned estimate by their covariances. (Both
+  // exact, as with a zero noise floor and no drift, the sum is singular: take the fix.)
+  const Eigen::Matrix2d s = f.covariance + r;
+  if (!(std::abs(s.determinant()) > 1e-24)) {
+    f.position = z;
+    f.covariance = r;
+    return true;
+  }
+  const Eigen::Matrix2d k = f.covariance * s.inverse();
   *f.position += k * (z - *f.position);
   f.covariance = (Eigen::Matrix2d::Identity() - k) * f.covariance;
   return true;

@@ -76,6 +76,10 @@ void FlightMission::leader_track(const LeaderTrack& track) { track_ = track; }
 LeaderTrack FlightMission::track_at(int step) const {
   if (!track_) return LeaderTrack{step, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   LeaderTrack t = *track_;
+  // Never backwards, and never further than a few rounds ahead of the announcement (the formation
+  // drops announcements that do not describe the step they were scheduled for).
+  if (step < t.step) return t;
+  t.step = std::max(t.step, step - 4 * steps_per_round_);
   // Step by step, in the order the airframe flies (sim::fly): speed, then turn rate, then heading.
   for (; t.step < step; ++t.step) {
     t.speed_mps += std::clamp(t.commanded_speed_mps - t.speed_mps, -t.accel_mps2 * dt_, t.accel_mps2 * dt_);

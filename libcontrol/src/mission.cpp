@@ -270,6 +270,14 @@ Mission::Action Mission::next(MissionTime now) {
         stage_ = Stage::scheduling;
         return next(now);
       }
+      if (!references_present()) {
+        stage_ = Stage::done;
+        return Action{Do::finished, {}, {}, last_report_, 1, "references_lost", {}};
+      }
+      if (now >= join_deadline_ && planned_.size() != participants_.size()) {  // someone was lost meanwhile: fly on
+        stage_ = Stage::scheduling;
+        return next(now);
+      }
       if (now >= join_deadline_) {
         stage_ = Stage::done;
         RoundReport again = *last_report_;

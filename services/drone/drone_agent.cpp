@@ -108,9 +108,10 @@ void DroneAgent::emit(Hosted& h, const msg::EmitterSchedule& s) {
   a.emitter(options_.anonymous ? -1 : h.hw.id);
   a.odometry(dds::to_msg(options_.anonymous ? positioning::Vec2(positioning::Vec2::Constant(std::nan(""))) : h.hw.airframe->odometry()));
   if (options_.flying)
-    if (const auto t = h.hw.airframe->track(static_cast<int>(s.step()), h.imu)) {
+    if (const auto t = h.hw.airframe->track(h.next_step, h.imu)) {
+      // The reading it comes from is the one at the start of the step the drone is at.
       a.leads(true);
-      a.track().step(s.step());
+      a.track().step(static_cast<std::uint32_t>(h.next_step));
       a.track().speed_mps(t->speed_mps);
       a.track().commanded_speed_mps(t->commanded_speed_mps);
       a.track().accel_mps2(t->accel_mps2);
@@ -120,7 +121,7 @@ void DroneAgent::emit(Hosted& h, const msg::EmitterSchedule& s) {
       a.track().turn_accel_rad_s2(t->turn_accel_rad_s2);
     }
   a.stamp_ns(dds::now_ns());
-  h.hw.airframe->transmit(round, static_cast<int>(s.step()), signal);
+  h.hw.airframe->transmit(round, options_.flying ? h.next_step : 0, signal);
   announcements_->write(a);
   ++emissions_;
   spdlog::debug("event=emit drone={} round={} signal={}", h.hw.id, round, signal);
@@ -169,8 +170,17 @@ void DroneAgent::publish_imu(const Hosted& h) {
 }
 
 void DroneAgent::fly_step(Hosted& h, const msg::MotionCommand& c) {
+  if (c.step() > 100000000u || !std::isfinite(c.speed_mps()) || !std::isfinite(c.yaw_rate_rad_s())) {
+    spdlog::warn("event=command_rejected drone={} step={} detail=\"not a step, or not finite\"", h.hw.id, c.step());
+    return;
+  }
   const int step = static_cast<int>(c.step());
   if (step < h.next_step) return;  // a repeat, or the topic's history
+  constexpr int kMaxCatchUp = 50;  // 5 s at 10 Hz: beyond that the command is not for this flight
+  if (step - h.next_step > kMaxCatchUp) {
+    spdlog::warn("event=command_rejected drone={} step={} next_step={} detail=\"too far ahead\"", h.hw.id, step, h.next_step);
+    return;
+  }
   // A schedule still pending for a round measured at or before this step: act on it now, from here.
   if (h.pending && static_cast<int>(h.pending->step()) <= step) advance(h, true);
   if (step > h.next_step) spdlog::warn("event=steps_missed drone={} from={} to={}", h.hw.id, h.next_step, step - 1);

@@ -118,6 +118,7 @@ void SimulatedDrone::publish_pose(int round, int step) {
 }
 
 void SimulatedDrone::transmit(int round, int step, std::uint32_t signal) {
+  sky_.forget_before(round - 2);  // an emitter that never listens (the leader) forgets here
   // The simulated signal itself: the emitter's true pose.
   msg::GroundTruth g;
   g.drone(id_);

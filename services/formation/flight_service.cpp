@@ -68,17 +68,34 @@ FlightService::FlightService(const scenario::Scenario& s, FlightOptions options)
   participant_->reader(dds::kEmitterAnnouncement, [this](const msg::EmitterAnnouncement& a, const auto&) {
     if (!a.leads()) return;
     const auto& t = a.track();
+    // Only the leader's, and only a track that can be flown: finite, non-negative rates of change.
+    const bool finite = std::isfinite(t.speed_mps()) && std::isfinite(t.commanded_speed_mps()) && std::isfinite(t.accel_mps2()) &&
+                        std::isfinite(t.heading_rad()) && std::isfinite(t.turn_rate_rad_s()) && std::isfinite(t.commanded_turn_rate_rad_s()) &&
+                        std::isfinite(t.turn_accel_rad_s2());
+    if ((a.emitter() != leader_ && a.emitter() != -1) || !finite || t.accel_mps2() < 0 || t.turn_accel_rad_s2() < 0 || t.step() > 100000000u) {
+      spdlog::warn("event=track_rejected round={} emitter={} detail=\"not the leader's, or not finite\"", a.round(), a.emitter());
+      return;
+    }
     const control::LeaderTrack track{static_cast<int>(t.step()), t.speed_mps(), t.commanded_speed_mps(), t.accel_mps2(), t.heading_rad(),
                                      t.turn_rate_rad_s(), t.commanded_turn_rate_rad_s(), t.turn_accel_rad_s2()};
     const int round = static_cast<int>(a.round());
-    loop_.post([this, round, track] { tracks_[round] = track; });
+    loop_.post([this, round, track] {
+      // It must describe the step its round was scheduled at (a stale or future one is dropped).
+      if (round != round_ || track.step != (round - 1) * mission_.steps_per_round()) return;
+      tracks_[round] = track;
+    });
   });
   participant_->reader(dds::kImuState, [this](const msg::ImuState& m, const auto&) {
     loop_.post([this, m] {
+      // A state for a step not yet due, or not finite, cannot be used: dropped and logged.
+      if (!mission_.formation().slot(m.drone()) || m.step() > static_cast<std::uint32_t>(mission_.steps()) ||
+          !std::isfinite(m.speed_mps()) || !std::isfinite(m.heading_rad()) || m.speed_mps() < 0) {
+        spdlog::warn("event=imu_rejected drone={} step={} speed={} heading={}", m.drone(), m.step(), m.speed_mps(), m.heading_rad());
+        return;
+      }
       const int step = static_cast<int>(m.step());
-      if (!mission_.formation().slot(m.drone())) return;
+      if (step < step_) return;  // stale
       imu_[step][m.drone()] = {m.speed_mps(), m.heading_rad()};
-      imu_step_[m.drone()] = std::max(imu_step_[m.drone()], step);
     });
   });
 }
@@ -142,6 +159,8 @@ bool FlightService::start() {
   }
   for (int id : mission_.formation().ids())
     if (!present_.count(id)) {
+      // Flown without from the start: a drone that appears later is not waited for.
+      lost_.insert(id);
       mission_.drone_lost(id);
       spdlog::warn("event=absent_at_start drone={} detail=\"flying without it\"", id);
     }
@@ -186,6 +205,28 @@ void FlightService::publish_status(int round, msg::FormationPhase phase, const s
   status_->write(st);
 }
 
+void FlightService::publish_commands(int step, const std::vector<control::VelocityCommand>& commands) {
+  // Followers fly their velocity commands; the leader's command is the tick of its own plan.
+  auto base = [&](int drone, msg::CommandKind kind) {
+    msg::MotionCommand m;
+    m.drone(drone);
+    m.round(static_cast<std::uint32_t>(round_));
+    m.kind(kind);
+    m.step(static_cast<std::uint32_t>(step));
+    return m;
+  };
+  for (const auto& c : commands) {
+    msg::MotionCommand m = base(c.drone, msg::COMMAND_VELOCITY);
+    m.speed_mps(c.speed_mps);
+    m.yaw_rate_rad_s(c.yaw_rate_rad_s);
+    m.stamp_ns(dds::now_ns());
+    commands_->write(m);
+  }
+  msg::MotionCommand lead = base(leader_, msg::COMMAND_FLIGHT_PLAN);
+  lead.stamp_ns(dds::now_ns());
+  commands_->write(lead);
+}
+
 int FlightService::run() {
   spdlog::info("event=start domain={} formation=\"{}\" flying=true steps={} time_scale={}", options_.domain, mission_.formation().describe(),
                mission_.steps(), options_.time_scale);
@@ -194,6 +235,7 @@ int FlightService::run() {
   const auto step_wall = std::chrono::duration<double>(mission_.dt_s() / options_.time_scale);
   std::vector<int> emitters;
   for (int k = 0; k < mission_.steps(); ++k) {
+    step_ = k;
     if (!present_.count(leader_)) {
       spdlog::error("event=failed step={} reason=leader_lost", k);
       publish_status(round_, msg::PHASE_FAILED, emitters);
@@ -204,7 +246,7 @@ int FlightService::run() {
     if (!loop_.run_until(due)) return 3;
     // Every present drone's state at the start of step k.
     auto states_in = [&] {
-      return std::all_of(present_.begin(), present_.end(), [&](int id) { return imu_[k].count(id) > 0; });
+      return std::all_of(present_.begin(), present_.end(), [&](int id) { return !mission_.present().count(id) || imu_[k].count(id) > 0; });
     };
     if (!wait(states_in, options_.step_timeout)) {
       if (loop_.stopped()) return 3;
@@ -245,50 +287,15 @@ int FlightService::run() {
       for (const auto& [id, r] : estimates_) reports.push_back(r);
       const int fixes = mission_.estimates(round_, reports);
       tracks_.erase(tracks_.begin(), tracks_.lower_bound(round_ - 2));
-      const std::vector<control::VelocityCommand> commands = mission_.step(k);
-      for (const auto& c : commands) {
-        msg::MotionCommand m;
-        m.drone(c.drone);
-        m.round(static_cast<std::uint32_t>(round_));
-        m.kind(msg::COMMAND_VELOCITY);
-        m.step(static_cast<std::uint32_t>(k));
-        m.speed_mps(c.speed_mps);
-        m.yaw_rate_rad_s(c.yaw_rate_rad_s);
-        m.stamp_ns(dds::now_ns());
-        commands_->write(m);
-      }
+      publish_commands(k, mission_.step(k));
       times_.estimate_to_command_ms.push_back(ms_between(estimates_at, Clock::now()));
       times_.step_ms.push_back(ms_between(states_at, Clock::now()));
-      msg::MotionCommand lead;
-      lead.drone(leader_);
-      lead.round(static_cast<std::uint32_t>(round_));
-      lead.kind(msg::COMMAND_FLIGHT_PLAN);
-      lead.step(static_cast<std::uint32_t>(k));
-      lead.stamp_ns(dds::now_ns());
-      commands_->write(lead);
       publish_status(round_, msg::PHASE_FLYING, emitters);
       spdlog::info("event=round round={} step={} emitters={} estimates={}/{} fixes={} latency_ms={:.3f} control_ms={:.3f}", round_, k,
                    fmt::join(emitters, ","), estimates_.size(), participants_.size(), fixes, round_ms, times_.estimate_to_command_ms.back());
     } else {
-      for (const auto& c : mission_.step(k)) {
-        msg::MotionCommand m;
-        m.drone(c.drone);
-        m.round(static_cast<std::uint32_t>(round_));
-        m.kind(msg::COMMAND_VELOCITY);
-        m.step(static_cast<std::uint32_t>(k));
-        m.speed_mps(c.speed_mps);
-        m.yaw_rate_rad_s(c.yaw_rate_rad_s);
-        m.stamp_ns(dds::now_ns());
-        commands_->write(m);
-      }
+      publish_commands(k, mission_.step(k));
       times_.step_ms.push_back(ms_between(states_at, Clock::now()));
-      msg::MotionCommand lead;
-      lead.drone(leader_);
-      lead.round(static_cast<std::uint32_t>(round_));
-      lead.kind(msg::COMMAND_FLIGHT_PLAN);
-      lead.step(static_cast<std::uint32_t>(k));
-      lead.stamp_ns(dds::now_ns());
-      commands_->write(lead);
     }
     imu_.erase(imu_.begin(), imu_.lower_bound(k));
   }

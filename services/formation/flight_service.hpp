@@ -54,6 +54,7 @@ class FlightService {
   bool start();
   bool wait(const std::function<bool()>& done, std::chrono::milliseconds timeout);
   void publish_status(int round, msg::FormationPhase phase, const std::vector<int>& emitters);
+  void publish_commands(int step, const std::vector<control::VelocityCommand>& commands);
 
   control::FlightMission mission_;
   FlightOptions options_;
@@ -61,7 +62,7 @@ class FlightService {
   std::map<std::string, std::vector<int>> drones_by_peer_;
   std::set<int> present_, lost_, heard_;
   bool positioning_ = false;
-  std::map<int, int> imu_step_;  // the latest step each drone reported
+  int step_ = 0;  // the step being flown
   std::map<int, std::map<int, control::ImuState>> imu_;  // step → drone → state
   std::map<int, control::LeaderTrack> tracks_;           // round → the leader's announced track
   int round_ = 0;

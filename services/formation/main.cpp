@@ -21,13 +21,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.01, 1000.0));
   CLI11_PARSE(app, argc, argv);
   return swarm::dds::run_service("swarm-formation", common, [&](swarm::dds::StopHook& stop) {
-    const swarm::scenario::Scenario s = swarm::dds::load_scenario_or_throw(scenario_path);
+    const swarm::scenario::Scenario s = swarm::dds::load_mission_or_throw(scenario_path);
     if (s.has_flight_plan()) {
       swarm::formation_service::FlightOptions o;
       o.domain = swarm::dds::resolve_domain(common.domain);
       o.type_information = common.type_information;
       o.time_scale = time_scale;
       o.start_timeout = std::chrono::milliseconds(start_ms);
+      o.round_timeout = std::chrono::milliseconds(std::min(round_ms, 3000));  // the default 5 s is for adjusting rounds
       swarm::formation_service::FlightService service(s, o);
       stop.set([&service] { service.stop(); });
       const int rc = service.run();

@@ -29,12 +29,19 @@ J to_json(const msg::EmitterSchedule& m) {
   for (const auto& p : m.participants())
     participants.push_back({{"drone", p.drone()}, {"position", vec(p.position())}, {"cov_xx", p.cov_xx()}, {"cov_xy", p.cov_xy()},
                             {"cov_yy", p.cov_yy()}, {"trusted", p.trusted()}});
-  return {{"round", m.round()}, {"emitters", m.emitters()}, {"participants", participants}, {"stamp_ns", m.stamp_ns()}};
+  return {{"round", m.round()}, {"step", m.step()}, {"emitters", m.emitters()}, {"participants", participants}, {"stamp_ns", m.stamp_ns()}};
 }
 
 J to_json(const msg::EmitterAnnouncement& m) {
   J odo = std::isfinite(m.odometry().x()) ? vec(m.odometry()) : J(nullptr);
-  return {{"round", m.round()}, {"signal", m.signal()}, {"emitter", m.emitter()}, {"odometry", odo}, {"stamp_ns", m.stamp_ns()}};
+  J j{{"round", m.round()}, {"signal", m.signal()}, {"emitter", m.emitter()}, {"odometry", odo}, {"stamp_ns", m.stamp_ns()}};
+  if (m.leads()) {
+    const auto& t = m.track();
+    j["track"] = {{"step", t.step()}, {"speed_mps", t.speed_mps()}, {"commanded_speed_mps", t.commanded_speed_mps()}, {"accel_mps2", t.accel_mps2()},
+                  {"heading_rad", t.heading_rad()}, {"turn_rate_rad_s", t.turn_rate_rad_s()}, {"commanded_turn_rate_rad_s", t.commanded_turn_rate_rad_s()},
+                  {"turn_accel_rad_s2", t.turn_accel_rad_s2()}};
+  }
+  return j;
 }
 
 J to_json(const msg::BearingMeasurement& m) {
@@ -92,7 +99,7 @@ J to_json(const msg::FormationStatus& m) {
 }
 
 J to_json(const msg::GroundTruth& m) {
-  return {{"drone", m.drone()}, {"round", m.round()}, {"emitting", m.emitting()}, {"signal", m.signal()}, {"x", m.x()},
+  return {{"drone", m.drone()}, {"round", m.round()}, {"step", m.step()}, {"emitting", m.emitting()}, {"signal", m.signal()}, {"x", m.x()},
           {"y", m.y()},         {"z", m.z()},         {"roll", m.roll()},         {"pitch", m.pitch()},   {"yaw", m.yaw()},
           {"stamp_ns", m.stamp_ns()}};
 }

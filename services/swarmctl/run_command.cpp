@@ -18,7 +18,10 @@
 
 #include <unistd.h>
 
+#include <google/protobuf/text_format.h>
+
 #include <atomic>
+#include <fstream>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -57,7 +60,10 @@ int fly(const scenario::Scenario& s, const RunOptions& o, int domain, dds::Event
     out << fmt::format("scenario {}: flying over DDS domain {}, {} processes, time scale {} (logs in {})\n", s.name(), domain, processes, o.time_scale,
                        log_dir)
         << std::flush;
-  const auto deadline = Clock::now() + std::chrono::seconds(o.timeout_s);
+  double plan_s = 0;
+  for (const auto& leg : s.flight_plan().leg()) plan_s += leg.duration_s();
+  const int timeout_s = o.timeout_s.value_or(static_cast<int>(3.0 * plan_s / o.time_scale) + 60);
+  const auto deadline = Clock::now() + std::chrono::seconds(timeout_s);
   std::optional<int> formation_rc;
   std::optional<Clock::time_point> formation_exit;
   int rc = 3;
@@ -80,7 +86,7 @@ int fly(const scenario::Scenario& s, const RunOptions& o, int domain, dds::Event
       break;
     }
     if (Clock::now() > deadline) {
-      err << fmt::format("swarmctl run: timeout after {} s (logs in {})\n", o.timeout_s, log_dir);
+      err << fmt::format("swarmctl run: timeout after {} s (logs in {})\n", timeout_s, log_dir);
       rc = 3;
       break;
     }
@@ -180,16 +186,27 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
 
   // The children: positioning and formation first, then the drones.
   std::vector<std::unique_ptr<ChildProcess>> children;
-  auto common = [&](std::vector<std::string> argv) {
-    argv.insert(argv.end(), {"--scenario", o.scenario_path, "--domain", std::to_string(domain)});
+  // The services get the mission without the truth (scenario::mission_only), in a file of their own;
+  // only the simulated drones read the whole scenario.
+  const std::string mission_path = o.attach ? std::string{} : log_dir + "/mission.textproto";
+  if (!o.attach) {
+    std::string text;
+    google::protobuf::TextFormat::PrintToString(scenario::mission_only(s), &text);
+    std::ofstream(mission_path) << "# " << o.scenario_path << " without the simulator's truth (what swarm-positioning and swarm-formation read)\n"
+                                << text;
+  }
+  auto with = [&](std::vector<std::string> argv, const std::string& file) {
+    argv.insert(argv.end(), {"--scenario", file, "--domain", std::to_string(domain)});
     if (o.type_information) argv.emplace_back("--type-information");
     return argv;
   };
+  auto service = [&](std::vector<std::string> argv) { return with(std::move(argv), mission_path); };
+  auto common = [&](std::vector<std::string> argv) { return with(std::move(argv), o.scenario_path); };
   ChildProcess* formation_process = nullptr;
   if (!o.attach) try {
-    children.push_back(std::make_unique<ChildProcess>(common({bin + "/swarm-positioning"}), env, log_dir + "/swarm-positioning.log"));
+    children.push_back(std::make_unique<ChildProcess>(service({bin + "/swarm-positioning"}), env, log_dir + "/swarm-positioning.log"));
     children.push_back(std::make_unique<ChildProcess>(
-        common({bin + "/swarm-formation", "--round-period-ms", std::to_string(o.round_period_ms), "--time-scale", fmt::format("{}", o.time_scale)}),
+        service({bin + "/swarm-formation", "--round-period-ms", std::to_string(o.round_period_ms), "--time-scale", fmt::format("{}", o.time_scale)}),
         env, log_dir + "/swarm-formation.log"));
     formation_process = children.back().get();
     const std::vector<int> ids = formation.ids();
@@ -221,7 +238,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
                          children.size(), log_dir);
     out << table_header() << std::flush;
   }
-  const auto deadline = Clock::now() + std::chrono::seconds(o.timeout_s);
+  const auto deadline = Clock::now() + std::chrono::seconds(o.timeout_s.value_or(120));
   std::vector<sim::RoundRecord> rounds;
   std::optional<int> formation_rc;
   std::optional<Clock::time_point> formation_exit;
@@ -248,7 +265,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
       break;
     }
     if (Clock::now() > deadline) {
-      err << fmt::format("swarmctl run: timeout after {} s{}\n", o.timeout_s, o.attach ? "" : fmt::format(" (logs in {})", log_dir));
+      err << fmt::format("swarmctl run: timeout after {} s{}\n", o.timeout_s.value_or(120), o.attach ? "" : fmt::format(" (logs in {})", log_dir));
       rc = 3;
       break;
     }

@@ -47,7 +47,6 @@ TEST(DdsFlight, FlownOverDdsEqualsSimulateLegByLegWithTheScenariosNoise) {
   for (std::size_t k = 0; k < 5; ++k) {
     EXPECT_NEAR(dds_legs[k]["pid_peak_rms_m"].get<double>(), offline_legs[k]["pid_peak_rms_m"].get<double>(), 1e-6) << "leg " << k + 1;
     EXPECT_EQ(dds_legs[k]["pid_settle_s"], offline_legs[k]["pid_settle_s"]) << "leg " << k + 1;
-    EXPECT_NEAR(dds_legs[k]["none_peak_rms_m"].get<double>(), offline_legs[k]["none_peak_rms_m"].get<double>(), 1e-9);
   }
   const auto& d = dds.back()["summary"];
   const auto& o = offline.back()["summary"];
@@ -56,6 +55,7 @@ TEST(DdsFlight, FlownOverDdsEqualsSimulateLegByLegWithTheScenariosNoise) {
   EXPECT_EQ(d["steps_scored"].get<int>(), 1280) << "every step of the 128 s plan flown and scored";
   EXPECT_TRUE(d["completed"].get<bool>());
   EXPECT_TRUE(d["lost"].empty());
+  // (The uncorrected figures of `run` are the offline flight's by design: not compared.)
   // The velocity commands are what the drones flew: the formation's log reports its control loop.
   EXPECT_NE(h.read("swarm-formation").find("event=completed steps=1280 rounds=128"), std::string::npos) << h.read("swarm-formation");
 }

@@ -3,6 +3,9 @@
 #include "mission_harness.hpp"
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 
 namespace swarm::test {
 namespace {
@@ -24,6 +27,26 @@ TEST(Firewall, PositioningAndFormationDoNotLinkLibsim) {
   EXPECT_GT(sim_symbols("swarm-drone"), 0) << "control: the simulated drone does link libsim";
   EXPECT_EQ(sim_symbols("swarm-positioning"), 0);
   EXPECT_EQ(sim_symbols("swarm-formation"), 0);
+}
+
+TEST(Firewall, SwarmctlRunGivesTheServicesTheMissionWithoutTheTruth) {
+  // The services' scenario file: what swarmctl run writes for them and passes on their command line.
+  Harness h;
+  const std::string dir = std::filesystem::path(h.log("x")).parent_path().string();
+  auto& run = h.start("swarmctl-run", {"swarmctl", "run", kScenarios + "cumcm-q1-3.textproto", "--json", "--domain", std::to_string(h.domain()),
+                                       "--log-dir", dir});
+  ASSERT_EQ(Harness::wait_exit(run, 90s), std::optional<int>(0)) << h.read("swarmctl-run");
+  std::ifstream in(dir + "/mission.textproto");
+  ASSERT_TRUE(in) << "no mission file for the services";
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("formation {"), std::string::npos);
+  EXPECT_EQ(text.find("\ninitial {"), std::string::npos) << "the initial positions (Table 1) are truth";
+  EXPECT_EQ(text.find("rho_m"), std::string::npos);
+  EXPECT_EQ(text.find("\nseed:"), std::string::npos);
+  // Control: the whole scenario (what the simulated drones read) has them.
+  std::ifstream whole(kScenarios + "cumcm-q1-3.textproto");
+  const std::string all((std::istreambuf_iterator<char>(whole)), std::istreambuf_iterator<char>());
+  EXPECT_NE(all.find("rho_m"), std::string::npos);
 }
 
 TEST(Firewall, PositioningAndFormationDoNotSubscribeToSimTopics) {

@@ -117,6 +117,8 @@ std::string_view phase_name(msg::FormationPhase phase) {
     case msg::PHASE_ADJUSTING: return "adjusting";
     case msg::PHASE_CONVERGED: return "converged";
     case msg::PHASE_FAILED: return "failed";
+    case msg::PHASE_FLYING: return "flying";
+    case msg::PHASE_COMPLETED: return "completed";
   }
   return "unknown";
 }

@@ -60,6 +60,8 @@ scenario::Scenario load_scenario_or_throw(const std::string& path) {
   return s;
 }
 
+scenario::Scenario load_mission_or_throw(const std::string& path) { return scenario::mission_only(load_scenario_or_throw(path)); }
+
 void StopHook::set(std::function<void()> stop) {
   std::lock_guard lock(mutex_);
   stop_ = std::move(stop);

@@ -256,6 +256,33 @@ TEST(Mission, ConvergedWhileADroneIsAbsentHoldsSilentUntilTheJoinTimeout) {
   EXPECT_EQ(d.mission.emissions_total(), static_cast<int>(report.report->emitters.size()));
 }
 
+TEST(Mission, ADroneJoiningEndsTheHoldingAndIsAdjusted) {
+  Driver d;
+  d.mission.positioning_present(true);
+  d.mission.links_ready(true);
+  d.mission.muster_acknowledged(true);
+  for (int id : {0, 1, 2, 3, 4, 5}) {
+    d.mission.drone_joined(id);
+    d.mission.muster_answered(id);
+  }
+  ASSERT_EQ(d.until_action().what, Do::muster);
+  const auto r1 = d.until_action();
+  ASSERT_EQ(r1.what, Do::schedule);
+  d.answer_all(r1.plan);
+  ASSERT_EQ(d.until_action().what, Do::report);  // converged, 6 absent: holding
+  EXPECT_EQ(d.mission.next(d.now + std::chrono::milliseconds(1000)).what, Do::wait) << "silent while holding";
+  d.mission.drone_joined(6);
+  const auto r2 = d.until_action();
+  ASSERT_EQ(r2.what, Do::schedule) << "the join ends the holding";
+  EXPECT_EQ(r2.plan.round, 2);
+  EXPECT_EQ(r2.plan.participants.count(6), 1u);
+  EXPECT_EQ(d.mission.take_added(), std::vector<int>{6});
+  d.answer_all(r2.plan);
+  const auto end = d.until_action();
+  ASSERT_EQ(end.what, Do::finished);
+  EXPECT_EQ(end.reason, "converged");
+}
+
 TEST(Mission, LosingAReferenceFailsTheMission) {
   Driver d;
   d.everyone_up(all_ids());

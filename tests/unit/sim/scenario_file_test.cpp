@@ -7,12 +7,28 @@ namespace swarm::scenario {
 namespace {
 
 TEST(ScenarioFile, ShippedScenariosLoad) {
-  for (const char* name : {"cumcm-q1-3", "cumcm-q2-cone", "hexagon", "circle-100"}) {
+  for (const char* name : {"cumcm-q1-3", "cumcm-q2-cone", "hexagon", "circle-100", "flight-pid", "flight-circle"}) {
     Scenario s;
     const auto e = load_scenario(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".textproto", s);
     EXPECT_FALSE(e.has_value()) << (e ? e->what() : "");
     EXPECT_EQ(s.name(), name);
   }
+}
+
+TEST(ScenarioFile, TheServicesPartHasNoTruth) {
+  Scenario s;
+  ASSERT_FALSE(load_scenario(std::string(SWARM_SOURCE_DIR) + "/scenarios/flight-pid.textproto", s).has_value());
+  ASSERT_TRUE(s.has_initial());
+  const Scenario m = mission_only(s);
+  EXPECT_FALSE(m.has_initial()) << "initial positions and deviations are the simulator's";
+  EXPECT_FALSE(m.has_seed());
+  EXPECT_FALSE(m.noise().has_attitude_jitter_deg());
+  // What the services need stays.
+  EXPECT_EQ(m.noise().bearing_sigma_deg(), s.noise().bearing_sigma_deg());
+  EXPECT_EQ(m.formation().SerializeAsString(), s.formation().SerializeAsString());
+  EXPECT_EQ(m.controller().SerializeAsString(), s.controller().SerializeAsString());
+  EXPECT_EQ(m.flight_plan().SerializeAsString(), s.flight_plan().SerializeAsString());
+  EXPECT_EQ(m.measurement(), s.measurement());
 }
 
 TEST(ScenarioFile, SyntaxErrorNamesFileLineAndColumn) {

@@ -29,6 +29,9 @@ std::vector<int> parse_id_list(const std::string& text);
 
 // Loads the scenario or throws std::runtime_error with the loader's file:line:col message.
 scenario::Scenario load_scenario_or_throw(const std::string& path);
+// The same, keeping only what a service may read (scenario::mission_only): positioning and
+// formation never hold the simulator's truth, even when handed a whole scenario file.
+scenario::Scenario load_mission_or_throw(const std::string& path);
 
 // Where a signal finds the running service: set() registers how to stop it (and stops it at once if
 // a signal came first); clear() before the service object goes.
