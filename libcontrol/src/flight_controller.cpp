@@ -24,7 +24,7 @@ Vec2 frame_velocity(const FlightState& s, const Vec2& p) {
 FlightController::FlightController(Formation formation, FlightGains gains) : formation_(std::move(formation)), gains_(gains) {
   for (const Slot& s : formation_.slots())
     if (s.id != formation_.origin_id())
-      followers_.emplace(s.id, Follower{std::nullopt, Eigen::Matrix2d::Zero(), DiscretePid(gains.speed), DiscretePid(gains.heading)});
+      followers_.emplace(s.id, Follower{std::nullopt, Eigen::Matrix2d::Zero(), false, DiscretePid(gains.speed), DiscretePid(gains.heading)});
 }
 
 void FlightController::propagate(int id, const FlightState& s, double dt_s) {
@@ -71,8 +71,12 @@ bool FlightController::on_fix(int id, const Vec2& position, const Eigen::Matrix2
 
 FlightCommand FlightController::step(int id, const FlightState& s) {
   Follower& f = followers_.at(id);
-  if (!gains_.correction || !f.position || std::sqrt(f.covariance.trace()) > gains_.correct_below_m)
-    return {s.leader_speed_mps, s.leader_turn_rate_rad_s};
+  if (f.position) {
+    const double sigma = std::sqrt(f.covariance.trace());
+    if (sigma <= gains_.correct_below_m) f.acquired = true;
+    else if (sigma > 3.0 * gains_.correct_below_m) f.acquired = false;
+  }
+  if (!gains_.correction || !f.position || !f.acquired) return {s.leader_speed_mps, s.leader_turn_rate_rad_s};
   const double omega = s.leader_turn_rate_rad_s;
   const Vec2 slot = *formation_.slot(id);
   // The slot's own motion while the formation turns as a rigid body about the leader: ground velocity

@@ -131,9 +131,9 @@ int run_tune(const TuneOptions& o, std::ostream& out, std::ostream& err) {
   }
   scenario::Scenario gains = flights.front();  // the parameters live in its controller
   auto with_gains = [&](const scenario::Scenario& g) {
-    std::vector<scenario::Scenario> out = flights;
-    for (auto& f : out) *f.mutable_controller() = g.controller();
-    return out;
+    std::vector<scenario::Scenario> tuned = flights;
+    for (auto& f : tuned) *f.mutable_controller() = g.controller();
+    return tuned;
   };
   std::vector<std::uint64_t> seeds;
   for (int k = 0; k < o.seeds; ++k) seeds.push_back(o.first_seed + static_cast<std::uint64_t>(k));

@@ -1,8 +1,6 @@
 // The flying mission as processes: swarm-formation's control loop on its mission clock, the drones
 // flying control steps, positioning locating every round; scored by swarmctl run from the truth.
 #include "mission_harness.hpp"
-#include "swarm/scenario/scenario_file.hpp"
-#include "swarm/sim/flight.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -12,13 +10,6 @@ namespace swarm::test {
 namespace {
 
 using namespace std::chrono_literals;
-
-scenario::Scenario load_flight(const std::string& name) {
-  scenario::Scenario s;
-  const auto e = scenario::load_scenario(kScenarios + name, s);
-  EXPECT_FALSE(e.has_value()) << (e ? e->what() : "");
-  return s;
-}
 
 // The leg rows of `swarmctl run|simulate --json`, then the summary.
 std::vector<nlohmann::json> legs_of(const std::vector<nlohmann::json>& lines) {

@@ -68,14 +68,14 @@ FlightStats fly_seeds(const std::string& name) {
 
 TEST(NoisyFlight, FlightPidOverFiftySeeds) {
   const FlightStats st = fly_seeds("flight-pid");
-  EXPECT_LT(st.rms_mean, 1.0);  // measured 0.794 m (the target: 1.5 m)
+  EXPECT_LT(st.rms_mean, 1.0);  // measured 0.793 m (the target: 1.5 m)
   EXPECT_EQ(st.later_legs_beaten, st.later_legs);
   EXPECT_EQ(st.settle_misses, 0);
 }
 
 TEST(NoisyFlight, FlightCircleWithTheSameGainsOverFiftySeeds) {
   const FlightStats st = fly_seeds("flight-circle");
-  EXPECT_LT(st.rms_mean, 1.5);  // measured 1.308 m
+  EXPECT_LT(st.rms_mean, 1.5);  // measured 1.280 m
   EXPECT_EQ(st.later_legs_beaten, st.later_legs);
   EXPECT_LE(st.settle_misses, 1);  // measured 1 of 250 (a seed whose speed-up leg stays above 3.06 m)
 }

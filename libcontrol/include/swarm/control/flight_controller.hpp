@@ -28,7 +28,9 @@ struct FlightGains {
   double fix_noise_floor_m = 0.5;
   // Correct only once the filter knows the follower this well (1-σ, m); until then copy the leader.
   // The first fixes are located against emitters believed on their slots, which they are not: acting
-  // on them at once makes the formation worse before it makes it better.
+  // on them at once makes the formation worse before it makes it better. Once acquired, a follower is
+  // corrected until its uncertainty grows past three times this (fixes lost for long), so the filter's
+  // breathing between fixes never switches the correction on and off.
   double correct_below_m = 1.0;
 };
 
@@ -73,6 +75,7 @@ class FlightController {
   struct Follower {
     std::optional<positioning::Vec2> position;  // track frame, filtered
     Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+    bool acquired = false;  // known well enough once: corrected from then on (see step())
     DiscretePid speed;
     DiscretePid heading;
   };
