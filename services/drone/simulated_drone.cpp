@@ -101,12 +101,11 @@ control::ReceiverMeasurement SimulatedDrone::measure(int round) {
   return m;
 }
 
-void SimulatedDrone::publish_pose(int round, int step) {
+msg::GroundTruth SimulatedDrone::truth(int round, int step) const {
   msg::GroundTruth g;
   g.drone(id_);
   g.round(static_cast<std::uint32_t>(round));
   g.step(static_cast<std::uint32_t>(step));
-  g.emitting(false);
   g.x(body_.position.x());
   g.y(body_.position.y());
   g.z(body_.position.z());
@@ -114,25 +113,17 @@ void SimulatedDrone::publish_pose(int round, int step) {
   g.pitch(body_.attitude.y());
   g.yaw(body_.attitude.z());
   g.stamp_ns(dds::now_ns());
-  sky_.publish(g);
+  return g;
 }
+
+void SimulatedDrone::publish_pose(int round, int step) { sky_.publish(truth(round, step)); }
 
 void SimulatedDrone::transmit(int round, int step, std::uint32_t signal) {
   sky_.forget_before(round - 2);  // an emitter that never listens (the leader) forgets here
   // The simulated signal itself: the emitter's true pose.
-  msg::GroundTruth g;
-  g.drone(id_);
-  g.round(static_cast<std::uint32_t>(round));
-  g.step(static_cast<std::uint32_t>(step));
+  msg::GroundTruth g = truth(round, step);
   g.emitting(true);
   g.signal(signal);
-  g.x(body_.position.x());
-  g.y(body_.position.y());
-  g.z(body_.position.z());
-  g.roll(body_.attitude.x());
-  g.pitch(body_.attitude.y());
-  g.yaw(body_.attitude.z());
-  g.stamp_ns(dds::now_ns());
   sky_.publish(g);
 }
 

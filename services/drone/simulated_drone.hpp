@@ -62,6 +62,8 @@ class SimulatedDrone : public BearingSource, public Airframe {
   [[nodiscard]] int id() const { return id_; }
 
  private:
+  [[nodiscard]] msg::GroundTruth truth(int round, int step) const;  // its pose now, as a sim/ground_truth sample
+
   int id_;
   bool leader_;
   sim::Body body_;

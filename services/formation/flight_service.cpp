@@ -17,16 +17,6 @@ namespace {
 
 using Clock = dds::EventLoop::Clock;
 
-std::vector<int> drone_ids(const std::string& user_data) {
-  constexpr std::string_view prefix = "swarm-drone ids=";
-  if (user_data.rfind(prefix, 0) != 0) return {};
-  try {
-    return dds::parse_id_list(user_data.substr(prefix.size()));
-  } catch (const std::invalid_argument&) {
-    return {};
-  }
-}
-
 double ms_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
 
 }  // namespace
@@ -51,18 +41,7 @@ FlightService::FlightService(const scenario::Scenario& s, FlightOptions options)
         return;
       }
       if (static_cast<int>(e.round()) != round_ || !participants_.count(e.drone())) return;  // stale, or not asked for
-      control::EstimateReport r;
-      r.drone = e.drone();
-      r.round = round_;
-      if (e.status() == msg::ESTIMATE_OK) {
-        r.kind = control::EstimateReport::Kind::fix;
-        r.fix = dds::from_msg(e, mission_.formation());
-      } else if (e.status() == msg::ESTIMATE_REFERENCE) {
-        r.kind = control::EstimateReport::Kind::reference;
-      } else {
-        r.code = std::string(dds::status_name(e.status()));
-      }
-      estimates_[r.drone] = r;
+      estimates_[e.drone()] = dds::to_report(e, mission_.formation());
     });
   });
   participant_->reader(dds::kEmitterAnnouncement, [this](const msg::EmitterAnnouncement& a, const auto&) {
@@ -116,7 +95,7 @@ void FlightService::on_peer(const dds::PeerEvent& e) {
     positioning_ = joined;
     return;
   }
-  const std::vector<int> ids = drone_ids(e.user_data);
+  const std::vector<int> ids = dds::drone_ids(e.user_data);
   if (ids.empty()) return;
   if (joined) {
     drones_by_peer_[e.guid] = ids;

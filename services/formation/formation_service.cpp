@@ -16,17 +16,6 @@ namespace {
 
 using Clock = dds::EventLoop::Clock;
 
-// "swarm-drone ids=1,2,3" → {1, 2, 3}; anything else → {}.
-std::vector<int> drone_ids(const std::string& user_data) {
-  constexpr std::string_view prefix = "swarm-drone ids=";
-  if (user_data.rfind(prefix, 0) != 0) return {};
-  try {
-    return dds::parse_id_list(user_data.substr(prefix.size()));
-  } catch (const std::invalid_argument&) {
-    return {};
-  }
-}
-
 control::MissionTiming timing(const FormationOptions& o) {
   control::MissionTiming t;
   t.start_timeout = o.start_timeout;
@@ -92,7 +81,7 @@ void FormationService::on_peer(const dds::PeerEvent& e) {
     spdlog::info("event=positioning_{} guid={}", joined ? "joined" : "left", e.guid);
     return;
   }
-  const std::vector<int> ids = drone_ids(e.user_data);
+  const std::vector<int> ids = dds::drone_ids(e.user_data);
   if (ids.empty()) return;
   if (joined) {
     drones_by_peer_[e.guid] = ids;
@@ -119,18 +108,7 @@ void FormationService::on_estimate(const msg::PositionEstimate& e) {
     mission_.muster_answered(e.drone());
     return;
   }
-  control::EstimateReport r;
-  r.drone = e.drone();
-  r.round = static_cast<int>(e.round());
-  if (e.status() == msg::ESTIMATE_OK) {
-    r.kind = control::EstimateReport::Kind::fix;
-    r.fix = dds::from_msg(e, mission_.formation());
-  } else if (e.status() == msg::ESTIMATE_REFERENCE) {
-    r.kind = control::EstimateReport::Kind::reference;
-  } else {
-    r.code = std::string(dds::status_name(e.status()));
-  }
-  mission_.estimate(r);  // stale or not asked for: ignored
+  mission_.estimate(dds::to_report(e, mission_.formation()));  // stale or not asked for: ignored
 }
 
 bool FormationService::links_ready() const {

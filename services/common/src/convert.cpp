@@ -99,6 +99,21 @@ control::DroneFix from_msg(const msg::PositionEstimate& e, const control::Format
   return f;
 }
 
+control::EstimateReport to_report(const msg::PositionEstimate& e, const control::Formation& formation) {
+  control::EstimateReport r;
+  r.drone = e.drone();
+  r.round = static_cast<int>(e.round());
+  if (e.status() == msg::ESTIMATE_OK) {
+    r.kind = control::EstimateReport::Kind::fix;
+    r.fix = from_msg(e, formation);
+  } else if (e.status() == msg::ESTIMATE_REFERENCE) {
+    r.kind = control::EstimateReport::Kind::reference;
+  } else {
+    r.code = std::string(status_name(e.status()));
+  }
+  return r;
+}
+
 const msg::DronePrior* find_participant(const msg::EmitterSchedule& s, int drone) {
   const auto& p = s.participants();
   const auto it = std::find_if(p.begin(), p.end(), [&](const msg::DronePrior& d) { return d.drone() == drone; });

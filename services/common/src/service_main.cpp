@@ -54,6 +54,16 @@ std::vector<int> parse_id_list(const std::string& text) {
   return {ids.begin(), ids.end()};
 }
 
+std::vector<int> drone_ids(const std::string& user_data) {
+  constexpr std::string_view prefix = "swarm-drone ids=";
+  if (user_data.rfind(prefix, 0) != 0) return {};
+  try {
+    return parse_id_list(user_data.substr(prefix.size()));
+  } catch (const std::invalid_argument&) {
+    return {};
+  }
+}
+
 scenario::Scenario load_scenario_or_throw(const std::string& path) {
   scenario::Scenario s;
   if (const auto e = scenario::load_scenario(path, s)) throw std::runtime_error(e->what());

@@ -2,6 +2,7 @@
 // Between the wire (swarm::msg) and libcontrol/libpositioning. Conversions copy doubles unchanged,
 // so a mission through DDS computes exactly what the in-process mission computes.
 
+#include "swarm/control/mission.hpp"
 #include "swarm/control/adjustment.hpp"
 #include "swarm/control/estimator.hpp"
 #include "swarm/msg/swarm.h"
@@ -30,6 +31,8 @@ control::DroneBelief from_msg(const msg::DronePrior& prior);
 // An error code name of libpositioning/libcontrol ("too_few_emitters", ...) as a status, and back.
 msg::EstimateStatus status_from_code(std::string_view code);
 std::string_view status_name(msg::EstimateStatus status);
+// What the formation's coordinators take from positioning: a fix, a reference, or why there is none.
+control::EstimateReport to_report(const msg::PositionEstimate& e, const control::Formation& formation);
 
 msg::PositionEstimate to_msg(int round, const control::DroneFix& fix);
 // The part of an estimate the controller uses (status OK only).

@@ -26,6 +26,8 @@ void add_common_options(CLI::App& app, CommonOptions& options);
 
 // "1-9", "0,2,5", "0-3,7": ascending, unique. Throws std::invalid_argument naming the bad part.
 std::vector<int> parse_id_list(const std::string& text);
+// The drones a participant hosts, from its user data "swarm-drone ids=1,2,3"; {} for anything else.
+std::vector<int> drone_ids(const std::string& user_data);
 
 // Loads the scenario or throws std::runtime_error with the loader's file:line:col message.
 scenario::Scenario load_scenario_or_throw(const std::string& path);
