@@ -50,7 +50,12 @@ add_test(NAME multihost_discovery_server
 set_tests_properties(multihost_discovery_server PROPERTIES LABELS "integration;netns" RUN_SERIAL TRUE TIMEOUT 180 SKIP_RETURN_CODE 77)
 
 # Containers: rootful podman builds the image from deploy/docker/Dockerfile and runs the mission
-# one container per participant, then deploy/compose.yaml (root only; skipped otherwise).
+# one container per participant, then deploy/compose.yaml (root only; skipped otherwise). The image
+# holds this build's binaries; podman_image_from_source compiles them in the image, as a user's
+# `docker build` does (label `long`: not in the presets' runs, about 10 minutes on 2 cores).
 add_test(NAME podman_mission
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/containers/podman_mission_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
-set_tests_properties(podman_mission PROPERTIES LABELS "integration;containers" RUN_SERIAL TRUE TIMEOUT 1500 SKIP_RETURN_CODE 77)
+set_tests_properties(podman_mission PROPERTIES LABELS "integration;containers" RUN_SERIAL TRUE TIMEOUT 600 SKIP_RETURN_CODE 77)
+add_test(NAME podman_image_from_source
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/containers/podman_mission_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} --from-source)
+set_tests_properties(podman_image_from_source PROPERTIES LABELS "long;containers" RUN_SERIAL TRUE TIMEOUT 1800 SKIP_RETURN_CODE 77)

@@ -67,11 +67,14 @@ std::optional<Error> check_distinct_positions(const std::vector<Emitter>& emitte
   return std::nullopt;
 }
 
+bool within_limit(const Vec2& p) { return finite(p) && p.cwiseAbs().maxCoeff() <= kMaxCoordinateM; }
+
 std::optional<Error> check_emitters(const std::vector<Emitter>& emitters, const char* what) {
   std::set<EmitterId> ids;
   for (const Emitter& e : emitters) {
-    if (!finite(e.position))
-      return make_error(ErrorCode::invalid_input, fmt::format("{} FY{:02d} has a non-finite position", what, e.id));
+    if (!within_limit(e.position))
+      return make_error(ErrorCode::invalid_input, fmt::format("{} FY{:02d} at ({}, {}) is not a finite position within ±{:g} m", what,
+                                                              e.id, e.position.x(), e.position.y(), kMaxCoordinateM));
     if (!ids.insert(e.id).second)
       return make_error(ErrorCode::invalid_input, fmt::format("{} FY{:02d} is listed twice", what, e.id));
   }
@@ -90,11 +93,14 @@ Result<CompiledRequest> compile_request(const LocateRequest& request) {
   CompiledRequest out;
   Problem& problem = out.problem;
 
-  if (request.sigma_rad && !(std::isfinite(*request.sigma_rad) && *request.sigma_rad > 0.0))
-    return make_error(ErrorCode::invalid_input, fmt::format("sigma_rad must be a positive number, got {}", *request.sigma_rad));
+  if (request.sigma_rad && !(std::isfinite(*request.sigma_rad) && *request.sigma_rad > 0.0 && *request.sigma_rad <= kMaxSigmaRad))
+    return make_error(ErrorCode::invalid_input,
+                      fmt::format("sigma_rad must be in (0, {}] rad, got {}", kMaxSigmaRad, *request.sigma_rad));
   out.sigma_rad = request.sigma_rad.value_or(request.options.default_sigma_rad);
-  if (request.prior && !(finite(request.prior->position) && std::isfinite(request.prior->radius_m) && request.prior->radius_m > 0.0))
-    return make_error(ErrorCode::invalid_input, "prior needs a finite position and a positive radius_m");
+  if (request.prior && !(within_limit(request.prior->position) && std::isfinite(request.prior->radius_m) &&
+                         request.prior->radius_m > 0.0 && request.prior->radius_m <= kMaxCoordinateM))
+    return make_error(ErrorCode::invalid_input,
+                      fmt::format("prior needs a position within ±{:g} m and a radius_m in (0, {:g}]", kMaxCoordinateM, kMaxCoordinateM));
   if (!request.angles.empty() && !request.bearings.empty())
     return make_error(ErrorCode::invalid_input, "give either pair angles or bearings, not both");
   if (request.angles.empty() && request.bearings.empty())

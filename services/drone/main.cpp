@@ -5,6 +5,7 @@
 #include "swarm/dds/participant.hpp"
 #include "swarm/dds/service_main.hpp"
 
+#include <CLI/CLI.hpp>
 #include <iostream>
 
 namespace {

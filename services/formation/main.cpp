@@ -4,6 +4,8 @@
 #include "swarm/dds/participant.hpp"
 #include "swarm/dds/service_main.hpp"
 
+#include <CLI/CLI.hpp>
+
 int main(int argc, char** argv) {
   CLI::App app{"swarm-formation: schedules emitters, commands drones to their slots, reports the formation"};
   swarm::dds::CommonOptions common;

@@ -3,6 +3,8 @@
 #include "swarm/dds/participant.hpp"
 #include "swarm/dds/service_main.hpp"
 
+#include <CLI/CLI.hpp>
+
 int main(int argc, char** argv) {
   CLI::App app{"swarm-positioning: bearing-only positioning of a SilentSwarm formation"};
   swarm::dds::CommonOptions common;

@@ -2,6 +2,8 @@
 // `swarmctl locate`: JSON lines in, JSON lines out. A bad line yields an error line and is counted;
 // it never stops the stream.
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <cstddef>
 #include <iosfwd>
 #include <map>
@@ -19,6 +21,10 @@ struct LocateCounters {
 
 class LocateCommand {
  public:
+  // Limits of one input line, answered with `line_too_long` / `too_deep` before any parsing.
+  static constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;
+  static constexpr int kMaxJsonDepth = 64;
+
   // One input line to one output line (without the newline). Blank lines give an empty string.
   std::string process_line(std::string_view line);
 
@@ -28,6 +34,8 @@ class LocateCommand {
   [[nodiscard]] const LocateCounters& counters() const { return counters_; }
 
  private:
+  std::string fail(const nlohmann::json& id, std::string_view code, const std::string& message);
+
   LocateCounters counters_;
 };
 

@@ -2,6 +2,7 @@
 #include "analyze_command.hpp"
 #include "health_command.hpp"
 #include "info_command.hpp"
+#include "exit_code.hpp"
 #include "locate_command.hpp"
 #include "observe_command.hpp"
 #include "plot_command.hpp"
@@ -17,21 +18,46 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
 namespace {
 
+// CLI::Range lets NaN through (every comparison with it is false): `--sigma-deg nan` ran as σ = 0.
+CLI::Validator finite_range(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](const std::string& text) -> std::string {
+        double v = 0;
+        try {
+          std::size_t used = 0;
+          v = std::stod(text, &used);
+          if (used != text.size()) return "not a number: " + text;
+        } catch (const std::exception&) {
+          return "not a number: " + text;
+        }
+        if (!std::isfinite(v) || v < lo || v > hi) return fmt::format("{} is not a finite number in [{}, {}]", text, lo, hi);
+        return {};
+      },
+      fmt::format("FINITE in [{} - {}]", lo, hi));
+}
+
 int run_locate(const std::string& input) {
   swarm::cli::LocateCommand command;
   std::ifstream file;
   if (!input.empty() && input != "-") {
+    std::error_code ec;
+    if (std::filesystem::is_directory(input, ec)) {
+      spdlog::error("input '{}' is a directory, not a file of JSON lines", input);
+      return swarm::cli::exit_usage;
+    }
     file.open(input);
     if (!file) {
       spdlog::error("cannot open input file '{}'", input);
-      return 2;
+      return swarm::cli::exit_usage;
     }
   }
   std::ios::sync_with_stdio(false);
@@ -41,7 +67,7 @@ int run_locate(const std::string& input) {
   spdlog::info("locate: {} line(s), {} fix(es), {} error(s){}", counters.lines, counters.fixes, counters.errors,
                codes.empty() ? "" : " (" + codes + ")");
   // Every line was answered; the exit status still tells a script whether any of them failed.
-  return counters.errors == 0 ? 0 : 1;
+  return counters.errors == 0 ? swarm::cli::exit_ok : swarm::cli::exit_failed;
 }
 
 }  // namespace
@@ -68,7 +94,7 @@ int main(int argc, char** argv) {
   double sigma_deg = 0;
   std::string estimation, policy;
   auto* seed_opt = simulate->add_option("--seed", seed, "Random seed (default: the scenario's)");
-  auto* sigma_opt = simulate->add_option("--sigma-deg", sigma_deg, "Override the bearing noise σ (degrees)")->check(CLI::Range(0.0, 10.0));
+  auto* sigma_opt = simulate->add_option("--sigma-deg", sigma_deg, "Override the bearing noise σ (degrees)")->check(finite_range(0.0, 10.0));
   simulate->add_option("--estimation", estimation, "cooperative | individual")->check(CLI::IsMember({"cooperative", "individual"}));
   simulate->add_option("--policy", policy, "crlb-greedy | fixed-schedule")->check(CLI::IsMember({"crlb-greedy", "fixed-schedule"}));
 
@@ -85,8 +111,8 @@ int main(int argc, char** argv) {
   analyze_cmd->require_subcommand(1);
   auto* unknown = analyze_cmd->add_subcommand("unknown-emitters", "Contest task 2: how many anonymous emitters identify every receiver?");
   unknown->add_option("--extra", analyze.extra, "Numbers of anonymous emitters to try, e.g. 1,2,3")->delimiter(',')->check(CLI::Range(1, 7));
-  unknown->add_option("--deviation-m", analyze.deviation_m, "Receivers this far off their slots (seeded directions)")->check(CLI::Range(0.0, 30.0));
-  unknown->add_option("--sigma-deg", analyze.sigma_deg, "Angle noise σ in degrees")->check(CLI::Range(0.0, 5.0));
+  unknown->add_option("--deviation-m", analyze.deviation_m, "Receivers this far off their slots (seeded directions)")->check(finite_range(0.0, 30.0));
+  unknown->add_option("--sigma-deg", analyze.sigma_deg, "Angle noise σ in degrees")->check(finite_range(0.0, 5.0));
   unknown->add_flag("--bearings", analyze.bearings, "Measure body-frame bearings instead of pair angles");
   unknown->add_flag("--json", analyze.json, "One JSON object");
   unknown->add_option("--seed", analyze.seed, "Random seed for deviations and noise");
@@ -101,7 +127,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--drones-per-process", run.drones_per_process, "Simulated drones hosted per swarm-drone process")->check(CLI::Range(1, 1024));
   run_cmd->add_option("--round-period-ms", run.round_period_ms, "Minimum time between rounds")->check(CLI::Range(0, 600000));
   run_cmd->add_option("--time-scale", run.time_scale, "Flying: mission time runs this many times faster than real time (default 1)")
-      ->check(CLI::Range(0.01, 1000.0));
+      ->check(finite_range(0.01, 1000.0));
   run_cmd->add_option("--timeout", run.timeout_s, "Give up after this many seconds")->check(CLI::Range(1, 86400));
   run_cmd->add_option("--log-dir", run.log_dir, "Where the services' logs go (default: a new folder under $TMPDIR)");
   run_cmd->add_option("--anonymous", anonymous, "Drones that announce their emissions without their number, e.g. 4,7");
@@ -114,21 +140,21 @@ int main(int argc, char** argv) {
   auto* status_cmd = app.add_subcommand("status", "Print the latest formation status of a running mission");
   status_cmd->add_option("--domain", observe.domain, "DDS domain (default: $SWARM_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
   status_cmd->add_flag("--json", observe.json, "As one JSON object");
-  status_cmd->add_option("--wait", observe.wait_s, "Seconds to wait for a status")->check(CLI::Range(0.1, 3600.0));
+  status_cmd->add_option("--wait", observe.wait_s, "Seconds to wait for a status")->check(finite_range(0.1, 3600.0));
   status_cmd->add_option("--profile", observe.profile, "Fast DDS XML profile");
   std::string topic;
   auto* echo_cmd = app.add_subcommand("echo", "Print a topic's samples as JSON lines");
   echo_cmd->add_option("topic", topic, "e.g. swarm/position_estimate")->required();
   echo_cmd->add_option("--domain", observe.domain, "DDS domain (default: $SWARM_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
   echo_cmd->add_option("--count", observe.count, "Stop after this many samples")->check(CLI::Range(1L, 1000000000L));
-  echo_cmd->add_option("--timeout", observe.wait_s, "Stop after this many seconds (0: until Ctrl-C)")->check(CLI::Range(0.0, 86400.0));
+  echo_cmd->add_option("--timeout", observe.wait_s, "Stop after this many seconds (0: until Ctrl-C)")->check(finite_range(0.0, 86400.0));
   echo_cmd->add_option("--profile", observe.profile, "Fast DDS XML profile");
 
   std::string record_output;
   auto* record_cmd = app.add_subcommand("record", "Record every topic of a mission to a .swarmrec file (length-delimited Protobuf)");
   record_cmd->add_option("-o,--output", record_output, "The recording to write (created or replaced)")->required();
   record_cmd->add_option("--domain", observe.domain, "DDS domain (default: $SWARM_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
-  record_cmd->add_option("--duration", observe.wait_s, "Stop after this many seconds (default: until Ctrl-C)")->check(CLI::Range(0.0, 864000.0));
+  record_cmd->add_option("--duration", observe.wait_s, "Stop after this many seconds (default: until Ctrl-C)")->check(finite_range(0.0, 864000.0));
   record_cmd->add_option("--profile", observe.profile, "Fast DDS XML profile");
   std::string record_scenario;
   record_cmd->add_option("--scenario", record_scenario, "The mission's scenario file, kept in the recording for `swarmctl plot`")
@@ -139,14 +165,14 @@ int main(int argc, char** argv) {
   auto* replay_cmd = app.add_subcommand("replay", "Republish a .swarmrec recording on a domain");
   replay_cmd->add_option("recording", replay.path, "The .swarmrec file")->required();
   replay_cmd->add_option("--domain", replay.domain, "DDS domain (default: $SWARM_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
-  auto* speed = replay_cmd->add_option("--speed", replay.speed, "Pace relative to the recording (2 = twice as fast)")->check(CLI::Range(1e-3, 1e6));
+  auto* speed = replay_cmd->add_option("--speed", replay.speed, "Pace relative to the recording (2 = twice as fast)")->check(finite_range(1e-3, 1e6));
   replay_cmd->add_flag("--as-fast-as-possible", replay.as_fast_as_possible, "No pacing: publish every sample at once")->excludes(speed);
   replay_cmd->add_option("--topics", replay_topics, "Only these topics, e.g. swarm/emitter_schedule,swarm/bearing_measurement");
   replay_cmd->add_option("--wait-subscribers", replay.wait_subscribers_s, "Seconds to wait for readers before the first sample")
-      ->check(CLI::Range(0.0, 600.0));
-  replay_cmd->add_option("--delay", replay.delay_s, "Seconds between the readers matching and the first sample")->check(CLI::Range(0.0, 600.0));
+      ->check(finite_range(0.0, 600.0));
+  replay_cmd->add_option("--delay", replay.delay_s, "Seconds between the readers matching and the first sample")->check(finite_range(0.0, 600.0));
   replay_cmd->add_option("--reorder-window", replay.reorder_window_s, "Seconds a sample may have reached the recorder late and still be replayed when it was produced")
-      ->check(CLI::Range(0.0, 3600.0));
+      ->check(finite_range(0.0, 3600.0));
   replay_cmd->add_option("--profile", replay.profile, "Fast DDS XML profile");
 
   std::string info_path;
@@ -166,9 +192,15 @@ int main(int argc, char** argv) {
   double health_max_age_s = 5;
   auto* health_cmd = app.add_subcommand("health", "Container health check: is a service's health file fresh?");
   health_cmd->add_option("file", health_file, "The service's health file (default: $SWARM_HEALTH_FILE)");
-  health_cmd->add_option("--max-age", health_max_age_s, "Seconds since the last beat that still count as healthy")->check(CLI::Range(0.1, 3600.0));
+  health_cmd->add_option("--max-age", health_max_age_s, "Seconds since the last beat that still count as healthy")->check(finite_range(0.1, 3600.0));
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version are "errors" with code 0; every real usage error exits exit_usage.
+    const int printed = app.exit(e);
+    return printed == 0 ? swarm::cli::exit_ok : swarm::cli::exit_usage;
+  }
   if (*health_cmd) {
     if (health_file.empty()) {
       std::cerr << "swarmctl health: give FILE or set SWARM_HEALTH_FILE\n";

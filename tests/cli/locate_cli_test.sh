@@ -28,4 +28,31 @@ set +e
 rc=$?
 set -e
 [[ $rc -eq 2 ]] || fail "missing input file exits 2, got $rc"
+
+# Issue 13: invalid UTF-8 aborted the stream with 134; deep nesting segfaulted with 139.
+set +e
+out=$(printf '{"id":1}\n\xff\n{"id":3}\n' | "$swarmctl" locate 2>/dev/null); rc=$?
+set -e
+[[ $rc -eq 1 ]] || fail "invalid UTF-8 line: exit 1 expected, got $rc"
+[[ $(wc -l <<<"$out") -eq 3 ]] || fail "invalid UTF-8: every line answered: $out"
+set +e
+out=$(python3 -c "print('{\"id\":'+'['*50000+']'*50000+'}')" | "$swarmctl" locate 2>/dev/null); rc=$?
+set -e
+[[ $rc -eq 1 ]] || fail "deep nesting: exit 1 expected, got $rc"
+grep -q '"code":"too_deep"' <<<"$out" || fail "deep nesting answered too_deep: $out"
+
+# A directory is no input (it said "0 lines" and exited 0); usage errors exit 2 (CLI11 gave 105-109).
+set +e
+"$swarmctl" locate --input / 2>/dev/null; rc=$?
+set -e
+[[ $rc -eq 2 ]] || fail "a directory as input exits 2, got $rc"
+for args in "simulate /nonexistent --sigma-deg nan" "simulate --no-such-flag" "locate --input" "nosuchverb" \
+            "run x --time-scale inf" "simulate x --runs 0"; do
+  set +e
+  # shellcheck disable=SC2086
+  "$swarmctl" $args >/dev/null 2>&1; rc=$?
+  set -e
+  [[ $rc -eq 2 ]] || fail "usage error '$args' exits 2, got $rc"
+done
+"$swarmctl" --help >/dev/null || fail "--help exits 0"
 echo "swarmctl locate CLI: ok"

@@ -8,10 +8,14 @@
 #  2. deploy/compose.yaml is brought up with podman-compose and must converge.
 # Everything made here (containers, networks, the image) is removed on exit, also on failure.
 # Prints the image size, the build time and the mission time in containers and on the host.
+# The image: by default the Dockerfile's `prebuilt` target, with the install tree of the build this
+# test belongs to (the same Debian as the image; compiling it all again in the image took 9 of CI's
+# 30 minutes); with --from-source the default target, compiled in the image as a user builds it
+# (about 10 minutes on 2 cores: the ctest `podman_image_from_source`, label `long`).
 # Needs root; exits 77 (ctest: skipped) otherwise.
-#   podman_mission_test.sh BIN_DIR SOURCE_DIR
+#   podman_mission_test.sh BIN_DIR SOURCE_DIR [--from-source]
 set -uo pipefail
-BIN=$1 SRC=$2
+BIN=$1 SRC=$2 FROM_SOURCE=${3:-}
 [[ $(id -u) -eq 0 ]] || { echo "skipped: rootful podman needs root"; exit 77; }
 
 T=swt$$
@@ -49,11 +53,23 @@ if ! podman run --rm docker.io/library/debian:bookworm true > "$WORK/probe.log" 
   exit 77
 fi
 
-# --- the image, built as a user would build it (no layer cache kept: nothing left behind)
-say "building $IMAGE from deploy/docker/Dockerfile"
+# --- the image (no layer cache kept: nothing left behind)
 t0=$(now)
-podman build --format docker --layers=false --jobs 2 -f "$SRC/deploy/docker/Dockerfile" -t "$IMAGE" "$SRC" > "$WORK/build.log" 2>&1 \
-  || { tail -40 "$WORK/build.log"; fail "image build"; }
+if [[ $FROM_SOURCE == --from-source ]]; then
+  say "building $IMAGE from deploy/docker/Dockerfile, compiled in the image"
+  context=$SRC target=()
+else
+  say "building $IMAGE from deploy/docker/Dockerfile --target prebuilt, with $(dirname "$BIN")'s install"
+  context=$WORK/context target=(--target prebuilt)
+  cmake --install "$(dirname "$BIN")" --prefix "$context/opt/silentswarm" --strip > "$WORK/install.log" 2>&1 \
+    || { tail -20 "$WORK/install.log"; fail "cmake --install"; }
+  mkdir -p "$context/deploy/docker" && cp "$SRC/deploy/docker/runtime-packages.txt" "$context/deploy/docker/"
+  # What the build stage checks in the image, checked here: the runtime packages cover every library.
+  "$SRC/deploy/docker/runtime-packages.sh" "$SRC/deploy/docker/runtime-packages.txt" "$context"/opt/silentswarm/bin/* \
+    || fail "deploy/docker/runtime-packages.txt misses a library of the binaries"
+fi
+podman build --format docker --layers=false --jobs 2 "${target[@]}" -f "$SRC/deploy/docker/Dockerfile" -t "$IMAGE" "$context" \
+  > "$WORK/build.log" 2>&1 || { tail -40 "$WORK/build.log"; fail "image build"; }
 build_s=$(since "$t0")
 size=$(podman image inspect "$IMAGE" --format '{{.Size}}')
 say "image built in ${build_s} s, $(( size / 1000000 )) MB"

@@ -1,5 +1,7 @@
 #include "swarm/dds/convert.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -124,7 +126,7 @@ bool emits(const msg::EmitterSchedule& s, int drone) {
   return std::find(s.emitters().begin(), s.emitters().end(), drone) != s.emitters().end();
 }
 
-std::string anonymous_source(std::uint32_t signal) { return "s" + std::to_string(signal); }
+std::string anonymous_source(std::uint32_t signal) { return fmt::format("s{}", signal); }
 
 std::string_view phase_name(msg::FormationPhase phase) {
   switch (phase) {

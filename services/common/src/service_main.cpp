@@ -5,6 +5,7 @@
 #include "swarm/dds/shutdown.hpp"
 #include "swarm/scenario/scenario_file.hpp"
 
+#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
 #include <algorithm>

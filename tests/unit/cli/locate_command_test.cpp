@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace swarm::cli {
 namespace {
@@ -119,6 +121,72 @@ TEST(LocateCommand, OptionsSelectTheMethod) {
   EXPECT_EQ(out["method"], "closed_form");
   req["options"] = {{"method", "magic"}};
   EXPECT_EQ(run_one(command, req.dump())["error"]["code"], "invalid_input");
+}
+
+// Issue 13, defect 1: a line of invalid UTF-8 aborted the stream (type_error.316 while echoing the
+// parser's message, which quotes the bad bytes). Every line is answered, and every answer is JSON.
+TEST(LocateCommand, InvalidUtf8LineIsAnsweredAndTheStreamGoesOn) {
+  std::istringstream in(std::string(kFy02) + "\n\xff\xfe\n{\"id\":\"\xc3\x28\"}\n" + kFy02 + "\n");
+  std::ostringstream out;
+  LocateCommand command;
+  const LocateCounters& counters = command.run(in, out);
+  std::istringstream lines(out.str());
+  std::vector<json> answers;
+  for (std::string line; std::getline(lines, line);) answers.push_back(json::parse(line));
+  ASSERT_EQ(answers.size(), 4u) << out.str();
+  EXPECT_TRUE(answers[0]["ok"].get<bool>());
+  EXPECT_EQ(answers[1]["error"]["code"], "invalid_json");
+  EXPECT_EQ(answers[2]["error"]["code"], "invalid_json");
+  EXPECT_TRUE(answers[3]["ok"].get<bool>());
+  EXPECT_EQ(counters.by_code.at("invalid_json"), 2u);
+}
+
+// Defect 2: 50,000 nested arrays segfaulted (recursive dump of the echoed value). Refused by depth
+// before parsing; nesting within the limit still parses.
+TEST(LocateCommand, DeepNestingIsRefusedBeforeParsing) {
+  LocateCommand command;
+  const std::string deep = "{\"id\":" + std::string(50000, '[') + std::string(50000, ']') + "}";
+  const json out = run_one(command, deep);
+  EXPECT_EQ(out["error"]["code"], "too_deep") << out.dump();
+  // Brackets inside strings are not nesting.
+  json ok = json::parse(kFy02);
+  ok["id"] = std::string(200, '[');
+  EXPECT_TRUE(run_one(command, ok.dump())["ok"].get<bool>());
+  const std::string at_limit = "{\"id\":" + std::string(LocateCommand::kMaxJsonDepth - 1, '[') +
+                               std::string(LocateCommand::kMaxJsonDepth - 1, ']') + "}";
+  const json parsed = run_one(command, at_limit)["error"]["code"];
+  EXPECT_NE(parsed, "too_deep");
+  EXPECT_NE(parsed, "invalid_json") << "parsed, then refused as a request (no measurements)";
+}
+
+TEST(LocateCommand, OverlongLineIsAnsweredWithoutKeepingIt) {
+  std::istringstream in("{\"id\":\"" + std::string(LocateCommand::kMaxLineBytes + 10, 'x') + "\"}\n" + kFy02 + "\n");
+  std::ostringstream out;
+  LocateCommand command;
+  command.run(in, out);
+  std::istringstream lines(out.str());
+  std::string first, second;
+  std::getline(lines, first);
+  std::getline(lines, second);
+  EXPECT_EQ(json::parse(first)["error"]["code"], "line_too_long");
+  EXPECT_TRUE(json::parse(second)["ok"].get<bool>());
+}
+
+// Defect 7: sigma_rad 1e308 gave ok:true with a covariance of nulls.
+TEST(LocateCommand, SigmaAndCoordinatesOutsideTheLimitsAreRefused) {
+  LocateCommand command;
+  for (const double sigma : {1e308, 0.5, -1.0, 0.0}) {
+    json req = json::parse(kFy02);
+    req["sigma_rad"] = sigma;
+    const json out = run_one(command, req.dump());
+    EXPECT_EQ(out["error"]["code"], "invalid_input") << sigma << ": " << out.dump();
+  }
+  json far = json::parse(kFy02);
+  far["emitters"][1]["x"] = 1e300;
+  EXPECT_EQ(run_one(command, far.dump())["error"]["code"], "invalid_input");
+  json wide = json::parse(kFy02);
+  wide["prior"]["radius_m"] = 1e308;
+  EXPECT_EQ(run_one(command, wide.dump())["error"]["code"], "invalid_input");
 }
 
 }  // namespace

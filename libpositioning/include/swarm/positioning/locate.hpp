@@ -21,6 +21,12 @@
 
 namespace swarm::positioning {
 
+// The largest values a request may carry (compile_request says which one a request broke). Beyond
+// 0.4 rad (23°) of bearing noise the CRLB's linearisation means nothing, and 1e7 m (ten thousand
+// kilometres) is past any formation: the limits keep σ² and coordinate squares far from overflow.
+inline constexpr double kMaxSigmaRad = 0.4;
+inline constexpr double kMaxCoordinateM = 1e7;
+
 struct LocateOptions {
   ClosedFormKind closed_form = ClosedFormKind::inversion;
   bool refine = true;                    // false: stop at the closed form

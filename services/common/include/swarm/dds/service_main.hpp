@@ -5,13 +5,16 @@
 
 #include "swarm/scenario/scenario.pb.h"
 
-#include <CLI/CLI.hpp>
-
 #include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
+
+// CLI11 costs about 10 s of compile per translation unit: only the mains include it.
+namespace CLI {
+class App;
+}
 
 namespace swarm::dds {
 
