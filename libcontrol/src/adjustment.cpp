@@ -37,6 +37,13 @@ DroneBelief AdjustmentController::initial_belief(int drone) const {
 
 void AdjustmentController::remove_drone(int drone) { belief_.erase(drone); }
 
+void AdjustmentController::restore_belief(int drone, const DroneBelief& belief) {
+  const auto it = belief_.find(drone);
+  if (it == belief_.end() || it->second.trusted) return;  // a reference is its slot, whatever was saved
+  it->second = belief;
+  it->second.trusted = false;
+}
+
 void AdjustmentController::add_drone(int drone) {
   if (formation_.slot(drone) && !belief_.count(drone)) belief_[drone] = initial_belief(drone);
 }

@@ -105,6 +105,9 @@ double CrlbGreedyPolicy::score(const std::vector<int>& emitters, const SwarmBeli
 
 std::vector<int> CrlbGreedyPolicy::select(int round, const SwarmBelief& belief) {
   const int origin = formation_.origin_id();
+  // Without the origin there is no frame to score in; without anyone else nothing to choose (an
+  // empty pool made k = -1 and filled a mask of -1 entries: the segfault of a restarted formation).
+  if (!belief.count(origin)) return {};
   std::vector<int> pool, trusted, others;
   for (const auto& [id, b] : belief) {
     if (id == origin) continue;
@@ -115,7 +118,7 @@ std::vector<int> CrlbGreedyPolicy::select(int round, const SwarmBelief& belief) 
     std::rotate(others.begin(), others.begin() + static_cast<long>((round * 7) % others.size()), others.end());
   pool = trusted;
   for (int id : spread_sample(others, config_.candidate_limit)) pool.push_back(id);
-  const int k = std::min<int>(config_.max_emitters, static_cast<int>(pool.size()) - 1);
+  const int k = std::max(0, std::min<int>(config_.max_emitters, static_cast<int>(pool.size()) - 1));
 
   // Number of K-subsets, capped to avoid overflow.
   double subsets = 1.0;

@@ -286,4 +286,13 @@ RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const Sw
   return out;
 }
 
+void SwarmEstimator::remember(const RoundMeasurements& round) {
+  if (!cooperative_ || (!window_.empty() && round.round <= window_.back().round)) return;
+  WindowRound w{round.round, round.emitters, {}, round.odometry};
+  for (const ReceiverMeasurement& m : round.receivers)
+    if (std::find(round.emitters.begin(), round.emitters.end(), m.receiver) == round.emitters.end()) w.receivers.push_back(known_only(m));
+  window_.push_back(std::move(w));
+  while (static_cast<int>(window_.size()) > window_rounds_) window_.pop_front();
+}
+
 }  // namespace swarm::control

@@ -99,8 +99,46 @@ void Mission::apply_membership() {
   for (int id : present_)
     if (planned_.insert(id).second) {
       controller_.add_drone(id);
-      if (round_ > 0) added_.push_back(id);
+      if (const auto saved = resumed_.find(id); saved != resumed_.end()) {
+        controller_.restore_belief(id, saved->second);  // planned before the restart: not new
+        resumed_.erase(saved);
+      } else if (round_ > 0) {
+        added_.push_back(id);
+      }
     }
+}
+
+bool Mission::resume(const MissionState& state) {
+  // Until round 1 is scheduled: a driver may learn only during the muster that the mission it
+  // joined is running (positioning's estimate history arriving after discovery).
+  const bool before_round_1 = stage_ == Stage::starting || stage_ == Stage::mustering || stage_ == Stage::settling;
+  if (!before_round_1 || round_ != 0 || resuming_ || state.round < 0) return false;
+  if (stage_ != Stage::starting) {
+    stage_ = Stage::settling;
+    deadline_ = MissionTime{};  // settle at once
+  }
+  round_ = state.round;
+  emissions_total_ = state.emissions_total;
+  converged_ = state.converged;
+  resumed_.clear();
+  for (const auto& [id, b] : state.beliefs)
+    if (controller_.formation().slot(id)) resumed_[id] = b;
+  for (int id : state.lost)
+    if (controller_.formation().slot(id) && !present_.count(id)) lost_.insert(id);
+  resuming_ = true;
+  changed_ = true;
+  return true;
+}
+
+MissionState Mission::snapshot() const {
+  MissionState s;
+  s.round = round_;
+  s.emissions_total = emissions_total_;
+  s.beliefs = controller_.belief();
+  for (const auto& [id, b] : resumed_) s.beliefs.emplace(id, b);  // saved, not seen again yet
+  s.lost = lost_;
+  s.converged = converged_;
+  return s;
 }
 
 std::vector<int> Mission::take_added() { return std::exchange(added_, {}); }
@@ -192,6 +230,12 @@ Mission::Action Mission::next(MissionTime now) {
     case Stage::starting: {
       const MissionTime start_deadline = *started_ + timing_.start_timeout;
       const bool everyone = present_.size() == controller_.formation().ids().size();
+      if (resuming_ && positioning_ && links_ && (everyone || (now >= start_deadline && references_present()))) {
+        // Resumed: the drones mustered for the earlier instance and ignore a second round 0.
+        stage_ = Stage::settling;
+        deadline_ = now;
+        return next(now);
+      }
       if (positioning_ && links_ && (everyone || (now >= start_deadline && references_present()))) {
         // The muster: a round-0 plan that nobody acts on. Its acknowledgement by every reader, and
         // positioning's answer to every drone's round-0 measurement, show that every link round 1
@@ -227,6 +271,15 @@ Mission::Action Mission::next(MissionTime now) {
     case Stage::scheduling: {
       if (now < round_start_) return wait_until(round_start_);
       apply_membership();
+      // No round without the frame's references (all drones lost, e.g. a restarted formation that
+      // has heard nobody yet): silent until they are back, for at most the join timeout.
+      if (!references_present()) {
+        if (!references_deadline_) references_deadline_ = now + timing_.join_timeout;
+        if (now < *references_deadline_) return wait_until(std::min(*references_deadline_, now + kPoll));
+        stage_ = Stage::done;
+        return Action{Do::finished, {}, {}, last_report_, 1, "references_lost", {}};
+      }
+      references_deadline_.reset();
       if (round_ >= max_rounds_) {
         stage_ = Stage::done;
         return Action{Do::finished, {}, {}, std::nullopt, 1, "max_rounds", {}};

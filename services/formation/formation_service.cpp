@@ -1,5 +1,6 @@
 #include "formation_service.hpp"
 
+#include "state_file.hpp"
 #include "swarm/control/scenario_config.hpp"
 #include "swarm/dds/convert.hpp"
 #include "swarm/dds/service_main.hpp"
@@ -9,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <stdexcept>
 
 namespace swarm::formation_service {
@@ -108,7 +110,70 @@ void FormationService::on_estimate(const msg::PositionEstimate& e) {
     mission_.muster_answered(e.drone());
     return;
   }
+  if (!resumed_ && mission_.round() == 0) return on_history(e);
   mission_.estimate(dds::to_report(e, mission_.formation()));  // stale or not asked for: ignored
+}
+
+void FormationService::resume_from_state_file() {
+  std::error_code ec;
+  if (options_.state_file.empty() || !std::filesystem::exists(options_.state_file, ec)) return;
+  try {
+    const control::MissionState state = read_state_file(options_.state_file, mission_.formation());
+    resumed_ = mission_.resume(state);
+    spdlog::info("event=resumed source=state_file round={} next_round={} beliefs={} emissions={} lost={}", state.round, state.round + 1,
+                 state.beliefs.size(), state.emissions_total, fmt::join(state.lost, ","));
+  } catch (const std::exception& e) {
+    ++state_file_errors_;
+    spdlog::error("event=state_file_rejected detail=\"{}\" total={}", e.what(), state_file_errors_);
+  }
+}
+
+// Estimates of rounds > 0 before this instance scheduled anything: positioning is serving a mission
+// an earlier formation ran (its writer keeps the last rounds for late joiners). Gathered here;
+// taken by resume_from_history once they stop arriving.
+void FormationService::on_history(const msg::PositionEstimate& e) {
+  const control::EstimateReport r = dds::to_report(e, mission_.formation());
+  if (!mission_.formation().slot(r.drone)) return;
+  history_round_ = std::max(history_round_, r.round);
+  last_history_at_ = Clock::now();
+  if (r.kind != control::EstimateReport::Kind::fix) return;
+  auto& [round, fix] = history_fixes_[r.drone];
+  if (r.round >= round) {
+    round = r.round;
+    fix = r.fix;
+  }
+}
+
+// Continue after the newest estimated round; the round after it might have been scheduled, so it
+// is skipped too (a drone ignores a round number it has taken part in). Beliefs: each drone's
+// newest fix; the others start from their slots as in a new mission. Emissions restart at 0.
+void FormationService::resume_from_history() {
+  constexpr auto kQuiet = std::chrono::milliseconds(200);  // the history arrives in one burst
+  if (resumed_ || history_round_ == 0 || mission_.round() != 0 || Clock::now() - last_history_at_ < kQuiet) return;
+  control::MissionState state;
+  state.round = history_round_ + 1;
+  for (const auto& [id, entry] : history_fixes_) {
+    control::DroneBelief b;
+    b.position = entry.second.estimate.position;
+    b.covariance = entry.second.estimate.covariance;
+    b.last_fix_round = entry.first;
+    b.last_error_m = entry.second.estimate.slot_error_m;
+    state.beliefs[id] = b;
+  }
+  resumed_ = mission_.resume(state);
+  if (resumed_)
+    spdlog::info("event=resumed source=estimate_history round={} next_round={} beliefs={}", history_round_, state.round + 1,
+                 state.beliefs.size());
+}
+
+void FormationService::save_state() {
+  if (options_.state_file.empty()) return;
+  try {
+    write_state_file(options_.state_file, mission_.snapshot());
+  } catch (const std::exception& e) {
+    ++state_file_errors_;
+    spdlog::error("event=state_file_error detail=\"{}\" total={}", e.what(), state_file_errors_);
+  }
 }
 
 bool FormationService::links_ready() const {
@@ -175,10 +240,12 @@ void FormationService::publish_report(const control::RoundReport& r) {
 int FormationService::run() {
   spdlog::info("event=start domain={} formation=\"{}\" drones={} max_rounds={}", options_.domain, mission_.formation().describe(),
                mission_.formation().ids().size(), mission_.max_rounds());
-  publish_status(0, msg::PHASE_WAITING_FOR_DRONES, {}, nullptr);
+  resume_from_state_file();
+  if (!resumed_) publish_status(0, msg::PHASE_WAITING_FOR_DRONES, {}, nullptr);
   while (true) {
     mission_.links_ready(links_ready());
     if (mustering_) mission_.muster_acknowledged(schedules_->wait_acknowledged(std::chrono::milliseconds(0)));
+    resume_from_history();
     const control::Mission::Action a = mission_.next(Clock::now());
     for (int id : mission_.take_added()) spdlog::info("event=drone_added drone={} round={}", id, mission_.round() + (a.what == control::Mission::Do::schedule ? 0 : 1));
     switch (a.what) {
@@ -197,10 +264,12 @@ int FormationService::run() {
         break;
       case control::Mission::Do::schedule:
         mustering_ = false;
+        save_state();  // before the schedule: a restart must not reuse this round number
         publish_plan(a.plan);
         break;
       case control::Mission::Do::report:
         publish_report(*a.report);
+        save_state();
         if (!a.reason.empty()) spdlog::info("event={}", a.reason);
         break;
       case control::Mission::Do::finished:

@@ -20,6 +20,7 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <string>
 
 namespace swarm::formation_service {
 
@@ -30,6 +31,7 @@ struct FormationOptions {
   std::chrono::milliseconds join_timeout{30000};   // a drone not seen by then is given up
   std::chrono::milliseconds round_timeout{5000};   // wait this long for a round's estimates
   std::chrono::milliseconds round_period{0};       // minimum time between schedules (pacing)
+  std::string state_file;                          // written every round; read at start to resume
 };
 
 class FormationService {
@@ -47,10 +49,20 @@ class FormationService {
   void publish_plan(const control::RoundPlan& plan);
   void publish_report(const control::RoundReport& report);
   void publish_status(int round, msg::FormationPhase phase, const std::vector<int>& emitters, const control::RoundReport* report);
+  // Resuming: from the state file, else from positioning's estimate history (a mission under way).
+  void resume_from_state_file();
+  void on_history(const msg::PositionEstimate& e);
+  void resume_from_history();
+  void save_state();
 
   control::Mission mission_;
   FormationOptions options_;
   bool mustering_ = false;  // the round-0 plan is out and round 1 is not: watch its acknowledgement
+  bool resumed_ = false;
+  long state_file_errors_ = 0;
+  int history_round_ = 0;  // newest round in positioning's estimate history (resume_from_history)
+  std::chrono::steady_clock::time_point last_history_at_{};
+  std::map<int, std::pair<int, control::DroneFix>> history_fixes_;  // drone → (round, newest fix)
 
   // Membership, from discovery: participant GUID → drones it hosts.
   std::map<std::string, std::vector<int>> drones_by_peer_;

@@ -13,11 +13,14 @@ int main(int argc, char** argv) {
   std::string scenario_path;
   int start_ms = 10000, join_ms = 30000, round_ms = 5000, period_ms = 0;
   double time_scale = 1.0;
+  std::string state_file;
   app.add_option("--scenario", scenario_path, "scenario file (formation, emitter policy, controller, stop criteria)")->required()->check(CLI::ExistingFile);
   app.add_option("--start-timeout-ms", start_ms, "start with the drones present by then")->capture_default_str()->check(CLI::Range(0, 3600000));
   app.add_option("--join-timeout-ms", join_ms, "give up on drones not seen by then")->capture_default_str()->check(CLI::Range(0, 3600000));
   app.add_option("--round-timeout-ms", round_ms, "wait this long for a round's estimates")->capture_default_str()->check(CLI::Range(10, 3600000));
   app.add_option("--round-period-ms", period_ms, "minimum time between rounds")->capture_default_str()->check(CLI::Range(0, 3600000));
+  app.add_option("--state-file", state_file,
+                 "resume from this file if it exists, and keep it current (written atomically every round)");
   app.add_option("--time-scale", time_scale, "flying: mission time runs this many times faster than real time")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 1000.0));
@@ -44,6 +47,7 @@ int main(int argc, char** argv) {
     o.join_timeout = std::chrono::milliseconds(join_ms);
     o.round_timeout = std::chrono::milliseconds(round_ms);
     o.round_period = std::chrono::milliseconds(period_ms);
+    o.state_file = state_file;
     swarm::formation_service::FormationService service(s, o);
     stop.set([&service] { service.stop(); });
     const int rc = service.run();

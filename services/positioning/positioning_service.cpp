@@ -16,6 +16,9 @@ namespace {
 
 using Clock = dds::EventLoop::Clock;
 constexpr int kMaxRoundsAhead = 2;  // measurements may overtake their schedule by this much
+// Before the first schedule a (re)started service does not know the round: it keeps at most this
+// many rounds of what the durable topics replay (a window and a little more), the newest.
+constexpr std::size_t kMaxRoundsBeforeJoin = 8;
 
 bool finite(const msg::Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
 
@@ -58,7 +61,8 @@ std::optional<std::pair<std::string, std::string>> PositioningService::validate(
   const int round = static_cast<int>(m.round());
   if (!formation_.slot(m.receiver())) return R{"unknown_receiver", fmt::format("drone {} is not in the formation", m.receiver())};
   if (round <= last_done_) return R{"stale_round", fmt::format("round {} is already estimated (latest {})", round, last_done_)};
-  if (round > last_scheduled_ + kMaxRoundsAhead) return R{"future_round", fmt::format("round {} is not scheduled (latest {})", round, last_scheduled_)};
+  if (joined_ > 0 && round > last_scheduled_ + kMaxRoundsAhead)
+    return R{"future_round", fmt::format("round {} is not scheduled (latest {})", round, last_scheduled_)};
   if (m.bearings().empty() == m.angles().empty()) return R{"malformed", "exactly one of bearings and angles must be filled"};
   const bool bearings = !m.bearings().empty();
   if (bearings != (config_.model == positioning::MeasurementModel::bearings))
@@ -85,12 +89,17 @@ std::optional<std::pair<std::string, std::string>> PositioningService::validate(
 
 void PositioningService::on_measurement(const msg::BearingMeasurement& m) {
   if (m.round() == 0) return on_muster(m);
+  if (history(static_cast<int>(m.round())) && static_cast<int>(m.round()) <= last_done_) {
+    ++counters_.history_samples;  // replayed after the first schedule: the earlier instance used it
+    return;
+  }
   if (const auto why = validate(m)) {
     reject(why->first, m.receiver(), static_cast<long>(m.round()), why->second);
     return;
   }
   ++counters_.accepted;
   rounds_[static_cast<int>(m.round())].measurements.emplace(m.receiver(), m);
+  if (joined_ == 0 && rounds_.size() > kMaxRoundsBeforeJoin) rounds_.erase(rounds_.begin());
   process_ready(false);
 }
 
@@ -125,7 +134,11 @@ void PositioningService::on_muster(const msg::BearingMeasurement& m) {
 
 void PositioningService::on_announcement(const msg::EmitterAnnouncement& a) {
   const int round = static_cast<int>(a.round());
-  if (round <= last_done_ || round > last_scheduled_ + kMaxRoundsAhead) return;  // late or unscheduled: nothing to do with it
+  if (history(round) && round <= last_done_) {
+    ++counters_.history_samples;
+    return;
+  }
+  if (round <= last_done_ || (joined_ > 0 && round > last_scheduled_ + kMaxRoundsAhead)) return;  // late or unscheduled: nothing to do with it
   if (a.emitter() >= 0 && !formation_.slot(a.emitter())) {
     reject("unknown_emitter", a.emitter(), round, fmt::format("signal {} announced by drone {} outside the formation", a.signal(), a.emitter()));
     return;
@@ -134,12 +147,14 @@ void PositioningService::on_announcement(const msg::EmitterAnnouncement& a) {
   an.emitter = a.emitter();
   if (a.emitter() >= 0 && finite(a.odometry())) an.odometry = dds::from_msg(a.odometry());
   rounds_[round].announcements.emplace(a.signal(), an);
+  if (joined_ == 0 && rounds_.size() > kMaxRoundsBeforeJoin) rounds_.erase(rounds_.begin());
   process_ready(false);
 }
 
 void PositioningService::on_schedule(const msg::EmitterSchedule& s) {
   const int round = static_cast<int>(s.round());
   if (round <= last_done_ || (rounds_.count(round) && rounds_.at(round).scheduled)) return;
+  if (joined_ == 0) join(round);
   Round& r = rounds_[round];
   r.schedule = s;
   r.scheduled = true;
@@ -172,14 +187,45 @@ bool PositioningService::complete(const Round& r) const {
   return true;
 }
 
+// The first schedule heard says which round the mission is in. Rounds before it were estimated by
+// an earlier instance of this service (its estimates are in the topic's durable history): their
+// replayed measurements rebuild the estimator's window, oldest first, and nothing is published.
+void PositioningService::join(int round) {
+  joined_ = round;
+  counters_.joined_at_round = round > 1 ? round : 0;
+  for (auto it = rounds_.begin(); it != rounds_.end() && it->first < round;) {
+    counters_.history_samples += static_cast<long>(it->second.measurements.size() + it->second.announcements.size());
+    if (!it->second.measurements.empty()) {
+      estimator_.remember(round_measurements(it->first, it->second, [this](int id) { return formation_.slot(id).has_value(); }));
+      ++counters_.history_rounds;
+    }
+    it = rounds_.erase(it);
+  }
+  last_done_ = std::max(last_done_, round - 1);
+  if (round > 1)
+    spdlog::info("event=joined round={} history_rounds={} history_samples={} window={}", round, counters_.history_rounds,
+                 counters_.history_samples, estimator_.window_size());
+}
+
 void PositioningService::process_ready(bool deadline_passed) {
   // Rounds in order: the cooperative window needs them so. A newer schedule closes older rounds.
   while (!rounds_.empty()) {
     auto it = rounds_.begin();
     Round& r = it->second;
     if (!r.scheduled) {
-      if (it->first <= last_done_) rounds_.erase(it);
-      return;
+      if (it->first <= last_done_) {
+        rounds_.erase(it);
+        continue;
+      }
+      // A newer round is scheduled and this one never was: the schedule writer keeps only its
+      // latest sample, so this round's schedule is gone for good (it waited here for ever).
+      const bool superseded = std::any_of(std::next(it), rounds_.end(), [](const auto& e) { return e.second.scheduled; });
+      if (!superseded) return;
+      ++counters_.unscheduled_rounds;
+      spdlog::warn("event=unscheduled_round round={} measurements={} total_unscheduled={}", it->first, r.measurements.size(),
+                   counters_.unscheduled_rounds);
+      rounds_.erase(it);
+      continue;
     }
     const bool newer = std::next(it) != rounds_.end() && std::next(it)->second.scheduled;
     const bool due = deadline_passed && Clock::now() >= r.deadline;
@@ -190,17 +236,12 @@ void PositioningService::process_ready(bool deadline_passed) {
   }
 }
 
-void PositioningService::estimate(int round, Round& r) {
-  const auto started = Clock::now();
-  control::SwarmBelief beliefs;
-  for (const auto& p : r.schedule.participants())
-    if (formation_.slot(p.drone())) beliefs[p.drone()] = dds::from_msg(p);
-
+control::RoundMeasurements PositioningService::round_measurements(int round, const Round& r, const std::function<bool(int)>& known) const {
   control::RoundMeasurements m;
   m.round = round;
   std::set<int> announced;
   for (const auto& [signal, a] : r.announcements)
-    if (a.emitter >= 0 && beliefs.count(a.emitter)) {
+    if (a.emitter >= 0 && known(a.emitter)) {
       announced.insert(a.emitter);
       m.odometry[a.emitter] = a.odometry;
     }
@@ -210,11 +251,11 @@ void PositioningService::estimate(int round, Round& r) {
     if (std::find(m.emitters.begin(), m.emitters.end(), id) == m.emitters.end()) m.emitters.push_back(id);
   auto source = [&](std::uint32_t signal) -> positioning::SourceRef {
     const auto it = r.announcements.find(signal);
-    if (it != r.announcements.end() && it->second.emitter >= 0 && beliefs.count(it->second.emitter)) return it->second.emitter;
+    if (it != r.announcements.end() && it->second.emitter >= 0 && known(it->second.emitter)) return it->second.emitter;
     return dds::anonymous_source(signal);
   };
   for (const auto& [id, sample] : r.measurements) {
-    if (!beliefs.count(id)) continue;
+    if (!known(id)) continue;
     control::ReceiverMeasurement rm;
     rm.receiver = id;
     for (const auto& b : sample.bearings()) rm.bearings.push_back({source(b.signal()), b.rad()});
@@ -222,7 +263,16 @@ void PositioningService::estimate(int round, Round& r) {
     m.receivers.push_back(std::move(rm));
     m.odometry[id] = dds::from_msg(sample.odometry());
   }
+  return m;
+}
 
+void PositioningService::estimate(int round, Round& r) {
+  const auto started = Clock::now();
+  control::SwarmBelief beliefs;
+  for (const auto& p : r.schedule.participants())
+    if (formation_.slot(p.drone())) beliefs[p.drone()] = dds::from_msg(p);
+
+  const control::RoundMeasurements m = round_measurements(round, r, [&](int id) { return beliefs.count(id) > 0; });
   const control::RoundEstimates out = estimator_.estimate(m, beliefs);
 
   // One estimate per participant.
@@ -263,8 +313,10 @@ int PositioningService::run() {
     rejected += fmt::format(" rejected_{}={}", reason, n);
     total += n;
   }
-  spdlog::info("event=stop rounds={} musters={} accepted={} estimates={} rejected={}{}", counters_.rounds, counters_.musters, counters_.accepted,
-               counters_.estimates, total, rejected);
+  spdlog::info("event=stop rounds={} musters={} accepted={} estimates={} rejected={}{} joined_at_round={} history_samples={} "
+               "history_rounds={} unscheduled_rounds={}",
+               counters_.rounds, counters_.musters, counters_.accepted, counters_.estimates, total, rejected, counters_.joined_at_round,
+               counters_.history_samples, counters_.history_rounds, counters_.unscheduled_rounds);
   return 0;
 }
 

@@ -16,6 +16,7 @@
 #include "swarm/scenario/scenario.pb.h"
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <set>
 #include <memory>
@@ -36,6 +37,13 @@ struct Counters {
   std::map<std::string, long> rejected;  // reason → samples
   long rounds = 0;
   long estimates = 0;
+  // Joining a running mission (a restart): rounds older than the first schedule heard are history
+  // the durable topics replay. Their measurements prime the estimator's window and are counted
+  // here, not as rejections; rounds that never got a schedule are dropped and counted.
+  int joined_at_round = 0;     // 0: from the start
+  long history_samples = 0;    // measurements and announcements of rounds before joined_at_round
+  long history_rounds = 0;     // of them, rounds taken into the estimator's window
+  long unscheduled_rounds = 0; // rounds dropped because a newer schedule came and theirs never did
 };
 
 class PositioningService {
@@ -69,6 +77,10 @@ class PositioningService {
   bool complete(const Round& r) const;
   void process_ready(bool deadline_passed);
   void estimate(int round, Round& r);
+  // The first schedule: rounds before it are history (joined_at_round).
+  void join(int round);
+  bool history(int round) const { return joined_ > 0 && round < joined_; }
+  control::RoundMeasurements round_measurements(int round, const Round& r, const std::function<bool(int)>& known) const;
 
   control::Formation formation_;
   control::AdjustmentConfig config_;
@@ -77,6 +89,7 @@ class PositioningService {
   std::map<int, Round> rounds_;  // open rounds, oldest first
   int last_done_ = 0;            // rounds up to this one are estimated: later samples are stale
   int last_scheduled_ = 0;
+  int joined_ = 0;               // the first scheduled round heard (0: none yet)
   Counters counters_;
   std::set<int> mustered_;  // drones whose muster was answered (once: the answer stays in the topic's durable history)
   dds::EventLoop loop_;

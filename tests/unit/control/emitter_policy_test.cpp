@@ -55,6 +55,22 @@ TEST(CrlbGreedy, EmitsTheOriginPlusAtMostKAndPrefersTheTrustedAxis) {
   }
 }
 
+// Issue 13, defect 4: a restarted formation that had heard nobody scheduled with an empty belief,
+// and select() filled a mask of -1 entries (segfault). Nobody, or the origin alone: no crash.
+TEST(CrlbGreedy, AnEmptyOrOriginOnlyBeliefSelectsWithoutCrashing) {
+  const Formation f = Formation::circle(100, 9);
+  PolicyConfig c;
+  c.max_emitters = 3;
+  CrlbGreedyPolicy p(f, c);
+  EXPECT_TRUE(p.select(1, SwarmBelief{}).empty()) << "no origin: no frame, nothing to emit";
+  SwarmBelief origin_only;
+  origin_only[0] = beliefs(f, {0}, 5.0).at(0);
+  EXPECT_EQ(p.select(1, origin_only), std::vector<int>{0});
+  SwarmBelief without_origin = beliefs(f, {1}, 5.0);
+  without_origin.erase(0);
+  EXPECT_TRUE(p.select(1, without_origin).empty());
+}
+
 TEST(CrlbGreedy, TheChosenSetScoresNoWorseThanTheFixedSchedule) {
   const Formation f = Formation::circle(100, 9);
   SwarmBelief b = beliefs(f, {0, 1}, 5.0);

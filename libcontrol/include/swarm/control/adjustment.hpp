@@ -64,6 +64,8 @@ class AdjustmentController {
 
   // Plans without a drone from now on (lost), or with one more (joined late, believed on its slot).
   void remove_drone(int drone);
+  // A planned drone's belief as saved by an earlier instance (Mission::resume).
+  void restore_belief(int drone, const DroneBelief& belief);
   void add_drone(int drone);
 
   [[nodiscard]] const SwarmBelief& belief() const { return belief_; }

@@ -63,6 +63,13 @@ class SwarmEstimator {
   // unknown_emitter. Drones missing from `round.odometry` are assumed not to have moved.
   RoundEstimates estimate(const RoundMeasurements& round, const SwarmBelief& beliefs);
 
+  // A round estimated before (by an earlier instance of the service) taken into the window without
+  // solving, so that a restarted positioning continues with the window it had. Entries naming
+  // anonymous signals are left out (their resolution was the earlier instance's). No-op when the
+  // estimation is individual; rounds at or before the window's newest are ignored.
+  void remember(const RoundMeasurements& round);
+  [[nodiscard]] std::size_t window_size() const { return window_.size(); }
+
  private:
   struct WindowRound {
     int round = 0;

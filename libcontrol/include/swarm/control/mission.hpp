@@ -75,6 +75,17 @@ struct RoundReport {
   double latency_ms = 0.0;                    // schedule → last estimate
 };
 
+// What a restarted formation needs to continue a mission where it stopped (swarm-formation writes
+// it to its state file before every schedule and after every report): the last round number, the
+// beliefs of the planned drones, the emissions spent, who was lost and whether it had converged.
+struct MissionState {
+  int round = 0;
+  int emissions_total = 0;
+  SwarmBelief beliefs;  // the planned drones
+  std::set<int> lost;
+  bool converged = false;
+};
+
 class Mission {
  public:
   enum class Do {
@@ -104,6 +115,12 @@ class Mission {
   void muster_acknowledged(bool acknowledged);
   bool muster_answered(int drone);
   bool estimate(const EstimateReport& report);
+
+  // Resuming: only before round 1 is scheduled. The mission skips the muster (the drones
+  // mustered for the earlier instance), continues at state.round + 1, and plans each drone of
+  // state.beliefs with its saved belief when it is seen again. False (nothing changed) otherwise.
+  bool resume(const MissionState& state);
+  [[nodiscard]] MissionState snapshot() const;
 
   // What to do at `now`. Call again after acting on anything but `wait` and `finished`.
   Action next(MissionTime now);
@@ -139,6 +156,7 @@ class Mission {
   std::optional<MissionTime> started_;
   MissionTime deadline_{};       // of the current stage
   MissionTime join_deadline_{};
+  std::optional<MissionTime> references_deadline_;  // scheduling waits for absent references until then
   MissionTime round_start_{};
   MissionTime scheduled_at_{};
   MissionTime last_estimate_at_{};
@@ -156,6 +174,8 @@ class Mission {
   int emissions_total_ = 0;
   std::optional<RoundReport> last_report_;
   std::vector<int> added_;
+  bool resuming_ = false;
+  SwarmBelief resumed_;  // saved beliefs, taken by apply_membership as each drone is seen
 };
 
 }  // namespace swarm::control
