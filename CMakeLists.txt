@@ -13,6 +13,7 @@ option(SWARM_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(SWARM_BUILD_TESTS "Build the tests" ON)
 option(SWARM_BUILD_BENCH "Build the benchmarks" ON)
 option(SWARM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SWARM_FUZZ "Build the libFuzzer targets (clang, with SWARM_SANITIZE)" OFF)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)

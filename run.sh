@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SilentSwarm's two entry points.
 #   ./run.sh demo   set up, build, run the main job
-#   ./run.sh test   set up, build, run every test (release, then the unit tests under asan)
+#   ./run.sh test   set up, build, run every test (release, then under clang's ASan+UBSan the unit
+#                   tests and, briefly, the libFuzzer targets)
 #   ./run.sh setup  only install the Debian packages (--build-only: not the test tools; the container
 #                   image's build stage uses that)
 set -euo pipefail
@@ -12,15 +13,17 @@ cd "$(dirname "$0")"
 PACKAGES=(
   cmake g++ ninja-build pkg-config
   libeigen3-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
-  libprotobuf-dev protobuf-compiler
+  libprotobuf-dev protobuf-compiler zlib1g-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools iproute2 iptables procps
 )
 # ... and the tests and benchmarks: GoogleTest, Google Benchmark, a second DDS vendor for the interop
-# tests (Cyclone DDS and its idlc), a browser for the plot's render test.
+# tests (Cyclone DDS and its idlc), a browser for the plot's render test, clang and its libFuzzer
+# runtime for the fuzz targets.
 TEST_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
-  cyclonedds-dev cyclonedds-tools zlib1g-dev
+  cyclonedds-dev cyclonedds-tools
   chromium-headless-shell fonts-dejavu-core
+  clang libclang-rt-14-dev
 )
 
 log() { printf '\033[1m[run.sh]\033[0m %s\n' "$*" >&2; }

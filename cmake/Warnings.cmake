@@ -17,3 +17,6 @@ if(SWARM_SANITIZE)
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(swarm_flags INTERFACE -fsanitize=address,undefined)
 endif()
+if(SWARM_FUZZ)  # coverage for libFuzzer in everything; the fuzz targets link -fsanitize=fuzzer
+  target_compile_options(swarm_flags INTERFACE -fsanitize=fuzzer-no-link)
+endif()

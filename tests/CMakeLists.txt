@@ -1,3 +1,7 @@
+# Test code itself at -O1 (the libraries it tests keep the build type's -O3): a third less compile
+# time for the test sources, which were a third of CI's release build.
+add_compile_options($<$<CONFIG:Release>:-O1>)
+
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -17,6 +21,11 @@ foreach(source IN LISTS SWARM_UNIT_TESTS)
 endforeach()
 
 add_subdirectory(cli)
+
+# libFuzzer targets: the asan preset (clang) builds them with the unit tests.
+if(SWARM_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # Statistical acceptance runs: release only.
 if(NOT SWARM_SANITIZE)
@@ -43,11 +52,7 @@ if(NOT SWARM_SANITIZE)
   target_link_libraries(dds_fault_test PRIVATE swarmctl_dds swarm::sim GTest::gtest_main fmt::fmt swarm_flags)
   target_compile_definitions(dds_fault_test PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(dds_fault_test swarm-drone swarm-positioning swarm-formation swarmctl)
-  # Built, not yet registered: a positioning or formation killed with SIGKILL and started again
-  # receives no sample of any topic (discovery matches; nothing arrives, also after the dead
-  # participant's lease and `fastdds shm clean`), so these fail today. Issue 13 stays open on it:
-  #   build/bin/dds_fault_test
-  # gtest_discover_tests(dds_fault_test PROPERTIES LABELS "integration;fault" RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(dds_fault_test PROPERTIES LABELS "integration;fault" RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 endif()
 
 # A second DDS vendor (Cyclone DDS) on our topics, both ways; and swarmctl's recording commands.

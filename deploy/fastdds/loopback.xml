@@ -2,10 +2,16 @@
 <!--
   SilentSwarm: loopback-only Fast DDS profile (local runs, tests, `swarmctl run`'s default).
 
-  Every participant on this host talks over shared memory and over UDP on 127.0.0.1 only:
-  the UDP transport is restricted to the loopback interface (interfaceWhiteList), the built-in
-  transports are off, and discovery goes to unicast initial peers on 127.0.0.1 (participant ids
-  0..maxInitialPeersRange-1 of the domain) instead of the multicast group. Nothing leaves the machine.
+  Every participant on this host talks UDP on 127.0.0.1 only: the UDP transport is restricted to
+  the loopback interface (interfaceWhiteList), the built-in transports are off, and discovery goes
+  to unicast initial peers on 127.0.0.1 (participant ids 0..maxInitialPeersRange-1 of the domain)
+  instead of the multicast group. Nothing leaves the machine.
+
+  No shared memory: with Fast DDS 2.9.1 a participant killed with SIGKILL leaves its SHM port to
+  the next participant that takes the same participant id (a restarted service does), and the
+  writers that still hold the dead port keep writing into it: the restarted service discovers
+  everyone and receives nothing (fixed upstream in 2.9.2, eProsima/Fast-DDS PRs 3700, 3712).
+  UDP keeps no such state, and leaves nothing in /dev/shm.
 
   Use:  FASTRTPS_DEFAULT_PROFILES_FILE=deploy/fastdds/loopback.xml swarm-formation ...
   (Fast DDS 2.9 reads FASTRTPS_DEFAULT_PROFILES_FILE; the services call load_profiles() first.)
@@ -14,10 +20,6 @@
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
-      <transport_descriptor>
-        <transport_id>swarm_shm</transport_id>
-        <type>SHM</type>
-      </transport_descriptor>
       <transport_descriptor>
         <transport_id>swarm_loopback_udp</transport_id>
         <type>UDPv4</type>
@@ -33,7 +35,6 @@
       <rtps>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
-          <transport_id>swarm_shm</transport_id>
           <transport_id>swarm_loopback_udp</transport_id>
         </userTransports>
         <builtin>

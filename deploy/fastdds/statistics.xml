@@ -5,8 +5,8 @@
   packets sent and lost, heartbeats and acknacks, discovery, per participant, writer and reader.
   Otherwise the same as loopback.xml (statistics cost a little CPU: use it when watching).
 
-  Every participant on this host talks over shared memory and over UDP on 127.0.0.1 only:
-  the UDP transport is restricted to the loopback interface (interfaceWhiteList), the built-in
+  Every participant on this host talks UDP on 127.0.0.1 only (no shared memory: see
+  loopback.xml for why): the UDP transport is restricted to the loopback interface (interfaceWhiteList), the built-in
   transports are off, and discovery goes to unicast initial peers on 127.0.0.1 (participant ids
   0..maxInitialPeersRange-1 of the domain) instead of the multicast group. Nothing leaves the machine.
 
@@ -18,10 +18,6 @@
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
-      <transport_descriptor>
-        <transport_id>swarm_shm</transport_id>
-        <type>SHM</type>
-      </transport_descriptor>
       <transport_descriptor>
         <transport_id>swarm_loopback_udp</transport_id>
         <type>UDPv4</type>
@@ -45,7 +41,6 @@
         </propertiesPolicy>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
-          <transport_id>swarm_shm</transport_id>
           <transport_id>swarm_loopback_udp</transport_id>
         </userTransports>
         <builtin>

@@ -35,5 +35,6 @@ add_library(swarm_recording
 )
 add_library(swarm::recording ALIAS swarm_recording)
 target_include_directories(swarm_recording PUBLIC ${SWARM_PROTO_OUT} ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(swarm_recording PUBLIC protobuf::libprotobuf PRIVATE fmt::fmt swarm_flags)
+find_package(ZLIB REQUIRED)  # the records' CRC-32
+target_link_libraries(swarm_recording PUBLIC protobuf::libprotobuf PRIVATE ZLIB::ZLIB fmt::fmt swarm_flags)
 set_source_files_properties(${SWARM_PROTO_OUT}/swarm/recording/recording.pb.cc PROPERTIES COMPILE_OPTIONS "-w")

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -66,6 +67,9 @@ class Locator {
 };
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
+bool length(double v) { return finite_positive(v) && v <= kMaxLengthM; }
+bool coordinate(double v) { return std::isfinite(v) && std::abs(v) <= kMaxLengthM; }
+const std::string kLength = fmt::format("must be a positive number of metres, at most {:g}", kMaxLengthM);
 
 std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
   if (!s.has_formation() || s.formation().shape_case() == Formation::SHAPE_NOT_SET)
@@ -73,30 +77,30 @@ std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
   const Formation& f = s.formation();
   switch (f.shape_case()) {
     case Formation::kCircle:
-      if (!finite_positive(f.circle().radius_m()))
-        return at.error(s, {{"formation"}, {"circle"}, {"radius_m"}}, "radius_m must be a positive number of metres");
-      if (f.circle().count() < 3) return at.error(s, {{"formation"}, {"circle"}, {"count"}}, "a circle needs at least 3 drones");
+      if (!length(f.circle().radius_m())) return at.error(s, {{"formation"}, {"circle"}, {"radius_m"}}, "radius_m " + kLength);
+      if (f.circle().count() < 3 || f.circle().count() > kMaxDrones - 1)
+        return at.error(s, {{"formation"}, {"circle"}, {"count"}},
+                        fmt::format("count must be in [3, {}]: a formation has at most {} drones (the centre and the circle)", kMaxDrones - 1, kMaxDrones));
       break;
     case Formation::kCone:
       if (f.cone().rows() < 2 || f.cone().rows() > 40) return at.error(s, {{"formation"}, {"cone"}, {"rows"}}, "rows must be in [2, 40]");
-      if (!finite_positive(f.cone().spacing_m()))
-        return at.error(s, {{"formation"}, {"cone"}, {"spacing_m"}}, "spacing_m must be a positive number of metres");
+      if (!length(f.cone().spacing_m())) return at.error(s, {{"formation"}, {"cone"}, {"spacing_m"}}, "spacing_m " + kLength);
       break;
     case Formation::kHexagon:
-      if (!finite_positive(f.hexagon().spacing_m()))
-        return at.error(s, {{"formation"}, {"hexagon"}, {"spacing_m"}}, "spacing_m must be a positive number of metres");
+      if (!length(f.hexagon().spacing_m())) return at.error(s, {{"formation"}, {"hexagon"}, {"spacing_m"}}, "spacing_m " + kLength);
       break;
     case Formation::kSlots: {
-      if (f.slots().slot_size() < 3) return at.error(s, {{"formation"}, {"slots"}}, "a slot list needs at least 3 slots");
+      if (f.slots().slot_size() < 3 || f.slots().slot_size() > kMaxDrones)
+        return at.error(s, {{"formation"}, {"slots"}}, fmt::format("a slot list needs 3 to {} slots, not {}", kMaxDrones, f.slots().slot_size()));
       std::set<int> ids;
       for (int i = 0; i < f.slots().slot_size(); ++i) {
         const Slot& slot = f.slots().slot(i);
-        if (!slot.has_id() || slot.id() < 0)
-          return at.error(s, {{"formation"}, {"slots"}, {"slot", i}, {"id"}}, "every slot needs a non-negative id");
+        if (!slot.has_id() || slot.id() < 0 || slot.id() > kMaxDroneId)
+          return at.error(s, {{"formation"}, {"slots"}, {"slot", i}, {"id"}}, fmt::format("every slot needs an id in [0, {}]", kMaxDroneId));
         if (!ids.insert(slot.id()).second)
           return at.error(s, {{"formation"}, {"slots"}, {"slot", i}, {"id"}}, fmt::format("slot id {} is used twice", slot.id()));
-        if (!std::isfinite(slot.x_m()) || !std::isfinite(slot.y_m()))
-          return at.error(s, {{"formation"}, {"slots"}, {"slot", i}}, "slot coordinates must be finite");
+        if (!coordinate(slot.x_m()) || !coordinate(slot.y_m()))
+          return at.error(s, {{"formation"}, {"slots"}, {"slot", i}}, fmt::format("slot coordinates must be finite, within ±{:g} m", kMaxLengthM));
       }
       break;
     }
@@ -113,8 +117,9 @@ std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
       return at.error(s, {{"initial"}, {"drone", i}}, "give polar { rho_m theta_deg } or cartesian { x_m y_m }");
     const double a = d.has_polar() ? d.polar().rho_m() : d.cartesian().x_m();
     const double b = d.has_polar() ? d.polar().theta_deg() : d.cartesian().y_m();
-    if (!std::isfinite(a) || !std::isfinite(b) || (d.has_polar() && d.polar().rho_m() < 0))
-      return at.error(s, {{"initial"}, {"drone", i}, {d.has_polar() ? "polar" : "cartesian"}}, "coordinates must be finite (and rho_m >= 0)");
+    if (!coordinate(a) || !std::isfinite(b) || (!d.has_polar() && !coordinate(b)) || (d.has_polar() && d.polar().rho_m() < 0))
+      return at.error(s, {{"initial"}, {"drone", i}, {d.has_polar() ? "polar" : "cartesian"}},
+                      fmt::format("coordinates must be finite, lengths within ±{:g} m (and rho_m >= 0)", kMaxLengthM));
   }
   const double dev = s.initial().random_deviation_fraction();
   if (!(dev >= 0.0 && dev <= 0.5))
@@ -143,7 +148,7 @@ std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
   const Kinematics& kin = s.kinematics();
   for (const auto& [value, name] : {std::pair{kin.max_speed_mps(), "max_speed_mps"}, {kin.max_accel_mps2(), "max_accel_mps2"},
                                     {kin.round_duration_s(), "round_duration_s"}, {kin.max_turn_rate_deg_s(), "max_turn_rate_deg_s"}})
-    if (!finite_positive(value)) return at.error(s, {{"kinematics"}, {name}}, "must be positive");
+    if (!finite_positive(value) || value > 1e4) return at.error(s, {{"kinematics"}, {name}}, "must be positive, at most 1e4");
   for (const auto& [value, name] : {std::pair{s.controller().dead_reckoning_noise_m(), "dead_reckoning_noise_m"}, {s.controller().fix_noise_floor_m(), "fix_noise_floor_m"},
                                     {s.controller().correct_below_m(), "correct_below_m"}})
     if (!(value >= 0.0 && std::isfinite(value))) return at.error(s, {{"controller"}, {name}}, "must be a finite number >= 0");
@@ -207,6 +212,8 @@ std::vector<int> formation_ids(const Formation& f) {
 }
 
 std::optional<LoadError> parse_scenario(const std::string& text, const std::string& name, Scenario& out) {
+  if (text.size() > kMaxFileBytes)
+    return LoadError{name, 0, 0, "", fmt::format("{} bytes: larger than the limit of {} for a scenario", text.size(), kMaxFileBytes)};
   TextFormat::Parser parser;
   Collector collector;
   TextFormat::ParseInfoTree tree;
@@ -222,8 +229,12 @@ std::optional<LoadError> parse_scenario(const std::string& text, const std::stri
 }
 
 std::optional<LoadError> load_scenario(const std::string& path, Scenario& out) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return LoadError{path, 0, 0, "", "is a directory, not a scenario file"};
   std::ifstream in(path);
   if (!in) return LoadError{path, 0, 0, "", "cannot open the file"};
+  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > kMaxFileBytes)
+    return LoadError{path, 0, 0, "", fmt::format("{} bytes: larger than the limit of {} for a scenario file", size, kMaxFileBytes)};
   std::stringstream buffer;
   buffer << in.rdbuf();
   return parse_scenario(buffer.str(), path, out);

@@ -113,10 +113,6 @@ bool Mission::resume(const MissionState& state) {
   // joined is running (positioning's estimate history arriving after discovery).
   const bool before_round_1 = stage_ == Stage::starting || stage_ == Stage::mustering || stage_ == Stage::settling;
   if (!before_round_1 || round_ != 0 || resuming_ || state.round < 0) return false;
-  if (stage_ != Stage::starting) {
-    stage_ = Stage::settling;
-    deadline_ = MissionTime{};  // settle at once
-  }
   round_ = state.round;
   emissions_total_ = state.emissions_total;
   converged_ = state.converged;
@@ -230,12 +226,6 @@ Mission::Action Mission::next(MissionTime now) {
     case Stage::starting: {
       const MissionTime start_deadline = *started_ + timing_.start_timeout;
       const bool everyone = present_.size() == controller_.formation().ids().size();
-      if (resuming_ && positioning_ && links_ && (everyone || (now >= start_deadline && references_present()))) {
-        // Resumed: the drones mustered for the earlier instance and ignore a second round 0.
-        stage_ = Stage::settling;
-        deadline_ = now;
-        return next(now);
-      }
       if (positioning_ && links_ && (everyone || (now >= start_deadline && references_present()))) {
         // The muster: a round-0 plan that nobody acts on. Its acknowledgement by every reader, and
         // positioning's answer to every drone's round-0 measurement, show that every link round 1
@@ -252,7 +242,9 @@ Mission::Action Mission::next(MissionTime now) {
       return wait_until(now + kPoll);
     }
     case Stage::mustering: {
-      const bool all_heard = std::includes(heard_.begin(), heard_.end(), present_.begin(), present_.end());
+      // Resumed, the drones do not muster again (they mustered for the earlier instance): the
+      // acknowledgement alone shows that every reader of the new schedule writer is matched.
+      const bool all_heard = resuming_ || std::includes(heard_.begin(), heard_.end(), present_.begin(), present_.end());
       if (!(acknowledged_ && all_heard) && now < deadline_) return wait_until(std::min(deadline_, now + kPoll));
       Action a = wait_until(now + timing_.muster_settle);
       if (!acknowledged_) a.reason = "muster_timeout: some readers did not acknowledge the round-0 schedule; starting anyway";

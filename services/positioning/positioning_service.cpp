@@ -1,5 +1,7 @@
 #include "positioning_service.hpp"
 
+#include "measurement_check.hpp"
+
 #include "swarm/control/scenario_config.hpp"
 #include "swarm/dds/convert.hpp"
 
@@ -57,40 +59,22 @@ void PositioningService::reject(const std::string& reason, int receiver, long ro
 }
 
 std::optional<std::pair<std::string, std::string>> PositioningService::validate(const msg::BearingMeasurement& m) const {
-  using R = std::pair<std::string, std::string>;
-  const int round = static_cast<int>(m.round());
-  if (!formation_.slot(m.receiver())) return R{"unknown_receiver", fmt::format("drone {} is not in the formation", m.receiver())};
-  if (round <= last_done_) return R{"stale_round", fmt::format("round {} is already estimated (latest {})", round, last_done_)};
-  if (joined_ > 0 && round > last_scheduled_ + kMaxRoundsAhead)
-    return R{"future_round", fmt::format("round {} is not scheduled (latest {})", round, last_scheduled_)};
-  if (m.bearings().empty() == m.angles().empty()) return R{"malformed", "exactly one of bearings and angles must be filled"};
-  const bool bearings = !m.bearings().empty();
-  if (bearings != (config_.model == positioning::MeasurementModel::bearings))
-    return R{"wrong_model", fmt::format("{} given, the formation's sensors measure {}", bearings ? "bearings" : "pair angles",
-                                        bearings ? "pair angles" : "bearings")};
-  for (const auto& b : m.bearings())
-    if (!std::isfinite(b.rad()) || std::abs(b.rad()) > 2.0 * std::numbers::pi)
-      return R{"invalid_angle", fmt::format("bearing {} of signal {}", b.rad(), b.signal())};
-  for (const auto& a : m.angles()) {
-    if (!std::isfinite(a.rad()) || a.rad() <= 0.0 || a.rad() >= std::numbers::pi)
-      return R{"invalid_angle", fmt::format("pair angle {} of signals {},{} outside (0, pi)", a.rad(), a.signal_a(), a.signal_b())};
-    if (a.signal_a() == a.signal_b()) return R{"malformed", fmt::format("pair angle of signal {} with itself", a.signal_a())};
+  MeasurementContext c;
+  c.last_done = last_done_;
+  c.last_scheduled = last_scheduled_;
+  c.joined = joined_ > 0;
+  c.max_rounds_ahead = kMaxRoundsAhead;
+  if (const auto it = rounds_.find(static_cast<int>(m.round())); it != rounds_.end()) {
+    if (it->second.scheduled) c.schedule = &it->second.schedule;
+    c.duplicate = it->second.measurements.count(m.receiver()) > 0;
   }
-  if (!finite(m.odometry())) return R{"invalid_odometry", "odometry is not finite"};
-  if (!(m.sigma_rad() >= 0.0) || !std::isfinite(m.sigma_rad())) return R{"malformed", fmt::format("sigma_rad {}", m.sigma_rad())};
-  if (const auto it = rounds_.find(round); it != rounds_.end()) {
-    const Round& r = it->second;
-    if (r.measurements.count(m.receiver())) return R{"duplicate", "a measurement of this receiver and round is already accepted"};
-    if (r.scheduled && (!dds::find_participant(r.schedule, m.receiver()) || dds::emits(r.schedule, m.receiver())))
-      return R{"not_a_listener", fmt::format("drone {} is not listening in round {}", m.receiver(), round)};
-  }
-  return std::nullopt;
+  return check_measurement(m, formation_, config_.model, c);
 }
 
 void PositioningService::on_measurement(const msg::BearingMeasurement& m) {
   if (m.round() == 0) return on_muster(m);
-  if (history(static_cast<int>(m.round())) && static_cast<int>(m.round()) <= last_done_) {
-    ++counters_.history_samples;  // replayed after the first schedule: the earlier instance used it
+  if (history(static_cast<int>(m.round())) && primed_) {
+    ++counters_.history_samples;  // replayed after the window was rebuilt: the earlier instance used it
     return;
   }
   if (const auto why = validate(m)) {
@@ -134,7 +118,7 @@ void PositioningService::on_muster(const msg::BearingMeasurement& m) {
 
 void PositioningService::on_announcement(const msg::EmitterAnnouncement& a) {
   const int round = static_cast<int>(a.round());
-  if (history(round) && round <= last_done_) {
+  if (history(round) && primed_) {
     ++counters_.history_samples;
     return;
   }
@@ -189,11 +173,19 @@ bool PositioningService::complete(const Round& r) const {
 
 // The first schedule heard says which round the mission is in. Rounds before it were estimated by
 // an earlier instance of this service (its estimates are in the topic's durable history): their
-// replayed measurements rebuild the estimator's window, oldest first, and nothing is published.
+// replayed measurements rebuild the estimator's window (prime_window) and nothing is published.
 void PositioningService::join(int round) {
   joined_ = round;
   counters_.joined_at_round = round > 1 ? round : 0;
-  for (auto it = rounds_.begin(); it != rounds_.end() && it->first < round;) {
+  primed_ = round <= 1;
+}
+
+// When the first round of this instance is about to be estimated, the history the durable topics
+// replayed (in one burst, in no particular order across topics) is in: oldest round first, into the
+// window.
+void PositioningService::prime_window() {
+  primed_ = true;
+  for (auto it = rounds_.begin(); it != rounds_.end() && it->first < joined_;) {
     counters_.history_samples += static_cast<long>(it->second.measurements.size() + it->second.announcements.size());
     if (!it->second.measurements.empty()) {
       estimator_.remember(round_measurements(it->first, it->second, [this](int id) { return formation_.slot(id).has_value(); }));
@@ -201,13 +193,19 @@ void PositioningService::join(int round) {
     }
     it = rounds_.erase(it);
   }
-  last_done_ = std::max(last_done_, round - 1);
-  if (round > 1)
-    spdlog::info("event=joined round={} history_rounds={} history_samples={} window={}", round, counters_.history_rounds,
-                 counters_.history_samples, estimator_.window_size());
+  last_done_ = std::max(last_done_, joined_ - 1);
+  spdlog::info("event=joined round={} history_rounds={} history_samples={} window={}", joined_, counters_.history_rounds,
+               counters_.history_samples, estimator_.window_size());
 }
 
 void PositioningService::process_ready(bool deadline_passed) {
+  if (joined_ > 0 && !primed_) {
+    const auto first = rounds_.find(joined_);
+    if (first == rounds_.end()) return;
+    const bool newer = std::next(first) != rounds_.end() && std::next(first)->second.scheduled;
+    if (!complete(first->second) && !(deadline_passed && Clock::now() >= first->second.deadline) && !newer) return;
+    prime_window();
+  }
   // Rounds in order: the cooperative window needs them so. A newer schedule closes older rounds.
   while (!rounds_.empty()) {
     auto it = rounds_.begin();

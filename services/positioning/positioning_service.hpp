@@ -79,6 +79,7 @@ class PositioningService {
   void estimate(int round, Round& r);
   // The first schedule: rounds before it are history (joined_at_round).
   void join(int round);
+  void prime_window();
   bool history(int round) const { return joined_ > 0 && round < joined_; }
   control::RoundMeasurements round_measurements(int round, const Round& r, const std::function<bool(int)>& known) const;
 
@@ -90,6 +91,7 @@ class PositioningService {
   int last_done_ = 0;            // rounds up to this one are estimated: later samples are stale
   int last_scheduled_ = 0;
   int joined_ = 0;               // the first scheduled round heard (0: none yet)
+  bool primed_ = false;          // the history before joined_ is in the estimator's window
   Counters counters_;
   std::set<int> mustered_;  // drones whose muster was answered (once: the answer stays in the topic's durable history)
   dds::EventLoop loop_;

@@ -18,6 +18,7 @@ target_link_libraries(swarmctl_core PUBLIC swarm::positioning swarm::control swa
 
 add_library(swarmctl_dds
   child_process.cpp
+  supervisor.cpp
   info_command.cpp
   mission_observer.cpp
   flight_observer.cpp

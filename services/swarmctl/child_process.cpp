@@ -20,7 +20,7 @@ int decode(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + 
 }  // namespace
 
 ChildProcess::ChildProcess(std::vector<std::string> argv, const std::map<std::string, std::string>& env, const std::string& log_path,
-                           const std::string& stdout_path)
+                           const std::string& stdout_path, bool append_log)
     : name_(argv.at(0).substr(argv.at(0).find_last_of('/') + 1)), log_path_(log_path) {
   // Everything the child needs is built before fork: after it, only async-signal-safe calls.
   std::vector<std::string> envs;
@@ -34,7 +34,7 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, const std::map<std::st
   cargv.push_back(nullptr);
   for (auto& e : envs) cenv.push_back(e.data());
   cenv.push_back(nullptr);
-  const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | (append_log ? O_APPEND : O_TRUNC) | O_CLOEXEC, 0644);
   if (log < 0) throw std::runtime_error("cannot open " + log_path + ": " + std::strerror(errno));
   const int out = stdout_path.empty() ? ::open("/dev/null", O_WRONLY | O_CLOEXEC) : ::open(stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (out < 0) {

@@ -14,9 +14,10 @@ namespace swarm::cli {
 class ChildProcess {
  public:
   // argv[0] is the executable path. `env` entries override the parent's environment.
-  // stdout goes to `stdout_path` when given, else to /dev/null.
+  // stdout goes to `stdout_path` when given, else to /dev/null. `append_log`: a restarted service
+  // continues its log instead of replacing it.
   ChildProcess(std::vector<std::string> argv, const std::map<std::string, std::string>& env, const std::string& log_path,
-               const std::string& stdout_path = "");
+               const std::string& stdout_path = "", bool append_log = false);
   ~ChildProcess();  // stops and reaps if still running
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;

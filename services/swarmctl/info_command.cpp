@@ -27,8 +27,8 @@ nlohmann::ordered_json record_sample_json(const recording::Record& r) {
   return nullptr;
 }
 
-int run_info(const std::string& path, bool samples, bool json, std::ostream& out, std::ostream& err) {
-  recording::RecordingReader reader(path);
+int run_info(const std::string& path, bool samples, bool json, bool salvage, std::ostream& out, std::ostream& err) {
+  recording::RecordingReader reader(path, salvage);
   if (reader.error()) {  // before any sample: not a recording (or an unreadable header)
     err << "swarmctl info: " << *reader.error() << "\n";
     return 2;
@@ -60,13 +60,24 @@ int run_info(const std::string& path, bool samples, bool json, std::ostream& out
                                {"truncated", reader.truncated()},
                                {"error", reader.error() ? nlohmann::ordered_json(*reader.error()) : nlohmann::ordered_json(nullptr)},
                                {"topics", per_topic}};
+      if (salvage) {
+        nlohmann::ordered_json damage = nlohmann::ordered_json::array();
+        for (const auto& d : reader.damage()) damage.push_back({{"offset", d.offset}, {"kind", d.kind}, {"skipped_bytes", d.skipped_bytes}});
+        j["damage"] = damage;
+      }
       out << j.dump() << "\n";
     } else {
       out << fmt::format("{}: recording v{} of domain {} by \"{}\"\n", path, h.version(), h.domain(), h.recorder());
       out << fmt::format("  {} samples over {:.3f} s, {} bytes\n", reader.records(), span_s, reader.offset());
       for (const auto& [topic, n] : per_topic) out << fmt::format("  {:<28} {}\n", topic, n);
+      for (const auto& d : reader.damage())
+        out << fmt::format("  damaged at byte {}: {}, {} bytes skipped\n", d.offset, d.kind, d.skipped_bytes);
       out << "  " << reader.summary() << "\n";
     }
+  }
+  if (!reader.damage().empty()) {
+    err << fmt::format("swarmctl info: salvaged: {} damaged stretch(es) skipped\n", reader.damage().size());
+    return 1;  // read what could be read; the file is still damaged
   }
   if (reader.error()) {
     err << "swarmctl info: " << *reader.error() << "\n";

@@ -17,6 +17,7 @@ nlohmann::ordered_json record_sample_json(const recording::Record& record);
 
 // 0 read to the end (also a cut-off tail, reported), 1 corrupt record (named by byte offset),
 // 2 not a readable recording.
-int run_info(const std::string& path, bool samples, bool json, std::ostream& out, std::ostream& err);
+// `salvage`: skip damaged records to the next good one (listed; exit 1 when any was skipped).
+int run_info(const std::string& path, bool samples, bool json, bool salvage, std::ostream& out, std::ostream& err);
 
 }  // namespace swarm::cli

@@ -132,6 +132,13 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--log-dir", run.log_dir, "Where the services' logs go (default: a new folder under $TMPDIR)");
   run_cmd->add_option("--anonymous", anonymous, "Drones that announce their emissions without their number, e.g. 4,7");
   run_cmd->add_flag("--type-information", run.type_information, "Announce type objects in discovery (Fast DDS tools)");
+  std::string restart_mode = "on-failure";
+  run_cmd->add_option("--restart", restart_mode, "Restart a service that dies of a signal (crash, SIGKILL): on-failure or never")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"on-failure", "never"}));
+  run_cmd->add_option("--max-restarts", run.restart.max_restarts, "Restarts per service before the mission is given up (exit 4)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
   run_cmd->add_option("--record", run.record, "Also record every topic to this .swarmrec file (see swarmctl record)");
   run_cmd->add_flag("--attach", run.attach,
                     "Start nothing: score a mission whose services run elsewhere (containers, hosts); domain default $SWARM_DOMAIN_ID");
@@ -176,11 +183,12 @@ int main(int argc, char** argv) {
   replay_cmd->add_option("--profile", replay.profile, "Fast DDS XML profile");
 
   std::string info_path;
-  bool info_samples = false, info_json = false;
+  bool info_samples = false, info_json = false, info_salvage = false;
   auto* info_cmd = app.add_subcommand("info", "What a .swarmrec recording holds (or --samples: every record as a JSON line)");
   info_cmd->add_option("recording", info_path, "The .swarmrec file")->required();
   info_cmd->add_flag("--samples", info_samples, "Every record as a JSON line: receive_ns, topic, sample");
   info_cmd->add_flag("--json", info_json, "The summary as one JSON object");
+  info_cmd->add_flag("--salvage", info_salvage, "Skip a damaged record to the next one whose length and checksum are right (version 2)");
 
   swarm::cli::PlotOptions plot;
   auto* plot_cmd = app.add_subcommand("plot", "Draw a recorded mission as SVG: trajectories, error per round, emitters, snapshots");
@@ -214,6 +222,7 @@ int main(int argc, char** argv) {
     try {
       if (*run_cmd) {
         if (!anonymous.empty()) run.anonymous = swarm::dds::parse_id_list(anonymous);
+        run.restart.on_failure = restart_mode == "on-failure";
         return swarm::cli::run_mission(run, std::cout, std::cerr);
       }
       if (*status_cmd) return swarm::cli::run_status(observe, std::cout, std::cerr);
@@ -235,7 +244,7 @@ int main(int argc, char** argv) {
     }
   }
   if (*plot_cmd) return swarm::cli::run_plot(plot, std::cout, std::cerr);
-  if (*info_cmd) return swarm::cli::run_info(info_path, info_samples, info_json, std::cout, std::cerr);
+  if (*info_cmd) return swarm::cli::run_info(info_path, info_samples, info_json, info_salvage, std::cout, std::cerr);
   if (*tune_cmd) return swarm::cli::run_tune(tune, std::cout, std::cerr);
   if (*unknown) return swarm::cli::run_analyze_unknown_emitters(analyze, std::cout);
   if (*locate) return run_locate(input);

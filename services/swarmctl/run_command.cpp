@@ -1,5 +1,8 @@
 #include "run_command.hpp"
 
+#include "exit_code.hpp"
+#include "supervisor.hpp"
+
 #include "child_process.hpp"
 #include "flight_observer.hpp"
 #include "flight_report.hpp"
@@ -35,14 +38,32 @@ using Clock = std::chrono::steady_clock;
 
 int fresh_domain() { return 100 + static_cast<int>(::getpid() % 100); }
 
-// Stop in reverse order (drones, formation, positioning) and reap everyone.
-void stop_children(std::vector<std::unique_ptr<ChildProcess>>& children, const ChildProcess* formation_process, std::ostream& err) {
-  std::vector<std::string> unclean;
-  for (auto it = children.rbegin(); it != children.rend(); ++it) {
-    const int status = (*it)->stop();
-    if (status != 0 && (*it).get() != formation_process) unclean.push_back(fmt::format("{} ({})", (*it)->name(), status));
-  }
+// Stop in reverse order (drones, formation, positioning) and reap everyone. The formation's own
+// exit status is its verdict, not an unclean exit.
+void stop_children(Supervisor& supervisor, std::ostream& err) {
+  std::vector<std::string> unclean = supervisor.stop_all();
+  std::erase_if(unclean, [](const std::string& u) { return u.rfind("swarm-formation", 0) == 0; });
   if (!unclean.empty()) err << fmt::format("swarmctl run: unclean exits: {}\n", fmt::join(unclean, ", "));
+}
+
+// The supervisor's verdict and the formation's exit, checked every tick of both run loops: an exit
+// code when the mission cannot go on.
+std::optional<int> check_services(Supervisor& supervisor, std::optional<std::size_t> formation, std::optional<Clock::time_point>& formation_exit,
+                                  std::ostream& err) {
+  supervisor.tick(Clock::now());
+  if (supervisor.gave_up()) {
+    err << fmt::format("swarmctl run: {} died and was not restarted again; stopping the mission\n", *supervisor.gave_up());
+    return exit_service_failed;
+  }
+  if (!formation) return std::nullopt;
+  const auto rc = supervisor.exited(*formation);
+  if (rc && !formation_exit) formation_exit = Clock::now();
+  // The formation ended without a final status reaching us: give the status a moment, then stop.
+  if (formation_exit && Clock::now() - *formation_exit > std::chrono::seconds(3)) {
+    err << fmt::format("swarmctl run: swarm-formation exited with {} (log {})\n", *rc, supervisor.process(*formation).log_path());
+    return *rc == 0 ? exit_failed : exit_service_failed;
+  }
+  return std::nullopt;
 }
 
 void report_recording(const Recorder* recorder, std::ostream& err) {
@@ -55,7 +76,8 @@ void report_recording(const Recorder* recorder, std::ostream& err) {
 // flight as flown) and, for comparison, the same flight without correction, simulated offline with
 // the same seed (a flight cannot be flown twice).
 int fly(const scenario::Scenario& s, const RunOptions& o, int domain, dds::EventLoop& loop, FlightObserver& observer,
-        ChildProcess* formation_process, std::size_t processes, const std::string& log_dir, std::ostream& out, std::ostream& err) {
+        Supervisor& supervisor, std::optional<std::size_t> formation, const std::string& log_dir, std::ostream& out, std::ostream& err) {
+  const std::size_t processes = supervisor.size();
   if (!o.json)
     out << fmt::format("scenario {}: flying over DDS domain {}, {} processes, time scale {} (logs in {})\n", s.name(), domain, processes, o.time_scale,
                        log_dir)
@@ -64,30 +86,24 @@ int fly(const scenario::Scenario& s, const RunOptions& o, int domain, dds::Event
   for (const auto& leg : s.flight_plan().leg()) plan_s += leg.duration_s();
   const int timeout_s = o.timeout_s.value_or(static_cast<int>(3.0 * plan_s / o.time_scale) + 60);
   const auto deadline = Clock::now() + std::chrono::seconds(timeout_s);
-  std::optional<int> formation_rc;
   std::optional<Clock::time_point> formation_exit;
-  int rc = 3;
+  int rc = exit_timeout;
   while (true) {
     if (!loop.run_until(Clock::now() + std::chrono::milliseconds(20))) break;
     const auto phase = observer.last_phase();
     if (phase == msg::PHASE_COMPLETED || phase == msg::PHASE_FAILED) {
-      rc = phase == msg::PHASE_COMPLETED ? 0 : 1;
+      rc = phase == msg::PHASE_COMPLETED ? exit_ok : exit_failed;
       // The last poses may still be on their way: a moment for them.
       loop.run_until(Clock::now() + std::chrono::milliseconds(300));
       break;
     }
-    if (formation_process && !formation_rc) {
-      formation_rc = formation_process->poll();
-      if (formation_rc) formation_exit = Clock::now();
-    }
-    if (formation_exit && Clock::now() - *formation_exit > std::chrono::seconds(3)) {
-      err << fmt::format("swarmctl run: swarm-formation exited with {} (log {})\n", *formation_rc, formation_process->log_path());
-      rc = *formation_rc == 0 ? 1 : *formation_rc;
+    if (const auto failed = check_services(supervisor, formation, formation_exit, err)) {
+      rc = *failed;
       break;
     }
     if (Clock::now() > deadline) {
       err << fmt::format("swarmctl run: timeout after {} s (logs in {})\n", timeout_s, log_dir);
-      rc = 3;
+      rc = exit_timeout;
       break;
     }
   }
@@ -101,6 +117,7 @@ int fly(const scenario::Scenario& s, const RunOptions& o, int domain, dds::Event
     summary["steps_scored"] = pid.samples.size();
     summary["lost"] = std::vector<int>(observer.lost().begin(), observer.lost().end());
     summary["domain"] = domain;
+    summary["restarts"] = supervisor.restarts();
     out << nlohmann::ordered_json{{"summary", summary}}.dump() << "\n";
   } else {
     print_flight_table(fmt::format("{} of {} steps flown and scored; {} rounds; no correction simulated offline (same seed)", pid.samples.size(),
@@ -129,7 +146,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   scenario::Scenario s;
   if (const auto e = scenario::load_scenario(o.scenario_path, s)) {
     err << "swarmctl run: " << e->what() << "\n";
-    return 2;
+    return exit_usage;
   }
   const bool flying = s.has_flight_plan();
   const control::Formation formation = control::formation_from_spec(s.formation());
@@ -141,7 +158,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   }
   if (profile.empty() || !fs::exists(profile)) {
     err << "swarmctl run: no Fast DDS profile found (looked for deploy/fastdds/loopback.xml); give --profile\n";
-    return 2;
+    return exit_usage;
   }
   const std::string bin = executable_dir();
   const std::string log_dir = o.attach ? std::string{} : o.log_dir.empty() ? (fs::temp_directory_path() / fmt::format("swarmctl-run-{}", ::getpid())).string() : o.log_dir;
@@ -181,11 +198,11 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
       recorder = std::make_unique<Recorder>(*participant, o.record, domain, o.attach ? "swarmctl run --attach" : "swarmctl run", o.scenario_path);
     } catch (const std::exception& e) {
       err << "swarmctl run: " << e.what() << "\n";
-      return 2;
+      return exit_usage;
     }
 
   // The children: positioning and formation first, then the drones.
-  std::vector<std::unique_ptr<ChildProcess>> children;
+  Supervisor supervisor(o.restart, [&err](const std::string& line) { err << "swarmctl run: " << line << "\n" << std::flush; });
   // The services get the mission without the truth (scenario::mission_only), in a file of their own;
   // only the simulated drones read the whole scenario.
   const std::string mission_path = o.attach ? std::string{} : log_dir + "/mission.textproto";
@@ -202,47 +219,46 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   };
   auto service = [&](std::vector<std::string> argv) { return with(std::move(argv), mission_path); };
   auto common = [&](std::vector<std::string> argv) { return with(std::move(argv), o.scenario_path); };
-  ChildProcess* formation_process = nullptr;
+  std::optional<std::size_t> formation_process;
   if (!o.attach) try {
-    children.push_back(std::make_unique<ChildProcess>(service({bin + "/swarm-positioning"}), env, log_dir + "/swarm-positioning.log"));
-    children.push_back(std::make_unique<ChildProcess>(
-        service({bin + "/swarm-formation", "--round-period-ms", std::to_string(o.round_period_ms), "--time-scale", fmt::format("{}", o.time_scale)}),
-        env, log_dir + "/swarm-formation.log"));
-    formation_process = children.back().get();
+    supervisor.add({service({bin + "/swarm-positioning"}), env, log_dir + "/swarm-positioning.log"});
+    // A restarted formation continues from its state file (round, beliefs, emissions, membership).
+    formation_process = supervisor.add({service({bin + "/swarm-formation", "--round-period-ms", std::to_string(o.round_period_ms),
+                                                 "--time-scale", fmt::format("{}", o.time_scale), "--state-file", log_dir + "/formation-state.json"}),
+                                        env, log_dir + "/swarm-formation.log"});
     const std::vector<int> ids = formation.ids();
     const int per = std::max(1, o.drones_per_process);
     for (std::size_t k = 0; k < ids.size(); k += static_cast<std::size_t>(per)) {
       std::vector<int> group(ids.begin() + static_cast<long>(k), ids.begin() + static_cast<long>(std::min(ids.size(), k + per)));
       std::vector<std::string> argv = common({bin + "/swarm-drone", "--ids", fmt::format("{}", fmt::join(group, ","))});
       if (group.size() == 1 && std::count(o.anonymous.begin(), o.anonymous.end(), group[0])) argv.emplace_back("--anonymous");
-      children.push_back(std::make_unique<ChildProcess>(argv, env, fmt::format("{}/swarm-drone-{}.log", log_dir, group.front())));
+      supervisor.add({argv, env, fmt::format("{}/swarm-drone-{}.log", log_dir, group.front())});
     }
   } catch (const std::exception& e) {
     err << "swarmctl run: " << e.what() << "\n";
-    return 2;
+    return exit_usage;
   }
 
   if (flying) {
-    const int rc = fly(s, o, domain, loop, flight_observer, formation_process, children.size(), log_dir, out, err);
-    stop_children(children, formation_process, err);
+    const int rc = fly(s, o, domain, loop, flight_observer, supervisor, formation_process, log_dir, out, err);
+    stop_children(supervisor, err);
     participant.reset();
     report_recording(recorder.get(), err);
     if (interrupted) err << "swarmctl run: interrupted; stopping the mission\n";
-    return interrupted ? 130 : rc;
+    return interrupted ? exit_interrupted : rc;
   }
   if (!o.json) {
     if (o.attach)
       out << fmt::format("scenario {}: {} over DDS domain {}, attached (services run elsewhere)\n", s.name(), formation.describe(), domain);
     else
       out << fmt::format("scenario {}: {} over DDS domain {}, {} processes (logs in {})\n", s.name(), formation.describe(), domain,
-                         children.size(), log_dir);
+                         supervisor.size(), log_dir);
     out << table_header() << std::flush;
   }
   const auto deadline = Clock::now() + std::chrono::seconds(o.timeout_s.value_or(120));
   std::vector<sim::RoundRecord> rounds;
-  std::optional<int> formation_rc;
   std::optional<Clock::time_point> formation_exit;
-  int rc = 3;
+  int rc = exit_timeout;
   while (true) {
     if (!loop.run_until(Clock::now() + std::chrono::milliseconds(20))) break;
     while (auto r = observer.next()) {
@@ -251,30 +267,24 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
     }
     const auto phase = observer.last_phase();
     if (phase == msg::PHASE_CONVERGED || phase == msg::PHASE_FAILED) {
-      rc = phase == msg::PHASE_CONVERGED ? 0 : 1;
+      rc = phase == msg::PHASE_CONVERGED ? exit_ok : exit_failed;
       break;
     }
-    if (formation_process && !formation_rc) {
-      formation_rc = formation_process->poll();
-      if (formation_rc) formation_exit = Clock::now();
-    }
-    // The formation ended without a final status reaching us: give the status a moment, then stop.
-    if (formation_exit && Clock::now() - *formation_exit > std::chrono::seconds(3)) {
-      err << fmt::format("swarmctl run: swarm-formation exited with {} (log {})\n", *formation_rc, formation_process->log_path());
-      rc = *formation_rc == 0 ? 1 : *formation_rc;
+    if (const auto failed = check_services(supervisor, formation_process, formation_exit, err)) {
+      rc = *failed;
       break;
     }
     if (Clock::now() > deadline) {
       err << fmt::format("swarmctl run: timeout after {} s{}\n", o.timeout_s.value_or(120), o.attach ? "" : fmt::format(" (logs in {})", log_dir));
-      rc = 3;
+      rc = exit_timeout;
       break;
     }
   }
   if (interrupted) {
     err << "swarmctl run: interrupted; stopping the mission\n";
-    rc = 130;
+    rc = exit_interrupted;
   }
-  stop_children(children, formation_process, err);
+  stop_children(supervisor, err);
   participant.reset();
   report_recording(recorder.get(), err);
 
@@ -292,11 +302,13 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
       summary["emissions_total"] = last.emissions_total;
       summary["lost"] = lost;
       summary["domain"] = domain;
-      summary["processes"] = children.size();
+      summary["processes"] = supervisor.size();
+      summary["restarts"] = supervisor.restarts();
       out << nlohmann::ordered_json{{"summary", summary}}.dump() << "\n";
     } else {
       out << final_line(rc == 0, last.round, last.emissions_total, last.score);
       if (!lost.empty()) out << fmt::format("lost: {}\n", fmt::join(lost, " "));
+      for (const auto& [name, n] : supervisor.restarts_by_service()) out << fmt::format("restarted: {} x{}\n", name, n);
     }
   }
   return rc;

@@ -6,6 +6,8 @@
 // With --attach it starts nothing and scores a mission whose services run elsewhere (containers,
 // other hosts) on the given domain and profile; start it before the formation's first round.
 
+#include "supervisor.hpp"
+
 #include <chrono>
 #include <iosfwd>
 #include <optional>
@@ -28,9 +30,11 @@ struct RunOptions {
   bool attach = false;                 // score a mission started elsewhere; launch nothing
   std::string record;                  // also record every topic to this .swarmrec file
   double time_scale = 1.0;             // flying: mission time per real time
+  RestartPolicy restart;               // --restart on-failure|never, --max-restarts
 };
 
-// 0 converged, 1 not converged (failed), 2 bad scenario or setup, 3 timeout, 130 interrupted.
+// exit_code.hpp: 0 converged (flying: completed), 1 not converged (failed), 2 bad scenario or setup,
+// 3 timeout, 4 a service died past the restart limit (or with --restart never), 130 interrupted.
 int run_mission(const RunOptions& options, std::ostream& out, std::ostream& err);
 
 // Where the services live: next to the running swarmctl.

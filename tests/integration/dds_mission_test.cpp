@@ -276,18 +276,23 @@ TEST(DdsMission, ServicesStopCleanlyOnSigtermAndLeaveNoSharedMemory) {
     return s;
   };
   const auto before = segments();
+  bool used = false;
   {
     Harness h;
-    const std::string sc = "cumcm-q1-3.textproto";
-    auto& p = h.positioning(sc);
-    auto& f = h.formation(sc, {"--start-timeout-ms", "60000"});  // waits for drones that never come
-    auto& d = h.drone(sc, 3);
+    const std::string sc = kScenarios + "cumcm-q1-3.textproto";
+    // The default profile has no shared memory (loopback.xml says why); the one that has it.
+    const std::map<std::string, std::string> shm{{"FASTRTPS_DEFAULT_PROFILES_FILE", std::string(SWARM_SOURCE_DIR) + "/deploy/fastdds/loopback-shm.xml"}};
+    auto& p = h.start("swarm-positioning", {"swarm-positioning", "--scenario", sc}, "", shm);
+    auto& f = h.start("swarm-formation", {"swarm-formation", "--scenario", sc, "--start-timeout-ms", "60000"}, "", shm);  // waits for drones that never come
+    auto& d = h.start("swarm-drone-3", {"swarm-drone", "--scenario", sc, "--id", "3"}, "", shm);
     std::this_thread::sleep_for(1500ms);
+    used = segments() != before;
     EXPECT_EQ(d.stop(), 0);
     EXPECT_EQ(f.stop(), 3) << "stopped by signal";
     EXPECT_EQ(p.stop(), 0);
     EXPECT_NE(h.read("swarm-drone-3").find("event=stop"), std::string::npos);
   }
+  EXPECT_TRUE(used) << "the services did not use shared memory: the test would prove nothing";
   EXPECT_EQ(segments(), before) << "every participant removed its shared-memory segments";
 }
 

@@ -4,9 +4,14 @@
 #include "swarm/control/scenario_config.hpp"
 #include "swarm/scenario/scenario_file.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <optional>
 #include <map>
 #include <mutex>
 #include <set>
@@ -43,10 +48,6 @@ TEST(Fault, PositioningKilledAndRestartedRejoinsWithinTwoRounds) {
   Harness h;
   Watcher w(h.domain(), formation_of(kEndless));
   EstimateLog log;
-  w.participant().reader(dds::kPositionEstimate, [&](const msg::PositionEstimate& e, const auto&) {
-    std::lock_guard lock(log.mutex);
-    if (e.status() == msg::ESTIMATE_OK) ++log.located[static_cast<int>(e.round())];
-  });
   w.participant().reader(dds::kEmitterSchedule, [&](const msg::EmitterSchedule& s, const auto&) {
     std::lock_guard lock(log.mutex);
     log.latest_schedule = std::max(log.latest_schedule, static_cast<int>(s.round()));
@@ -63,17 +64,23 @@ TEST(Fault, PositioningKilledAndRestartedRejoinsWithinTwoRounds) {
   clean_shared_memory();
   const int at_restart = latest();
   h.start("swarm-positioning-2", {"swarm-positioning", "--scenario", kScenarios + kEndless});
-  // Within two rounds of the one under way at the restart, every non-reference drone is located.
-  const auto located_after = [&] {
-    std::lock_guard lock(log.mutex);
-    for (const auto& [round, n] : log.located)
-      if (round > at_restart - 1 && round <= at_restart + 2 && n >= 7) return true;
-    return false;
-  };
-  EXPECT_TRUE(w.pump_until(located_after, 30s)) << "restarted at round " << at_restart << "\n" << h.read("swarm-positioning-2");
   ASSERT_TRUE(w.pump_until([&] { return latest() >= at_restart + 3; }, 30s)) << h.read("swarm-formation");
   h.stop_all();
   const std::string second = h.read("swarm-positioning-2");
+  // Within two rounds of the one under way at the restart, the restarted service locates every
+  // drone that is not a reference and the formation holds every estimate (read from their logs:
+  // an observer's reader, new to the restarted writer, may miss its first samples).
+  bool located = false;
+  for (int round = at_restart; round <= at_restart + 2 && !located; ++round)
+    located = second.find(fmt::format("event=round round={} measurements=6 fixes=8 ", round)) != std::string::npos;
+  EXPECT_TRUE(located) << "restarted at round " << at_restart << "\n" << second;
+  const std::string formation_log = h.read("swarm-formation");
+  int full = 0;
+  for (int round = at_restart; round <= at_restart + 2; ++round) {
+    const auto at = formation_log.find(fmt::format("event=round round={} ", round));
+    if (at != std::string::npos && formation_log.compare(formation_log.find("estimates=", at), 16, "estimates=10/10 ") == 0) ++full;
+  }
+  EXPECT_GE(full, 2) << "the formation got every estimate of the rounds after the restart\n" << formation_log;
   EXPECT_NE(second.find("event=joined round="), std::string::npos) << second;
   EXPECT_GT(h.field("swarm-positioning-2", "stop", "rounds"), 2) << second;
   // Replayed history is recognised, not rejected (it was: future_round for ever).
@@ -111,8 +118,9 @@ TEST(Fault, FormationKilledAndRestartedContinuesFromItsStateFile) {
   // The next schedules continue the numbering and the drones take part: estimates with fixes.
   const auto continued = [&] {
     std::lock_guard lock(log.mutex);
-    const auto it = log.located.upper_bound(at_kill);
-    return it != log.located.end() && it->first <= at_kill + 2 && it->second >= 7;
+    for (int round = at_kill + 1; round <= at_kill + 2; ++round)
+      if (log.located.count(round) && log.located.at(round) >= 7) return true;
+    return false;
   };
   EXPECT_TRUE(w.pump_until(continued, 30s)) << "killed after round " << at_kill << "\n" << h.read("swarm-formation-2");
   h.stop_all();
@@ -147,13 +155,93 @@ TEST(Fault, FormationRestartedWithoutStateFileContinuesFromTheEstimateHistory) {
   h.start("swarm-formation-2", {"swarm-formation", "--scenario", kScenarios + kEndless, "--round-period-ms", "300"});
   const auto continued = [&] {
     std::lock_guard lock(log.mutex);
-    const auto it = log.located.upper_bound(at_kill);
-    return it != log.located.end() && it->first <= at_kill + 3 && it->second >= 7;
+    for (int round = at_kill + 1; round <= at_kill + 3; ++round)  // one round number is skipped
+      if (log.located.count(round) && log.located.at(round) >= 7) return true;
+    return false;
   };
   EXPECT_TRUE(w.pump_until(continued, 30s)) << "killed after round " << at_kill << "\n" << h.read("swarm-formation-2");
   h.stop_all();
   const std::string second = h.read("swarm-formation-2");
   EXPECT_NE(second.find("event=resumed source=estimate_history"), std::string::npos) << second;
+}
+
+// The pid of the process whose command line holds every one of `words` (bounded wait).
+std::optional<pid_t> find_process(const std::vector<std::string>& words, std::chrono::seconds limit) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < until) {
+    for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+      const std::string name = e.path().filename().string();
+      if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+      std::ifstream in(e.path() / "cmdline");
+      std::string cmd((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      std::replace(cmd.begin(), cmd.end(), '\0', ' ');
+      if (std::all_of(words.begin(), words.end(), [&](const std::string& w) { return cmd.find(w) != std::string::npos; }))
+        return static_cast<pid_t>(std::stoi(name));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return std::nullopt;
+}
+
+// The endless mission cut to 14 rounds: it ends (not converged, exit 1) whatever happens.
+std::string fourteen_rounds(const Harness& h) {
+  std::ifstream in(kScenarios + kEndless);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("max_rounds: 200"), 15, "max_rounds: 14");
+  const std::string path = h.log("fourteen") + ".textproto";
+  std::ofstream(path) << text;
+  return path;
+}
+
+// swarmctl run's supervisor: a service killed mid-mission is restarted, the mission goes on to its
+// end, the restart is counted (it ended 3 s later with an undocumented 137).
+TEST(Fault, SwarmctlRunRestartsAKilledServiceAndTheMissionGoesOn) {
+  Harness h;
+  const std::string sc = fourteen_rounds(h), out = h.log("run-stdout");
+  const std::string logs = std::filesystem::path(h.log("x")).parent_path().string();
+  auto& run = h.start("swarmctl-run", {"swarmctl", "run", sc, "--json", "--domain", std::to_string(h.domain()), "--round-period-ms", "400",
+                                       "--log-dir", logs}, out);
+  const auto positioning = find_process({"swarm-positioning", "--domain " + std::to_string(h.domain())}, 20s);
+  ASSERT_TRUE(positioning);
+  std::this_thread::sleep_for(3s);  // a few rounds in
+  h.sigkill(*positioning);
+  const auto formation = find_process({"swarm-formation", "--domain " + std::to_string(h.domain())}, 5s);
+  ASSERT_TRUE(formation);
+  std::this_thread::sleep_for(2s);
+  h.sigkill(*formation);
+  ASSERT_EQ(Harness::wait_exit(run, 90s), std::optional<int>(1)) << "14 rounds, not converged: exit 1\n" << h.read("swarmctl-run");
+  const std::string err = h.read("swarmctl-run");
+  EXPECT_NE(err.find("event=died service=swarm-positioning status=137"), std::string::npos) << err;
+  EXPECT_NE(err.find("event=restarted service=swarm-positioning"), std::string::npos) << err;
+  EXPECT_NE(err.find("event=restarted service=swarm-formation"), std::string::npos) << err;
+  std::ifstream in(out);
+  std::string line, summary;
+  int last_round = 0, located_late = 0;
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line);
+    if (j.contains("summary")) summary = line;
+    else if (j.contains("round")) {
+      last_round = j["round"].get<int>();
+      if (last_round >= 12 && j["unlocated"].get<int>() == 0) ++located_late;
+    }
+  }
+  EXPECT_EQ(last_round, 14) << "every round of the mission, numbered on";
+  EXPECT_GE(located_late, 2) << "the last rounds are located again after the restarts";
+  EXPECT_NE(summary.find("\"restarts\":2"), std::string::npos) << summary;
+}
+
+TEST(Fault, WithRestartNeverAKilledServiceEndsTheMissionWithExit4) {
+  Harness h;
+  const std::string sc = fourteen_rounds(h);
+  auto& run = h.start("swarmctl-run", {"swarmctl", "run", sc, "--domain", std::to_string(h.domain()), "--round-period-ms", "400", "--restart",
+                                       "never", "--log-dir", std::filesystem::path(h.log("x")).parent_path().string()},
+                      h.log("run-stdout"));
+  const auto positioning = find_process({"swarm-positioning", "--domain " + std::to_string(h.domain())}, 20s);
+  ASSERT_TRUE(positioning);
+  std::this_thread::sleep_for(2s);
+  h.sigkill(*positioning);
+  EXPECT_EQ(Harness::wait_exit(run, 30s), std::optional<int>(4)) << h.read("swarmctl-run");
+  EXPECT_NE(h.read("swarmctl-run").find("event=gave_up service=swarm-positioning"), std::string::npos) << h.read("swarmctl-run");
 }
 
 }  // namespace

@@ -128,7 +128,7 @@ TEST_F(RecordingCli, ACutRecordingIsPlottedUpToItsLastWholeRecordWithAWarning) {
   EXPECT_NE(err.str().find("warning"), std::string::npos) << err.str();
   EXPECT_NE(err.str().find("byte"), std::string::npos) << "names where it was cut: " << err.str();
   std::stringstream iout, ierr;
-  EXPECT_EQ(run_info(path("m.swarmrec"), false, false, iout, ierr), 0);
+  EXPECT_EQ(run_info(path("m.swarmrec"), false, false, false, iout, ierr), 0);
   EXPECT_NE(ierr.str().find("warning"), std::string::npos) << ierr.str();
 }
 
@@ -141,7 +141,7 @@ TEST_F(RecordingCli, ACorruptRecordingNamesTheByteAndExitsOne) {
   }
   for (const bool samples : {false, true}) {
     std::stringstream out, err;
-    EXPECT_EQ(run_info(path("m.swarmrec"), samples, false, out, err), 1);
+    EXPECT_EQ(run_info(path("m.swarmrec"), samples, false, false, out, err), 1);
     EXPECT_NE(err.str().find("corrupt record at byte " + std::to_string(whole)), std::string::npos) << err.str();
   }
   std::stringstream out, err;
@@ -153,7 +153,7 @@ TEST_F(RecordingCli, FilesThatAreNoRecordingAreRefused) {
   for (const auto& [name, bytes] : {std::pair<std::string, std::string>{"empty.swarmrec", ""}, {"text.swarmrec", "round,error\n1,0.5\n"}}) {
     std::ofstream(path(name), std::ios::binary) << bytes;
     std::stringstream out, err;
-    EXPECT_EQ(run_info(path(name), false, false, out, err), 2) << name;
+    EXPECT_EQ(run_info(path(name), false, false, false, out, err), 2) << name;
     EXPECT_NE(err.str().find("recording"), std::string::npos) << err.str();
     std::stringstream pout, perr;
     EXPECT_EQ(run_plot({path(name), path("x.svg"), ""}, pout, perr), 2) << name;
@@ -166,14 +166,14 @@ TEST_F(RecordingCli, FilesThatAreNoRecordingAreRefused) {
 TEST_F(RecordingCli, InfoCountsTopicsAndListsEverySampleAsJson) {
   write_recording(path("m.swarmrec"), true);
   std::stringstream out, err;
-  ASSERT_EQ(run_info(path("m.swarmrec"), false, true, out, err), 0) << err.str();
+  ASSERT_EQ(run_info(path("m.swarmrec"), false, true, false, out, err), 0) << err.str();
   const auto j = nlohmann::json::parse(out.str());
   EXPECT_EQ(j["domain"], 7);
   EXPECT_EQ(j["topics"]["swarm/formation_status"], static_cast<int>(offline_.rounds.size()) - 1);
   EXPECT_EQ(j["topics"]["sim/ground_truth"], static_cast<int>(10 * offline_.rounds.size()));
   EXPECT_FALSE(j["truncated"].get<bool>());
   std::stringstream lines, err2;
-  ASSERT_EQ(run_info(path("m.swarmrec"), true, false, lines, err2), 0);
+  ASSERT_EQ(run_info(path("m.swarmrec"), true, false, false, lines, err2), 0);
   int n = 0;
   for (std::string line; std::getline(lines, line); ++n) {
     const auto s = nlohmann::json::parse(line);

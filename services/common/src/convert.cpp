@@ -116,16 +116,6 @@ control::EstimateReport to_report(const msg::PositionEstimate& e, const control:
   return r;
 }
 
-const msg::DronePrior* find_participant(const msg::EmitterSchedule& s, int drone) {
-  const auto& p = s.participants();
-  const auto it = std::find_if(p.begin(), p.end(), [&](const msg::DronePrior& d) { return d.drone() == drone; });
-  return it == p.end() ? nullptr : &*it;
-}
-
-bool emits(const msg::EmitterSchedule& s, int drone) {
-  return std::find(s.emitters().begin(), s.emitters().end(), drone) != s.emitters().end();
-}
-
 std::string anonymous_source(std::uint32_t signal) { return fmt::format("s{}", signal); }
 
 std::string_view phase_name(msg::FormationPhase phase) {

@@ -71,15 +71,19 @@ struct Driver {
     EXPECT_EQ(until_action().what, Do::muster);
     return until_action();
   }
-  // Answers every participant of the plan with a fix on its slot (references as references).
-  void answer_all(const RoundPlan& plan) {
+  // Answers every participant of the plan with a fix on its slot, or `off_m` beside it (references
+  // as references).
+  void answer_all(const RoundPlan& plan, double off_m = 0.0) {
     for (const auto& [id, b] : plan.participants) {
       if (b.trusted) {
         EstimateReport r = failed(id, plan.round, "");
         r.kind = EstimateReport::Kind::reference;
         EXPECT_TRUE(mission.estimate(r));
       } else {
-        EXPECT_TRUE(mission.estimate(on_slot(mission.formation(), id, plan.round)));
+        EstimateReport r = on_slot(mission.formation(), id, plan.round);
+        r.fix.estimate.position.x() += off_m;
+        r.fix.estimate.slot_error_m = off_m;
+        EXPECT_TRUE(mission.estimate(r));
       }
     }
   }
@@ -347,6 +351,58 @@ TEST(Mission, ReportsForEveryParticipant) {
   EXPECT_EQ(reports[2].code, "too_few_emitters");
   EXPECT_EQ(reports[3].code, "no_measurement");
   for (const auto& r : reports) EXPECT_EQ(r.round, 3);
+}
+
+// A restarted formation (issue 13): resumed from a saved state it continues at the next round with
+// the saved beliefs and emissions; its muster needs the acknowledgement only (drones that mustered
+// before do not answer again). Started again at round 1, everyone would have ignored it.
+TEST(Mission, ResumedMissionContinuesAtTheNextRoundWithTheSavedBeliefs) {
+  Driver first;
+  first.everyone_up(all_ids());
+  auto plan = first.start();
+  ASSERT_EQ(plan.what, Do::schedule);
+  first.answer_all(plan.plan, 5.0);  // off the slots: not converged
+  const auto report = first.until_action();
+  ASSERT_EQ(report.what, Do::report) << report.reason;
+  plan = first.until_action();
+  ASSERT_EQ(plan.what, Do::schedule);
+  ASSERT_EQ(plan.plan.round, 2);
+  const MissionState saved = first.mission.snapshot();  // as written before round 2's schedule
+  EXPECT_EQ(saved.round, 2);
+  EXPECT_EQ(saved.beliefs.size(), all_ids().size());
+
+  Driver again;
+  MissionState moved = saved;
+  moved.beliefs.at(3).position += positioning::Vec2(0.5, -0.25);  // a belief the restart must keep
+  ASSERT_TRUE(again.mission.resume(moved));
+  EXPECT_FALSE(again.mission.resume(moved)) << "once";
+  for (int id : all_ids()) again.mission.drone_joined(id);
+  again.mission.positioning_present(true);
+  again.mission.links_ready(true);
+  ASSERT_EQ(again.until_action().what, Do::muster);
+  EXPECT_EQ(again.mission.next(again.now).what, Do::wait) << "not before the acknowledgement";
+  again.mission.muster_acknowledged(true);  // no drone answers the muster
+  const auto next = again.until_action();
+  ASSERT_EQ(next.what, Do::schedule);
+  EXPECT_EQ(next.plan.round, 3) << "the round after the saved one, never 1";
+  EXPECT_TRUE(next.plan.participants.at(3).position.isApprox(moved.beliefs.at(3).position));
+  EXPECT_EQ(again.mission.emissions_total(), saved.emissions_total + static_cast<int>(next.plan.emitters.size()));
+  EXPECT_TRUE(again.mission.take_added().empty()) << "resumed drones are not new members";
+}
+
+// Every drone looks lost (a restarted formation that heard nobody): no schedule without the
+// references, and the mission gives up after the join timeout instead of crashing.
+TEST(Mission, NoRoundIsScheduledWithoutTheReferences) {
+  Driver d;
+  d.everyone_up(all_ids());
+  auto plan = d.start();
+  d.answer_all(plan.plan, 5.0);
+  ASSERT_EQ(d.until_action().what, Do::report);
+  for (int id : all_ids()) d.mission.drone_lost(id);
+  const auto end = d.until_action();
+  EXPECT_EQ(end.what, Do::finished);
+  EXPECT_EQ(end.reason, "references_lost");
+  EXPECT_EQ(d.mission.round(), 1);
 }
 
 }  // namespace

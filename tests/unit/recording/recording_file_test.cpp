@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <vector>
 
@@ -147,6 +148,76 @@ TEST_F(RecordingFile, CorruptBytesNameTheOffsetOfTheBadRecord) {
   EXPECT_EQ(read_all(c).size(), 0u);
   ASSERT_TRUE(c.error());
   EXPECT_NE(c.error()->find("corrupt record at byte " + std::to_string(ends[0])), std::string::npos) << *c.error();
+}
+
+// Issue 13, defect 8: without checksums 43 of 100 random byte flips passed `swarmctl info`. Every
+// flip is now found: in the header (corrupt header, not "not a recording") or at the byte offset of
+// the record it hit.
+TEST_F(RecordingFile, EveryFlippedByteIsFoundAndPlaced) {
+  const std::string f = path("a.swarmrec");
+  const auto ends = write(f);
+  std::ifstream in(f, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::uint32_t state = 12345;
+  for (int trial = 0; trial < 100; ++trial) {
+    state = state * 1664525u + 1013904223u;
+    const std::size_t at = state % bytes.size();
+    std::string bad = bytes;
+    bad[at] = static_cast<char>(bad[at] ^ static_cast<char>(1 + (state >> 24) % 255));
+    const std::string g = path("flip.swarmrec");
+    std::ofstream(g, std::ios::binary).write(bad.data(), static_cast<std::streamsize>(bad.size()));
+    RecordingReader r(g);
+    read_all(r);
+    ASSERT_TRUE(r.error() || r.truncated()) << "flip at byte " << at << " went unnoticed";
+    if (at < ends[0]) {
+      ASSERT_TRUE(r.error());
+      EXPECT_EQ(r.error()->find("not a SilentSwarm recording"), std::string::npos) << "a damaged header is a damaged recording: " << *r.error();
+      continue;
+    }
+    if (r.truncated()) continue;  // a length prefix made longer than the file: a cut, said so
+    std::size_t record = 0;
+    while (ends[record + 1] <= at) ++record;
+    EXPECT_NE(r.error()->find("at byte " + std::to_string(ends[record])), std::string::npos) << "flip at " << at << ": " << *r.error();
+  }
+}
+
+TEST_F(RecordingFile, SalvageSkipsADamagedRecordAndReadsTheRest) {
+  const std::string f = path("a.swarmrec");
+  const auto ends = write(f);
+  std::ifstream in(f, std::ios::binary);
+  std::string bad((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  bad[ends[1] + 3] = static_cast<char>(bad[ends[1] + 3] ^ 0x5a);  // inside the second sample
+  const std::string g = path("damaged.swarmrec");
+  std::ofstream(g, std::ios::binary).write(bad.data(), static_cast<std::streamsize>(bad.size()));
+  RecordingReader strict(g);
+  EXPECT_EQ(read_all(strict).size(), 1u);
+  EXPECT_TRUE(strict.error());
+  RecordingReader r(g, true);
+  const auto got = read_all(r);
+  EXPECT_FALSE(r.error()) << *r.error();
+  ASSERT_EQ(got.size(), 2u) << "the first and the third sample";
+  EXPECT_EQ(got[0].receive_ns(), 1000);
+  EXPECT_EQ(got[1].receive_ns(), 3000);
+  ASSERT_EQ(r.damage().size(), 1u);
+  EXPECT_EQ(r.damage()[0].offset, ends[1]);
+  EXPECT_EQ(r.damage()[0].kind, "checksum_mismatch");
+  EXPECT_EQ(r.damage()[0].skipped_bytes, ends[2] - ends[1]);
+  EXPECT_NE(r.summary().find("salvaged past 1 damaged"), std::string::npos) << r.summary();
+}
+
+TEST_F(RecordingFile, ASecondHeaderIsNamedWhereItStarts) {
+  const std::string f = path("a.swarmrec");
+  Header h;
+  RecordingWriter w(f, h);
+  w.append(samples()[0]);
+  const std::uint64_t second = w.bytes();
+  Record again;
+  again.mutable_header()->set_magic(kMagic);
+  w.append(again);
+  RecordingReader r(f);
+  read_all(r);
+  ASSERT_TRUE(r.error());
+  EXPECT_NE(r.error()->find("corrupt record at byte " + std::to_string(second) + ": a second header"), std::string::npos) << *r.error();
 }
 
 TEST_F(RecordingFile, OtherFilesAreRefusedWithAReason) {

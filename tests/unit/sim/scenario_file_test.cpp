@@ -1,7 +1,10 @@
 // Scenario files: the shipped ones load; syntax and semantic errors name file, line and field.
 #include "swarm/scenario/scenario_file.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+
+#include <string>
 
 namespace swarm::scenario {
 namespace {
@@ -75,6 +78,34 @@ TEST(ScenarioFile, TooManyEmittersAndMissingFormationAreRejected) {
   ASSERT_TRUE(e.has_value());
   EXPECT_EQ(e->field, "emitter_policy.max_emitters");
   EXPECT_EQ(e->line, 2);
+}
+
+// Issue 13, defect 6: a circle of 2147483647 drones ran 29 s to 2.1 GB and died of bad_alloc; 100,000
+// drones or 20,000 slots ran silently past 20 s; radii of 1e308 ran and printed null errors. Refused
+// at load, before any work, with the field named.
+TEST(ScenarioFile, LimitsAreEnforcedBeforeAnyWork) {
+  Scenario s;
+  for (const char* count : {"2147483647", "100000", "1024"}) {
+    const auto e = parse_scenario(fmt::format("formation {{ circle {{ radius_m: 100 count: {} }} }}\n", count), "big.textproto", s);
+    ASSERT_TRUE(e.has_value()) << count;
+    EXPECT_EQ(e->field, "formation.circle.count") << count;
+  }
+  EXPECT_FALSE(parse_scenario("formation { circle { radius_m: 100 count: 1023 } }\nemitter_policy { max_emitters: 3 }\n", "max.textproto", s))
+      << "1024 drones (the IDL's MAX_DRONES) are allowed";
+  const auto radius = parse_scenario("formation { circle { radius_m: 1e308 count: 9 } }\n", "far.textproto", s);
+  ASSERT_TRUE(radius.has_value());
+  EXPECT_EQ(radius->field, "formation.circle.radius_m");
+  std::string slots = "formation { slots {";
+  for (int i = 0; i < 20000; ++i) slots += fmt::format(" slot {{ id: {} x_m: {} y_m: 0 }}", i, i);
+  slots += " } }\n";
+  const auto many = parse_scenario(slots, "slots.textproto", s);
+  ASSERT_TRUE(many.has_value());
+  EXPECT_EQ(many->field, "formation.slots");
+  const auto huge = parse_scenario("formation { slots { slot { id: 0 x_m: 0 y_m: 0 } slot { id: 1 x_m: 1e300 y_m: 0 } slot { id: 2 x_m: 0 y_m: 5 } } }\n",
+                                   "coord.textproto", s);
+  ASSERT_TRUE(huge.has_value());
+  EXPECT_EQ(huge->field, "formation.slots.slot[1]");
+  EXPECT_TRUE(parse_scenario(std::string(kMaxFileBytes + 1, ' '), "blank.textproto", s).has_value());
 }
 
 TEST(ScenarioFile, MissingFileIsAClearError) {

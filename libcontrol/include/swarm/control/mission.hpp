@@ -116,9 +116,10 @@ class Mission {
   bool muster_answered(int drone);
   bool estimate(const EstimateReport& report);
 
-  // Resuming: only before round 1 is scheduled. The mission skips the muster (the drones
-  // mustered for the earlier instance), continues at state.round + 1, and plans each drone of
-  // state.beliefs with its saved belief when it is seen again. False (nothing changed) otherwise.
+  // Resuming: only before round 1 is scheduled. The mission continues at state.round + 1 and plans
+  // each drone of state.beliefs with its saved belief when it is seen again; its muster waits for
+  // the acknowledgement only (the drones mustered for the earlier instance and do not answer again).
+  // False (nothing changed) otherwise.
   bool resume(const MissionState& state);
   [[nodiscard]] MissionState snapshot() const;
 

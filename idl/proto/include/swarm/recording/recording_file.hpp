@@ -1,8 +1,11 @@
 #pragma once
 // .swarmrec files (idl/proto/recording.proto): length-delimited Record messages, the first one the
-// Header. The writer hands every record to the kernel as it comes (one write(2) per record), so a
-// recorder killed with -9 loses at most the record being written; the reader takes a file up to its
-// last whole record and says where it was cut, and names the byte offset of anything corrupt.
+// Header. Version 2 follows every record with the CRC-32 of its bytes (4 bytes, little endian), so
+// that a flipped byte anywhere is found (version 1 files, without it, are still read). The writer
+// hands every record to the kernel as it comes (one write(2) per record), so a recorder killed with
+// -9 loses at most the record being written; the reader takes a file up to its last whole record
+// and says where it was cut, names the byte offset and the kind of anything corrupt, and with
+// `salvage` skips from a damaged record to the next one whose length and checksum are right.
 
 #include "swarm/recording/recording.pb.h"
 
@@ -10,11 +13,12 @@
 #include <fstream>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace swarm::recording {
 
 inline constexpr const char* kMagic = "silentswarm-recording";
-inline constexpr std::uint32_t kVersion = 1;
+inline constexpr std::uint32_t kVersion = 2;  // 1: no checksums (read, never written)
 // A record larger than this is taken for a corrupt length prefix (the largest sample, a status of
 // 1024 drones, is about 60 kB).
 inline constexpr std::uint64_t kMaxRecordBytes = 16u << 20;
@@ -43,10 +47,19 @@ class RecordingWriter {
   std::string buffer_;
 };
 
+// One damaged stretch found by a salvaging reader: where it starts, what was wrong, and how many
+// bytes were skipped to the next good record (or to the end).
+struct Damage {
+  std::uint64_t offset = 0;
+  std::string kind;  // checksum_mismatch, bad_length, not_a_record, second_header
+  std::uint64_t skipped_bytes = 0;
+};
+
 class RecordingReader {
  public:
-  // Opens `path` and reads its header. Check error() before reading on.
-  explicit RecordingReader(const std::string& path);
+  // Opens `path` and reads its header. Check error() before reading on. `salvage`: a damaged record
+  // is noted in damage() and skipped instead of ending the reading.
+  explicit RecordingReader(const std::string& path, bool salvage = false);
 
   // The next sample record; false at the end of the file, at a cut-off tail (truncated()) or at a
   // corrupt record (error()).
@@ -64,10 +77,14 @@ class RecordingReader {
   [[nodiscard]] long records() const { return records_; }
   // One line for a user: records read, and how the file ended.
   [[nodiscard]] std::string summary() const;
+  [[nodiscard]] const std::vector<Damage>& damage() const { return damage_; }
 
  private:
   enum class Frame { ok, end, truncated, corrupt };
+  // Reads the frame at offset_; on `corrupt` sets `kind_` and `why_` and leaves offset_ at its start.
   Frame read_frame(Record& record);
+  // Salvage: from the damaged frame at offset_, the next offset where a whole frame checks out.
+  bool resync();
 
   std::string path_;
   std::ifstream in_;
@@ -78,6 +95,10 @@ class RecordingReader {
   std::uint64_t file_bytes_ = 0;
   long records_ = 0;
   std::string buffer_;
+  std::uint32_t version_ = 0;  // 0 while reading the header
+  bool salvage_ = false;
+  std::string kind_, why_;
+  std::vector<Damage> damage_;
 };
 
 }  // namespace swarm::recording

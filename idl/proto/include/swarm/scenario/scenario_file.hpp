@@ -4,10 +4,19 @@
 
 #include "swarm/scenario/scenario.pb.h"
 
+#include <cstddef>
 #include <optional>
 #include <string>
 
 namespace swarm::scenario {
+
+// The limits a scenario must keep (validated, with the field named): one formation is at most the
+// IDL's MAX_DRONES; lengths (radii, spacings, slot and initial coordinates) at most 100 km, so that
+// every square stays far from overflow; a file at most 16 MiB.
+inline constexpr int kMaxDrones = 1024;
+inline constexpr int kMaxDroneId = 1'000'000;
+inline constexpr double kMaxLengthM = 1e5;
+inline constexpr std::size_t kMaxFileBytes = std::size_t{16} << 20;
 
 struct LoadError {
   std::string file;

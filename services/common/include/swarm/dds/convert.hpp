@@ -2,9 +2,10 @@
 // Between the wire (swarm::msg) and libcontrol/libpositioning. Conversions copy doubles unchanged,
 // so a mission through DDS computes exactly what the in-process mission computes.
 
-#include "swarm/control/mission.hpp"
 #include "swarm/control/adjustment.hpp"
 #include "swarm/control/estimator.hpp"
+#include "swarm/control/mission.hpp"
+#include "swarm/dds/schedule.hpp"
 #include "swarm/msg/swarm.h"
 
 #include <cstdint>
@@ -38,9 +39,6 @@ msg::PositionEstimate to_msg(int round, const control::DroneFix& fix);
 // The part of an estimate the controller uses (status OK only).
 control::DroneFix from_msg(const msg::PositionEstimate& estimate, const control::Formation& formation);
 
-// A schedule's entry for a drone (nullptr when it does not take part), and whether it emits.
-const msg::DronePrior* find_participant(const msg::EmitterSchedule& s, int drone);
-bool emits(const msg::EmitterSchedule& s, int drone);
 
 // The source name libpositioning gets for a signal positioning could not attribute.
 std::string anonymous_source(std::uint32_t signal);

@@ -1,0 +1,54 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  SilentSwarm: loopback-only Fast DDS profile with shared memory (loopback.xml is the default).
+
+  Shared memory makes the hop cheaper, but with Fast DDS 2.9.1 a participant killed with SIGKILL
+  and started again receives nothing (see loopback.xml): use it where no process is restarted
+  (benchmarks, the clean-shutdown test). Every participant on this host talks over shared memory
+  and over UDP on 127.0.0.1 only:
+  the UDP transport is restricted to the loopback interface (interfaceWhiteList), the built-in
+  transports are off, and discovery goes to unicast initial peers on 127.0.0.1 (participant ids
+  0..maxInitialPeersRange-1 of the domain) instead of the multicast group. Nothing leaves the machine.
+
+  Use:  FASTRTPS_DEFAULT_PROFILES_FILE=deploy/fastdds/loopback-shm.xml swarm-formation ...
+  (Fast DDS 2.9 reads FASTRTPS_DEFAULT_PROFILES_FILE; the services call load_profiles() first.)
+  The domain comes from --domain or SWARM_DOMAIN_ID, not from this file.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>swarm_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>swarm_loopback_udp</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+        <!-- up to 120 participants per domain on one host (the port rule allows no more) -->
+        <maxInitialPeersRange>120</maxInitialPeersRange>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <participant profile_name="swarm_loopback_shm" is_default_profile="true">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>swarm_shm</transport_id>
+          <transport_id>swarm_loopback_udp</transport_id>
+        </userTransports>
+        <builtin>
+          <initialPeersList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>

@@ -1,0 +1,18 @@
+// libFuzzer: scenario text through the parser and the validation, and a valid one into the
+// formation and the controller's configuration the services build from it.
+#include "swarm/control/scenario_config.hpp"
+#include "swarm/scenario/scenario_file.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  swarm::scenario::Scenario s;
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  if (swarm::scenario::parse_scenario(text, "fuzz.textproto", s)) return 0;  // refused, with a reason
+  const swarm::control::Formation formation = swarm::control::formation_from_spec(s.formation());
+  (void)swarm::control::adjustment_config(s);
+  (void)swarm::scenario::mission_only(s);
+  return formation.ids().empty() ? 1 : 0;
+}
