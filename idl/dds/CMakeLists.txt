@@ -21,3 +21,6 @@ add_library(swarm::msgs ALIAS swarm_msgs)
 target_include_directories(swarm_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/gen)
 target_link_libraries(swarm_msgs PUBLIC fastrtps fastcdr)
 set_source_files_properties(${SWARM_IDL_SOURCES} PROPERTIES COMPILE_OPTIONS "-w")
+# The generated code as C++17 (fastddsgen writes C++11): under clang's C++20 rules the comparisons
+# in fastcdr's Cdr.h become ambiguous against Fast DDS's templated operator==(T, ReturnCode_t).
+set_target_properties(swarm_msgs PROPERTIES CXX_STANDARD 17)

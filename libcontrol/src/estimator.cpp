@@ -148,8 +148,15 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
         const int id = std::get<positioning::EmitterId>(ref);
         return static_cast<int>(std::find(w.emitters.begin(), w.emitters.end(), id) - w.emitters.begin());
       };
-      for (const auto& a : m.angles) ob.angles.push_back({index_of(a.a), index_of(a.b), a.rad});
-      for (const auto& b : m.bearings) ob.bearings.push_back({index_of(b.emitter), b.rad});
+      // Only entries between this round's emitters: a signal announced by a drone outside the
+      // round's plan is known by number but is no emitter of the window (fuzzing found the index).
+      const int k = static_cast<int>(w.emitters.size());
+      for (const auto& a : m.angles) {
+        const int i = index_of(a.a), j = index_of(a.b);
+        if (i < k && j < k) ob.angles.push_back({i, j, a.rad});
+      }
+      for (const auto& b : m.bearings)
+        if (const int i = index_of(b.emitter); i < k) ob.bearings.push_back({i, b.rad});
       net.observations.push_back(std::move(ob));
     }
   }

@@ -198,6 +198,14 @@ std::optional<Error> check(const NetworkProblem& p) {
     if (ob.receiver < 0 || ob.receiver >= n) return make_error(ErrorCode::unknown_emitter, "network: receiver node out of range");
     for (int e : ob.emitters)
       if (e < 0 || e >= n || e == ob.receiver) return make_error(ErrorCode::unknown_emitter, "network: emitter node out of range");
+    // Measurements index the observation's emitters (found by fuzzing: an index past them was read).
+    const int k = static_cast<int>(ob.emitters.size());
+    auto in_range = [k](int i) { return i >= 0 && i < k; };
+    for (const IndexedAngle& a : ob.angles)
+      if (!in_range(a.a) || !in_range(a.b) || a.a == a.b)
+        return make_error(ErrorCode::invalid_input, "network: a pair angle names an emitter the observation does not list");
+    for (const IndexedBearing& b : ob.bearings)
+      if (!in_range(b.emitter)) return make_error(ErrorCode::invalid_input, "network: a bearing names an emitter the observation does not list");
   }
   if (std::count(p.anchored.begin(), p.anchored.end(), true) < 2) {
     bool priors = true;

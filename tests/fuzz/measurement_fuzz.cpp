@@ -4,9 +4,11 @@
 #include "swarm/control/estimator.hpp"
 #include "swarm/control/formation.hpp"
 #include "swarm/control/scenario_config.hpp"
-#include "swarm/msg/swarmPubSubTypes.h"
+#include "swarm/msg/swarm.h"
 
-#include <fastdds/rtps/common/SerializedPayload.h>
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
+#include <fastcdr/exceptions/Exception.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -14,6 +16,7 @@
 #include <cstring>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -31,7 +34,6 @@ const control::Formation& formation() {
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   const char* dir = std::getenv("SWARM_FUZZ_SEED_DIR");
   if (!dir) return 0;
-  msg::BearingMeasurementPubSubType type;
   for (int kind = 0; kind < 2; ++kind) {
     msg::BearingMeasurement m;
     m.receiver(5);
@@ -51,22 +53,31 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
         m.bearings().push_back(b);
       }
     }
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&m)());
-    if (!type.serialize(&m, &payload)) std::abort();
+    std::vector<char> bytes(msg::BearingMeasurement::getCdrSerializedSize(m) + 4);
+    eprosima::fastcdr::FastBuffer buffer(bytes.data(), bytes.size());
+    eprosima::fastcdr::Cdr cdr(buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
+    cdr.serialize_encapsulation();
+    m.serialize(cdr);
     std::ofstream(std::string(dir) + "/seed-" + std::to_string(kind) + ".cdr", std::ios::binary)
-        .write(reinterpret_cast<const char*>(payload.data), payload.length);
+        .write(bytes.data(), static_cast<std::streamsize>(cdr.getSerializedDataLength()));
   }
   return 0;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size > 1 << 16) return 0;
-  msg::BearingMeasurementPubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
-  std::memcpy(payload.data, data, size);
-  payload.length = static_cast<std::uint32_t>(size);
+  // What BearingMeasurementPubSubType::deserialize does with a received payload (without the
+  // participant headers, which clang's C++20 cannot compile next to fastcdr's).
+  std::vector<char> bytes(data, data + size);
+  eprosima::fastcdr::FastBuffer buffer(bytes.data(), bytes.size());
+  eprosima::fastcdr::Cdr cdr(buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
   msg::BearingMeasurement m;
-  if (!type.deserialize(&payload, &m)) return 0;  // the wire refuses it before the service sees it
+  try {
+    cdr.read_encapsulation();
+    m.deserialize(cdr);
+  } catch (const eprosima::fastcdr::exception::Exception&) {
+    return 0;  // the wire refuses it before the service sees it
+  }
 
   for (const auto model : {positioning::MeasurementModel::pair_angles, positioning::MeasurementModel::bearings}) {
     positioning_service::MeasurementContext context;

@@ -80,6 +80,20 @@ TEST(Network, NeedsTwoAnchors) {
   EXPECT_EQ(solve_network(net).error().code, ErrorCode::too_few_emitters);
 }
 
+// Found by fuzz_measurement: a measurement naming an emitter the observation does not list was read
+// past the end of its emitters (heap-buffer-overflow). Refused now, both models.
+TEST(Network, AMeasurementNamingAnUnlistedEmitterIsRefused) {
+  for (MeasurementModel model : {MeasurementModel::pair_angles, MeasurementModel::bearings}) {
+    NetworkProblem net = swarm_at_slots(model);
+    add_round(net, {0, 1, 4, 7}, table1());
+    if (model == MeasurementModel::pair_angles) net.observations[0].angles[0].b = 4;  // 4 emitters: indices 0..3
+    else net.observations[0].bearings[0].emitter = 4;
+    const auto sol = solve_network(net);
+    ASSERT_FALSE(sol.ok());
+    EXPECT_EQ(sol.error().code, ErrorCode::invalid_input) << sol.error().message;
+  }
+}
+
 TEST(Network, AConvergedCircleLeavesOneRoundUndetermined) {
   // Every drone on its slot: all untrusted drones lie on one circle through FY01 around FY00, and the
   // angles of one round leave a two-parameter family free.
