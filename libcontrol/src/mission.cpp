@@ -134,6 +134,7 @@ MissionState Mission::snapshot() const {
   for (const auto& [id, b] : resumed_) s.beliefs.emplace(id, b);  // saved, not seen again yet
   s.lost = lost_;
   s.converged = converged_;
+  s.reported = stage_ != Stage::collecting;
   return s;
 }
 

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <stdexcept>
+#include <utility>
 
 namespace swarm::formation_service {
 namespace {
@@ -120,6 +121,7 @@ void FormationService::resume_from_state_file() {
   try {
     const control::MissionState state = read_state_file(options_.state_file, mission_.formation());
     resumed_ = mission_.resume(state);
+    if (!state.reported) hold_rounds_ = {state.round};
     spdlog::info("event=resumed source=state_file round={} next_round={} beliefs={} emissions={} lost={}", state.round, state.round + 1,
                  state.beliefs.size(), state.emissions_total, fmt::join(state.lost, ","));
   } catch (const std::exception& e) {
@@ -161,9 +163,27 @@ void FormationService::resume_from_history() {
     state.beliefs[id] = b;
   }
   resumed_ = mission_.resume(state);
+  if (resumed_) hold_rounds_ = {history_round_, history_round_ + 1};
   if (resumed_)
     spdlog::info("event=resumed source=estimate_history round={} next_round={} beliefs={}", history_round_, state.round + 1,
                  state.beliefs.size());
+}
+
+// Resumed: the earlier instance may have died between a round's schedule and its commands, and a
+// drone flies the previous round's command before it acts on a schedule (it would wait 2 s for it).
+// A hold (zero displacement) for those rounds lets it go on; a drone ignores a command for a round
+// it did not take part in or has flown already.
+void FormationService::publish_holds(const control::RoundPlan& plan) {
+  for (int round : std::exchange(hold_rounds_, {}))
+    for (const auto& [id, b] : plan.participants) {
+      msg::MotionCommand c;
+      c.drone(id);
+      c.round(static_cast<std::uint32_t>(round));
+      c.kind(msg::COMMAND_DISPLACEMENT);
+      c.displacement(dds::to_msg(positioning::Vec2(positioning::Vec2::Zero())));
+      c.stamp_ns(dds::now_ns());
+      commands_->write(c);
+    }
 }
 
 void FormationService::save_state() {
@@ -264,6 +284,7 @@ int FormationService::run() {
         break;
       case control::Mission::Do::schedule:
         mustering_ = false;
+        publish_holds(a.plan);
         save_state();  // before the schedule: a restart must not reuse this round number
         publish_plan(a.plan);
         break;

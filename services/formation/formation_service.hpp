@@ -21,6 +21,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
 namespace swarm::formation_service {
 
@@ -54,12 +55,14 @@ class FormationService {
   void on_history(const msg::PositionEstimate& e);
   void resume_from_history();
   void save_state();
+  void publish_holds(const control::RoundPlan& plan);
 
   control::Mission mission_;
   FormationOptions options_;
   bool mustering_ = false;  // the round-0 plan is out and round 1 is not: watch its acknowledgement
   bool resumed_ = false;
   long state_file_errors_ = 0;
+  std::vector<int> hold_rounds_;  // resumed: rounds whose commands may never have gone out
   int history_round_ = 0;  // newest round in positioning's estimate history (resume_from_history)
   std::chrono::steady_clock::time_point last_history_at_{};
   std::map<int, std::pair<int, control::DroneFix>> history_fixes_;  // drone → (round, newest fix)

@@ -61,7 +61,7 @@ void write_state_file(const std::string& path, const control::MissionState& stat
                        {"fine_rounds", b.fine_rounds},
                        {"moved_since_fix", b.moved_since_fix}});
   const json j = {{"version", kVersion},   {"round", state.round},   {"emissions_total", state.emissions_total},
-                  {"converged", state.converged}, {"lost", state.lost}, {"beliefs", beliefs}};
+                  {"converged", state.converged}, {"reported", state.reported}, {"lost", state.lost}, {"beliefs", beliefs}};
   const std::string text = j.dump() + "\n";
 
   // Readers see the old file or the new one, never a part: write beside it, flush to disk, rename.
@@ -101,6 +101,7 @@ control::MissionState read_state_file(const std::string& path, const control::Fo
   s.emissions_total = integer(j, "emissions_total", path, "state");
   if (s.round < 0 || s.emissions_total < 0) bad(path, "round and emissions_total must not be negative");
   s.converged = boolean(j, "converged", path, "state");
+  s.reported = boolean(j, "reported", path, "state");
   const auto lost = j.find("lost");
   if (lost == j.end() || !lost->is_array()) bad(path, "lost must be an array of drone numbers");
   for (const json& id : *lost) {

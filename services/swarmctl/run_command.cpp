@@ -58,10 +58,12 @@ std::optional<int> check_services(Supervisor& supervisor, std::optional<std::siz
   if (!formation) return std::nullopt;
   const auto rc = supervisor.exited(*formation);
   if (rc && !formation_exit) formation_exit = Clock::now();
-  // The formation ended without a final status reaching us: give the status a moment, then stop.
-  if (formation_exit && Clock::now() - *formation_exit > std::chrono::seconds(3)) {
+  // The formation ended without its final status reaching us: give the status a moment (a reader
+  // new to a restarted writer may get it only at the writer's next heartbeat, 3 s), then stop. Its
+  // exit code is its verdict: 1 failed, 2 setup; 0 without a converged status is a failure here.
+  if (formation_exit && Clock::now() - *formation_exit > std::chrono::seconds(5)) {
     err << fmt::format("swarmctl run: swarm-formation exited with {} (log {})\n", *rc, supervisor.process(*formation).log_path());
-    return *rc == 0 ? exit_failed : exit_service_failed;
+    return *rc == 0 || *rc == 1 ? exit_failed : *rc == 2 ? exit_usage : exit_service_failed;
   }
   return std::nullopt;
 }

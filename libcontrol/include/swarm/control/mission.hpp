@@ -84,6 +84,7 @@ struct MissionState {
   SwarmBelief beliefs;  // the planned drones
   std::set<int> lost;
   bool converged = false;
+  bool reported = false;  // round's commands went out (false: saved at its schedule)
 };
 
 class Mission {
