@@ -164,6 +164,11 @@ RecordingReader::Frame RecordingReader::read_frame(Record& record) {
     if (shift > 63) return corrupt("bad_length", "length prefix longer than 10 bytes");
   }
   if (length > kMaxRecordBytes) return corrupt("bad_length", fmt::format("length {} exceeds {} bytes", length, kMaxRecordBytes));
+  // Every record the writer makes has a topic or a header: a zero length is zeroed bytes (a
+  // preallocated or crash-zeroed tail), whose CRC-32 of nothing would otherwise check out.
+  if (length == 0) return corrupt("bad_length", "a record of length 0");
+  // Past the end of the file: a cut when salvaging finds nothing after it, else a bad length.
+  if (file_bytes_ && start + prefix + length > file_bytes_) return Frame::truncated;
   buffer_.resize(length);
   in_.read(buffer_.data(), static_cast<std::streamsize>(length));
   if (static_cast<std::uint64_t>(in_.gcount()) != length) return Frame::truncated;
@@ -180,10 +185,12 @@ RecordingReader::Frame RecordingReader::read_frame(Record& record) {
   return Frame::ok;
 }
 
-bool RecordingReader::resync() {
+bool RecordingReader::resync(bool cut) {
   // Try every later byte as the start of a frame; a wrong start passes the length bound and the
-  // CRC-32 by chance about once in 4 billion.
+  // CRC-32 by chance about once in 4 billion. (A probe past the end of the file stops at its
+  // length, before reading.)
   const std::uint64_t damaged = offset_;
+  const std::string kind = kind_;  // the probes overwrite it
   for (std::uint64_t at = damaged + 1; at < file_bytes_; ++at) {
     in_.clear();
     in_.seekg(static_cast<std::streamoff>(at));
@@ -191,15 +198,19 @@ bool RecordingReader::resync() {
     Record probe;
     if (read_frame(probe) == Frame::ok && !probe.has_header()) {
       error_.reset();
-      damage_.push_back({damaged, kind_, at - damaged});
+      damage_.push_back({damaged, kind, at - damaged});
       in_.clear();
       in_.seekg(static_cast<std::streamoff>(at));
       offset_ = at;
       return true;
     }
   }
-  damage_.push_back({damaged, kind_, file_bytes_ - damaged});
   error_.reset();
+  if (cut) {  // nothing whole after it: the file really ends inside this record
+    offset_ = damaged;
+    return false;
+  }
+  damage_.push_back({damaged, kind, file_bytes_ - damaged});
   offset_ = file_bytes_;
   return false;
 }
@@ -219,9 +230,19 @@ bool RecordingReader::next(Record& record) {
         }
         ++records_;
         return true;
-      case Frame::truncated:
+      case Frame::truncated: {
+        // A length that runs past the end may be a damaged prefix with good records after it
+        // (version 2 can tell: a later frame checks out); otherwise the file was cut here.
+        const std::uint64_t at = offset_;
+        kind_ = "bad_length";
+        if (version_ >= 2 && resync(true)) {
+          if (salvage_) continue;
+          error_ = fmt::format("{}: corrupt record at byte {}: its length runs past the end of the file, and whole records follow", path_, at);
+          return false;
+        }
         truncated_ = true;
         return false;
+      }
       case Frame::end:
         return false;
       case Frame::corrupt:

@@ -79,7 +79,9 @@ void write_state_file(const std::string& path, const control::MissionState& stat
     }
     written += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) throw std::runtime_error(fmt::format("state file {}: {}", tmp, std::strerror(errno)));
+  const int synced = ::fsync(fd) == 0 ? 0 : errno;
+  const int closed = ::close(fd) == 0 ? 0 : errno;  // always closed, also when fsync failed
+  if (synced || closed) throw std::runtime_error(fmt::format("state file {}: {}", tmp, std::strerror(synced ? synced : closed)));
   if (::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error(fmt::format("state file {}: {}", path, std::strerror(errno)));
 }
 

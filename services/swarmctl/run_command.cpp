@@ -222,11 +222,18 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   auto service = [&](std::vector<std::string> argv) { return with(std::move(argv), mission_path); };
   auto common = [&](std::vector<std::string> argv) { return with(std::move(argv), o.scenario_path); };
   std::optional<std::size_t> formation_process;
+  // The state file is for restarts within this run: one left in a reused --log-dir must not resume
+  // an earlier mission.
+  const std::string state_file = log_dir + "/formation-state.json";
+  if (!o.attach) {
+    std::error_code ec;
+    fs::remove(state_file, ec);
+  }
   if (!o.attach) try {
     supervisor.add({service({bin + "/swarm-positioning"}), env, log_dir + "/swarm-positioning.log"});
     // A restarted formation continues from its state file (round, beliefs, emissions, membership).
     formation_process = supervisor.add({service({bin + "/swarm-formation", "--round-period-ms", std::to_string(o.round_period_ms),
-                                                 "--time-scale", fmt::format("{}", o.time_scale), "--state-file", log_dir + "/formation-state.json"}),
+                                                 "--time-scale", fmt::format("{}", o.time_scale), "--state-file", state_file}),
                                         env, log_dir + "/swarm-formation.log"});
     const std::vector<int> ids = formation.ids();
     const int per = std::max(1, o.drones_per_process);

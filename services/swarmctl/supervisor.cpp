@@ -47,6 +47,14 @@ void Supervisor::tick(Clock::time_point now) {
     const bool died = *status >= 128;  // a signal: crash, SIGKILL, OOM
     if (!died || !policy_.on_failure || e.restarts >= policy_.max_restarts) {
       e.exit_status = *status;
+      // A service other than the formation has no verdict to give: ending non-zero on its own
+      // (a setup error, an exec failure) ends the mission too, instead of a timeout much later.
+      if (!died && *status != 0 && e.name.rfind("swarm-formation", 0) != 0) {
+        gave_up_ = e.name;
+        log_(fmt::format("event=exited service={} status={} detail=\"not restarted: it ended on its own\" log={}", e.name, *status,
+                         e.spec.log_path));
+        continue;
+      }
       if (died) {
         gave_up_ = e.name;
         log_(fmt::format("event=gave_up service={} status={} restarts={} detail=\"{}\"", e.name, *status, e.restarts,

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -14,5 +15,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const swarm::control::Formation formation = swarm::control::formation_from_spec(s.formation());
   (void)swarm::control::adjustment_config(s);
   (void)swarm::scenario::mission_only(s);
-  return formation.ids().empty() ? 1 : 0;
+  if (formation.ids().empty()) std::abort();  // a scenario that validates has drones
+  return 0;
 }

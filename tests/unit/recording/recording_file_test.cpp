@@ -174,7 +174,11 @@ TEST_F(RecordingFile, EveryFlippedByteIsFoundAndPlaced) {
       EXPECT_EQ(r.error()->find("not a SilentSwarm recording"), std::string::npos) << "a damaged header is a damaged recording: " << *r.error();
       continue;
     }
-    if (r.truncated()) continue;  // a length prefix made longer than the file: a cut, said so
+    // A cut only where nothing whole follows (a flipped length in the last record).
+    if (r.truncated()) {
+      EXPECT_GE(at, ends[ends.size() - 2]) << "flip at " << at << " taken for a cut";
+      continue;
+    }
     std::size_t record = 0;
     while (ends[record + 1] <= at) ++record;
     EXPECT_NE(r.error()->find("at byte " + std::to_string(ends[record])), std::string::npos) << "flip at " << at << ": " << *r.error();

@@ -84,7 +84,8 @@ class RecordingReader {
   // Reads the frame at offset_; on `corrupt` sets `kind_` and `why_` and leaves offset_ at its start.
   Frame read_frame(Record& record);
   // Salvage: from the damaged frame at offset_, the next offset where a whole frame checks out.
-  bool resync();
+  // `cut`: the frame ran past the end of the file; finding nothing after it is a cut, not damage.
+  bool resync(bool cut = false);
 
   std::string path_;
   std::ifstream in_;
