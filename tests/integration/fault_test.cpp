@@ -37,22 +37,44 @@ const std::string kEndless = "../bench/scenarios/latency-10.textproto";
 // receives nothing over it.
 void clean_shared_memory() { std::system("fastdds shm clean >/dev/null 2>&1"); }
 
-// Which rounds got a located estimate (status OK) from positioning, and how many.
-struct EstimateLog {
-  std::mutex mutex;
-  std::map<int, int> located;  // round → drones with a fix
-  int latest_schedule = 0;
+// What a watcher sees of the mission: the newest schedule, and per round how many drones positioning
+// located (status OK). Attached to the watcher's participant; lives as long as it.
+class EstimateLog {
+ public:
+  EstimateLog(Watcher& w, bool estimates) {
+    w.participant().reader(dds::kEmitterSchedule, [this](const msg::EmitterSchedule& s, const auto&) {
+      std::lock_guard lock(mutex_);
+      latest_schedule_ = std::max(latest_schedule_, static_cast<int>(s.round()));
+    });
+    if (estimates)
+      w.participant().reader(dds::kPositionEstimate, [this](const msg::PositionEstimate& e, const auto&) {
+        std::lock_guard lock(mutex_);
+        if (e.status() == msg::ESTIMATE_OK) ++located_[static_cast<int>(e.round())];
+      });
+  }
+  int latest() {
+    std::lock_guard lock(mutex_);
+    return latest_schedule_;
+  }
+  // Some round in [from, to] had at least `drones` located.
+  bool located(int from, int to, int drones) {
+    std::lock_guard lock(mutex_);
+    for (int round = from; round <= to; ++round)
+      if (located_.count(round) && located_.at(round) >= drones) return true;
+    return false;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<int, int> located_;
+  int latest_schedule_ = 0;
 };
 
 TEST(Fault, PositioningKilledAndRestartedRejoinsWithinTwoRounds) {
   Harness h;
   Watcher w(h.domain(), formation_of(kEndless));
-  EstimateLog log;
-  w.participant().reader(dds::kEmitterSchedule, [&](const msg::EmitterSchedule& s, const auto&) {
-    std::lock_guard lock(log.mutex);
-    log.latest_schedule = std::max(log.latest_schedule, static_cast<int>(s.round()));
-  });
-  auto latest = [&] { std::lock_guard lock(log.mutex); return log.latest_schedule; };
+  EstimateLog log(w, false);
+  auto latest = [&] { return log.latest(); };
   auto& first = h.positioning(kEndless);
   h.formation(kEndless, {"--round-period-ms", "300"});
   for (int id = 0; id <= 9; ++id) h.drone(kEndless, id);
@@ -95,16 +117,8 @@ TEST(Fault, FormationKilledAndRestartedContinuesFromItsStateFile) {
   Watcher w(h.domain(), formation_of(kEndless));
   const std::string state = (std::filesystem::temp_directory_path() / ("swarm-state-" + std::to_string(::getpid()) + ".json")).string();
   std::filesystem::remove(state);
-  EstimateLog log;
-  w.participant().reader(dds::kEmitterSchedule, [&](const msg::EmitterSchedule& s, const auto&) {
-    std::lock_guard lock(log.mutex);
-    log.latest_schedule = std::max(log.latest_schedule, static_cast<int>(s.round()));
-  });
-  w.participant().reader(dds::kPositionEstimate, [&](const msg::PositionEstimate& e, const auto&) {
-    std::lock_guard lock(log.mutex);
-    if (e.status() == msg::ESTIMATE_OK) ++log.located[static_cast<int>(e.round())];
-  });
-  auto latest = [&] { std::lock_guard lock(log.mutex); return log.latest_schedule; };
+  EstimateLog log(w, true);
+  auto latest = [&] { return log.latest(); };
   h.positioning(kEndless);
   const std::vector<std::string> args{"swarm-formation", "--scenario", kScenarios + kEndless, "--round-period-ms", "300", "--state-file", state};
   auto& first = h.start("swarm-formation", args);
@@ -116,12 +130,7 @@ TEST(Fault, FormationKilledAndRestartedContinuesFromItsStateFile) {
   ASSERT_TRUE(std::filesystem::exists(state));
   h.start("swarm-formation-2", args);
   // The next schedules continue the numbering and the drones take part: estimates with fixes.
-  const auto continued = [&] {
-    std::lock_guard lock(log.mutex);
-    for (int round = at_kill + 1; round <= at_kill + 2; ++round)
-      if (log.located.count(round) && log.located.at(round) >= 7) return true;
-    return false;
-  };
+  const auto continued = [&] { return log.located(at_kill + 1, at_kill + 2, 7); };
   EXPECT_TRUE(w.pump_until(continued, 30s)) << "killed after round " << at_kill << "\n" << h.read("swarm-formation-2");
   h.stop_all();
   const std::string second = h.read("swarm-formation-2");
@@ -135,16 +144,8 @@ TEST(Fault, FormationKilledAndRestartedContinuesFromItsStateFile) {
 TEST(Fault, FormationRestartedWithoutStateFileContinuesFromTheEstimateHistory) {
   Harness h;
   Watcher w(h.domain(), formation_of(kEndless));
-  EstimateLog log;
-  w.participant().reader(dds::kEmitterSchedule, [&](const msg::EmitterSchedule& s, const auto&) {
-    std::lock_guard lock(log.mutex);
-    log.latest_schedule = std::max(log.latest_schedule, static_cast<int>(s.round()));
-  });
-  w.participant().reader(dds::kPositionEstimate, [&](const msg::PositionEstimate& e, const auto&) {
-    std::lock_guard lock(log.mutex);
-    if (e.status() == msg::ESTIMATE_OK) ++log.located[static_cast<int>(e.round())];
-  });
-  auto latest = [&] { std::lock_guard lock(log.mutex); return log.latest_schedule; };
+  EstimateLog log(w, true);
+  auto latest = [&] { return log.latest(); };
   h.positioning(kEndless);
   auto& first = h.formation(kEndless, {"--round-period-ms", "300"});
   for (int id = 0; id <= 9; ++id) h.drone(kEndless, id);
@@ -153,12 +154,7 @@ TEST(Fault, FormationRestartedWithoutStateFileContinuesFromTheEstimateHistory) {
   const int at_kill = latest();
   clean_shared_memory();
   h.start("swarm-formation-2", {"swarm-formation", "--scenario", kScenarios + kEndless, "--round-period-ms", "300"});
-  const auto continued = [&] {
-    std::lock_guard lock(log.mutex);
-    for (int round = at_kill + 1; round <= at_kill + 3; ++round)  // one round number is skipped
-      if (log.located.count(round) && log.located.at(round) >= 7) return true;
-    return false;
-  };
+  const auto continued = [&] { return log.located(at_kill + 1, at_kill + 3, 7); };  // one round number is skipped
   EXPECT_TRUE(w.pump_until(continued, 30s)) << "killed after round " << at_kill << "\n" << h.read("swarm-formation-2");
   h.stop_all();
   const std::string second = h.read("swarm-formation-2");
