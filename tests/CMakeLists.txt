@@ -15,7 +15,7 @@ foreach(source IN LISTS SWARM_UNIT_TESTS)
   add_dependencies(unit_tests ${name})
   add_executable(${name} ${source})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
-  target_link_libraries(${name} PRIVATE swarm::positioning swarm::control swarm::sim swarm::recording swarmctl_core swarm_drone_replay swarm_formation_state GTest::gtest_main fmt::fmt swarm_flags)
+  target_link_libraries(${name} PRIVATE swarm::positioning swarm::control swarm::sim swarm::recording swarmctl_core swarm_drone_replay swarm_drone_state swarm_formation_state GTest::gtest_main fmt::fmt swarm_flags)
   target_compile_definitions(${name} PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endforeach()
@@ -46,13 +46,14 @@ if(NOT SWARM_SANITIZE)
   add_dependencies(dds_mission_test swarm-drone swarm-positioning swarm-formation swarmctl)
   gtest_discover_tests(dds_mission_test PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 
-  # Faults (issue 13): services killed and restarted mid-mission.
+  # Faults (issue 13): services killed and restarted mid-mission. (One label: gtest_discover_tests
+  # flattens a list of labels into the property list, and the properties after it are lost.)
   add_executable(dds_fault_test integration/fault_test.cpp)
   target_include_directories(dds_fault_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(dds_fault_test PRIVATE swarmctl_dds swarm::sim GTest::gtest_main fmt::fmt swarm_flags)
   target_compile_definitions(dds_fault_test PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(dds_fault_test swarm-drone swarm-positioning swarm-formation swarmctl)
-  gtest_discover_tests(dds_fault_test PROPERTIES LABELS "integration;fault" RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(dds_fault_test PROPERTIES LABELS fault RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 endif()
 
 # A second DDS vendor (Cyclone DDS) on our topics, both ways; and swarmctl's recording commands.

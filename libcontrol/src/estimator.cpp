@@ -293,6 +293,10 @@ RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const Sw
   return out;
 }
 
+void SwarmEstimator::forget_odometry(int drone) {
+  for (WindowRound& w : window_) w.odometry.erase(drone);
+}
+
 void SwarmEstimator::remember(const RoundMeasurements& round) {
   if (!cooperative_ || (!window_.empty() && round.round <= window_.back().round)) return;
   WindowRound w{round.round, round.emitters, {}, round.odometry};

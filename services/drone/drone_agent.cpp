@@ -1,5 +1,6 @@
 #include "drone_agent.hpp"
 
+#include "drone_state.hpp"
 #include "swarm/dds/convert.hpp"
 
 #include <fmt/format.h>
@@ -8,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 namespace swarm::drone {
 namespace {
@@ -32,6 +34,8 @@ DroneAgent::DroneAgent(DroneAgentOptions options, const HardwareFactory& make_ha
     h.hw = d;
     hosted_.emplace(d.id, h);
   }
+  resume();
+  hardware_->start();
   announcements_.emplace(participant_->writer(dds::kEmitterAnnouncement));
   measurements_.emplace(participant_->writer(dds::kBearingMeasurement));
   if (options_.flying) imu_.emplace(participant_->writer(dds::kImuState));
@@ -97,6 +101,7 @@ void DroneAgent::advance(Hosted& h, bool now) {
   }
   h.last_participated = static_cast<int>(s.round());
   h.pending.reset();
+  save();
 }
 
 void DroneAgent::emit(Hosted& h, const msg::EmitterSchedule& s) {
@@ -191,6 +196,7 @@ void DroneAgent::fly_step(Hosted& h, const msg::MotionCommand& c) {
     ++steps_flown_;
   }
   h.imu = h.hw.airframe->imu();
+  save();
   publish_imu(h);
 }
 
@@ -209,7 +215,42 @@ void DroneAgent::on_command(const msg::MotionCommand& c) {
   if (c.kind() == msg::COMMAND_DISPLACEMENT) h.hw.airframe->move_by(round, dds::from_msg(c.displacement()));
   h.last_commanded = round;
   ++commands_flown_;
+  save();
   advance(h);
+}
+
+// A drone agent killed and started again with the same --state-file goes on where it was: the
+// rounds it took part in are not taken part in again, the command it flew is not flown again (the
+// command topic's history brings it back), the one it had not flown yet is, and the airframe gets
+// back its pose and odometry (positioning offsets a drone's earlier rounds by that odometry).
+void DroneAgent::resume() {
+  if (options_.state_file.empty() || !std::filesystem::exists(options_.state_file)) return;
+  const DroneState state = read_drone_state(options_.state_file, options_.ids);  // throws: the service reports it, exit 1
+  int round = 0;
+  for (auto& [id, h] : hosted_) {
+    const HostedState& saved = state.at(id);
+    h.last_participated = saved.last_participated;
+    h.last_commanded = saved.last_commanded;
+    h.next_step = saved.next_step;
+    h.hw.airframe->recall(saved.airframe);
+    round = std::max(round, saved.last_participated);
+  }
+  started_ = round >= 1;
+  spdlog::info("event=resumed source=state_file drones={} last_round={} next_step={}", fmt::join(options_.ids, ","), round,
+               hosted_.begin()->second.next_step);
+}
+
+void DroneAgent::save() {
+  if (options_.state_file.empty()) return;
+  DroneState state;
+  for (const auto& [id, h] : hosted_) state[id] = {h.last_participated, h.last_commanded, h.next_step, h.hw.airframe->remember()};
+  try {
+    write_drone_state(options_.state_file, state);
+  } catch (const std::exception& e) {
+    // The mission goes on; only a restart would lose what could not be written.
+    ++state_write_failures_;
+    spdlog::error("event=state_write_failed detail=\"{}\" total={}", e.what(), state_write_failures_);
+  }
 }
 
 // The muster (see swarm.idl): an empty round-0 measurement per hosted drone. Positioning answers
@@ -241,7 +282,8 @@ int DroneAgent::run() {
     }
     advance_all();
   }
-  spdlog::info("event=stop measurements={} emissions={} commands={} steps={}", measurements_sent_, emissions_, commands_flown_, steps_flown_);
+  spdlog::info("event=stop measurements={} emissions={} commands={} steps={} state_write_failures={}", measurements_sent_, emissions_,
+               commands_flown_, steps_flown_, state_write_failures_);
   return 0;
 }
 

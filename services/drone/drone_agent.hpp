@@ -16,6 +16,7 @@
 #include <memory>
 #include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace swarm::drone {
@@ -29,6 +30,7 @@ struct DroneAgentOptions {
   bool flying = false;        // the mission has a flight plan: steps, velocity commands, IMU
   std::chrono::milliseconds listen_timeout{1000};   // wait this long for a round's signals
   std::chrono::milliseconds command_timeout{2000};  // ... and for the previous round's command
+  std::string state_file;     // resume from it when it exists, write it after every change ("": none)
 };
 
 class DroneAgent {
@@ -63,6 +65,8 @@ class DroneAgent {
   void fly_step(Hosted& h, const msg::MotionCommand& c);
   void publish_imu(const Hosted& h);
   void muster();  // until round 1: tell positioning this drone can be heard
+  void resume();  // from the state file, when there is one
+  void save();    // to the state file, when there is one
   std::uint32_t signal_of(int drone, int round) const;
 
   DroneAgentOptions options_;
@@ -73,7 +77,7 @@ class DroneAgent {
   std::optional<dds::Participant::Writer<msg::EmitterAnnouncement>> announcements_;
   std::optional<dds::Participant::Writer<msg::BearingMeasurement>> measurements_;
   std::optional<dds::Participant::Writer<msg::ImuState>> imu_;
-  long measurements_sent_ = 0, emissions_ = 0, commands_flown_ = 0, steps_flown_ = 0;
+  long measurements_sent_ = 0, emissions_ = 0, commands_flown_ = 0, steps_flown_ = 0, state_write_failures_ = 0;
   bool started_ = false;  // a schedule of round 1 or later has arrived: the muster is over
 };
 

@@ -8,7 +8,9 @@
 #include "swarm/control/measurements.hpp"
 
 #include <cstdint>
+#include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace swarm::drone {
@@ -52,6 +54,11 @@ class Airframe {
   [[nodiscard]] virtual Imu imu() = 0;
   // The leader's own motion, from that reading and its plan; nothing for a follower.
   [[nodiscard]] virtual std::optional<Track> track(int step, const Imu& reading) const = 0;
+  // What the airframe needs back after its agent was killed and started again (swarm-drone
+  // --state-file). A real autopilot keeps its pose and odometry itself (nothing); the simulator's
+  // body lives in the agent's process and is handed back here.
+  [[nodiscard]] virtual std::map<std::string, double> remember() const { return {}; }
+  virtual void recall(const std::map<std::string, double>& /*memory*/) {}
 };
 
 struct HostedDrone {
@@ -66,6 +73,8 @@ class DroneHardware {
  public:
   virtual ~DroneHardware() = default;
   [[nodiscard]] virtual std::vector<HostedDrone> drones() = 0;
+  // Once the agent has handed back what its airframes remember (or had nothing to give back).
+  virtual void start() {}
   // Before the participant goes: whatever must still reach its readers.
   virtual void flush() {}
 };

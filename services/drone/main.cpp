@@ -16,10 +16,11 @@ class SimulatedHardware : public swarm::drone::DroneHardware {
   SimulatedHardware(const swarm::scenario::Scenario& s, const std::vector<int>& ids, std::uint64_t seed, swarm::dds::Participant& p,
                     std::function<void()> signal_arrived)
       : sky_(p, std::move(signal_arrived)) {
-    for (int id : ids) {
-      drones_.push_back(std::make_unique<swarm::drone::SimulatedDrone>(s, id, seed, sky_));
-      drones_.back()->publish_pose(0, 0);  // the truth before anything moves, for scoring
-    }
+    for (int id : ids) drones_.push_back(std::make_unique<swarm::drone::SimulatedDrone>(s, id, seed, sky_));
+  }
+  // The truth before anything (more) moves, for scoring: after a restart, the recalled pose.
+  void start() override {
+    for (auto& d : drones_) d->publish_pose(0, 0);
   }
   std::vector<swarm::drone::HostedDrone> drones() override {
     std::vector<swarm::drone::HostedDrone> out;
@@ -60,6 +61,8 @@ int main(int argc, char** argv) {
   app.add_option("--ids", ids_text, "several simulated drones in one process: 1-9, 0,2,5")->excludes(one);
   app.add_option("--seed", seed, "truth seed (default: the scenario's)");
   app.add_flag("--anonymous", anonymous, "announce emissions without the emitter number");
+  std::string state_file;
+  app.add_option("--state-file", state_file, "resume from this file when it exists, and keep it current (README \"Faults\")");
   app.add_option("--sensor", sensor, "sim (the simulator's drone), or replay:FILE (recorded bearings as JSON lines; flies nothing)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -85,6 +88,7 @@ int main(int argc, char** argv) {
     o.anonymous = anonymous;
     o.flying = s.has_flight_plan();
     o.type_information = common.type_information;
+    o.state_file = state_file;
     swarm::drone::DroneAgent::HardwareFactory make;
     if (replay) {
       auto source = swarm::drone::ReplayBearingSource::load(sensor.substr(7));  // throws with the file's line on bad input

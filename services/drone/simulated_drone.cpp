@@ -53,6 +53,7 @@ SimulatedDrone::SimulatedDrone(const scenario::Scenario& s, int id, std::uint64_
       limits_(sim::kinematic_limits(s)),
       leader_limits_(sim::leader_limits(s)),
       round_duration_s_(s.kinematics().round_duration_s()),
+      seed_(seed),
       sensor_rng_(sim::sensor_stream(seed, id)),
       imu_rng_(sim::imu_stream(seed, id)),
       sky_(sky) {
@@ -156,6 +157,31 @@ std::optional<Track> SimulatedDrone::track(int step, const Imu& reading) const {
   if (!leader_ || legs_.empty()) return std::nullopt;
   const control::LeaderTrack t = sim::leader_track(step, body_, {reading.speed_mps, reading.heading_rad}, sim::leg_at(legs_, step), leader_limits_);
   return Track{t.speed_mps, t.commanded_speed_mps, t.accel_mps2, t.heading_rad, t.turn_rate_rad_s, t.commanded_turn_rate_rad_s, t.turn_accel_rad_s2};
+}
+
+std::map<std::string, double> SimulatedDrone::remember() const {
+  return {{"x", body_.position.x()},       {"y", body_.position.y()},         {"z", body_.position.z()},
+          {"roll", body_.attitude.x()},    {"pitch", body_.attitude.y()},     {"yaw", body_.attitude.z()},
+          {"speed_mps", body_.speed_mps},  {"turn_rate_rad_s", body_.turn_rate_rad_s}, {"vx", body_.velocity.x()}, {"vy", body_.velocity.y()}, {"vz", body_.velocity.z()},
+          {"odometry_x", odometry_.x()},   {"odometry_y", odometry_.y()},     {"generation", generation_}};
+}
+
+void SimulatedDrone::recall(const std::map<std::string, double>& m) {
+  auto get = [&](const char* key, double fallback) {
+    const auto it = m.find(key);
+    return it == m.end() ? fallback : it->second;
+  };
+  body_.position = {get("x", body_.position.x()), get("y", body_.position.y()), get("z", body_.position.z())};
+  body_.attitude = {get("roll", body_.attitude.x()), get("pitch", body_.attitude.y()), get("yaw", body_.attitude.z())};
+  body_.speed_mps = get("speed_mps", body_.speed_mps);
+  body_.turn_rate_rad_s = get("turn_rate_rad_s", body_.turn_rate_rad_s);
+  body_.velocity = {get("vx", body_.velocity.x()), get("vy", body_.velocity.y()), get("vz", body_.velocity.z())};
+  odometry_ = {get("odometry_x", 0.0), get("odometry_y", 0.0)};
+  // Not the first life's draws again: the same seed, a stream of its own per generation.
+  generation_ = static_cast<int>(get("generation", 0.0)) + 1;
+  const std::uint64_t reseed = seed_ + 0xd1b54a32d192ed03ULL * static_cast<std::uint64_t>(generation_);
+  sensor_rng_ = sim::sensor_stream(reseed, id_);
+  imu_rng_ = sim::imu_stream(reseed, id_);
 }
 
 }  // namespace swarm::drone

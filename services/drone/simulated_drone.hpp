@@ -56,6 +56,10 @@ class SimulatedDrone : public BearingSource, public Airframe {
   void fly_plan(int step) override;
   [[nodiscard]] Imu imu() override;
   [[nodiscard]] std::optional<Track> track(int step, const Imu& reading) const override;
+  // Its body (pose, speed, turn rate) and odometry: the simulated airframe does not jump back to
+  // its initial pose when its agent is restarted. The noise streams start a new generation.
+  [[nodiscard]] std::map<std::string, double> remember() const override;
+  void recall(const std::map<std::string, double>& memory) override;
 
   // Its pose now, for scoring (round, or control step when flying).
   void publish_pose(int round, int step);
@@ -74,6 +78,8 @@ class SimulatedDrone : public BearingSource, public Airframe {
   std::vector<control::LegSpan> legs_;
   double dt_s_ = 0.1;
   double round_duration_s_;
+  std::uint64_t seed_;
+  int generation_ = 0;  // restarts of its agent: a new noise stream each
   std::mt19937_64 sensor_rng_, imu_rng_;
   positioning::Vec2 odometry_ = positioning::Vec2::Zero();
   SimulatedSky& sky_;

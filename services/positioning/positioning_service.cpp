@@ -40,9 +40,14 @@ PositioningService::PositioningService(const scenario::Scenario& scenario, Posit
   estimates_.emplace(participant_->writer(dds::kPositionEstimate));
   participant_->reader(dds::kEmitterSchedule, [this](const msg::EmitterSchedule& s, const auto&) { loop_.post([this, s] { on_schedule(s); }); });
   participant_->reader(dds::kEmitterAnnouncement,
-                       [this](const msg::EmitterAnnouncement& a, const auto&) { loop_.post([this, a] { on_announcement(a); }); });
+                       [this](const msg::EmitterAnnouncement& a, const auto& meta) {
+                         loop_.post([this, a, writer = meta.publication_handle] { on_announcement(a, writer); });
+                       });
   participant_->reader(
-      dds::kBearingMeasurement, [this](const msg::BearingMeasurement& m, const auto&) { loop_.post([this, m] { on_measurement(m); }); },
+      dds::kBearingMeasurement,
+      [this](const msg::BearingMeasurement& m, const auto& meta) {
+        loop_.post([this, m, writer = meta.publication_handle] { on_measurement(m, writer); });
+      },
       [](std::uint64_t writer, bool alive) { spdlog::info("event=liveliness writer={:016x} alive={}", writer, alive); });
 }
 
@@ -71,7 +76,19 @@ std::optional<std::pair<std::string, std::string>> PositioningService::validate(
   return check_measurement(m, formation_, config_.model, c);
 }
 
-void PositioningService::on_measurement(const msg::BearingMeasurement& m) {
+void PositioningService::note_writer(std::map<int, std::uint64_t>& last, int drone, std::uint64_t writer, const char* topic) {
+  if (!formation_.slot(drone)) return;
+  const auto [it, first] = last.try_emplace(drone, writer);
+  if (first || it->second == writer) return;
+  it->second = writer;
+  estimator_.forget_odometry(drone);
+  ++counters_.odometry_resets;
+  spdlog::warn("event=odometry_reset drone={} topic={} writer={:016x} detail=\"a new writer: its earlier rounds leave the window\" total={}", drone,
+               topic, writer, counters_.odometry_resets);
+}
+
+void PositioningService::on_measurement(const msg::BearingMeasurement& m, std::uint64_t writer) {
+  note_writer(measurement_writer_, m.receiver(), writer, "measurement");
   if (m.round() == 0) return on_muster(m);
   if (history(static_cast<int>(m.round())) && primed_) {
     ++counters_.history_samples;  // replayed after the window was rebuilt: the earlier instance used it
@@ -116,7 +133,8 @@ void PositioningService::on_muster(const msg::BearingMeasurement& m) {
   estimates_->write(e);
 }
 
-void PositioningService::on_announcement(const msg::EmitterAnnouncement& a) {
+void PositioningService::on_announcement(const msg::EmitterAnnouncement& a, std::uint64_t writer) {
+  if (a.emitter() >= 0) note_writer(announcement_writer_, a.emitter(), writer, "announcement");
   const int round = static_cast<int>(a.round());
   if (history(round) && primed_) {
     ++counters_.history_samples;
@@ -312,9 +330,9 @@ int PositioningService::run() {
     total += n;
   }
   spdlog::info("event=stop rounds={} musters={} accepted={} estimates={} rejected={}{} joined_at_round={} history_samples={} "
-               "history_rounds={} unscheduled_rounds={}",
+               "history_rounds={} unscheduled_rounds={} odometry_resets={}",
                counters_.rounds, counters_.musters, counters_.accepted, counters_.estimates, total, rejected, counters_.joined_at_round,
-               counters_.history_samples, counters_.history_rounds, counters_.unscheduled_rounds);
+               counters_.history_samples, counters_.history_rounds, counters_.unscheduled_rounds, counters_.odometry_resets);
   return 0;
 }
 

@@ -44,6 +44,7 @@ struct Counters {
   long history_samples = 0;    // measurements and announcements of rounds before joined_at_round
   long history_rounds = 0;     // of them, rounds taken into the estimator's window
   long unscheduled_rounds = 0; // rounds dropped because a newer schedule came and theirs never did
+  long odometry_resets = 0;    // a drone's samples came from a new writer (its agent restarted)
 };
 
 class PositioningService {
@@ -68,8 +69,12 @@ class PositioningService {
   };
 
   void on_schedule(const msg::EmitterSchedule& s);
-  void on_announcement(const msg::EmitterAnnouncement& a);
-  void on_measurement(const msg::BearingMeasurement& m);
+  void on_announcement(const msg::EmitterAnnouncement& a, std::uint64_t writer);
+  void on_measurement(const msg::BearingMeasurement& m, std::uint64_t writer);
+  // A drone's samples from a writer other than the last one: its agent was restarted, and its
+  // odometry may have started again from zero (no state file). Its earlier rounds in the window
+  // cannot be offset to now: forgotten, counted (odometry_resets).
+  void note_writer(std::map<int, std::uint64_t>& last, int drone, std::uint64_t writer, const char* topic);
   void on_muster(const msg::BearingMeasurement& m);
   void reject(const std::string& reason, int receiver, long round, const std::string& detail);
   // Why a measurement cannot be used, or nullopt.
@@ -93,6 +98,7 @@ class PositioningService {
   int joined_ = 0;               // the first scheduled round heard (0: none yet)
   bool primed_ = false;          // the history before joined_ is in the estimator's window
   Counters counters_;
+  std::map<int, std::uint64_t> measurement_writer_, announcement_writer_;  // by drone: the last writer heard
   std::set<int> mustered_;  // drones whose muster was answered (once: the answer stays in the topic's durable history)
   dds::EventLoop loop_;
   std::unique_ptr<dds::Participant> participant_;

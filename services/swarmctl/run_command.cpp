@@ -222,12 +222,14 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   auto service = [&](std::vector<std::string> argv) { return with(std::move(argv), mission_path); };
   auto common = [&](std::vector<std::string> argv) { return with(std::move(argv), o.scenario_path); };
   std::optional<std::size_t> formation_process;
-  // The state file is for restarts within this run: one left in a reused --log-dir must not resume
+  // State files are for restarts within this run: one left in a reused --log-dir must not resume
   // an earlier mission.
   const std::string state_file = log_dir + "/formation-state.json";
+  auto drone_state_file = [&](int first) { return fmt::format("{}/swarm-drone-{}-state.json", log_dir, first); };
   if (!o.attach) {
     std::error_code ec;
     fs::remove(state_file, ec);
+    for (int id : formation.ids()) fs::remove(drone_state_file(id), ec);
   }
   if (!o.attach) try {
     supervisor.add({service({bin + "/swarm-positioning"}), env, log_dir + "/swarm-positioning.log"});
@@ -239,7 +241,9 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
     const int per = std::max(1, o.drones_per_process);
     for (std::size_t k = 0; k < ids.size(); k += static_cast<std::size_t>(per)) {
       std::vector<int> group(ids.begin() + static_cast<long>(k), ids.begin() + static_cast<long>(std::min(ids.size(), k + per)));
-      std::vector<std::string> argv = common({bin + "/swarm-drone", "--ids", fmt::format("{}", fmt::join(group, ","))});
+      // A restarted drone goes on from its state file (rounds, commands flown, the simulated body).
+      std::vector<std::string> argv =
+          common({bin + "/swarm-drone", "--ids", fmt::format("{}", fmt::join(group, ",")), "--state-file", drone_state_file(group.front())});
       if (group.size() == 1 && std::count(o.anonymous.begin(), o.anonymous.end(), group[0])) argv.emplace_back("--anonymous");
       supervisor.add({argv, env, fmt::format("{}/swarm-drone-{}.log", log_dir, group.front())});
     }

@@ -4,12 +4,14 @@
 #include "swarm/control/scenario_config.hpp"
 #include "swarm/scenario/scenario_file.hpp"
 
+#include <Eigen/Core>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <optional>
 #include <map>
@@ -49,8 +51,33 @@ class EstimateLog {
     if (estimates)
       w.participant().reader(dds::kPositionEstimate, [this](const msg::PositionEstimate& e, const auto&) {
         std::lock_guard lock(mutex_);
-        if (e.status() == msg::ESTIMATE_OK) ++located_[static_cast<int>(e.round())];
+        if (e.status() != msg::ESTIMATE_OK) return;
+        ++located_[static_cast<int>(e.round())];
+        positions_[{static_cast<int>(e.drone()), static_cast<int>(e.round())}] = {e.position().x(), e.position().y()};
       });
+  }
+  // Drones that took part (emitted or measured) in a round, as they announce and measure.
+  void watch_participation(Watcher& w) {
+    w.participant().reader(dds::kEmitterAnnouncement, [this](const msg::EmitterAnnouncement& a, const auto&) {
+      std::lock_guard lock(mutex_);
+      took_part_.insert({a.emitter(), static_cast<int>(a.round())});
+    });
+    w.participant().reader(dds::kBearingMeasurement, [this](const msg::BearingMeasurement& m, const auto&) {
+      std::lock_guard lock(mutex_);
+      if (m.round() > 0) took_part_.insert({m.receiver(), static_cast<int>(m.round())});
+    });
+  }
+  bool took_part(int drone, int from, int to) {
+    std::lock_guard lock(mutex_);
+    for (int round = from; round <= to; ++round)
+      if (took_part_.count({drone, round})) return true;
+    return false;
+  }
+  // Where positioning located `drone` in `round`, if it did.
+  std::optional<Eigen::Vector2d> position(int drone, int round) {
+    std::lock_guard lock(mutex_);
+    const auto it = positions_.find({drone, round});
+    return it == positions_.end() ? std::nullopt : std::optional(it->second);
   }
   int latest() {
     std::lock_guard lock(mutex_);
@@ -67,7 +94,34 @@ class EstimateLog {
  private:
   std::mutex mutex_;
   std::map<int, int> located_;
+  std::map<std::pair<int, int>, Eigen::Vector2d> positions_;  // (drone, round)
+  std::set<std::pair<int, int>> took_part_;                   // (drone, round)
   int latest_schedule_ = 0;
+};
+
+// One drone's simulated truth as it arrives: every pose it publishes (after each move, and at the
+// start of its process), in order.
+class TruthTrail {
+ public:
+  struct Pose {
+    int round = 0;
+    Eigen::Vector2d position;
+  };
+  TruthTrail(Watcher& w, int drone) {
+    w.participant().reader(dds::kGroundTruth, [this, drone](const msg::GroundTruth& g, const auto&) {
+      if (static_cast<int>(g.drone()) != drone || g.emitting()) return;
+      std::lock_guard lock(mutex_);
+      poses_.push_back({static_cast<int>(g.round()), {g.x(), g.y()}});
+    });
+  }
+  std::vector<Pose> poses() {
+    std::lock_guard lock(mutex_);
+    return poses_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<Pose> poses_;
 };
 
 TEST(Fault, PositioningKilledAndRestartedRejoinsWithinTwoRounds) {
@@ -241,6 +295,99 @@ TEST(Fault, WithRestartNeverAKilledServiceEndsTheMissionWithExit4) {
   h.sigkill(*positioning);
   EXPECT_EQ(Harness::wait_exit(run, 30s), std::optional<int>(4)) << h.read("swarmctl-run");
   EXPECT_NE(h.read("swarmctl-run").find("event=gave_up service=swarm-positioning"), std::string::npos) << h.read("swarmctl-run");
+}
+
+std::vector<std::string> drone_args(int id, const std::string& state_file) {
+  std::vector<std::string> a{"swarm-drone", "--scenario", kScenarios + kEndless, "--id", std::to_string(id)};
+  if (!state_file.empty()) a.insert(a.end(), {"--state-file", state_file});
+  return a;
+}
+
+// A drone agent killed and started again with its state file goes on where it was: its simulated
+// airframe is where it was (not back at its initial pose), no round is taken part in twice, and
+// positioning locates it again within two rounds.
+TEST(Fault, DroneKilledAndRestartedGoesOnFromItsStateFile) {
+  Harness h;
+  Watcher w(h.domain(), formation_of(kEndless));
+  EstimateLog log(w, true);
+  log.watch_participation(w);
+  TruthTrail trail(w, 5);
+  auto latest = [&] { return log.latest(); };
+  h.positioning(kEndless);
+  h.formation(kEndless, {"--round-period-ms", "300"});
+  const std::string state = h.log("drone-5-state");
+  std::map<int, cli::ChildProcess*> drones;
+  for (int id = 0; id <= 9; ++id) drones[id] = &h.start("swarm-drone-" + std::to_string(id), drone_args(id, id == 5 ? state : ""));
+  ASSERT_TRUE(w.pump_until([&] { return latest() >= 4; }, 30s)) << h.read("swarm-formation");
+  h.sigkill(drones[5]->pid());
+  w.pump_until([] { return false; }, 1s);  // its last poses arrive
+  const std::vector<TruthTrail::Pose> before = trail.poses();
+  const int at_kill = latest();
+  ASSERT_FALSE(before.empty());
+  ASSERT_TRUE(std::filesystem::exists(state));
+  clean_shared_memory();
+  h.start("swarm-drone-5-2", drone_args(5, state));
+  // It takes part again in one of the two rounds after the one under way (it emits in most rounds
+  // of this mission: emitters are not located, so taking part is what is asserted).
+  EXPECT_TRUE(w.pump_until([&] { return log.took_part(5, at_kill + 1, at_kill + 2); }, 30s))
+      << "drone 5 took part within two rounds of round " << at_kill << "\n" << h.read("swarm-drone-5-2");
+  h.stop_all();
+  const std::string second = h.read("swarm-drone-5-2");
+  EXPECT_NE(second.find("event=resumed source=state_file"), std::string::npos) << second;
+  // The first pose of the new process is the last of the old one, to the bit (JSON round trip).
+  const std::vector<TruthTrail::Pose> all = trail.poses();
+  ASSERT_GT(all.size(), before.size()) << "the restarted drone published no pose";
+  EXPECT_EQ(all[before.size()].position, before.back().position) << "moved from (" << before.back().position.transpose() << ") to ("
+                                                                 << all[before.size()].position.transpose() << ") by restarting";
+  EXPECT_EQ(h.field("swarm-drone-5-2", "stop", "state_write_failures"), 0) << second;
+}
+
+// Without its state file a restarted drone's odometry starts again from zero (the simulated body
+// also starts again from its initial pose): positioning sees the new writer, drops the drone's
+// earlier rounds from its window instead of offsetting them by a wrong odometry, and locates it
+// where it really is.
+TEST(Fault, DroneRestartedWithoutStateIsLocatedWhereItIsNotWhereItsOldOdometrySays) {
+  Harness h;
+  Watcher w(h.domain(), formation_of(kEndless));
+  EstimateLog log(w, true);
+  TruthTrail trail(w, 5);
+  auto latest = [&] { return log.latest(); };
+  h.positioning(kEndless);
+  h.formation(kEndless, {"--round-period-ms", "300"});
+  std::map<int, cli::ChildProcess*> drones;
+  for (int id = 0; id <= 9; ++id) drones[id] = &h.start("swarm-drone-" + std::to_string(id), drone_args(id, ""));
+  ASSERT_TRUE(w.pump_until([&] { return latest() >= 4; }, 30s)) << h.read("swarm-formation");
+  h.sigkill(drones[5]->pid());
+  w.pump_until([] { return false; }, 1s);
+  const std::size_t old_poses = trail.poses().size();
+  const int at_kill = latest();
+  clean_shared_memory();
+  h.start("swarm-drone-5-2", drone_args(5, ""));
+  ASSERT_TRUE(w.pump_until([&] { return latest() >= at_kill + 4; }, 30s)) << h.read("swarm-formation");
+  h.stop_all();
+  EXPECT_GE(h.field("swarm-positioning", "stop", "odometry_resets"), 1) << h.read("swarm-positioning");
+  // Each round after the restart in which drone 5 was located: its estimate against where it was
+  // when it measured (its newest pose of an earlier round, or the restart's initial pose).
+  const std::vector<TruthTrail::Pose> all = trail.poses();
+  ASSERT_GT(all.size(), old_poses);
+  int checked = 0;
+  double worst = 0.0;
+  for (int round = at_kill + 1; round <= at_kill + 4; ++round) {
+    const auto estimate = log.position(5, round);
+    if (!estimate) continue;
+    std::optional<Eigen::Vector2d> truth;
+    for (std::size_t k = old_poses; k < all.size(); ++k)
+      if (all[k].round < round) truth = all[k].position;
+    if (!truth) continue;
+    worst = std::max(worst, (*estimate - *truth).norm());
+    ++checked;
+  }
+  // Its old odometry would put it where its old life ended: as far off as its restart moved it.
+  const double jump = (all[old_poses].position - all[old_poses - 1].position).norm();
+  std::cout << "drone 5 after its restart: " << checked << " rounds located, worst " << worst << " m off; the restart moved it " << jump << " m\n";
+  EXPECT_GE(checked, 2) << "drone 5 located in at least two of the four rounds after its restart";
+  EXPECT_LT(worst, 2.0) << "metres off its true position after the restart";
+  EXPECT_LT(worst, jump / 3) << "metres off its true position after the restart, which moved it " << jump << " m";
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <mutex>
 #include <sstream>
@@ -100,11 +101,19 @@ Participant::Participant(const ParticipantOptions& options, std::function<void(c
   DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(options.name);
   if (!options.user_data.empty()) qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(options.user_data.begin(), options.user_data.end()));
+  // A process killed and started again takes its predecessor's participant id, so its locators. A
+  // Fast DDS 2.9.1 peer that still holds the dead predecessor (its lease not yet expired) does not
+  // answer the newcomer's announcement: the newcomer learns of the peer only at the peer's next
+  // periodic announcement (measured: a restarted drone waited 2.9 s for the formation, with Fast
+  // DDS's default period of 3 s). Announcing at least every kAnnouncementPeriod bounds that wait.
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  double announce_s = static_cast<double>(kAnnouncementPeriod.count()) / 1000.0;
   if (options.lease) {
     const double s = static_cast<double>(options.lease->count()) / 1000.0;
-    qos.wire_protocol().builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(s);
-    qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(s / 4.0);
+    discovery.leaseDuration = eprosima::fastrtps::Duration_t(s);
+    announce_s = std::min(announce_s, s / 4.0);
   }
+  discovery.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(announce_s);
   if (on_peer) peer_listener_ = std::make_unique<PeerListener>(std::move(on_peer));
   participant_ = factory->create_participant(domain_, qos, peer_listener_.get(), StatusMask::none());
   if (!participant_) throw std::runtime_error(fmt::format("cannot create a DDS participant on domain {}", domain_));

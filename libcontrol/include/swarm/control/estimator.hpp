@@ -69,6 +69,10 @@ class SwarmEstimator {
   // estimation is individual; rounds at or before the window's newest are ignored.
   void remember(const RoundMeasurements& round);
   [[nodiscard]] std::size_t window_size() const { return window_.size(); }
+  // `drone`'s odometry started again (its agent restarted without its state): its positions in the
+  // window's earlier rounds can no longer be offset to now, so those rounds' observations that
+  // involve it are left out from here on.
+  void forget_odometry(int drone);
 
  private:
   struct WindowRound {

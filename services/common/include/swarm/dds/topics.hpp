@@ -39,6 +39,9 @@ struct Topic {
 
 // A drone whose writers stop asserting liveliness for this long is presumed dead.
 inline constexpr std::chrono::milliseconds kLivelinessLease{1500};
+// Every participant announces itself at least this often: a restarted peer finds it again within it
+// (participant.cpp).
+inline constexpr std::chrono::milliseconds kAnnouncementPeriod{500};
 
 inline constexpr Topic<msg::EmitterSchedule, msg::EmitterSchedulePubSubType> kEmitterSchedule{"swarm/emitter_schedule", 1, true, false};
 inline constexpr Topic<msg::EmitterAnnouncement, msg::EmitterAnnouncementPubSubType> kEmitterAnnouncement{"swarm/emitter_announcement", 64, true, true};

@@ -1,0 +1,43 @@
+#pragma once
+// What every service's state file shares (swarm-formation's mission, swarm-drone's rounds and
+// airframes): written atomically, read back with every field checked and named in the error.
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <string>
+
+namespace swarm::state {
+
+// A state file is small; anything larger is not one (a FIFO or /dev/zero named by mistake).
+inline constexpr std::size_t kMaxStateFileBytes = 4 << 20;
+
+// Readers see the old file or the new one, never a part: written beside it and renamed over it.
+// `durable` also fsyncs before the rename (survives power loss, not only a killed process).
+// Throws std::runtime_error naming the path and the OS error.
+void write_atomically(const std::string& path, const std::string& text, bool durable);
+
+// The file's JSON object. Throws std::runtime_error "state file PATH: ..." (unreadable, too large,
+// not JSON, not an object).
+nlohmann::json read_object(const std::string& path);
+
+// Checked access to one JSON object's fields; errors name the file and the field's path.
+class Fields {
+ public:
+  Fields(const nlohmann::json& object, std::string path, std::string where);
+  [[nodiscard]] double number(const char* key) const;                        // finite
+  [[nodiscard]] long long integer(const char* key, long long lo, long long hi) const;
+  [[nodiscard]] bool boolean(const char* key) const;
+  [[nodiscard]] const nlohmann::json& array(const char* key) const;
+  [[nodiscard]] const nlohmann::json& object(const char* key) const;
+  [[nodiscard]] bool has(const char* key) const { return object_.contains(key); }
+  [[noreturn]] void bad(const std::string& what) const;
+  [[nodiscard]] const std::string& path() const { return path_; }
+  [[nodiscard]] const std::string& where() const { return where_; }
+
+ private:
+  const nlohmann::json& object_;
+  std::string path_, where_;
+};
+
+}  // namespace swarm::state
