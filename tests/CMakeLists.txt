@@ -67,6 +67,12 @@ add_test(NAME multihost_discovery_server
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns/multihost_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
 set_tests_properties(multihost_discovery_server PROPERTIES LABELS "integration;netns" RUN_SERIAL TRUE TIMEOUT 180 SKIP_RETURN_CODE 77)
 
+# Network faults: random loss (20 %, 40 %) and a drone's link cut for three rounds, in a network
+# namespace of the test's own (root only; skipped otherwise). The 0 % level is the other tests'.
+add_test(NAME network_faults
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns/network_faults_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} "20 40")
+set_tests_properties(network_faults PROPERTIES LABELS "integration;netns;fault" RUN_SERIAL TRUE TIMEOUT 600 SKIP_RETURN_CODE 77)
+
 # Containers: rootful podman builds the image from deploy/docker/Dockerfile and runs the mission
 # one container per participant, then deploy/compose.yaml (root only; skipped otherwise). The image
 # holds this build's binaries; podman_image_from_source compiles them in the image, as a user's
