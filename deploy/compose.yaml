@@ -9,9 +9,18 @@
 # UDP only: no multicast, no shared memory across containers. The scenario is mounted read-only.
 # Each service beats its health file; `swarmctl health` is its health check.
 #
+# Restarts (README "Faults"): a service that dies (exits non-zero: a crash, SIGKILL, an OOM kill) is
+# restarted by the engine and rejoins the running mission. swarm-formation and the drones keep a
+# state file on the `mission-state` volume (round, beliefs, emissions, membership; rounds taken
+# part in, commands flown) and continue from it; positioning rebuilds its window from the topics'
+# history. The formation is restarted at most 3 times: its exit 1 is also "mission failed", and a
+# failed mission restarted from its state ends again at once. `down -v` discards the mission's
+# state: a plain `down` followed by `up` resumes the old mission (drones would wait for rounds
+# after the ones they remember).
+#
 # Settings (environment or .env): SWARM_IMAGE (default silentswarm:latest), SWARM_DOMAIN_ID
 # (default 0), SWARM_SCENARIO (default ../scenarios/cumcm-q1-3.textproto; another scenario needs
-# its own drone-N services).
+# its own drone-N services), SWARM_ROUND_PERIOD_MS (default 0: rounds as fast as they complete).
 
 x-participant: &participant
   image: ${SWARM_IMAGE:-silentswarm:latest}
@@ -20,6 +29,7 @@ x-participant: &participant
     FASTRTPS_DEFAULT_PROFILES_FILE: /opt/silentswarm/share/silentswarm/fastdds/discovery-client.xml
   volumes:
     - ${SWARM_SCENARIO:-../scenarios/cumcm-q1-3.textproto}:/mission/scenario.textproto:ro
+    - mission-state:/state
   networks: [swarm]
   depends_on:
     discovery-server:
@@ -31,7 +41,7 @@ x-participant: &participant
     retries: 3
     start_period: 10s
   init: true   # PID 1 that forwards SIGTERM and reaps
-  restart: "no"
+  restart: on-failure
 
 services:
   discovery-server:
@@ -54,7 +64,9 @@ services:
   # Last: the first round then finds every drone of the scenario (late drones would still join).
   formation:
     <<: *participant
-    command: ["swarm-formation", "--scenario", "/mission/scenario.textproto"]
+    command: ["swarm-formation", "--scenario", "/mission/scenario.textproto", "--state-file", "/state/formation.json",
+              "--round-period-ms", "${SWARM_ROUND_PERIOD_MS:-0}"]
+    restart: on-failure:3
     depends_on:
       discovery-server:
         condition: service_healthy
@@ -83,34 +95,37 @@ services:
 
   drone-0:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "0"]
+    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "0", "--state-file", "/state/drone-0.json"]
   drone-1:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "1"]
+    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "1", "--state-file", "/state/drone-1.json"]
   drone-2:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "2"]
+    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "2", "--state-file", "/state/drone-2.json"]
   drone-3:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "3"]
+    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "3", "--state-file", "/state/drone-3.json"]
   drone-4:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "4"]
+    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "4", "--state-file", "/state/drone-4.json"]
   drone-5:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "5"]
+    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "5", "--state-file", "/state/drone-5.json"]
   drone-6:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "6"]
+    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "6", "--state-file", "/state/drone-6.json"]
   drone-7:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "7"]
+    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "7", "--state-file", "/state/drone-7.json"]
   drone-8:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "8"]
+    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "8", "--state-file", "/state/drone-8.json"]
   drone-9:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "9"]
+    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "9", "--state-file", "/state/drone-9.json"]
 
 networks:
   swarm: {}
+
+volumes:
+  mission-state: {}

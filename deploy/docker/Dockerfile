@@ -28,7 +28,10 @@ COPY deploy/docker/runtime-packages.txt /tmp/
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $(grep -v '^#' /tmp/runtime-packages.txt) \
  && rm -rf /var/lib/apt/lists/* /tmp/runtime-packages.txt \
- && useradd --system --uid 10001 --user-group --create-home --home-dir /home/swarm swarm
+ && useradd --system --uid 10001 --user-group --create-home --home-dir /home/swarm swarm \
+ && install -d -o swarm -g swarm /state
+# /state: where the services keep their state files (--state-file); a volume mounted there (compose's
+# mission-state) starts as this directory, owned by the service user.
 # Containers talk UDP to each other (no shared memory across containers); the compose file switches
 # to the discovery-client profile. Services beat SWARM_HEALTH_FILE; `swarmctl health` checks it.
 ENV PATH=/opt/silentswarm/bin:$PATH \

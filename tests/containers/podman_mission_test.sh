@@ -5,7 +5,11 @@
 #     discovery-server clients over UDP; a scorer container (`swarmctl run --attach`) must report
 #     the same rounds and final error as `swarmctl simulate` on the host; the services' health checks
 #     must pass while they run;
-#  2. deploy/compose.yaml is brought up with podman-compose and must converge.
+#  2. deploy/compose.yaml is brought up with podman-compose and must converge;
+#  3. and again on a mission that keeps adjusting (latency-10 cut to 16 rounds, 600 ms rounds):
+#     positioning, drone-4 and the formation are killed (SIGKILL) mid-mission; the compose restart
+#     policies bring each back, the formation from its state file on the mission-state volume, and
+#     the mission reaches its 16th round with every estimate again.
 # Everything made here (containers, networks, the image) is removed on exit, also on failure.
 # Prints the image size, the build time and the mission time in containers and on the host.
 # The image: by default the Dockerfile's `prebuilt` target, with the install tree of the build this
@@ -34,10 +38,13 @@ say() { echo "[podman test] $*"; }
 cleanup() {
   podman ps -aq --filter "label=swarm-test=$T" | xargs -r podman rm -f -t 0 >/dev/null 2>&1
   if [[ -n "${COMPOSE_UP:-}" ]]; then
-    (cd "$SRC" && podman-compose -p "$T" -f deploy/compose.yaml down -t 2 >/dev/null 2>&1)
-    podman ps -aq --filter "label=io.podman.compose.project=$T" | xargs -r podman rm -f -t 0 >/dev/null 2>&1
+    for p in "$T" "${T}r"; do
+      (cd "$SRC" && podman-compose -p "$p" -f deploy/compose.yaml down -v -t 2 >/dev/null 2>&1)
+      podman ps -aq --filter "label=io.podman.compose.project=$p" | xargs -r podman rm -f -t 0 >/dev/null 2>&1
+      podman volume rm -f "${p}_mission-state" >/dev/null 2>&1
+    done
   fi
-  podman network rm -f "$NET" "${T}_swarm" >/dev/null 2>&1
+  podman network rm -f "$NET" "${T}_swarm" "${T}r_swarm" >/dev/null 2>&1
   podman rmi -f "$IMAGE" >/dev/null 2>&1
   rm -rf "$WORK"
   return 0
@@ -151,4 +158,44 @@ compose_rounds=$(grep -c 'event=round ' "$WORK/compose-formation.log")
 sim_rounds=$(tail -1 "$WORK/sim.rows" | cut -d' ' -f1)
 [[ $compose_rounds == "$sim_rounds" ]] || fail "compose: $compose_rounds rounds, simulate needs $sim_rounds"
 say "compose: $compose_rounds rounds, converged; up to converged ${compose_s} s"
+(cd "$SRC" && podman-compose -p "$T" -f deploy/compose.yaml down -v -t 2 >/dev/null 2>&1)
+
+# --- 3. compose's restart policies: services killed mid-mission come back and the mission goes on
+P=${T}r
+sed 's/max_rounds: 200/max_rounds: 16/' "$SRC/bench/scenarios/latency-10.textproto" > "$WORK/latency-16.textproto"
+chmod 644 "$WORK/latency-16.textproto"
+export SWARM_SCENARIO=$WORK/latency-16.textproto SWARM_ROUND_PERIOD_MS=600
+(cd "$SRC" && podman-compose -p "$P" -f deploy/compose.yaml up -d > "$WORK/compose-restart.log" 2>&1) || { tail -20 "$WORK/compose-restart.log"; fail "compose up (restarts)"; }
+container() { podman ps -aq --filter "label=io.podman.compose.project=$P" --filter "label=com.docker.compose.service=$1"; }
+formation=$(container formation)
+[[ -n $formation ]] || fail "restarts: no formation container"
+round_reached() {   # round_reached N SECONDS: the formation (any of its lives) logged round N
+  for _ in $(seq $(( $2 * 5 ))); do podman logs "$formation" 2>&1 | grep -q "event=round round=$1 " && return 0; sleep 0.2; done
+  return 1
+}
+restarts() { podman inspect -f '{{.RestartCount}}' "$1"; }
+# A crash, as the engine sees one: the service process (the child of the container's init) killed
+# from the host. (`podman kill` would count as stopped by the user: no restart.)
+crash() { pkill -KILL -P "$(podman inspect -f '{{.State.Pid}}' "$1")"; }
+round_reached 3 60 || { podman logs "$formation" 2>&1 | tail -5; fail "restarts: round 3 never came"; }
+crash "$(container positioning)" || fail "restarts: could not kill positioning"
+crash "$(container drone-4)" || fail "restarts: could not kill drone-4"
+say "restarts: positioning and drone-4 killed after round 3"
+round_reached 7 60 || { podman logs "$formation" 2>&1 | tail -5; fail "restarts: round 7 never came after the kills"; }
+crash "$formation" || fail "restarts: could not kill the formation"
+say "restarts: the formation killed after round 7"
+# Its last life ends the mission (16 rounds, never converging: "failed" at round 16).
+for _ in $(seq 600); do podman logs "$formation" 2>&1 | grep -q "event=failed round=16 " && break; sleep 0.2; done
+podman logs "$formation" > "$WORK/compose-restart-formation.log" 2>&1
+grep -q "event=resumed source=state_file" "$WORK/compose-restart-formation.log" ||
+  { tail -5 "$WORK/compose-restart-formation.log"; podman ps -a --filter "label=io.podman.compose.project=$P"; fail "restarts: the formation did not resume from its state file"; }
+grep -q "event=round round=16 " "$WORK/compose-restart-formation.log" || { tail -5 "$WORK/compose-restart-formation.log"; fail "restarts: round 16 never came"; }
+[[ $(grep "event=round round=1[456] " "$WORK/compose-restart-formation.log" | grep -c "estimates=10/10") == 3 ]] ||
+  { grep "event=round " "$WORK/compose-restart-formation.log" | tail -4; fail "restarts: the last rounds lack estimates"; }
+for s in positioning drone-4 formation; do
+  n=$(restarts "$(container $s)")
+  ((n >= 1)) || fail "restarts: $s was not restarted (RestartCount $n)"
+  say "restarts: $s restarted $n time(s)"
+done
+say "restarts: the mission reached round 16 with every estimate after positioning, drone-4 and the formation were killed"
 echo "PASS"
