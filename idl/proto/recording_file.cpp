@@ -28,15 +28,6 @@ std::uint32_t get_u32(const std::uint8_t* b) {
          static_cast<std::uint32_t>(b[3]) << 24;
 }
 
-std::uint64_t varint_size(std::uint64_t v) {
-  std::uint64_t n = 1;
-  while (v >= 0x80) {
-    v >>= 7;
-    ++n;
-  }
-  return n;
-}
-
 // The magic, or the magic with a byte or two damaged, somewhere in the first bytes: a recording
 // whose header is hurt, not a foreign file.
 bool near_magic(const std::string& head) {
@@ -217,13 +208,14 @@ bool RecordingReader::resync(bool cut) {
 
 bool RecordingReader::next(Record& record) {
   while (!error_ && !truncated_) {
+    const std::uint64_t frame_start = offset_;
     switch (read_frame(record)) {
       case Frame::ok:
         if (record.has_header()) {
-          // Where the second header starts, not where it ends.
+          // Where the second header starts (as read: its bytes need not re-serialise to the same size).
           kind_ = "second_header";
           why_ = "a second header";
-          offset_ -= record.ByteSizeLong() + varint_size(record.ByteSizeLong()) + (version_ >= 2 ? 4 : 0);
+          offset_ = frame_start;
           error_ = fmt::format("{}: corrupt record at byte {}: a second header", path_, offset_);
           if (salvage_ && version_ >= 2 && resync()) continue;
           return false;

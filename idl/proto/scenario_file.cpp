@@ -235,9 +235,14 @@ std::optional<LoadError> load_scenario(const std::string& path, Scenario& out) {
   if (!in) return LoadError{path, 0, 0, "", "cannot open the file"};
   if (const auto size = std::filesystem::file_size(path, ec); !ec && size > kMaxFileBytes)
     return LoadError{path, 0, 0, "", fmt::format("{} bytes: larger than the limit of {} for a scenario file", size, kMaxFileBytes)};
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_scenario(buffer.str(), path, out);
+  // Read at most one byte past the limit: a pipe (`<(...)`) is a fine scenario, /dev/zero is not, and
+  // neither has a size to check first.
+  std::string text;
+  char chunk[65536];
+  while (text.size() <= kMaxFileBytes && in.read(chunk, sizeof chunk).gcount() > 0) text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxFileBytes)
+    return LoadError{path, 0, 0, "", fmt::format("more than {} bytes: larger than the limit for a scenario file", kMaxFileBytes)};
+  return parse_scenario(text, path, out);
 }
 
 }  // namespace swarm::scenario

@@ -64,6 +64,15 @@ FormationService::FormationService(const scenario::Scenario& scenario, Formation
   commands_.emplace(participant_->writer(dds::kMotionCommand));
   status_.emplace(participant_->writer(dds::kFormationStatus));
   participant_->reader(dds::kPositionEstimate, [this](const msg::PositionEstimate& e, const auto&) { loop_.post([this, e] { on_estimate(e); }); });
+  // Only for a resume without a state file: the drones' announcements name rounds an earlier
+  // instance scheduled, also those no estimate came back for (a round that timed out empty).
+  participant_->reader(dds::kEmitterAnnouncement, [this](const msg::EmitterAnnouncement& a, const auto&) {
+    loop_.post([this, round = static_cast<int>(a.round())] {
+      if (resumed_ || mission_.round() != 0 || round <= 0) return;
+      history_round_ = std::max(history_round_, round);
+      last_history_at_ = Clock::now();
+    });
+  });
 }
 
 FormationService::~FormationService() {
@@ -137,6 +146,7 @@ void FormationService::on_history(const msg::PositionEstimate& e) {
   const control::EstimateReport r = dds::to_report(e, mission_.formation());
   if (!mission_.formation().slot(r.drone)) return;
   history_round_ = std::max(history_round_, r.round);
+  estimated_round_ = std::max(estimated_round_, r.round);
   last_history_at_ = Clock::now();
   if (r.kind != control::EstimateReport::Kind::fix) return;
   auto& [round, fix] = history_fixes_[r.drone];
@@ -146,9 +156,10 @@ void FormationService::on_history(const msg::PositionEstimate& e) {
   }
 }
 
-// Continue after the newest estimated round; the round after it might have been scheduled, so it
-// is skipped too (a drone ignores a round number it has taken part in). Beliefs: each drone's
-// newest fix; the others start from their slots as in a new mission. Emissions restart at 0.
+// Continue after the newest round in the history (estimated, or announced by an emitter); the round
+// after it might have been scheduled, so it is skipped too (a drone ignores a round number it has
+// taken part in). Beliefs: each drone's newest fix; the others start from their slots as in a new
+// mission. Emissions restart at 0.
 void FormationService::resume_from_history() {
   constexpr auto kQuiet = std::chrono::milliseconds(200);  // the history arrives in one burst
   if (resumed_ || history_round_ == 0 || mission_.round() != 0 || Clock::now() - last_history_at_ < kQuiet) return;
@@ -163,7 +174,9 @@ void FormationService::resume_from_history() {
     state.beliefs[id] = b;
   }
   resumed_ = mission_.resume(state);
-  if (resumed_) hold_rounds_ = {history_round_, history_round_ + 1};
+  // Holds for every round an earlier instance may have scheduled without commanding it.
+  if (resumed_)
+    for (int round = std::max(1, estimated_round_); round <= history_round_ + 1; ++round) hold_rounds_.push_back(round);
   if (resumed_)
     spdlog::info("event=resumed source=estimate_history round={} next_round={} beliefs={}", history_round_, state.round + 1,
                  state.beliefs.size());

@@ -63,7 +63,8 @@ class FormationService {
   bool resumed_ = false;
   long state_file_errors_ = 0;
   std::vector<int> hold_rounds_;  // resumed: rounds whose commands may never have gone out
-  int history_round_ = 0;  // newest round in positioning's estimate history (resume_from_history)
+  int history_round_ = 0;    // newest round in the estimate and announcement history (resume_from_history)
+  int estimated_round_ = 0;  // newest round in positioning's estimate history
   std::chrono::steady_clock::time_point last_history_at_{};
   std::map<int, std::pair<int, control::DroneFix>> history_fixes_;  // drone → (round, newest fix)
 

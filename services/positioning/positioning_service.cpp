@@ -76,19 +76,21 @@ std::optional<std::pair<std::string, std::string>> PositioningService::validate(
   return check_measurement(m, formation_, config_.model, c);
 }
 
-void PositioningService::note_writer(std::map<int, std::uint64_t>& last, int drone, std::uint64_t writer, const char* topic) {
+void PositioningService::note_writer(std::map<int, std::uint64_t>& last, int drone, std::uint64_t writer, const char* topic, int round) {
   if (!formation_.slot(drone)) return;
   const auto [it, first] = last.try_emplace(drone, writer);
   if (first || it->second == writer) return;
   it->second = writer;
   estimator_.forget_odometry(drone);
+  auto& reset = odometry_reset_round_[drone];
+  reset = std::max(reset, round);
   ++counters_.odometry_resets;
   spdlog::warn("event=odometry_reset drone={} topic={} writer={:016x} detail=\"a new writer: its earlier rounds leave the window\" total={}", drone,
                topic, writer, counters_.odometry_resets);
 }
 
 void PositioningService::on_measurement(const msg::BearingMeasurement& m, std::uint64_t writer) {
-  note_writer(measurement_writer_, m.receiver(), writer, "measurement");
+  note_writer(measurement_writer_, m.receiver(), writer, "measurement", static_cast<int>(m.round()));
   if (m.round() == 0) return on_muster(m);
   if (history(static_cast<int>(m.round())) && primed_) {
     ++counters_.history_samples;  // replayed after the window was rebuilt: the earlier instance used it
@@ -134,7 +136,7 @@ void PositioningService::on_muster(const msg::BearingMeasurement& m) {
 }
 
 void PositioningService::on_announcement(const msg::EmitterAnnouncement& a, std::uint64_t writer) {
-  if (a.emitter() >= 0) note_writer(announcement_writer_, a.emitter(), writer, "announcement");
+  if (a.emitter() >= 0) note_writer(announcement_writer_, a.emitter(), writer, "announcement", static_cast<int>(a.round()));
   const int round = static_cast<int>(a.round());
   if (history(round) && primed_) {
     ++counters_.history_samples;
@@ -290,6 +292,12 @@ void PositioningService::estimate(int round, Round& r) {
 
   const control::RoundMeasurements m = round_measurements(round, r, [&](int id) { return beliefs.count(id) > 0; });
   const control::RoundEstimates out = estimator_.estimate(m, beliefs);
+  // A round older than a drone's odometry reset, estimated only now (it was still open when the new
+  // writer was heard), carries the old odometry into the window: forget it there too.
+  for (auto it = odometry_reset_round_.begin(); it != odometry_reset_round_.end();) {
+    if (it->second > round) estimator_.forget_odometry(it->first);
+    it = it->second <= round + 1 ? odometry_reset_round_.erase(it) : std::next(it);
+  }
 
   // One estimate per participant.
   std::map<int, msg::PositionEstimate> by_drone;

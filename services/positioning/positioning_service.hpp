@@ -74,7 +74,7 @@ class PositioningService {
   // A drone's samples from a writer other than the last one: its agent was restarted, and its
   // odometry may have started again from zero (no state file). Its earlier rounds in the window
   // cannot be offset to now: forgotten, counted (odometry_resets).
-  void note_writer(std::map<int, std::uint64_t>& last, int drone, std::uint64_t writer, const char* topic);
+  void note_writer(std::map<int, std::uint64_t>& last, int drone, std::uint64_t writer, const char* topic, int round);
   void on_muster(const msg::BearingMeasurement& m);
   void reject(const std::string& reason, int receiver, long round, const std::string& detail);
   // Why a measurement cannot be used, or nullopt.
@@ -99,6 +99,7 @@ class PositioningService {
   bool primed_ = false;          // the history before joined_ is in the estimator's window
   Counters counters_;
   std::map<int, std::uint64_t> measurement_writer_, announcement_writer_;  // by drone: the last writer heard
+  std::map<int, int> odometry_reset_round_;  // by drone: the first round of its new writer (rounds before it are the old odometry's)
   std::set<int> mustered_;  // drones whose muster was answered (once: the answer stays in the topic's durable history)
   dds::EventLoop loop_;
   std::unique_ptr<dds::Participant> participant_;

@@ -191,7 +191,9 @@ grep -q "event=resumed source=state_file" "$WORK/compose-restart-formation.log" 
   { tail -5 "$WORK/compose-restart-formation.log"; podman ps -a --filter "label=io.podman.compose.project=$P"; fail "restarts: the formation did not resume from its state file"; }
 grep -q "event=round round=16 " "$WORK/compose-restart-formation.log" || { tail -5 "$WORK/compose-restart-formation.log"; fail "restarts: round 16 never came"; }
 [[ $(grep "event=round round=1[456] " "$WORK/compose-restart-formation.log" | grep -c "estimates=10/10") == 3 ]] ||
-  { grep "event=round " "$WORK/compose-restart-formation.log" | tail -4; fail "restarts: the last rounds lack estimates"; }
+  { grep "event=round \|drone_lost\|drone_back\|event=resumed" "$WORK/compose-restart-formation.log" | tail -12
+    echo "--- drone-4"; podman logs "$(container drone-4)" 2>&1 | grep -v "level=debug" | tail -8
+    fail "restarts: the last rounds lack estimates"; }
 for s in positioning drone-4 formation; do
   n=$(restarts "$(container $s)")
   ((n >= 1)) || fail "restarts: $s was not restarted (RestartCount $n)"

@@ -34,13 +34,13 @@ const control::Formation& formation() {
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   const char* dir = std::getenv("SWARM_FUZZ_SEED_DIR");
   if (!dir) return 0;
-  for (int kind = 0; kind < 2; ++kind) {
+  for (int kind = 0; kind < 4; ++kind) {  // pair angles and bearings, each in a round of either parity
     msg::BearingMeasurement m;
     m.receiver(5);
-    m.round(3);
+    m.round(static_cast<std::uint32_t>(3 + kind / 2));
     m.sigma_rad(1.7e-3);
     for (std::uint32_t s = 0; s < 4; ++s) {
-      if (kind == 0) {
+      if (kind % 2 == 0) {
         msg::SignalPairAngle a;
         a.signal_a(s);
         a.signal_b((s + 1) % 4);
@@ -79,9 +79,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;  // the wire refuses it before the service sees it
   }
 
-  for (const auto model : {positioning::MeasurementModel::pair_angles, positioning::MeasurementModel::bearings}) {
+  // One model per input, by the round's parity (half the cost of trying both: the fuzzer still
+  // reaches both, and the seeds hold both parities).
+  {
+    const auto model = m.round() % 2 == 0 ? positioning::MeasurementModel::pair_angles : positioning::MeasurementModel::bearings;
     positioning_service::MeasurementContext context;
-    if (positioning_service::check_measurement(m, formation(), model, context)) continue;  // refused, with a reason
+    if (positioning_service::check_measurement(m, formation(), model, context)) return 0;  // refused, with a reason
     // Accepted: what the service hands the estimator, every signal taken as the drone of its number.
     control::AdjustmentConfig config;
     config.model = model;

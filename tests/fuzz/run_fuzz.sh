@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Runs one libFuzzer target for SECONDS on a fresh corpus grown from its seeds; fails on a crash, a
-# leak, an input slower than 1 s or above 2 GB (libFuzzer exits non-zero and leaves the input in WORK).
-#   run_fuzz.sh TARGET WORK SECONDS SEED...
+# Runs one libFuzzer target for SECONDS (or, given runs:N, for N executions) on a fresh corpus grown
+# from its seeds; fails on a crash, a leak, an input slower than 1 s or above 2 GB (libFuzzer exits
+# non-zero and leaves the input in WORK).
+#   run_fuzz.sh TARGET WORK SECONDS|runs:N SEED...
 # A SEED is dir:DIR (its files), lines:FILE (each line one input) or self: (the target writes its
 # own, SWARM_FUZZ_SEED_DIR). Long run: tests/fuzz/run_fuzz.sh build-fuzz/bin/fuzz_scenario /tmp/f 3600 dir:scenarios
 set -euo pipefail
@@ -18,7 +19,8 @@ for seed in "$@"; do
     *) echo "run_fuzz.sh: unknown seed $seed" >&2; exit 2 ;;
   esac
 done
-echo "run_fuzz.sh: $(basename "$target"): $(ls "$work/seeds" | wc -l) seeds, $seconds s"
-"$target" -max_total_time="$seconds" -timeout=1 -rss_limit_mb=2048 -print_final_stats=1 \
+if [[ $seconds == runs:* ]]; then budget=(-runs="${seconds#runs:}"); else budget=(-max_total_time="$seconds"); fi
+echo "run_fuzz.sh: $(basename "$target"): $(ls "$work/seeds" | wc -l) seeds, ${budget[*]}"
+"$target" "${budget[@]}" -timeout=1 -rss_limit_mb=2048 -print_final_stats=1 \
   -artifact_prefix="$work/artifacts/" "$work/corpus" "$work/seeds" > "$work/fuzz.log" 2>&1 || { tail -60 "$work/fuzz.log"; exit 1; }
 grep -E '^(stat::|Done|#[0-9]+ +DONE)' "$work/fuzz.log" || tail -5 "$work/fuzz.log"

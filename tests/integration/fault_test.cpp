@@ -342,11 +342,11 @@ TEST(Fault, DroneKilledAndRestartedGoesOnFromItsStateFile) {
   EXPECT_EQ(h.field("swarm-drone-5-2", "stop", "state_write_failures"), 0) << second;
 }
 
-// Without its state file a restarted drone's odometry starts again from zero (the simulated body
-// also starts again from its initial pose): positioning sees the new writer, drops the drone's
-// earlier rounds from its window instead of offsetting them by a wrong odometry, and locates it
-// where it really is.
-TEST(Fault, DroneRestartedWithoutStateIsLocatedWhereItIsNotWhereItsOldOdometrySays) {
+// A drone whose odometry starts again from zero while the airframe stays where it is (an autopilot
+// rebooted: the drone agent restarts with a state file that keeps the pose but not the odometry).
+// Positioning sees the drone's samples come from a new writer and drops the drone's earlier rounds
+// from its window instead of offsetting them by a wrong odometry, and locates it where it is.
+TEST(Fault, DroneWhoseOdometryStartsAgainIsLocatedWhereItIsNotWhereItsOldOdometrySays) {
   Harness h;
   Watcher w(h.domain(), formation_of(kEndless));
   EstimateLog log(w, true);
@@ -354,40 +354,46 @@ TEST(Fault, DroneRestartedWithoutStateIsLocatedWhereItIsNotWhereItsOldOdometrySa
   auto latest = [&] { return log.latest(); };
   h.positioning(kEndless);
   h.formation(kEndless, {"--round-period-ms", "300"});
+  const std::string state = h.log("drone-5-state");
   std::map<int, cli::ChildProcess*> drones;
-  for (int id = 0; id <= 9; ++id) drones[id] = &h.start("swarm-drone-" + std::to_string(id), drone_args(id, ""));
-  ASSERT_TRUE(w.pump_until([&] { return latest() >= 4; }, 30s)) << h.read("swarm-formation");
+  for (int id = 0; id <= 9; ++id) drones[id] = &h.start("swarm-drone-" + std::to_string(id), drone_args(id, id == 5 ? state : ""));
+  ASSERT_TRUE(w.pump_until([&] { return latest() >= 6; }, 30s)) << h.read("swarm-formation");
   h.sigkill(drones[5]->pid());
   w.pump_until([] { return false; }, 1s);
-  const std::size_t old_poses = trail.poses().size();
   const int at_kill = latest();
+  // The pose stays, the odometry goes.
+  nlohmann::json saved;
+  std::ifstream(state) >> saved;
+  auto& airframe = saved["drones"][0]["airframe"];
+  const double odometry = std::hypot(airframe.at("odometry_x").get<double>(), airframe.at("odometry_y").get<double>());
+  airframe.erase("odometry_x");
+  airframe.erase("odometry_y");
+  std::ofstream(state) << saved.dump();
   clean_shared_memory();
-  h.start("swarm-drone-5-2", drone_args(5, ""));
-  ASSERT_TRUE(w.pump_until([&] { return latest() >= at_kill + 4; }, 30s)) << h.read("swarm-formation");
+  h.start("swarm-drone-5-2", drone_args(5, state));
+  ASSERT_TRUE(w.pump_until([&] { return latest() >= at_kill + 7; }, 30s)) << h.read("swarm-formation");
   h.stop_all();
   EXPECT_GE(h.field("swarm-positioning", "stop", "odometry_resets"), 1) << h.read("swarm-positioning");
-  // Each round after the restart in which drone 5 was located: its estimate against where it was
-  // when it measured (its newest pose of an earlier round, or the restart's initial pose).
+  // Each of the six rounds after the restart in which drone 5 was located (it emits in most rounds
+  // of this mission; an emitter's estimate comes only from the joint solve): its estimate against
+  // where it was when it measured (its newest pose of an earlier round).
   const std::vector<TruthTrail::Pose> all = trail.poses();
-  ASSERT_GT(all.size(), old_poses);
   int checked = 0;
   double worst = 0.0;
-  for (int round = at_kill + 1; round <= at_kill + 4; ++round) {
+  for (int round = at_kill + 1; round <= at_kill + 6; ++round) {
     const auto estimate = log.position(5, round);
     if (!estimate) continue;
     std::optional<Eigen::Vector2d> truth;
-    for (std::size_t k = old_poses; k < all.size(); ++k)
-      if (all[k].round < round) truth = all[k].position;
+    for (const auto& p : all)
+      if (p.round < round) truth = p.position;
     if (!truth) continue;
     worst = std::max(worst, (*estimate - *truth).norm());
     ++checked;
   }
-  // Its old odometry would put it where its old life ended: as far off as its restart moved it.
-  const double jump = (all[old_poses].position - all[old_poses - 1].position).norm();
-  std::cout << "drone 5 after its restart: " << checked << " rounds located, worst " << worst << " m off; the restart moved it " << jump << " m\n";
-  EXPECT_GE(checked, 2) << "drone 5 located in at least two of the four rounds after its restart";
-  EXPECT_LT(worst, 2.0) << "metres off its true position after the restart";
-  EXPECT_LT(worst, jump / 3) << "metres off its true position after the restart, which moved it " << jump << " m";
+  std::cout << "drone 5 after its odometry reset: " << checked << " rounds located, worst " << worst << " m off; its old odometry was " << odometry
+            << " m\n";
+  EXPECT_GE(checked, 2) << "drone 5 located in at least two of the six rounds after its restart";
+  EXPECT_LT(worst, 1.0) << "metres off its true position after the restart (its old odometry was " << odometry << " m)";
 }
 
 }  // namespace

@@ -106,6 +106,10 @@ TEST(ScenarioFile, LimitsAreEnforcedBeforeAnyWork) {
   ASSERT_TRUE(huge.has_value());
   EXPECT_EQ(huge->field, "formation.slots.slot[1]");
   EXPECT_TRUE(parse_scenario(std::string(kMaxFileBytes + 1, ' '), "blank.textproto", s).has_value());
+  // A file without a size (a device, a pipe) is read only up to the limit: /dev/zero was read for ever.
+  const auto endless = load_scenario("/dev/zero", s);
+  ASSERT_TRUE(endless.has_value());
+  EXPECT_NE(endless->what().find("larger than the limit"), std::string::npos) << endless->what();
 }
 
 TEST(ScenarioFile, MissingFileIsAClearError) {
