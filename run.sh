@@ -77,8 +77,23 @@ case "${1:-}" in
     if [[ -n $podman_setup ]] && ! wait "$podman_setup"; then
       log "podman setup failed; the container test will fail: $(tail -3 "$podman_log")"
     fi
-    ctest --preset release
-    build asan
+    # The sanitizer build compiles at the lowest priority while the release tests run: those mostly
+    # wait on DDS rounds and timers (about 0.7 of a core), and a nice-19 compiler yields to them
+    # at once. It took 4:45 of CI's 21:37 when it ran after them.
+    mkdir -p build-asan
+    asan_log=build-asan/build.log
+    log "asan build in the background, at nice 19 (log: $asan_log)"
+    ( cmake --preset asan -G Ninja -DSWARM_WERROR="$(werror)" >/dev/null && nice -n 19 ionice -c 3 cmake --build --preset asan ) > "$asan_log" 2>&1 &
+    asan_build=$!
+    trap 'kill -- "$asan_build" 2>/dev/null' EXIT
+    release_rc=0
+    ctest --preset release || release_rc=$?
+    if ! wait "$asan_build"; then
+      tail -30 "$asan_log" >&2
+      log "asan build failed"
+      exit 1
+    fi
+    ((release_rc == 0)) || exit "$release_rc"
     ctest --preset asan
     ;;
   *)

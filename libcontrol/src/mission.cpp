@@ -61,6 +61,11 @@ void Mission::positioning_present(bool present) {
   positioning_ = present;
 }
 
+void Mission::observer_present(bool present) {
+  changed_ = changed_ || observer_ != present;
+  observer_ = present;
+}
+
 void Mission::links_ready(bool ready) {
   changed_ = changed_ || links_ != ready;
   links_ = ready;
@@ -227,7 +232,8 @@ Mission::Action Mission::next(MissionTime now) {
     case Stage::starting: {
       const MissionTime start_deadline = *started_ + timing_.start_timeout;
       const bool everyone = present_.size() == controller_.formation().ids().size();
-      if (positioning_ && links_ && (everyone || (now >= start_deadline && references_present()))) {
+      const bool observed = !observer_required_ || observer_ || now >= start_deadline;
+      if (positioning_ && links_ && observed && (everyone || (now >= start_deadline && references_present()))) {
         // The muster: a round-0 plan that nobody acts on. Its acknowledgement by every reader, and
         // positioning's answer to every drone's round-0 measurement, show that every link round 1
         // needs is matched at both ends.

@@ -11,7 +11,7 @@ target_include_directories(swarm_drone_state PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_drone_state PUBLIC swarm_state_io PRIVATE fmt::fmt swarm_flags)
 add_library(swarm_drone_agent STATIC drone_agent.cpp)
 target_include_directories(swarm_drone_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_drone_agent PUBLIC swarm_drone_replay swarm::dds swarm::control PRIVATE swarm_drone_state fmt::fmt spdlog::spdlog swarm_flags)
+target_link_libraries(swarm_drone_agent PUBLIC swarm_drone_replay swarm_drone_state swarm::dds swarm::control PRIVATE fmt::fmt spdlog::spdlog swarm_flags)
 
 add_executable(swarm-drone main.cpp simulated_drone.cpp)
 target_link_libraries(swarm-drone PRIVATE swarm_drone_agent swarm::sim swarm_flags)

@@ -21,6 +21,7 @@ constexpr auto kMusterPeriod = std::chrono::milliseconds(250);
 }  // namespace
 
 DroneAgent::DroneAgent(DroneAgentOptions options, const HardwareFactory& make_hardware) : options_(std::move(options)) {
+  const std::optional<DroneState> saved = load_state();  // before anyone hears of this drone
   dds::ParticipantOptions po;
   po.domain = options_.domain;
   po.name = fmt::format("swarm-drone {}", fmt::join(options_.ids, ","));
@@ -34,7 +35,7 @@ DroneAgent::DroneAgent(DroneAgentOptions options, const HardwareFactory& make_ha
     h.hw = d;
     hosted_.emplace(d.id, h);
   }
-  resume();
+  if (saved) resume(*saved);
   hardware_->start();
   announcements_.emplace(participant_->writer(dds::kEmitterAnnouncement));
   measurements_.emplace(participant_->writer(dds::kBearingMeasurement));
@@ -90,18 +91,17 @@ void DroneAgent::advance(Hosted& h, bool now) {
   if (!options_.flying && h.last_participated > h.last_commanded && waited < options_.command_timeout && !now) return;
   if (!options_.flying && h.last_participated > h.last_commanded)
     spdlog::warn("event=command_missing drone={} round={} waited_ms={}", h.hw.id, h.last_participated, options_.command_timeout.count());
-  if (dds::emits(s, h.hw.id)) {
-    emit(h, s);
-  } else {
-    // Listen until the sensor has heard as many signals as the schedule names (or the timeout:
-    // measure what was heard).
-    const bool all = h.hw.sensor->heard(static_cast<int>(s.round())).size() >= s.emitters().size();
-    if (!all && waited < options_.listen_timeout && !now) return;
-    listen(h, s);
-  }
-  h.last_participated = static_cast<int>(s.round());
+  const bool emitting = dds::emits(s, h.hw.id);
+  // Listen until the sensor has heard as many signals as the schedule names (or the timeout:
+  // measure what was heard).
+  if (!emitting && h.hw.sensor->heard(static_cast<int>(s.round())).size() < s.emitters().size() && waited < options_.listen_timeout && !now)
+    return;
+  const msg::EmitterSchedule round = std::move(*h.pending);
   h.pending.reset();
-  save();
+  h.last_participated = static_cast<int>(round.round());
+  save();  // before acting: a restart does not take part in this round twice
+  if (emitting) emit(h, round);
+  else listen(h, round);
 }
 
 void DroneAgent::emit(Hosted& h, const msg::EmitterSchedule& s) {
@@ -212,20 +212,34 @@ void DroneAgent::on_command(const msg::MotionCommand& c) {
   // Only the command answering the round this drone took part in (a restarted drone receives the
   // last commands from the topic's history, and a repeat is not flown twice).
   if (round <= h.last_commanded || round != h.last_participated) return;
-  if (c.kind() == msg::COMMAND_DISPLACEMENT) h.hw.airframe->move_by(round, dds::from_msg(c.displacement()));
   h.last_commanded = round;
+  save();  // before flying it: a restart does not fly it twice
+  if (c.kind() == msg::COMMAND_DISPLACEMENT) h.hw.airframe->move_by(round, dds::from_msg(c.displacement()));
   ++commands_flown_;
-  save();
+  save();  // where the airframe is now
   advance(h);
 }
 
 // A drone agent killed and started again with the same --state-file goes on where it was: the
 // rounds it took part in are not taken part in again, the command it flew is not flown again (the
 // command topic's history brings it back), the one it had not flown yet is, and the airframe gets
-// back its pose and odometry (positioning offsets a drone's earlier rounds by that odometry).
-void DroneAgent::resume() {
-  if (options_.state_file.empty() || !std::filesystem::exists(options_.state_file)) return;
-  const DroneState state = read_drone_state(options_.state_file, options_.ids);  // throws: the service reports it, exit 1
+// back its pose and odometry (positioning offsets a drone's earlier rounds by that odometry). The
+// state is saved before the agent acts on a round or a displacement command (at most once: killed
+// in between, that round or command is skipped, and the next round's estimate shows where the drone
+// is), and after a control step (at least once: killed in between, the step is flown again, 0.1 s).
+std::optional<DroneState> DroneAgent::load_state() {
+  if (options_.state_file.empty() || !std::filesystem::exists(options_.state_file)) return std::nullopt;
+  try {
+    return read_drone_state(options_.state_file, options_.ids);
+  } catch (const std::exception& e) {
+    // Started afresh rather than not at all (a restart policy would only repeat the refusal): its
+    // odometry starts again, which positioning notices (odometry_resets).
+    spdlog::error("event=state_file_rejected detail=\"{}\" action=fresh_start", e.what());
+    return std::nullopt;
+  }
+}
+
+void DroneAgent::resume(const DroneState& state) {
   int round = 0;
   for (auto& [id, h] : hosted_) {
     const HostedState& saved = state.at(id);

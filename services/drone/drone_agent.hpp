@@ -7,6 +7,7 @@
 //   adjusting: it flies every displacement command it gets;
 //   flying:    it flies one control step per command (the mission clock) and reports its IMU after it.
 
+#include "drone_state.hpp"
 #include "hardware.hpp"
 #include "swarm/dds/event_loop.hpp"
 #include "swarm/dds/participant.hpp"
@@ -65,8 +66,9 @@ class DroneAgent {
   void fly_step(Hosted& h, const msg::MotionCommand& c);
   void publish_imu(const Hosted& h);
   void muster();  // until round 1: tell positioning this drone can be heard
-  void resume();  // from the state file, when there is one
-  void save();    // to the state file, when there is one
+  std::optional<DroneState> load_state();    // the state file, when there is one and it is sound
+  void resume(const DroneState& state);
+  void save();                               // to the state file, when there is one
   std::uint32_t signal_of(int drone, int round) const;
 
   DroneAgentOptions options_;

@@ -54,6 +54,7 @@ FormationService::FormationService(const scenario::Scenario& scenario, Formation
     : mission_(control::formation_from_spec(scenario.formation()), control::adjustment_config(scenario), scenario.stop().max_rounds(),
                timing(options)),
       options_(options) {
+  if (!options_.await_peer.empty()) mission_.require_observer();
   dds::ParticipantOptions po;
   po.domain = options_.domain;
   po.name = "swarm-formation";
@@ -88,6 +89,11 @@ FormationService::~FormationService() {
 
 void FormationService::on_peer(const dds::PeerEvent& e) {
   const bool joined = e.kind == dds::PeerEvent::joined;
+  if (!options_.await_peer.empty() && e.user_data == options_.await_peer) {
+    mission_.observer_present(joined);
+    spdlog::info("event=observer_{} guid={}", joined ? "joined" : "left", e.guid);
+    return;
+  }
   if (e.user_data == "swarm-positioning") {
     mission_.positioning_present(joined);
     spdlog::info("event=positioning_{} guid={}", joined ? "joined" : "left", e.guid);
@@ -176,7 +182,8 @@ void FormationService::resume_from_history() {
   resumed_ = mission_.resume(state);
   // Holds for every round an earlier instance may have scheduled without commanding it.
   if (resumed_)
-    for (int round = std::max(1, estimated_round_); round <= history_round_ + 1; ++round) hold_rounds_.push_back(round);
+    // (At most the command topic's depth of them: older ones would be evicted from its history.)
+    for (int round = std::max({1, estimated_round_, history_round_ - 2}); round <= history_round_ + 1; ++round) hold_rounds_.push_back(round);
   if (resumed_)
     spdlog::info("event=resumed source=estimate_history round={} next_round={} beliefs={}", history_round_, state.round + 1,
                  state.beliefs.size());

@@ -33,6 +33,7 @@ struct FormationOptions {
   std::chrono::milliseconds round_timeout{5000};   // wait this long for a round's estimates
   std::chrono::milliseconds round_period{0};       // minimum time between schedules (pacing)
   std::string state_file;                          // written every round; read at start to resume
+  std::string await_peer;                          // start once a participant with this user data is seen ("": none)
 };
 
 class FormationService {

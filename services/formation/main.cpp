@@ -21,6 +21,10 @@ int main(int argc, char** argv) {
   app.add_option("--round-period-ms", period_ms, "minimum time between rounds")->capture_default_str()->check(CLI::Range(0, 3600000));
   app.add_option("--state-file", state_file,
                  "resume from this file if it exists, and keep it current (written atomically every round)");
+  std::string await_peer;
+  app.add_option("--await-peer", await_peer,
+                 "adjusting: start only once a participant with this user data is discovered, or at the start timeout "
+                 "(swarmctl run passes its scorer's, \"swarmctl\")");
   app.add_option("--time-scale", time_scale, "flying: mission time runs this many times faster than real time")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 1000.0));
@@ -48,6 +52,7 @@ int main(int argc, char** argv) {
     o.round_timeout = std::chrono::milliseconds(round_ms);
     o.round_period = std::chrono::milliseconds(period_ms);
     o.state_file = state_file;
+    o.await_peer = await_peer;
     swarm::formation_service::FormationService service(s, o);
     stop.set([&service] { service.stop(); });
     const int rc = service.run();

@@ -90,7 +90,6 @@ void PositioningService::note_writer(std::map<int, std::uint64_t>& last, int dro
 }
 
 void PositioningService::on_measurement(const msg::BearingMeasurement& m, std::uint64_t writer) {
-  note_writer(measurement_writer_, m.receiver(), writer, "measurement", static_cast<int>(m.round()));
   if (m.round() == 0) return on_muster(m);
   if (history(static_cast<int>(m.round())) && primed_) {
     ++counters_.history_samples;  // replayed after the window was rebuilt: the earlier instance used it
@@ -101,6 +100,9 @@ void PositioningService::on_measurement(const msg::BearingMeasurement& m, std::u
     return;
   }
   ++counters_.accepted;
+  // Only an accepted sample of a round under way speaks for the drone's writer (a rejected one, a
+  // muster or history does not).
+  note_writer(measurement_writer_, m.receiver(), writer, "measurement", static_cast<int>(m.round()));
   rounds_[static_cast<int>(m.round())].measurements.emplace(m.receiver(), m);
   if (joined_ == 0 && rounds_.size() > kMaxRoundsBeforeJoin) rounds_.erase(rounds_.begin());
   process_ready(false);
@@ -136,7 +138,6 @@ void PositioningService::on_muster(const msg::BearingMeasurement& m) {
 }
 
 void PositioningService::on_announcement(const msg::EmitterAnnouncement& a, std::uint64_t writer) {
-  if (a.emitter() >= 0) note_writer(announcement_writer_, a.emitter(), writer, "announcement", static_cast<int>(a.round()));
   const int round = static_cast<int>(a.round());
   if (history(round) && primed_) {
     ++counters_.history_samples;
@@ -147,6 +148,7 @@ void PositioningService::on_announcement(const msg::EmitterAnnouncement& a, std:
     reject("unknown_emitter", a.emitter(), round, fmt::format("signal {} announced by drone {} outside the formation", a.signal(), a.emitter()));
     return;
   }
+  if (a.emitter() >= 0) note_writer(announcement_writer_, a.emitter(), writer, "announcement", round);
   Announcement an;
   an.emitter = a.emitter();
   if (a.emitter() >= 0 && finite(a.odometry())) an.odometry = dds::from_msg(a.odometry());

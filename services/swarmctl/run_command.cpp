@@ -62,7 +62,12 @@ std::optional<int> check_services(Supervisor& supervisor, std::optional<std::siz
   // new to a restarted writer may get it only at the writer's next heartbeat, 3 s), then stop. Its
   // exit code is its verdict: 1 failed, 2 setup; 0 without a converged status is a failure here.
   if (formation_exit && Clock::now() - *formation_exit > std::chrono::seconds(5)) {
-    err << fmt::format("swarmctl run: swarm-formation exited with {} (log {})\n", *rc, supervisor.process(*formation).log_path());
+    if (*rc == 0)
+      err << fmt::format("swarmctl run: swarm-formation reports converged (exit 0), but no status of it reached this scorer within 5 s "
+                         "(a lossy network, or a scorer discovered late): the mission is not scored (log {})\n",
+                         supervisor.process(*formation).log_path());
+    else
+      err << fmt::format("swarmctl run: swarm-formation exited with {} (log {})\n", *rc, supervisor.process(*formation).log_path());
     return *rc == 0 || *rc == 1 ? exit_failed : *rc == 2 ? exit_usage : exit_service_failed;
   }
   return std::nullopt;
@@ -235,7 +240,9 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
     supervisor.add({service({bin + "/swarm-positioning"}), env, log_dir + "/swarm-positioning.log"});
     // A restarted formation continues from its state file (round, beliefs, emissions, membership).
     formation_process = supervisor.add({service({bin + "/swarm-formation", "--round-period-ms", std::to_string(o.round_period_ms),
-                                                 "--time-scale", fmt::format("{}", o.time_scale), "--state-file", state_file}),
+                                                 "--time-scale", fmt::format("{}", o.time_scale), "--state-file", state_file,
+                                                 // this scorer must see the mission from its first round
+                                                 "--await-peer", "swarmctl"}),
                                         env, log_dir + "/swarm-formation.log"});
     const std::vector<int> ids = formation.ids();
     const int per = std::max(1, o.drones_per_process);

@@ -176,7 +176,12 @@ round_reached() {   # round_reached N SECONDS: the formation (any of its lives) 
 restarts() { podman inspect -f '{{.RestartCount}}' "$1"; }
 # A crash, as the engine sees one: the service process (the child of the container's init) killed
 # from the host. (`podman kill` would count as stopped by the user: no restart.)
-crash() { pkill -KILL -P "$(podman inspect -f '{{.State.Pid}}' "$1")"; }
+crash() {
+  local pid
+  pid=$(podman inspect -f '{{.State.Pid}}' "$1")
+  [[ $pid =~ ^[0-9]+$ ]] && ((pid > 1)) || { echo "crash: $1 is not running (pid '$pid')"; return 1; }
+  pkill -KILL -P "$pid"
+}
 round_reached 3 60 || { podman logs "$formation" 2>&1 | tail -5; fail "restarts: round 3 never came"; }
 crash "$(container positioning)" || fail "restarts: could not kill positioning"
 crash "$(container drone-4)" || fail "restarts: could not kill drone-4"

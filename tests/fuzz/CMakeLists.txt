@@ -18,8 +18,8 @@ function(swarm_fuzz name)
 endfunction()
 
 swarm_fuzz(fuzz_locate_line
-  SOURCES locate_line_fuzz.cpp ${PROJECT_SOURCE_DIR}/services/swarmctl/locate_command.cpp ${PROJECT_SOURCE_DIR}/services/swarmctl/locate_json.cpp
-  LIBS swarm::positioning nlohmann_json::nlohmann_json fmt::fmt
+  SOURCES locate_line_fuzz.cpp
+  LIBS swarmctl_core swarm::positioning nlohmann_json::nlohmann_json fmt::fmt
   SEEDS lines:${PROJECT_SOURCE_DIR}/scenarios/locate/fy00-fy01-fy04.jsonl)
 target_include_directories(fuzz_locate_line PRIVATE ${PROJECT_SOURCE_DIR}/services/swarmctl)
 swarm_fuzz(fuzz_scenario

@@ -3,6 +3,8 @@
 # seeds as its ctest, one after the other, then a table: executions, wall time, rate, the slowest
 # input, peak RSS. Fails if any target fails (a crash, a leak, an input slower than 1 s, > 2 GB).
 #   tests/fuzz/fuzz_campaign.sh [BIN_DIR [WORK [RUNS]]]   (defaults: build-asan/bin /tmp/swarm-fuzz 1000000)
+# TARGETS="fuzz_measurement" picks some (two campaigns with disjoint TARGETS use both cores). The
+# machine must be otherwise idle: -timeout=1 counts wall time, and a starved input looks slow.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 bin=${1:-build-asan/bin} work=${2:-/tmp/swarm-fuzz} runs=${3:-1000000}
@@ -12,9 +14,12 @@ declare -A seeds=(
   [fuzz_recording]="self:"
   [fuzz_measurement]="self: dir:tests/fuzz/regressions/measurement"
 )
+for target in ${TARGETS:-}; do
+  [[ -n ${seeds[$target]+x} ]] || { echo "fuzz_campaign.sh: no target $target (${!seeds[*]})" >&2; exit 2; }
+done
 failed=0
 rows=()
-for target in fuzz_locate_line fuzz_scenario fuzz_recording fuzz_measurement; do
+for target in ${TARGETS:-fuzz_locate_line fuzz_scenario fuzz_recording fuzz_measurement}; do
   start=$EPOCHREALTIME
   # shellcheck disable=SC2086
   if ! tests/fuzz/run_fuzz.sh "$bin/$target" "$work/$target" "runs:$runs" ${seeds[$target]} > "$work-$target.out" 2>&1; then

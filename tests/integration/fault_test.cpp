@@ -60,11 +60,11 @@ class EstimateLog {
   void watch_participation(Watcher& w) {
     w.participant().reader(dds::kEmitterAnnouncement, [this](const msg::EmitterAnnouncement& a, const auto&) {
       std::lock_guard lock(mutex_);
-      took_part_.insert({a.emitter(), static_cast<int>(a.round())});
+      ++took_part_[{a.emitter(), static_cast<int>(a.round())}];
     });
     w.participant().reader(dds::kBearingMeasurement, [this](const msg::BearingMeasurement& m, const auto&) {
       std::lock_guard lock(mutex_);
-      if (m.round() > 0) took_part_.insert({m.receiver(), static_cast<int>(m.round())});
+      if (m.round() > 0) ++took_part_[{m.receiver(), static_cast<int>(m.round())}];
     });
   }
   bool took_part(int drone, int from, int to) {
@@ -72,6 +72,14 @@ class EstimateLog {
     for (int round = from; round <= to; ++round)
       if (took_part_.count({drone, round})) return true;
     return false;
+  }
+  // Rounds in which `drone` emitted or measured more than once (a sample per round per drone).
+  std::vector<int> twice(int drone) {
+    std::lock_guard lock(mutex_);
+    std::vector<int> out;
+    for (const auto& [key, n] : took_part_)
+      if (key.first == drone && n > 1) out.push_back(key.second);
+    return out;
   }
   // Where positioning located `drone` in `round`, if it did.
   std::optional<Eigen::Vector2d> position(int drone, int round) {
@@ -95,7 +103,7 @@ class EstimateLog {
   std::mutex mutex_;
   std::map<int, int> located_;
   std::map<std::pair<int, int>, Eigen::Vector2d> positions_;  // (drone, round)
-  std::set<std::pair<int, int>> took_part_;                   // (drone, round)
+  std::map<std::pair<int, int>, int> took_part_;              // (drone, round) → samples
   int latest_schedule_ = 0;
 };
 
@@ -340,6 +348,7 @@ TEST(Fault, DroneKilledAndRestartedGoesOnFromItsStateFile) {
   EXPECT_EQ(all[before.size()].position, before.back().position) << "moved from (" << before.back().position.transpose() << ") to ("
                                                                  << all[before.size()].position.transpose() << ") by restarting";
   EXPECT_EQ(h.field("swarm-drone-5-2", "stop", "state_write_failures"), 0) << second;
+  EXPECT_TRUE(log.twice(5).empty()) << "drone 5 took part twice in round " << (log.twice(5).empty() ? 0 : log.twice(5).front());
 }
 
 // A drone whose odometry starts again from zero while the airframe stays where it is (an autopilot

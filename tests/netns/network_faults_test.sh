@@ -5,7 +5,7 @@
 # statistic match, and a cut link is an owner match on the cut drone's uid.
 #   1. Random loss of every packet into lo, 0 %, 20 %, 40 %: `swarmctl run` of the Q1(3) mission
 #      converges at 0 % and 20 %; at 40 % it converges or ends with a report (exit 1 and a summary
-#      line), and never hangs (the test gives it 180 s). Rounds and wall time per level are printed
+#      line, or the scorer's "not scored" when no status reached it), and never hangs (180 s). Rounds and wall time per level are printed
 #      (README "Faults").
 #   2. Drone 3 cut off for three rounds (everything its process sends dropped), in a mission that is
 #      still adjusting (latency-10: noise, a tolerance it never reaches, cut to 16 rounds): the
@@ -38,30 +38,40 @@ trap 'exit 1' INT TERM
 if ! ip netns add $NS 2>/dev/null; then echo "skipped: cannot create network namespaces here"; exit 77; fi
 ip -n $NS link set lo up || exit 1
 in_ns() { ip netns exec $NS env FASTRTPS_DEFAULT_PROFILES_FILE="$PROFILE" SWARM_DOMAIN_ID=$DOMAIN "$@"; }
-loss() {   # loss PERCENT: replaces the namespace's loss rule
-  ip netns exec $NS iptables -F INPUT
-  (( $1 > 0 )) && ip netns exec $NS iptables -A INPUT -i lo -m statistic --mode random --probability "$(printf '0.%02d' "$1")" -j DROP
-  return 0
+loss() {   # loss PERCENT (0-99): replaces the namespace's loss rule; fails if it cannot be made
+  ip netns exec $NS iptables -F INPUT || return 1
+  (( $1 == 0 )) && return 0
+  ip netns exec $NS iptables -A INPUT -i lo -m statistic --mode random --probability "$(printf '0.%02d' "$1")" -j DROP
+}
+dropped() { ip netns exec $NS iptables -vxnL INPUT | awk '$3 == "DROP" { n += $1 } END { print n + 0 }'; }
+stop_all() {   # whatever a level left running in the namespace
+  ip netns pids $NS 2>/dev/null | xargs -r kill -TERM 2>/dev/null
+  sleep 0.5
+  ip netns pids $NS 2>/dev/null | xargs -r kill -KILL 2>/dev/null
 }
 field() { grep -o "\"$2\":[^,}]*" <<< "$1" | head -1 | cut -d: -f2; }
 
 failed=0
-echo "loss  exit  converged  rounds  max_slot_error_m  wall_s"
+echo "loss  exit  converged  rounds  max_slot_error_m  wall_s  dropped"
 for level in $LEVELS; do
-  loss "$level"
+  loss "$level" || { echo "loss $level %: the iptables rule could not be made"; failed=1; continue; }
   start=$(date +%s.%N)
   timeout 180 ip netns exec $NS "$BIN/swarmctl" run "$SRC/scenarios/cumcm-q1-3.textproto" --json --domain $DOMAIN \
     --log-dir "$LOGS/loss-$level" > "$LOGS/loss-$level.json" 2> "$LOGS/loss-$level.err"
   rc=$?
+  drops=$(dropped)
+  stop_all
+  if ((level > 0 && drops == 0)); then echo "  loss $level %: the rule dropped nothing"; failed=1; fi
   wall=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
   summary=$(grep '"summary"' "$LOGS/loss-$level.json" | tail -1)
-  printf '%3d%%  %4d  %9s  %6s  %16s  %6.1f\n' "$level" $rc "$(field "$summary" converged)" "$(field "$summary" rounds)" \
-    "$(field "$summary" max_slot_error_m)" "$wall"
+  printf '%3d%%  %4d  %9s  %6s  %16s  %6.1f  %7d\n' "$level" $rc "$(field "$summary" converged)" "$(field "$summary" rounds)" \
+    "$(field "$summary" max_slot_error_m)" "$wall" "$drops"
   if ((rc == 124)); then echo "  loss $level %: swarmctl run hung (killed after 180 s)"; failed=1; continue; fi
   if ((level <= 20)) && { ((rc != 0)) || [[ $(field "$summary" converged) != true ]]; }; then
     echo "  loss $level %: did not converge (exit $rc); logs in $LOGS"; tail -5 "$LOGS/loss-$level.err"; failed=1
   fi
-  if ((level > 20)) && ((rc != 0)) && { ((rc != 1)) || [[ -z $summary ]]; }; then
+  # Above 20 %: converged, or exit 1 with a report (a summary, or the scorer saying it saw no status).
+  if ((level > 20)) && ((rc != 0)) && { ((rc != 1)) || { [[ -z $summary ]] && ! grep -q "not scored" "$LOGS/loss-$level.err"; }; }; then
     echo "  loss $level %: neither converged nor a report (exit $rc)"; tail -5 "$LOGS/loss-$level.err"; failed=1
   fi
 done
@@ -94,6 +104,7 @@ if ! wait_for "event=round round=2 " 30; then echo "cut: round 2 never came"; fa
   echo "cut: link back after round $(rounds)"
   wait_for "event=drone_back drone=3" 20 || { echo "cut: drone 3 never came back"; failed=1; }
   for _ in $(seq 900); do kill -0 $formation 2>/dev/null || break; sleep 0.1; done
+  if kill -0 $formation 2>/dev/null; then echo "cut: swarm-formation still running after 90 s"; kill -KILL $formation; fi
   wait $formation; rc=$?
   grep -h "event=round \|event=converged\|drone_lost\|drone_back\|event=failed" "$D/formation.log" | sed 's/^[^ ]* //' | cut -c1-190
   last3=$(grep "event=round round=" "$D/formation.log" | tail -3)

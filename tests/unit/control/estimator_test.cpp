@@ -62,6 +62,40 @@ TEST(SwarmEstimator, EstimateThenApplyEqualsUpdateRoundByRound) {
   }
 }
 
+// A drone whose odometry starts again (its agent restarted without its state) reports a jump it did
+// not fly. Told so (forget_odometry), the estimator leaves its earlier rounds out of the window and
+// locates it where it is; offsetting those rounds by the jump would misplace it.
+TEST(SwarmEstimator, ForgottenOdometryKeepsAJumpOutOfTheWindow) {
+  for (const bool forget : {true, false}) {
+    Mission a = load("cumcm-q1-3");
+    AdjustmentController controller(a.formation, a.config);
+    SwarmEstimator estimator(a.formation, a.config);
+    const sim::BearingSensor sensor(sim::sensor_model(a.s));
+    std::mt19937_64 rng(1);
+    const int drone = 5;
+    double error = 0.0;
+    for (int round = 1; round <= 4; ++round) {  // nobody moves
+      auto m = sim::measure_round(round, controller.schedule(round), a.bodies, sensor, rng);
+      for (const auto& [id, b] : a.bodies) m.odometry[id] = Vec2::Zero();
+      if (round == 4) {
+        m.odometry[drone] = Vec2(0.04, -0.03);  // what a restarted odometry might read: not flown
+        if (forget) estimator.forget_odometry(drone);
+      }
+      const RoundEstimates out = estimator.estimate(m, controller.belief());
+      for (const DroneFix& f : out.fixes)
+        if (f.estimate.drone == drone && round == 4) error = (f.estimate.position - a.bodies.at(drone).position.head<2>()).norm();
+      (void)controller.apply(out);
+    }
+    // Noise-free: exact when forgotten. Not forgotten, the 5 cm jump is not caught by the window's
+    // consistency fallback and biases the fix (measured 0.046 m): the control that this test can fail.
+    if (forget) {
+      EXPECT_LT(error, 1e-6);
+    } else {
+      EXPECT_GT(error, 0.01);
+    }
+  }
+}
+
 TEST(SwarmEstimator, AnonymousSignalIsAssignedAndGivesTheSameFix) {
   Mission a = load("cumcm-q1-3");
   a.config.estimation = Estimation::individual;

@@ -112,6 +112,10 @@ class Mission {
   bool drone_joined(int drone);
   bool drone_lost(int drone);
   void positioning_present(bool present);
+  // The mission starts only once an observer is present (the scorer of `swarmctl run`, which would
+  // otherwise miss a mission that ends before it is discovered), or at the start timeout.
+  void require_observer() { observer_required_ = true; }
+  void observer_present(bool present);
   void links_ready(bool ready);               // the driver's transport can reach every peer
   void muster_acknowledged(bool acknowledged);
   bool muster_answered(int drone);
@@ -167,6 +171,7 @@ class Mission {
 
   std::set<int> present_, lost_, heard_, planned_;
   bool positioning_ = false, links_ = false, acknowledged_ = false;
+  bool observer_required_ = false, observer_ = false;
 
   int round_ = 0;
   std::vector<int> emitters_;

@@ -30,7 +30,7 @@ struct ParticipantOptions {
   std::string user_data;            // e.g. "swarm-drone ids=1,2,3": who this participant is
   bool type_information = false;    // announce type objects in discovery (Fast DDS tools; breaks Cyclone 0.10)
   // Participant liveliness lease (default: Fast DDS's 20 s). The participant announces itself every
-  // quarter lease, and at most every kAnnouncementPeriod (participant.cpp says why).
+  // quarter lease, and at least every kAnnouncementPeriod (participant.cpp says why).
   std::optional<std::chrono::milliseconds> lease;
 };
 
