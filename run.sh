@@ -85,7 +85,7 @@ case "${1:-}" in
     log "asan build in the background, at nice 19 (log: $asan_log)"
     ( cmake --preset asan -G Ninja -DSWARM_WERROR="$(werror)" >/dev/null && nice -n 19 ionice -c 3 cmake --build --preset asan ) > "$asan_log" 2>&1 &
     asan_build=$!
-    trap 'kill -- "$asan_build" 2>/dev/null' EXIT
+    trap 'kill -- "$asan_build" 2>/dev/null || true' EXIT   # (a failed kill here would be the script's exit status)
     release_rc=0
     ctest --preset release || release_rc=$?
     if ! wait "$asan_build"; then
