@@ -311,6 +311,26 @@ std::vector<std::string> drone_args(int id, const std::string& state_file) {
   return a;
 }
 
+// The endless mission with ten drones, drone 5 keeping `state`; drone 5 killed (SIGKILL) once round
+// `round` is scheduled, and a second for its last samples to arrive. Returns the round then under
+// way, or -1 when the mission never got there (a failure is recorded).
+int run_then_kill_drone_5(Harness& h, Watcher& w, EstimateLog& log, const std::string& state, int round) {
+  h.positioning(kEndless);
+  h.formation(kEndless, {"--round-period-ms", "300"});
+  cli::ChildProcess* five = nullptr;
+  for (int id = 0; id <= 9; ++id) {
+    auto& p = h.start("swarm-drone-" + std::to_string(id), drone_args(id, id == 5 ? state : ""));
+    if (id == 5) five = &p;
+  }
+  if (!w.pump_until([&] { return log.latest() >= round; }, 30s)) {
+    ADD_FAILURE() << "round " << round << " never came\n" << h.read("swarm-formation");
+    return -1;
+  }
+  h.sigkill(five->pid());
+  w.pump_until([] { return false; }, 1s);
+  return log.latest();
+}
+
 // A drone agent killed and started again with its state file goes on where it was: its simulated
 // airframe is where it was (not back at its initial pose), no round is taken part in twice, and
 // positioning locates it again within two rounds.
@@ -320,17 +340,10 @@ TEST(Fault, DroneKilledAndRestartedGoesOnFromItsStateFile) {
   EstimateLog log(w, true);
   log.watch_participation(w);
   TruthTrail trail(w, 5);
-  auto latest = [&] { return log.latest(); };
-  h.positioning(kEndless);
-  h.formation(kEndless, {"--round-period-ms", "300"});
   const std::string state = h.log("drone-5-state");
-  std::map<int, cli::ChildProcess*> drones;
-  for (int id = 0; id <= 9; ++id) drones[id] = &h.start("swarm-drone-" + std::to_string(id), drone_args(id, id == 5 ? state : ""));
-  ASSERT_TRUE(w.pump_until([&] { return latest() >= 4; }, 30s)) << h.read("swarm-formation");
-  h.sigkill(drones[5]->pid());
-  w.pump_until([] { return false; }, 1s);  // its last poses arrive
+  const int at_kill = run_then_kill_drone_5(h, w, log, state, 4);
+  ASSERT_GE(at_kill, 0);
   const std::vector<TruthTrail::Pose> before = trail.poses();
-  const int at_kill = latest();
   ASSERT_FALSE(before.empty());
   ASSERT_TRUE(std::filesystem::exists(state));
   clean_shared_memory();
@@ -361,15 +374,9 @@ TEST(Fault, DroneWhoseOdometryStartsAgainIsLocatedWhereItIsNotWhereItsOldOdometr
   EstimateLog log(w, true);
   TruthTrail trail(w, 5);
   auto latest = [&] { return log.latest(); };
-  h.positioning(kEndless);
-  h.formation(kEndless, {"--round-period-ms", "300"});
   const std::string state = h.log("drone-5-state");
-  std::map<int, cli::ChildProcess*> drones;
-  for (int id = 0; id <= 9; ++id) drones[id] = &h.start("swarm-drone-" + std::to_string(id), drone_args(id, id == 5 ? state : ""));
-  ASSERT_TRUE(w.pump_until([&] { return latest() >= 6; }, 30s)) << h.read("swarm-formation");
-  h.sigkill(drones[5]->pid());
-  w.pump_until([] { return false; }, 1s);
-  const int at_kill = latest();
+  const int at_kill = run_then_kill_drone_5(h, w, log, state, 6);
+  ASSERT_GE(at_kill, 0);
   // The pose stays, the odometry goes.
   nlohmann::json saved;
   std::ifstream(state) >> saved;
