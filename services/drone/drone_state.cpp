@@ -13,7 +13,7 @@ namespace {
 
 using nlohmann::json;
 constexpr int kVersion = 1;
-constexpr long long kMaxCount = 1'000'000'000;
+using state::kMaxCount;
 
 }  // namespace
 
@@ -33,7 +33,7 @@ void write_drone_state(const std::string& path, const DroneState& state) {
 DroneState read_drone_state(const std::string& path, const std::vector<int>& ids) {
   const json j = state::read_object(path);
   const state::Fields top(j, path, "state");
-  if (top.integer("version", 0, kMaxCount) != kVersion) top.bad(fmt::format(".version must be {}", kVersion));
+  top.expect_version(kVersion);
   const json& drones = top.array("drones");
   DroneState out;
   for (std::size_t i = 0; i < drones.size(); ++i) {

@@ -13,7 +13,7 @@ namespace {
 
 using nlohmann::json;
 constexpr int kVersion = 1;
-constexpr long long kMaxCount = 1'000'000'000;
+using state::kMaxCount;
 
 }  // namespace
 
@@ -40,7 +40,7 @@ void write_state_file(const std::string& path, const control::MissionState& stat
 control::MissionState read_state_file(const std::string& path, const control::Formation& formation) {
   const json j = state::read_object(path);
   const state::Fields top(j, path, "state");
-  if (top.integer("version", 0, kMaxCount) != kVersion) top.bad(fmt::format(".version must be {}", kVersion));
+  top.expect_version(kVersion);
   control::MissionState s;
   s.round = static_cast<int>(top.integer("round", 0, kMaxCount));
   s.emissions_total = static_cast<int>(top.integer("emissions_total", 0, kMaxCount));

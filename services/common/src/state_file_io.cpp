@@ -99,6 +99,10 @@ long long Fields::integer(const char* key, long long lo, long long hi) const {
   return v;
 }
 
+void Fields::expect_version(int version) const {
+  if (integer("version", 0, kMaxCount) != version) bad(fmt::format(".version must be {}", version));
+}
+
 bool Fields::boolean(const char* key) const {
   const auto it = object_.find(key);
   if (it == object_.end() || !it->is_boolean()) bad(fmt::format(".{} must be true or false", key));

@@ -11,6 +11,8 @@ namespace swarm::state {
 
 // A state file is small; anything larger is not one (a FIFO or /dev/zero named by mistake).
 inline constexpr std::size_t kMaxStateFileBytes = 4 << 20;
+// The bound on a state file's counts (rounds, steps, emissions).
+inline constexpr long long kMaxCount = 1'000'000'000;
 
 // Readers see the old file or the new one, never a part: written beside it and renamed over it.
 // `durable` also fsyncs before the rename (survives power loss, not only a killed process).
@@ -31,6 +33,7 @@ class Fields {
   [[nodiscard]] const nlohmann::json& array(const char* key) const;
   [[nodiscard]] const nlohmann::json& object(const char* key) const;
   [[nodiscard]] bool has(const char* key) const { return object_.contains(key); }
+  void expect_version(int version) const;  // .version must be `version`
   [[noreturn]] void bad(const std::string& what) const;
   [[nodiscard]] const std::string& path() const { return path_; }
   [[nodiscard]] const std::string& where() const { return where_; }
