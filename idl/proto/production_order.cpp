@@ -13,6 +13,8 @@ std::int64_t stamp_ns(const Record& r) {
     case Record::kMotionCommand: return r.motion_command().stamp_ns();
     case Record::kFormationStatus: return r.formation_status().stamp_ns();
     case Record::kGroundTruth: return r.ground_truth().stamp_ns();
+    case Record::kEmission: return r.emission().stamp_ns();
+    case Record::kImuState: return r.imu_state().stamp_ns();
     case Record::kHeader:
     case Record::SAMPLE_NOT_SET: break;
   }

@@ -11,28 +11,28 @@ namespace swarm::drone {
 
 SimulatedSky::SimulatedSky(dds::Participant& participant, std::function<void()> on_signal) {
   truth_.emplace(participant.writer(dds::kGroundTruth));
-  // A content filter: only the emitting drones' truth (the simulated signal) is sent to the drones,
-  // not everyone's per-step pose.
-  participant.reader(
-      dds::kGroundTruth,
-      [this, on_signal](const msg::GroundTruth& g, const auto&) {
-        if (!g.emitting()) return;
-        sim::Body b;
-        b.id = g.drone();
-        b.position = Eigen::Vector3d(g.x(), g.y(), g.z());
-        b.attitude = Eigen::Vector3d(g.roll(), g.pitch(), g.yaw());
-        {
-          std::lock_guard lock(mutex_);
-          rounds_[static_cast<int>(g.round())][g.signal()] = b;
-        }
-        if (on_signal) on_signal();
-      },
-      {}, {"emitting = TRUE", {}});
+  emission_.emplace(participant.writer(dds::kEmission));
+  // The signals only (sim/emission), not everyone's per-step pose on sim/ground_truth.
+  participant.reader(dds::kEmission, [this, on_signal](const msg::GroundTruth& g, const auto&) {
+    sim::Body b;
+    b.id = g.drone();
+    b.position = Eigen::Vector3d(g.x(), g.y(), g.z());
+    b.attitude = Eigen::Vector3d(g.roll(), g.pitch(), g.yaw());
+    {
+      std::lock_guard lock(mutex_);
+      rounds_[static_cast<int>(g.round())][g.signal()] = b;
+    }
+    if (on_signal) on_signal();
+  });
 }
 
-void SimulatedSky::flush() { truth_->wait_acknowledged(std::chrono::milliseconds(1000)); }
+void SimulatedSky::flush() {
+  truth_->wait_acknowledged(std::chrono::milliseconds(1000));
+  emission_->wait_acknowledged(std::chrono::milliseconds(1000));
+}
 
 void SimulatedSky::publish(const msg::GroundTruth& g) { truth_->write(g); }
+void SimulatedSky::emit(const msg::GroundTruth& g) { emission_->write(g); }
 
 std::vector<std::pair<std::uint32_t, sim::Body>> SimulatedSky::signals(int round) const {
   std::lock_guard lock(mutex_);
@@ -125,7 +125,7 @@ void SimulatedDrone::transmit(int round, int step, std::uint32_t signal) {
   msg::GroundTruth g = truth(round, step);
   g.emitting(true);
   g.signal(signal);
-  sky_.publish(g);
+  sky_.emit(g);
 }
 
 positioning::Vec2 SimulatedDrone::move_by(int round, const positioning::Vec2& d) {

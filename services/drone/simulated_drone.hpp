@@ -1,6 +1,6 @@
 #pragma once
 // A drone of the simulator: a libsim body that flies commands within the scenario's kinematic limits,
-// a simulated sensor that measures the emitters' true poses as received on sim/ground_truth (the
+// a simulated sensor that measures the emitters' true poses as received on sim/emission (the
 // simulated signal), and an IMU with the scenario's yaw jitter. It publishes its own truth (the
 // signal when it emits, its pose after every move for scoring); the truth stays in this process.
 // Noise comes from per-drone streams (libsim airframe.hpp), so it measures what the offline mission
@@ -24,12 +24,13 @@
 namespace swarm::drone {
 
 // The simulated sky of one process: every emitter's true pose per round, by signal, from
-// sim/ground_truth; and the writer the simulated drones publish their truth with.
+// sim/emission; and the writers the simulated drones publish their signals and truth with.
 class SimulatedSky {
  public:
   // `on_signal` runs (on the reader's thread) whenever a signal arrives, so the agent can act.
   SimulatedSky(dds::Participant& participant, std::function<void()> on_signal);
-  void publish(const msg::GroundTruth& g);
+  void publish(const msg::GroundTruth& g);  // a pose, for scoring (sim/ground_truth)
+  void emit(const msg::GroundTruth& g);     // a signal (sim/emission)
   void flush();  // the final poses must reach the scorer before the participant goes
   [[nodiscard]] std::vector<std::pair<std::uint32_t, sim::Body>> signals(int round) const;
   void forget_before(int round);
@@ -38,6 +39,7 @@ class SimulatedSky {
   mutable std::mutex mutex_;
   std::map<int, std::map<std::uint32_t, sim::Body>> rounds_;
   std::optional<dds::Participant::Writer<msg::GroundTruth>> truth_;
+  std::optional<dds::Participant::Writer<msg::GroundTruth>> emission_;
 };
 
 class SimulatedDrone : public BearingSource, public Airframe {

@@ -1,5 +1,6 @@
 #include "info_command.hpp"
 
+#include "channels.hpp"
 #include "msg_json.hpp"
 #include "recording_convert.hpp"
 #include "swarm/recording/recording_file.hpp"
@@ -12,19 +13,11 @@
 namespace swarm::cli {
 
 nlohmann::ordered_json record_sample_json(const recording::Record& r) {
-  using R = recording::Record;
-  switch (r.sample_case()) {
-    case R::kEmitterSchedule: return to_json(from_proto(r.emitter_schedule()));
-    case R::kEmitterAnnouncement: return to_json(from_proto(r.emitter_announcement()));
-    case R::kBearingMeasurement: return to_json(from_proto(r.bearing_measurement()));
-    case R::kPositionEstimate: return to_json(from_proto(r.position_estimate()));
-    case R::kMotionCommand: return to_json(from_proto(r.motion_command()));
-    case R::kFormationStatus: return to_json(from_proto(r.formation_status()));
-    case R::kGroundTruth: return to_json(from_proto(r.ground_truth()));
-    case R::kHeader:
-    case R::SAMPLE_NOT_SET: break;
-  }
-  return nullptr;
+  nlohmann::ordered_json j = nullptr;
+  for_each_channel([&](const auto& c) {
+    if ((r.*c.has)()) j = to_json(from_proto((r.*c.get)()));
+  });
+  return j;
 }
 
 int run_info(const std::string& path, bool samples, bool json, bool salvage, std::ostream& out, std::ostream& err) {

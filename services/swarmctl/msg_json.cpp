@@ -104,4 +104,8 @@ J to_json(const msg::GroundTruth& m) {
           {"stamp_ns", m.stamp_ns()}};
 }
 
+J to_json(const msg::ImuState& m) {
+  return {{"drone", m.drone()}, {"step", m.step()}, {"speed_mps", m.speed_mps()}, {"heading_rad", m.heading_rad()}, {"stamp_ns", m.stamp_ns()}};
+}
+
 }  // namespace swarm::cli

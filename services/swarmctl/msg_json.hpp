@@ -15,5 +15,6 @@ nlohmann::ordered_json to_json(const msg::PositionEstimate& m);
 nlohmann::ordered_json to_json(const msg::MotionCommand& m);
 nlohmann::ordered_json to_json(const msg::FormationStatus& m);
 nlohmann::ordered_json to_json(const msg::GroundTruth& m);
+nlohmann::ordered_json to_json(const msg::ImuState& m);
 
 }  // namespace swarm::cli

@@ -1,5 +1,6 @@
 #include "observe_command.hpp"
 
+#include "channels.hpp"
 #include "msg_json.hpp"
 #include "recorder.hpp"
 #include "run_command.hpp"
@@ -84,18 +85,14 @@ int run_echo(const std::string& topic, const ObserveOptions& o, std::ostream& ou
       if (++seen == o.count) loop.stop();
     });
   };
-  auto subscribe = [&](const auto& t) {
-    if (topic != t.name) return false;
-    p->reader(t, [print](const auto& sample, const auto&) { print(sample); });
-    return true;
-  };
-  const bool known = subscribe(dds::kEmitterSchedule) || subscribe(dds::kEmitterAnnouncement) || subscribe(dds::kBearingMeasurement) ||
-                     subscribe(dds::kPositionEstimate) || subscribe(dds::kMotionCommand) || subscribe(dds::kFormationStatus) ||
-                     subscribe(dds::kGroundTruth);
+  bool known = false;
+  for_each_channel([&](const auto& c) {
+    if (topic != c.topic.name) return;
+    p->reader(c.topic, [print](const auto& sample, const auto&) { print(sample); });
+    known = true;
+  });
   if (!known) {
-    err << fmt::format("swarmctl echo: unknown topic '{}' (swarm/emitter_schedule, swarm/emitter_announcement, swarm/bearing_measurement, "
-                       "swarm/position_estimate, swarm/motion_command, swarm/formation_status, sim/ground_truth)\n",
-                       topic);
+    err << fmt::format("swarmctl echo: unknown topic '{}' ({})\n", topic, channel_names());
     return 2;
   }
   const auto until = o.wait_s > 0 ? Clock::now() + std::chrono::milliseconds(static_cast<long>(o.wait_s * 1000)) : Clock::time_point::max();

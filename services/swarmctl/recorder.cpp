@@ -1,5 +1,6 @@
 #include "recorder.hpp"
 
+#include "channels.hpp"
 #include "recording_convert.hpp"
 
 #include <fmt/format.h>
@@ -34,23 +35,17 @@ recording::Header make_header(int domain, const std::string& recorder_name, cons
 Recorder::Recorder(dds::Participant& participant, const std::string& path, int domain, const std::string& recorder_name,
                    const std::string& scenario_path)
     : path_(path), start_(Clock::now()), writer_(path, make_header(domain, recorder_name, scenario_path)) {
-  subscribe(participant, dds::kEmitterSchedule);
-  subscribe(participant, dds::kEmitterAnnouncement);
-  subscribe(participant, dds::kBearingMeasurement);
-  subscribe(participant, dds::kPositionEstimate);
-  subscribe(participant, dds::kMotionCommand);
-  subscribe(participant, dds::kFormationStatus);
-  subscribe(participant, dds::kGroundTruth);
+  for_each_channel([&](const auto& c) { subscribe(participant, c); });
 }
 
-template <class T>
-void Recorder::subscribe(dds::Participant& participant, const T& topic) {
-  const std::string name(topic.name);
-  participant.reader(topic, [this, name](const typename T::Type& sample, const auto&) {
+template <class C>
+void Recorder::subscribe(dds::Participant& participant, const C& c) {
+  const std::string name(c.topic.name);
+  participant.reader(c.topic, [this, name, set = c.set](const typename C::Sample& sample, const auto&) {
     recording::Record r;
     r.set_receive_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start_).count());
     r.set_topic(name);
-    set_sample(r, sample);
+    *(r.*set)() = to_proto(sample);
     std::lock_guard lock(mutex_);
     try {
       writer_.append(r);

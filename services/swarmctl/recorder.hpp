@@ -1,5 +1,5 @@
 #pragma once
-// Records a mission: subscribes to every swarm/ topic (and sim/ground_truth, the simulator's truth,
+// Records a mission: subscribes to every channel (channels.hpp: the swarm/ topics, and sim/, the simulator's truth,
 // for scoring and plots afterwards) on a participant and appends each sample to a .swarmrec file
 // with its receive time. Samples arrive on Fast DDS threads; appends are serialised here. A failed
 // write (disk full) is counted and logged once, never fatal to the mission.
@@ -28,7 +28,7 @@ class Recorder {
 
  private:
   template <class T>
-  void subscribe(dds::Participant& participant, const T& topic);
+  void subscribe(dds::Participant& participant, const T& channel);  // a Channel (channels.hpp)
 
   using Clock = std::chrono::steady_clock;
   std::string path_;

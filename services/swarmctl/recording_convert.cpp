@@ -295,12 +295,24 @@ msg::GroundTruth from_proto(const recording::GroundTruth& p) {
   return m;
 }
 
-void set_sample(recording::Record& r, const msg::EmitterSchedule& m) { *r.mutable_emitter_schedule() = to_proto(m); }
-void set_sample(recording::Record& r, const msg::EmitterAnnouncement& m) { *r.mutable_emitter_announcement() = to_proto(m); }
-void set_sample(recording::Record& r, const msg::BearingMeasurement& m) { *r.mutable_bearing_measurement() = to_proto(m); }
-void set_sample(recording::Record& r, const msg::PositionEstimate& m) { *r.mutable_position_estimate() = to_proto(m); }
-void set_sample(recording::Record& r, const msg::MotionCommand& m) { *r.mutable_motion_command() = to_proto(m); }
-void set_sample(recording::Record& r, const msg::FormationStatus& m) { *r.mutable_formation_status() = to_proto(m); }
-void set_sample(recording::Record& r, const msg::GroundTruth& m) { *r.mutable_ground_truth() = to_proto(m); }
+recording::ImuState to_proto(const msg::ImuState& m) {
+  recording::ImuState p;
+  p.set_drone(m.drone());
+  p.set_step(m.step());
+  p.set_speed_mps(m.speed_mps());
+  p.set_heading_rad(m.heading_rad());
+  p.set_stamp_ns(m.stamp_ns());
+  return p;
+}
+
+msg::ImuState from_proto(const recording::ImuState& p) {
+  msg::ImuState m;
+  m.drone(p.drone());
+  m.step(p.step());
+  m.speed_mps(p.speed_mps());
+  m.heading_rad(p.heading_rad());
+  m.stamp_ns(p.stamp_ns());
+  return m;
+}
 
 }  // namespace swarm::cli

@@ -15,6 +15,7 @@ recording::PositionEstimate to_proto(const msg::PositionEstimate& m);
 recording::MotionCommand to_proto(const msg::MotionCommand& m);
 recording::FormationStatus to_proto(const msg::FormationStatus& m);
 recording::GroundTruth to_proto(const msg::GroundTruth& m);
+recording::ImuState to_proto(const msg::ImuState& m);
 
 msg::EmitterSchedule from_proto(const recording::EmitterSchedule& p);
 msg::EmitterAnnouncement from_proto(const recording::EmitterAnnouncement& p);
@@ -23,14 +24,6 @@ msg::PositionEstimate from_proto(const recording::PositionEstimate& p);
 msg::MotionCommand from_proto(const recording::MotionCommand& p);
 msg::FormationStatus from_proto(const recording::FormationStatus& p);
 msg::GroundTruth from_proto(const recording::GroundTruth& p);
-
-// Puts the sample into the record's oneof (the topic name is set by the caller).
-void set_sample(recording::Record& r, const msg::EmitterSchedule& m);
-void set_sample(recording::Record& r, const msg::EmitterAnnouncement& m);
-void set_sample(recording::Record& r, const msg::BearingMeasurement& m);
-void set_sample(recording::Record& r, const msg::PositionEstimate& m);
-void set_sample(recording::Record& r, const msg::MotionCommand& m);
-void set_sample(recording::Record& r, const msg::FormationStatus& m);
-void set_sample(recording::Record& r, const msg::GroundTruth& m);
+msg::ImuState from_proto(const recording::ImuState& p);
 
 }  // namespace swarm::cli

@@ -1,5 +1,7 @@
 #include "replay_command.hpp"
 
+#include "channels.hpp"
+
 #include "recorder.hpp"
 #include "recording_convert.hpp"
 #include "run_command.hpp"
@@ -26,17 +28,17 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // One writer per replayed topic: publishes a record's sample, reports matches, flushes at the end.
-struct Channel {
+struct Publisher {
   std::function<bool(const recording::Record&)> publish;  // false: the record holds another topic's sample
   std::function<int()> matched;
   std::function<bool(std::chrono::milliseconds)> flush;
 };
 
 template <class T, class Proto>
-Channel channel(dds::Participant& p, const T& topic, const Proto& (recording::Record::*get)() const,
+Publisher publisher(dds::Participant& p, const T& topic, const Proto& (recording::Record::*get)() const,
                 bool (recording::Record::*has)() const) {
   auto writer = std::make_shared<dds::Participant::Writer<typename T::Type>>(p.writer(topic));
-  return Channel{[writer, get, has](const recording::Record& r) {
+  return Publisher{[writer, get, has](const recording::Record& r) {
                    if (!(r.*has)()) return false;
                    writer->write(from_proto((r.*get)()));
                    return true;
@@ -73,21 +75,14 @@ int run_replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
   po.user_data = "swarmctl";
   auto participant = std::make_unique<dds::Participant>(po);
 
-  using R = recording::Record;
-  std::map<std::string, Channel> all;
+  std::map<std::string, Publisher> all;
   std::set<std::string_view> known;
   auto add = [&](const auto& topic, auto get, auto has) {
     known.insert(topic.name);
     if (o.topics.empty() || std::count(o.topics.begin(), o.topics.end(), topic.name) > 0)
-      all.emplace(std::string(topic.name), channel(*participant, topic, get, has));
+      all.emplace(std::string(topic.name), publisher(*participant, topic, get, has));
   };
-  add(dds::kEmitterSchedule, &R::emitter_schedule, &R::has_emitter_schedule);
-  add(dds::kEmitterAnnouncement, &R::emitter_announcement, &R::has_emitter_announcement);
-  add(dds::kBearingMeasurement, &R::bearing_measurement, &R::has_bearing_measurement);
-  add(dds::kPositionEstimate, &R::position_estimate, &R::has_position_estimate);
-  add(dds::kMotionCommand, &R::motion_command, &R::has_motion_command);
-  add(dds::kFormationStatus, &R::formation_status, &R::has_formation_status);
-  add(dds::kGroundTruth, &R::ground_truth, &R::has_ground_truth);
+  for_each_channel([&](const auto& c) { add(c.topic, c.get, c.has); });
   for (const auto& t : o.topics)
     if (!known.count(t)) {
       err << fmt::format("swarmctl replay: unknown topic '{}'\n", t);

@@ -56,6 +56,7 @@ TEST(Firewall, PositioningAndFormationDoNotSubscribeToSimTopics) {
   po.name = "firewall probe";
   dds::Participant probe(po);
   auto truth = probe.writer(dds::kGroundTruth);
+  auto emission = probe.writer(dds::kEmission);
   auto measurements = probe.writer(dds::kBearingMeasurement);
   h.positioning("cumcm-q1-3.textproto");
   h.formation("cumcm-q1-3.textproto", {"--start-timeout-ms", "60000"});
@@ -69,9 +70,12 @@ TEST(Firewall, PositioningAndFormationDoNotSubscribeToSimTopics) {
   // ... and, given time, nobody of the two reads the simulated truth.
   std::this_thread::sleep_for(1500ms);
   EXPECT_EQ(truth.matched(), 0);
-  // Control: a simulated drone does (its sensor measures the emitters' truth).
+  EXPECT_EQ(emission.matched(), 0);
+  // Control: a simulated drone does read the simulated signals (its sensor measures the emitters'
+  // true poses), and still not the others' per-step truth.
   h.drone("cumcm-q1-3.textproto", 4);
-  EXPECT_TRUE(wait_for([&] { return truth.matched() == 1; }, 10s));
+  EXPECT_TRUE(wait_for([&] { return emission.matched() == 1; }, 10s));
+  EXPECT_EQ(truth.matched(), 0);
 }
 
 }  // namespace
