@@ -16,11 +16,14 @@ add_custom_command(
   DEPENDS ${SWARM_IDL}
   COMMENT "fastddsgen swarm.idl")
 
-add_library(swarm_msgs ${SWARM_IDL_SOURCES})
+add_library(swarm_msgs ${SWARM_IDL_SOURCES} register_types_once.cpp)
 add_library(swarm::msgs ALIAS swarm_msgs)
 target_include_directories(swarm_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/gen)
 target_link_libraries(swarm_msgs PUBLIC fastrtps fastcdr)
 set_source_files_properties(${SWARM_IDL_SOURCES} PROPERTIES COMPILE_OPTIONS "-w")
+# The generated registration runs once per process, not once per sample constructed
+# (register_types_once.cpp says why): its definition takes another name here.
+set_source_files_properties(${SWARM_IDL_OUT}/swarmTypeObject.cxx PROPERTIES COMPILE_DEFINITIONS "registerswarmTypes=swarm_register_types_uncached")
 # The generated code as C++17 (fastddsgen writes C++11): under clang's C++20 rules the comparisons
 # in fastcdr's Cdr.h become ambiguous against Fast DDS's templated operator==(T, ReturnCode_t).
 set_target_properties(swarm_msgs PROPERTIES CXX_STANDARD 17)
