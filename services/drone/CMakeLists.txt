@@ -14,5 +14,5 @@ target_include_directories(swarm_drone_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_drone_agent PUBLIC swarm_drone_replay swarm_drone_state swarm::dds swarm::control PRIVATE fmt::fmt spdlog::spdlog swarm_flags)
 
 add_executable(swarm-drone main.cpp simulated_drone.cpp)
-target_link_libraries(swarm-drone PRIVATE swarm_drone_agent swarm::sim swarm_flags)
+target_link_libraries(swarm-drone PRIVATE swarm_drone_agent swarm::sim spdlog::spdlog swarm_flags)
 install(TARGETS swarm-drone RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

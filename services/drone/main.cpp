@@ -6,6 +6,7 @@
 #include "swarm/dds/service_main.hpp"
 
 #include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
 #include <iostream>
 
 namespace {
@@ -92,6 +93,7 @@ int main(int argc, char** argv) {
     swarm::drone::DroneAgent::HardwareFactory make;
     if (replay) {
       auto source = swarm::drone::ReplayBearingSource::load(sensor.substr(7));  // throws with the file's line on bad input
+      spdlog::info("event=sensor kind=replay drone={} file={} rounds={}", id, sensor.substr(7), source.rounds());
       make = [&, source](swarm::dds::Participant&, std::function<void()>) { return std::make_unique<ReplayHardware>(id, source); };
     } else {
       make = [&](swarm::dds::Participant& p, std::function<void()> signal_arrived) {

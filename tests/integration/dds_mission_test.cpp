@@ -3,6 +3,7 @@
 #include "mission_harness.hpp"
 #include "png_pixels.hpp"
 #include "recorded_mission.hpp"
+#include "recording_convert.hpp"
 #include "swarm/control/scenario_config.hpp"
 #include "swarm/dds/convert.hpp"
 #include "swarm/scenario/scenario_file.hpp"
@@ -19,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <fstream>
 #include <iterator>
 #include <mutex>
 #include <regex>
@@ -448,6 +450,60 @@ TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstima
   EXPECT_NE(h.read("plot-stdout").find(fmt::format("({} rounds, converged)", rounds)), std::string::npos) << h.read("plot-stdout");
   // ... and rendered by a real browser.
   expect_renders_in_chromium(h, svg, png);
+}
+
+// The drone agent on something that is not the simulator (issue 12): `--sensor replay:FILE`, a
+// recorded bearing log on an airframe that flies nothing. A first mission (all simulated) is
+// recorded; one listener's round-1 measurement becomes a replay log; a second mission, identical
+// but for that drone, which now reads its log, must locate it in round 1 exactly where the first
+// located the simulated drone (noise-free: same schedule, same emitters and signal ids).
+TEST(DdsMission, ADroneOnARecordedSensorLogIsLocatedWhereTheSimulatedDroneWas) {
+  Harness h;
+  const std::string sc = "cumcm-q1-3.textproto", file = h.log("simulated") + ".swarmrec";
+  const int first_domain = h.domain() + 1;
+  auto& run = h.start("swarmctl-run", {"swarmctl", "run", kScenarios + sc, "--json", "--record", file, "--domain", std::to_string(first_domain),
+                                       "--log-dir", std::filesystem::path(h.log("x")).parent_path().string()},
+                      h.log("swarmctl-run-stdout"));
+  ASSERT_EQ(Harness::wait_exit(run, 90s), std::optional<int>(0)) << h.read("swarmctl-run");
+  auto recorded = read_recording(file);
+  // A round-1 listener other than the references, its measurement and its round-1 fix.
+  const msg::BearingMeasurement* heard = nullptr;
+  msg::BearingMeasurement m;
+  for (const auto& r : recorded["swarm/bearing_measurement"]) {
+    m = cli::from_proto(r.bearing_measurement());
+    if (m.round() == 1 && m.receiver() >= 2) {
+      heard = &m;
+      break;
+    }
+  }
+  ASSERT_NE(heard, nullptr) << "no round-1 listener in the recording";
+  const int id = heard->receiver();
+  std::optional<msg::PositionEstimate> first;
+  for (const auto& r : recorded["swarm/position_estimate"])
+    if (r.position_estimate().round() == 1 && r.position_estimate().drone() == id) first = cli::from_proto(r.position_estimate());
+  ASSERT_TRUE(first.has_value());
+  ASSERT_EQ(static_cast<int>(first->status()), static_cast<int>(msg::ESTIMATE_OK)) << "the simulated drone was located";
+  // Its log, in the replay format (README "drone agent"), and a second line that is not its round.
+  nlohmann::json line{{"round", 1}, {"sigma_rad", heard->sigma_rad()}};
+  for (const auto& a : heard->angles()) line["angles"].push_back({{"signal_a", a.signal_a()}, {"signal_b", a.signal_b()}, {"rad", a.rad()}});
+  for (const auto& b : heard->bearings()) line["bearings"].push_back({{"signal", b.signal()}, {"rad", b.rad()}});
+  const std::string log_path = h.log("sensor") + ".jsonl";
+  std::ofstream(log_path) << line.dump() << "\n";
+
+  EstimateCollector collector(h.domain());
+  h.positioning(sc);
+  h.formation(sc, {"--start-timeout-ms", "60000"});
+  for (int d = 0; d <= 9; ++d)
+    if (d != id) h.drone(sc, d);
+  h.start("swarm-drone-" + std::to_string(id), {"swarm-drone", "--scenario", kScenarios + sc, "--id", std::to_string(id), "--sensor", "replay:" + log_path});
+  // Round 0's ten answers, then round 1's ten estimates.
+  const auto estimates = collector.wait_for(20, 60s);
+  const auto it = estimates.find({1, id});
+  ASSERT_NE(it, estimates.end()) << h.read("swarm-positioning") << h.read("swarm-drone-" + std::to_string(id));
+  EXPECT_EQ(static_cast<int>(it->second.status()), static_cast<int>(msg::ESTIMATE_OK)) << h.read("swarm-positioning");
+  EXPECT_NEAR(it->second.position().x(), first->position().x(), 1e-9);
+  EXPECT_NEAR(it->second.position().y(), first->position().y(), 1e-9);
+  EXPECT_NE(h.read("swarm-drone-" + std::to_string(id)).find("replay"), std::string::npos) << "the drone says which sensor it reads";
 }
 
 // Fast DDS Monitor's view: deploy/fastdds/statistics.xml makes a service publish the
