@@ -6,6 +6,8 @@
 //   * CPU time and peak RSS per drone agent,
 //   * the same missions with `swarmctl record` subscribed to every topic (the recording overhead:
 //     one more reliable reader per topic, one write(2) per sample), next to the runs without.
+//   * the floor: Cyclone DDS's `ddsperf` ping-pong round trip on the same machine (when installed),
+//   * 1000 drones, 10 processes of 100: rounds per second and the mission's total peak RSS,
 //   * --flight: the flying missions instead (bench/scenarios/flight-*.textproto, real time, 10 Hz):
 //     the control loop's latency, the round's last estimate in → the step's velocity commands out,
 //     and a whole step, every drone's IMU state in → commands out, with 7 and 100 drones.
@@ -25,6 +27,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <thread>
@@ -96,6 +99,54 @@ std::vector<double> ping(int domain, int count, const std::map<std::string, std:
   return us;
 }
 
+// Cyclone DDS's own ping-pong (`ddsperf`, Debian cyclonedds-tools) on the same machine, loopback-only
+// (deploy/cyclonedds/loopback.xml): the floor the project's hop is compared with, measured in the
+// same run. Round trips in microseconds, from ddsperf's per-second lines; none when it is missing.
+struct DdsperfRtt {
+  bool ran = false;
+  double p50_us = 0, p99_us = 0;
+  long roundtrips = 0;
+};
+
+std::string find_in_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "/usr/bin:/bin");
+  for (std::string d; std::getline(dirs, d, ':');)
+    if (!d.empty() && ::access((d + "/" + name).c_str(), X_OK) == 0) return d + "/" + name;
+  return {};
+}
+
+DdsperfRtt ddsperf_rtt(int domain, int seconds, const std::string& dir) {
+  DdsperfRtt r;
+  const std::string exe = find_in_path("ddsperf");
+  if (exe.empty()) return r;
+  const std::map<std::string, std::string> env{{"CYCLONEDDS_URI", "file://" + kSource + "/deploy/cyclonedds/loopback.xml"}};
+  ChildProcess pong({exe, "-i", std::to_string(domain), "pong"}, env, dir + "/ddsperf-pong.log", dir + "/ddsperf-pong.out");
+  const std::string out = dir + "/ddsperf-ping.out";
+  {
+    ChildProcess ping({exe, "-D", std::to_string(seconds), "-i", std::to_string(domain), "ping", "100Hz"}, env, dir + "/ddsperf-ping.log", out);
+    const auto until = Clock::now() + std::chrono::seconds(seconds + 10);
+    while (!ping.poll() && Clock::now() < until) std::this_thread::sleep_for(50ms);
+  }
+  pong.stop();
+  // "... mean 52.3us min 35.1us 50% 50.2us 90% 61.0us 99% 90.4us max 120.3us cnt 100": one line per
+  // second; the run's p50 is the median of the seconds' medians, its p99 the median of their p99s.
+  std::ifstream in(out);
+  const std::regex re(R"(50% ([0-9.]+)us 90% ([0-9.]+)us 99% ([0-9.]+)us max ([0-9.]+)us cnt (\d+))");
+  std::vector<double> p50, p99;
+  for (std::string line; std::getline(in, line);) {
+    std::smatch m;
+    if (!std::regex_search(line, m, re)) continue;
+    p50.push_back(std::stod(m[1]));
+    p99.push_back(std::stod(m[3]));
+    r.roundtrips += std::stol(m[5]);
+  }
+  r.ran = !p50.empty();
+  r.p50_us = percentile(p50, 0.5);
+  r.p99_us = percentile(p99, 0.5);
+  return r;
+}
+
 struct ProcessUsage {
   double cpu_s = 0.0;
   double hwm_mb = 0.0;
@@ -105,6 +156,7 @@ ProcessUsage usage(pid_t pid) {
   ProcessUsage u;
   std::ifstream stat(fmt::format("/proc/{}/stat", pid));
   std::string s((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  if (s.rfind(')') == std::string::npos) return u;  // gone (reaped)
   std::istringstream rest(s.substr(s.rfind(')') + 2));
   std::vector<std::string> f{std::istream_iterator<std::string>(rest), std::istream_iterator<std::string>()};
   if (f.size() > 13) u.cpu_s = (std::stod(f[11]) + std::stod(f[12])) / static_cast<double>(::sysconf(_SC_CLK_TCK));
@@ -121,7 +173,17 @@ struct MissionNumbers {
   double recorder_cpu_s = 0;
   double p50_ms = 0, p99_ms = 0, mean_ms = 0;
   double cpu_ms_per_drone_round = 0, rss_mb_per_drone = 0, rss_mb_per_process = 0;
+  double rounds_per_s = 0;   // rounds over the time from the first round's end to the last's
+  double rss_mb_total = 0;   // every process of the mission: drones, positioning, formation
 };
+
+// The time of a logfmt line (ts=2026-12-18T07:20:18.158758Z), in seconds of the day.
+std::optional<double> log_time_s(const std::string& line) {
+  static const std::regex re(R"(ts=\d{4}-\d{2}-\d{2}T(\d{2}):(\d{2}):(\d{2}\.\d+)Z)");
+  std::smatch m;
+  if (!std::regex_search(line, m, re)) return std::nullopt;
+  return std::stod(m[1]) * 3600.0 + std::stod(m[2]) * 60.0 + std::stod(m[3]);
+}
 
 MissionNumbers mission(const std::string& scenario, int drones, int per_process, int domain, const std::map<std::string, std::string>& env,
                        const std::string& dir, bool record) {
@@ -150,15 +212,21 @@ MissionNumbers mission(const std::string& scenario, int drones, int per_process,
                                                 env, fmt::format("{}/drone-{}.log", dir, k)));
     agents.push_back(ps.back().get());
   }
-  // Until the formation's last round (its exit), then the drones' usage while they still run.
+  // Until the formation's last round (its exit), then the drones' usage while they still run. The
+  // formation's peak RSS is read while it runs (it is reaped when it exits).
   const auto until = Clock::now() + 600s;
-  while (!formation->poll() && Clock::now() < until) std::this_thread::sleep_for(50ms);
+  double formation_hwm = 0;
+  while (!formation->poll() && Clock::now() < until) {
+    formation_hwm = std::max(formation_hwm, usage(formation->pid()).hwm_mb);
+    std::this_thread::sleep_for(50ms);
+  }
   double cpu = 0, hwm = 0;
   for (ChildProcess* a : agents) {
     const ProcessUsage u = usage(a->pid());
     cpu += u.cpu_s;
     hwm += u.hwm_mb;
   }
+  n.rss_mb_total = hwm + usage(ps.front()->pid()).hwm_mb + formation_hwm;
   formation->stop();
   for (auto it = ps.rbegin(); it != ps.rend(); ++it) (*it)->stop();
   if (recorder) {
@@ -167,12 +235,15 @@ MissionNumbers mission(const std::string& scenario, int drones, int per_process,
     n.recorded_bytes = static_cast<long>(std::filesystem::file_size(recording));
   }
   std::ifstream log(dir + "/formation.log");
-  std::vector<double> ms;
+  std::vector<double> ms, ends;
   const std::regex re(" latency_ms=([0-9.]+)");
   for (std::string line; std::getline(log, line);) {
     std::smatch m;
-    if (std::regex_search(line, m, re)) ms.push_back(std::stod(m[1]));
+    if (!std::regex_search(line, m, re)) continue;
+    ms.push_back(std::stod(m[1]));
+    if (const auto t = log_time_s(line)) ends.push_back(*t);
   }
+  if (ends.size() >= 2 && ends.back() > ends.front()) n.rounds_per_s = static_cast<double>(ends.size() - 1) / (ends.back() - ends.front());
   n.rounds = static_cast<int>(ms.size());
   n.p50_ms = percentile(ms, 0.5);
   n.p99_ms = percentile(ms, 0.99);
@@ -290,26 +361,40 @@ int main(int argc, char** argv) {
     std::filesystem::remove_all(dir);
     return rc;
   }
+  const DdsperfRtt floor = ddsperf_rtt(domain + 1, quick ? 5 : 20, dir);
   // Each mission without and with the recorder, interleaved so that both see the same machine.
   std::vector<MissionNumbers> runs;
   for (const auto& [scenario, drones, per] : {std::tuple{"latency-10.textproto", 10, 1}, std::tuple{"latency-100.textproto", 100, 10}})
     for (bool record : {false, true}) runs.push_back(mission(scenario, drones, per, domain, env, dir, record));
+  // 1000 drones on this host: 10 processes of 100, without the recorder.
+  runs.push_back(mission(quick ? "latency-1000-quick.textproto" : "latency-1000.textproto", 1000, 100, domain, env, dir, false));
 
   std::cout << fmt::format("bare Fast DDS ping-pong (2 processes, reliable, loopback profile): one-way p50 {:.1f} us, p99 {:.1f} us ({} samples)\n",
                            percentile(one_way, 0.5), percentile(one_way, 0.99), one_way.size());
-  std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10} {:>10} {:>10} {:>16} {:>14} {:>15} {:>22}\n", "drones", "drones/pr", "recorder", "rounds",
-                           "p50 (ms)", "p99 (ms)", "mean (ms)", "CPU/drone/round", "RSS/drone (MB)", "RSS/process (MB)", "recording (kB, CPU s)");
+  if (floor.ran)
+    std::cout << fmt::format("ddsperf ping-pong (Cyclone DDS, loopback): round trip p50 {:.1f} us, p99 {:.1f} us ({} round trips); ours {:.1f} us: {:.2f}x\n",
+                             floor.p50_us, floor.p99_us, floor.roundtrips, 2.0 * percentile(one_way, 0.5), 2.0 * percentile(one_way, 0.5) / floor.p50_us);
+  else
+    std::cout << "ddsperf not found (Debian cyclonedds-tools): no floor measured\n";
+  std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10} {:>10} {:>10} {:>9} {:>16} {:>14} {:>15} {:>15} {:>22}\n", "drones", "drones/pr", "recorder",
+                           "rounds", "p50 (ms)", "p99 (ms)", "mean (ms)", "rounds/s", "CPU/drone/round", "RSS/drone (MB)", "RSS/process (MB)",
+                           "RSS total (MB)", "recording (kB, CPU s)");
   for (const MissionNumbers& n : runs)
-    std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10.2f} {:>10.2f} {:>10.2f} {:>13.3f} ms {:>14.1f} {:>15.1f} {:>22}\n", n.drones, n.per_process,
-                             n.recorded ? "yes" : "no", n.rounds, n.p50_ms, n.p99_ms, n.mean_ms, n.cpu_ms_per_drone_round, n.rss_mb_per_drone,
-                             n.rss_mb_per_process, n.recorded ? fmt::format("{:.1f}, {:.2f}", static_cast<double>(n.recorded_bytes) / 1024.0, n.recorder_cpu_s) : "-");
+    std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10.2f} {:>10.2f} {:>10.2f} {:>9.2f} {:>13.3f} ms {:>14.1f} {:>15.1f} {:>15.1f} {:>22}\n", n.drones,
+                             n.per_process, n.recorded ? "yes" : "no", n.rounds, n.p50_ms, n.p99_ms, n.mean_ms, n.rounds_per_s, n.cpu_ms_per_drone_round,
+                             n.rss_mb_per_drone, n.rss_mb_per_process, n.rss_mb_total, n.recorded ? fmt::format("{:.1f}, {:.2f}", static_cast<double>(n.recorded_bytes) / 1024.0, n.recorder_cpu_s) : "-");
   nlohmann::ordered_json j;
   j["ping_one_way_us"] = {{"p50", percentile(one_way, 0.5)}, {"p99", percentile(one_way, 0.99)}, {"samples", one_way.size()}};
+  if (floor.ran) {
+    j["ddsperf_rtt_us"] = {{"p50", floor.p50_us}, {"p99", floor.p99_us}, {"roundtrips", floor.roundtrips}};
+    j["hop_rtt_ratio"] = 2.0 * percentile(one_way, 0.5) / floor.p50_us;
+  }
   for (const MissionNumbers& n : runs)
     j[fmt::format("mission_{}{}", n.drones, n.recorded ? "_recorded" : "")] = {
         {"drones_per_process", n.per_process}, {"rounds", n.rounds}, {"p50_ms", n.p50_ms}, {"p99_ms", n.p99_ms}, {"mean_ms", n.mean_ms},
         {"cpu_ms_per_drone_round", n.cpu_ms_per_drone_round}, {"rss_mb_per_drone", n.rss_mb_per_drone}, {"rss_mb_per_process", n.rss_mb_per_process},
-        {"recording_bytes", n.recorded_bytes}, {"recorder_cpu_s", n.recorder_cpu_s}};
+        {"recording_bytes", n.recorded_bytes}, {"recorder_cpu_s", n.recorder_cpu_s}, {"rounds_per_s", n.rounds_per_s},
+        {"rss_mb_total", n.rss_mb_total}};
   std::cout << j.dump() << "\n";
   std::filesystem::remove_all(dir);
   return 0;

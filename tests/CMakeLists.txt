@@ -60,6 +60,7 @@ endif()
 if(NOT SWARM_SANITIZE)
   add_subdirectory(interop)
   add_subdirectory(recording)
+  add_subdirectory(services)
 endif()
 
 # Several hosts: network namespaces and a discovery server (root only; skipped otherwise).

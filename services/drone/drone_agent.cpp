@@ -2,6 +2,7 @@
 
 #include "drone_state.hpp"
 #include "swarm/dds/convert.hpp"
+#include "swarm/dds/service_main.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -24,8 +25,8 @@ DroneAgent::DroneAgent(DroneAgentOptions options, const HardwareFactory& make_ha
   const std::optional<DroneState> saved = load_state();  // before anyone hears of this drone
   dds::ParticipantOptions po;
   po.domain = options_.domain;
-  po.name = fmt::format("swarm-drone {}", fmt::join(options_.ids, ","));
-  po.user_data = fmt::format("swarm-drone ids={}", fmt::join(options_.ids, ","));
+  po.name = "swarm-drone " + dds::format_id_list(options_.ids);
+  po.user_data = "swarm-drone ids=" + dds::format_id_list(options_.ids);
   po.type_information = options_.type_information;
   po.lease = dds::kLivelinessLease;  // a dead drone's participant is dropped after this
   participant_ = std::make_unique<dds::Participant>(po);

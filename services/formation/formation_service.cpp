@@ -89,6 +89,7 @@ FormationService::~FormationService() {
 
 void FormationService::on_peer(const dds::PeerEvent& e) {
   const bool joined = e.kind == dds::PeerEvent::joined;
+  spdlog::debug("event=peer_{} guid={} user_data=\"{}\"", joined ? "joined" : "left", e.guid, e.user_data);
   if (!options_.await_peer.empty() && e.user_data == options_.await_peer) {
     mission_.observer_present(joined);
     spdlog::info("event=observer_{} guid={}", joined ? "joined" : "left", e.guid);

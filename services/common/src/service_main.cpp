@@ -55,6 +55,19 @@ std::vector<int> parse_id_list(const std::string& text) {
   return {ids.begin(), ids.end()};
 }
 
+std::string format_id_list(std::vector<int> ids) {
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  std::string out;
+  for (std::size_t k = 0; k < ids.size();) {
+    std::size_t end = k;
+    while (end + 1 < ids.size() && ids[end + 1] == ids[end] + 1) ++end;
+    out += (out.empty() ? "" : ",") + (end == k ? std::to_string(ids[k]) : fmt::format("{}-{}", ids[k], ids[end]));
+    k = end + 1;
+  }
+  return out;
+}
+
 std::vector<int> drone_ids(const std::string& user_data) {
   constexpr std::string_view prefix = "swarm-drone ids=";
   if (user_data.rfind(prefix, 0) != 0) return {};

@@ -1,0 +1,5 @@
+# In-process tests of the services' common code that links the DDS stack (release only: the asan
+# preset builds no DDS code).
+add_executable(id_list_test id_list_test.cpp)
+target_link_libraries(id_list_test PRIVATE swarm::dds GTest::gtest_main swarm_flags)
+gtest_discover_tests(id_list_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
