@@ -30,6 +30,7 @@ DroneAgent::DroneAgent(DroneAgentOptions options, const HardwareFactory& make_ha
   po.type_information = options_.type_information;
   po.lease = dds::kLivelinessLease;  // a dead drone's participant is dropped after this
   participant_ = std::make_unique<dds::Participant>(po);
+  loop_.on_idle([this] { flush(); });
   hardware_ = make_hardware(*participant_, [this] { signal_arrived(); });
   for (const HostedDrone& d : hardware_->drones()) {
     Hosted h;
@@ -100,9 +101,11 @@ void DroneAgent::advance(Hosted& h, bool now) {
   const msg::EmitterSchedule round = std::move(*h.pending);
   h.pending.reset();
   h.last_participated = static_cast<int>(round.round());
-  save();  // before acting: a restart does not take part in this round twice
-  if (emitting) emit(h, round);
-  else listen(h, round);
+  // Saved before acting: a restart does not take part in this round twice.
+  after_saving([this, &h, round, emitting] {
+    if (emitting) emit(h, round);
+    else listen(h, round);
+  });
 }
 
 void DroneAgent::emit(Hosted& h, const msg::EmitterSchedule& s) {
@@ -197,8 +200,7 @@ void DroneAgent::fly_step(Hosted& h, const msg::MotionCommand& c) {
     ++steps_flown_;
   }
   h.imu = h.hw.airframe->imu();
-  save();
-  publish_imu(h);
+  after_saving([this, &h] { publish_imu(h); });
 }
 
 void DroneAgent::on_command(const msg::MotionCommand& c) {
@@ -214,11 +216,13 @@ void DroneAgent::on_command(const msg::MotionCommand& c) {
   // last commands from the topic's history, and a repeat is not flown twice).
   if (round <= h.last_commanded || round != h.last_participated) return;
   h.last_commanded = round;
-  save();  // before flying it: a restart does not fly it twice
-  if (c.kind() == msg::COMMAND_DISPLACEMENT) h.hw.airframe->move_by(round, dds::from_msg(c.displacement()));
-  ++commands_flown_;
-  save();  // where the airframe is now
-  advance(h);
+  // Saved before flying it (a restart does not fly it twice), and again after (where the airframe is).
+  after_saving([this, &h, round, c] {
+    if (c.kind() == msg::COMMAND_DISPLACEMENT) h.hw.airframe->move_by(round, dds::from_msg(c.displacement()));
+    ++commands_flown_;
+    state_changed_ = true;
+  });
+  advance(h);  // its next round, if pending, is acted on after the move (the actions keep their order)
 }
 
 // A drone agent killed and started again with the same --state-file goes on where it was: the
@@ -251,8 +255,32 @@ void DroneAgent::resume(const DroneState& state) {
     round = std::max(round, saved.last_participated);
   }
   started_ = round >= 1;
-  spdlog::info("event=resumed source=state_file drones={} last_round={} next_step={}", fmt::join(options_.ids, ","), round,
+  spdlog::info("event=resumed source=state_file drones={} last_round={} next_step={}", dds::format_id_list(options_.ids), round,
                hosted_.begin()->second.next_step);
+}
+
+constexpr std::size_t kMaxWaitingActions = 256;
+
+void DroneAgent::after_saving(std::function<void()> action) {
+  state_changed_ = true;
+  if (options_.flying) {  // see drone_agent.hpp
+    flush();
+    action();
+    return;
+  }
+  actions_.push_back(std::move(action));
+  // A loop that never runs dry (a saturated process) still acts: at most this many wait.
+  if (actions_.size() >= kMaxWaitingActions) flush();
+}
+
+void DroneAgent::flush() {
+  while (state_changed_ || !actions_.empty()) {
+    if (state_changed_) save();
+    state_changed_ = false;
+    std::vector<std::function<void()>> now;
+    now.swap(actions_);
+    for (auto& a : now) a();
+  }
 }
 
 void DroneAgent::save() {
@@ -288,7 +316,7 @@ int DroneAgent::run() {
       h.imu = h.hw.airframe->imu();
       publish_imu(h);
     }
-  spdlog::info("event=start drones={} domain={} flying={}", fmt::join(options_.ids, ","), options_.domain, options_.flying);
+  spdlog::info("event=start drones={} domain={} flying={}", dds::format_id_list(options_.ids), options_.domain, options_.flying);
   auto next_muster = Clock::now();
   while (loop_.run_until(Clock::now() + kTick)) {
     if (!started_ && Clock::now() >= next_muster) {
@@ -296,7 +324,9 @@ int DroneAgent::run() {
       next_muster = Clock::now() + kMusterPeriod;
     }
     advance_all();
+    flush();
   }
+  flush();
   spdlog::info("event=stop measurements={} emissions={} commands={} steps={} state_write_failures={}", measurements_sent_, emissions_,
                commands_flown_, steps_flown_, state_write_failures_);
   return 0;

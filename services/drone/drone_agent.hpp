@@ -68,6 +68,13 @@ class DroneAgent {
   void muster();  // until round 1: tell positioning this drone can be heard
   std::optional<DroneState> load_state();    // the state file, when there is one and it is sound
   void resume(const DroneState& state);
+  // Runs `action` once the state that says it happened is in the state file. Adjusting, the saves
+  // of a burst of samples (a round's commands for a hundred hosted drones) become one: actions wait
+  // in order until the loop is idle, then one save, the actions, and one save of what they changed
+  // (profiled at 100 drones per process: three whole-file saves per drone per round were 75 % of
+  // its CPU). Flying, at once: a step's measurement is taken where the drone is before the step.
+  void after_saving(std::function<void()> action);
+  void flush();                              // the coalesced save, then the actions waiting for it
   void save();                               // to the state file, when there is one
   std::uint32_t signal_of(int drone, int round) const;
 
@@ -81,6 +88,8 @@ class DroneAgent {
   std::optional<dds::Participant::Writer<msg::ImuState>> imu_;
   long measurements_sent_ = 0, emissions_ = 0, commands_flown_ = 0, steps_flown_ = 0, state_write_failures_ = 0;
   bool started_ = false;  // a schedule of round 1 or later has arrived: the muster is over
+  bool state_changed_ = false;                  // not saved since
+  std::vector<std::function<void()>> actions_;  // waiting for the save (adjusting)
 };
 
 }  // namespace swarm::drone

@@ -26,6 +26,10 @@ class EventLoop {
     cv_.notify_one();
   }
 
+  // Runs on the logic thread whenever the queue has run dry (before the loop waits): work that is
+  // cheaper done once for a burst of samples than once per sample (a state file written once).
+  void on_idle(std::function<void()> idle) { idle_ = std::move(idle); }
+
   // Runs posted work until `deadline` or until `done()` holds after a piece of work; returns false
   // once stop() was called.
   bool run_until(Clock::time_point deadline, const std::function<bool()>& done = {}) {
@@ -38,6 +42,13 @@ class EventLoop {
         continue;
       }
       if (done && done()) return true;
+      if (queue_.empty() && idle_ && pending_idle_) {
+        pending_idle_ = false;
+        lock.unlock();
+        idle_();
+        lock.lock();
+        continue;
+      }
       if (queue_.empty()) {
         const auto wake = std::min(deadline, health::next_beat());
         if (cv_.wait_until(lock, wake, [&] { return stopped_ || !queue_.empty(); })) continue;
@@ -46,6 +57,7 @@ class EventLoop {
       }
       auto work = std::move(queue_.front());
       queue_.pop_front();
+      pending_idle_ = true;
       lock.unlock();
       work();
       lock.lock();
@@ -70,6 +82,8 @@ class EventLoop {
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<std::function<void()>> queue_;
+  std::function<void()> idle_;
+  bool pending_idle_ = false;  // work ran since the idle hook last did
   bool stopped_ = false;
 };
 
