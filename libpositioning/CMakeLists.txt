@@ -9,6 +9,7 @@ add_library(swarm_positioning
   src/network.cpp
   src/problem.cpp
   src/request.cpp
+  src/selected_inverse.cpp
 )
 add_library(swarm::positioning ALIAS swarm_positioning)
 target_include_directories(swarm_positioning PUBLIC include PRIVATE src)

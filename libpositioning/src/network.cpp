@@ -2,6 +2,7 @@
 
 #include "damping.hpp"
 #include "swarm/positioning/geometry.hpp"
+#include "swarm/positioning/selected_inverse.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
@@ -10,6 +11,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 namespace swarm::positioning {
 namespace {
@@ -159,6 +162,9 @@ void covariances(const NetworkProblem& p, const Layout& l, const SparseMatrix& j
   SparseMatrix reg = jtj;
   for (int k = 0; k < l.cols; ++k) reg.coeffRef(k, k) += 1e-10 * std::max(jtj.coeff(k, k), 1e-300);
   Eigen::SimplicialLDLT<SparseMatrix> ldlt(reg);
+  // Only each node's 2×2 block of the inverse is wanted: selected inversion of the factor.
+  std::optional<SelectedInverse> inverse;
+  if (ldlt.info() == Eigen::Success) inverse.emplace(ldlt);
   const double var = p.sigma_rad * p.sigma_rad;
   std::vector<bool> touched(nn, false);
   for (const NetworkObservation& ob : p.observations) {
@@ -171,15 +177,7 @@ void covariances(const NetworkProblem& p, const Layout& l, const SparseMatrix& j
       out.determined[i] = true;
       continue;
     }
-    Eigen::Matrix2d block;
-    for (int k = 0; k < 2; ++k) {
-      VectorXd unit = VectorXd::Zero(l.cols);
-      unit(c + k) = 1.0;
-      const VectorXd col = ldlt.solve(unit);
-      block(0, k) = col(c);
-      block(1, k) = col(c + 1);
-    }
-    out.covariance[i] = var * block;
+    out.covariance[i] = inverse ? Eigen::Matrix2d(var * inverse->block(c)) : Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
     // Free: the other unknowns inflate this node's variance more than 10⁶-fold over what its own
     // curvature alone would give (a direction the data leave to the regularisation).
     const double own = var / std::max(std::min(jtj.coeff(c, c), jtj.coeff(c + 1, c + 1)), 1e-300);

@@ -1,0 +1,36 @@
+#pragma once
+// Selected entries of the inverse of a sparse symmetric positive definite matrix, from its LDLᵀ
+// factor, without forming the inverse: the 2×2 covariance blocks of a network solve's nodes.
+//
+// With P A Pᵀ = L D Lᵀ (L unit lower triangular), Z = (L D Lᵀ)⁻¹ satisfies, for i ≥ j,
+//   Z_ij = δ_ij / D_j − Σ_{k > j, L_kj ≠ 0} Z_ik L_kj
+// (Takahashi, Fagan and Chen 1973), and every Z_ik the sum needs lies on the pattern of L: the rows
+// of a column of L form a clique of the filled graph. Sweeping the columns from the last one back
+// gives Z on that pattern in Σ_j |col_j(L)|² steps, where one dense solve per wanted column costs a
+// whole factor's worth each (measured: 35 % of a 100-drone cooperative round was those solves).
+
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+
+#include <vector>
+
+namespace swarm::positioning {
+
+class SelectedInverse {
+ public:
+  // `factor` must have factorised successfully.
+  explicit SelectedInverse(const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& factor);
+
+  // (A⁻¹)_{ab} for a pair whose permuted positions share a column of L (or a = b); in particular any
+  // two unknowns that appear in one observation. Other pairs are not on the pattern: throws.
+  [[nodiscard]] double at(int a, int b) const;
+  [[nodiscard]] Eigen::Matrix2d block(int c) const;  // the 2×2 block at columns c, c+1
+
+ private:
+  [[nodiscard]] double z(int i, int j) const;  // permuted indices, i ≥ j
+  std::vector<int> perm_;                       // original → permuted
+  std::vector<double> diag_;                    // Z_jj
+  std::vector<std::vector<std::pair<int, double>>> below_;  // per column j: (i > j, Z_ij), i sorted
+};
+
+}  // namespace swarm::positioning
