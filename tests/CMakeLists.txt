@@ -68,6 +68,12 @@ add_test(NAME multihost_discovery_server
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns/multihost_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
 set_tests_properties(multihost_discovery_server PROPERTIES LABELS "integration;netns" RUN_SERIAL TRUE TIMEOUT 180 SKIP_RETURN_CODE 77)
 
+# Past one host: three drone hosts of a hundred drones and a ground host, through a discovery server
+# (root only; skipped otherwise).
+add_test(NAME multihost_300
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns/three_hosts_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+set_tests_properties(multihost_300 PROPERTIES LABELS "integration;netns" RUN_SERIAL TRUE TIMEOUT 240 SKIP_RETURN_CODE 77)
+
 # Network faults: random loss (20 %, 40 %) and a drone's link cut for three rounds, in a network
 # namespace of the test's own (root only; skipped otherwise). The 0 % level is the other tests'.
 add_test(NAME network_faults

@@ -16,43 +16,10 @@ ip route | grep -q "^$NET\." && { echo "subnet $NET.0/24 in use on this machine"
 LOGS=$(mktemp -d /tmp/swarm-multihost-XXXX)
 SCENARIO=$SRC/scenarios/cumcm-q1-3.textproto
 
-# The discovery server has no SIGTERM handler and dies without deleting its Fast DDS shared memory;
-# what appears in /dev/shm during this test (it runs alone) is removed at the end.
-fastdds_shm() { ls /dev/shm 2>/dev/null | grep -E 'fastrtps_|fast_datasharing_' | sort; }
-SHM_BEFORE=$(fastdds_shm)
-
-cleanup() {
-  for n in a b c; do
-    ip netns pids ${T}$n 2>/dev/null | xargs -r kill -TERM 2>/dev/null
-  done
-  sleep 0.5
-  for n in a b c; do
-    ip netns pids ${T}$n 2>/dev/null | xargs -r kill -KILL 2>/dev/null
-    ip netns del ${T}$n 2>/dev/null
-  done
-  ip link del ${T}br 2>/dev/null
-  comm -13 <(echo "$SHM_BEFORE") <(fastdds_shm) | while read -r seg; do [[ -n $seg ]] && rm -f "/dev/shm/$seg"; done
-  return 0
-}
-trap cleanup EXIT
+source "$(dirname "$0")/hosts.sh"
+trap remove_hosts EXIT
 trap 'exit 1' INT TERM   # so that a stopped test still cleans up
-
-# Root without CAP_NET_ADMIN (some container sandboxes) cannot make namespaces: skipped, said so.
-if ! ip netns add ${T}probe 2>/dev/null; then echo "skipped: cannot create network namespaces here"; exit 77; fi
-ip netns del ${T}probe
-ip link add ${T}br type bridge && ip link set ${T}br up || exit 1
-k=2
-for n in a b c; do
-  ip netns add ${T}$n || exit 1
-  ip link add ${T}${n}0 type veth peer name ${T}${n}1
-  ip link set ${T}${n}1 master ${T}br && ip link set ${T}${n}1 up
-  ip link set ${T}${n}0 netns ${T}$n
-  ip -n ${T}$n addr add $NET.$k/24 dev ${T}${n}0
-  ip -n ${T}$n link set ${T}${n}0 up && ip -n ${T}$n link set lo up
-  ip -n ${T}$n route add default dev ${T}${n}0
-  ip netns exec ${T}$n iptables -A OUTPUT -d 224.0.0.0/4 -j DROP   # no multicast: the server or nothing
-  k=$((k + 1))
-done
+make_hosts $T $NET a b c; rc=$?; ((rc == 0)) || exit $rc
 export FASTRTPS_DEFAULT_PROFILES_FILE=$SRC/deploy/fastdds/network.xml ROS_DISCOVERY_SERVER=$NET.3:11811 SWARM_DOMAIN_ID=$(( 10 + $$ % 200 ))
 
 start_server() { ip netns exec ${T}b fast-discovery-server -i 0 -l $NET.3 -p 11811 > "$LOGS/ds-$1.log" 2>&1 & DS=$!; }
