@@ -7,16 +7,13 @@
 #   multihost_test.sh BIN_DIR SOURCE_DIR
 set -uo pipefail
 BIN=$1 SRC=$2
-[[ $(id -u) -eq 0 ]] || { echo "skipped: network namespaces need root"; exit 77; }
-command -v iptables >/dev/null && command -v fast-discovery-server >/dev/null || { echo "iptables or fast-discovery-server missing"; exit 1; }
-
+source "$(dirname "$0")/hosts.sh"
 T=sx$$                                  # interface names stay under 15 characters
 NET=10.213.$(( $$ % 250 ))
-ip route | grep -q "^$NET\." && { echo "subnet $NET.0/24 in use on this machine"; exit 1; }
+hosts_preflight $T $NET
 LOGS=$(mktemp -d /tmp/swarm-multihost-XXXX)
 SCENARIO=$SRC/scenarios/cumcm-q1-3.textproto
 
-source "$(dirname "$0")/hosts.sh"
 trap remove_hosts EXIT
 trap 'exit 1' INT TERM   # so that a stopped test still cleans up
 make_hosts $T $NET a b c; rc=$?; ((rc == 0)) || exit $rc
