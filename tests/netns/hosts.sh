@@ -3,7 +3,7 @@
 #   make_hosts PREFIX SUBNET NAME...   namespace PREFIXNAME gets SUBNET.2, .3, ... in order
 #   remove_hosts                       kills what runs in them, deletes them and the bridge, and the
 #                                      Fast DDS shared memory that appeared since make_hosts
-#   hosts_preflight PREFIX SUBNET      exits 77 (skipped) without root, 1 without iptables or the
+#   hosts_preflight SUBNET             exits 77 (skipped) without root, 1 without iptables or the
 #                                      discovery server, or when SUBNET is in use here
 # Needs root; make_hosts returns 77 when namespaces cannot be made here.
 
@@ -12,7 +12,7 @@ HOSTS=() HOSTS_PREFIX= HOSTS_NET= HOSTS_SHM_BEFORE=
 hosts_preflight() {
   [[ $(id -u) -eq 0 ]] || { echo "skipped: network namespaces need root"; exit 77; }
   command -v iptables >/dev/null && command -v fast-discovery-server >/dev/null || { echo "iptables or fast-discovery-server missing"; exit 1; }
-  ip route | grep -q "^$2\." && { echo "subnet $2.0/24 in use on this machine"; exit 1; }
+  ip route | grep -q "^$1\." && { echo "subnet $1.0/24 in use on this machine"; exit 1; }
   return 0
 }
 

@@ -10,7 +10,7 @@ BIN=$1 SRC=$2
 source "$(dirname "$0")/hosts.sh"
 T=sx$$                                  # interface names stay under 15 characters
 NET=10.213.$(( $$ % 250 ))
-hosts_preflight $T $NET
+hosts_preflight $NET
 LOGS=$(mktemp -d /tmp/swarm-multihost-XXXX)
 SCENARIO=$SRC/scenarios/cumcm-q1-3.textproto
 

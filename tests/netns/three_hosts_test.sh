@@ -10,7 +10,7 @@ BIN=$1 SRC=$2
 source "$(dirname "$0")/hosts.sh"
 T=sh$$                                  # interface names stay under 15 characters
 NET=10.214.$(( $$ % 250 ))
-hosts_preflight $T $NET
+hosts_preflight $NET
 LOGS=$(mktemp -d /tmp/swarm-three-hosts-XXXX)
 SCENARIO=$SRC/scenarios/circle-300.textproto
 
