@@ -177,7 +177,20 @@ void covariances(const NetworkProblem& p, const Layout& l, const SparseMatrix& j
       out.determined[i] = true;
       continue;
     }
-    out.covariance[i] = inverse ? Eigen::Matrix2d(var * inverse->block(c)) : Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
+    // From the selected inverse; a node whose two columns the pattern does not tie (no observation
+    // touches it) by two solves of the factor, as before it.
+    std::optional<Eigen::Matrix2d> block = inverse ? inverse->block(c) : std::nullopt;
+    if (!block && ldlt.info() == Eigen::Success) {
+      block.emplace();
+      for (int k = 0; k < 2; ++k) {
+        VectorXd unit = VectorXd::Zero(l.cols);
+        unit(c + k) = 1.0;
+        const VectorXd col = ldlt.solve(unit);
+        (*block)(0, k) = col(c);
+        (*block)(1, k) = col(c + 1);
+      }
+    }
+    out.covariance[i] = block ? Eigen::Matrix2d(var * *block) : Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
     // Free: the other unknowns inflate this node's variance more than 10⁶-fold over what its own
     // curvature alone would give (a direction the data leave to the regularisation).
     const double own = var / std::max(std::min(jtj.coeff(c, c), jtj.coeff(c + 1, c + 1)), 1e-300);

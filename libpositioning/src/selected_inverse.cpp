@@ -1,7 +1,6 @@
 #include "swarm/positioning/selected_inverse.hpp"
 
 #include <algorithm>
-#include <stdexcept>
 
 namespace swarm::positioning {
 
@@ -26,7 +25,7 @@ SelectedInverse::SelectedInverse(const Eigen::SimplicialLDLT<Eigen::SparseMatrix
     below_[j].reserve(col.size());
     for (const auto& [i, unused] : col) {
       double sum = 0.0;
-      for (const auto& [k, lkj] : col) sum += (i >= k ? z(i, k) : z(k, i)) * lkj;
+      for (const auto& [k, lkj] : col) sum += *(i >= k ? z(i, k) : z(k, i)) * lkj;  // on the pattern: see the header
       below_[j].emplace_back(i, -sum);
     }
     double sum = 0.0;
@@ -35,24 +34,24 @@ SelectedInverse::SelectedInverse(const Eigen::SimplicialLDLT<Eigen::SparseMatrix
   }
 }
 
-double SelectedInverse::z(int i, int j) const {
+std::optional<double> SelectedInverse::z(int i, int j) const {
   if (i == j) return diag_[j];
   const auto& col = below_[j];
   const auto it = std::lower_bound(col.begin(), col.end(), i, [](const std::pair<int, double>& e, int row) { return e.first < row; });
-  if (it == col.end() || it->first != i) throw std::out_of_range("selected inverse: entry not on the factor's pattern");
+  if (it == col.end() || it->first != i) return std::nullopt;
   return it->second;
 }
 
-double SelectedInverse::at(int a, int b) const {
+std::optional<double> SelectedInverse::at(int a, int b) const {
   const int i = perm_[a], j = perm_[b];
   return i >= j ? z(i, j) : z(j, i);
 }
 
-Eigen::Matrix2d SelectedInverse::block(int c) const {
+std::optional<Eigen::Matrix2d> SelectedInverse::block(int c) const {
+  const auto xx = at(c, c), yy = at(c + 1, c + 1), xy = at(c, c + 1);
+  if (!xx || !yy || !xy) return std::nullopt;
   Eigen::Matrix2d m;
-  m(0, 0) = at(c, c);
-  m(1, 1) = at(c + 1, c + 1);
-  m(0, 1) = m(1, 0) = at(c, c + 1);
+  m << *xx, *xy, *xy, *yy;
   return m;
 }
 

@@ -73,6 +73,28 @@ TEST(Network, OneRoundRecoversReceiversAndUntrustedEmittersExactly) {
   }
 }
 
+// Found by DdsMission.KilledDroneIsMarkedLostAndTheOthersConverge: a belief that no observation of
+// the window touches (a drone killed mid-mission) has its two columns tied by nothing, off the
+// factor's pattern for the selected inverse. It is undetermined; the solve and the others are not hurt.
+TEST(Network, ANodeNoObservationTouchesIsUndeterminedAndHurtsNobody) {
+  for (MeasurementModel model : {MeasurementModel::pair_angles, MeasurementModel::bearings}) {
+    NetworkProblem net = swarm_at_slots(model);
+    add_round(net, {0, 1, 4, 7}, table1());
+    std::erase_if(net.observations, [](const NetworkObservation& ob) { return ob.receiver == 6; });
+    const auto sol = solve_network(net);
+    ASSERT_TRUE(sol.ok()) << sol.error().message;
+    EXPECT_FALSE(sol->determined[6]);
+    for (int k = 0; k <= 9; ++k) {
+      if (k == 6) continue;
+      EXPECT_TRUE(sol->determined[k]) << "FY0" << k;
+      EXPECT_LT((sol->nodes[k] - table1_position(k)).norm(), 1e-9) << "FY0" << k;
+      if (k > 1) {
+        EXPECT_TRUE(sol->covariance[k].allFinite()) << "FY0" << k;
+      }
+    }
+  }
+}
+
 TEST(Network, NeedsTwoAnchors) {
   NetworkProblem net = swarm_at_slots(MeasurementModel::pair_angles);
   add_round(net, {0, 1, 4, 7}, table1());

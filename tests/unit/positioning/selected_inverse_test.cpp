@@ -47,16 +47,22 @@ TEST(SelectedInverse, EveryEntryOfTheMatrixsPatternMatchesTheDenseInverse) {
     for (int k = 0; k < a.outerSize(); ++k)
       for (Eigen::SparseMatrix<double>::InnerIterator it(a, k); it; ++it) {
         const double w = want(it.row(), it.col());
-        worst = std::max(worst, std::abs(inv.at(static_cast<int>(it.row()), static_cast<int>(it.col())) - w) / std::max(1.0, std::abs(w)));
+        const auto got = inv.at(static_cast<int>(it.row()), static_cast<int>(it.col()));
+        ASSERT_TRUE(got.has_value()) << "an entry of A is on the factor's pattern";
+        worst = std::max(worst, std::abs(*got - w) / std::max(1.0, std::abs(w)));
         ++checked;
       }
     EXPECT_LT(worst, 1e-9) << receivers << " receivers";
     EXPECT_EQ(checked, static_cast<int>(a.nonZeros()));
-    for (int c = 0; c + 1 < a.cols(); c += 2) EXPECT_TRUE(inv.block(c).isApprox(want.block(c, c, 2, 2), 1e-9)) << "block " << c;
+    for (int c = 0; c + 1 < a.cols(); c += 2) {
+      const auto b = inv.block(c);
+      ASSERT_TRUE(b.has_value()) << "block " << c;
+      EXPECT_TRUE(b->isApprox(want.block(c, c, 2, 2), 1e-9)) << "block " << c;
+    }
   }
 }
 
-TEST(SelectedInverse, AnEntryOffTheFactorsPatternIsRefused) {
+TEST(SelectedInverse, AnEntryOffTheFactorsPatternIsNotGuessed) {
   // Two independent 2×2 blocks: nothing ties column 0 to column 3.
   Eigen::MatrixXd d = Eigen::MatrixXd::Identity(4, 4) * 2.0;
   d(0, 1) = d(1, 0) = 0.5;
@@ -64,8 +70,10 @@ TEST(SelectedInverse, AnEntryOffTheFactorsPatternIsRefused) {
   const Eigen::SparseMatrix<double> a = d.sparseView();
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> f(a);
   const SelectedInverse inv(f);
-  EXPECT_NEAR(inv.at(0, 1), d.inverse()(0, 1), 1e-12);
-  EXPECT_THROW((void)inv.at(0, 3), std::out_of_range);
+  ASSERT_TRUE(inv.at(0, 1).has_value());
+  EXPECT_NEAR(*inv.at(0, 1), d.inverse()(0, 1), 1e-12);
+  EXPECT_FALSE(inv.at(0, 3).has_value());
+  EXPECT_FALSE(inv.block(1).has_value()) << "columns 1 and 2 are not tied";
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCholesky>
 
+#include <optional>
 #include <vector>
 
 namespace swarm::positioning {
@@ -22,12 +23,15 @@ class SelectedInverse {
   explicit SelectedInverse(const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& factor);
 
   // (A⁻¹)_{ab} for a pair whose permuted positions share a column of L (or a = b); in particular any
-  // two unknowns that appear in one observation. Other pairs are not on the pattern: throws.
-  [[nodiscard]] double at(int a, int b) const;
-  [[nodiscard]] Eigen::Matrix2d block(int c) const;  // the 2×2 block at columns c, c+1
+  // two unknowns that appear in one observation. Other pairs are not on the pattern: nullopt (the
+  // entry is not known from the pattern; it may or may not be zero).
+  [[nodiscard]] std::optional<double> at(int a, int b) const;
+  // The 2×2 block at columns c, c+1, when both are on the pattern (a node no observation touches
+  // has its two columns unconnected: nullopt).
+  [[nodiscard]] std::optional<Eigen::Matrix2d> block(int c) const;
 
  private:
-  [[nodiscard]] double z(int i, int j) const;  // permuted indices, i ≥ j
+  [[nodiscard]] std::optional<double> z(int i, int j) const;  // permuted indices, i ≥ j
   std::vector<int> perm_;                       // original → permuted
   std::vector<double> diag_;                    // Z_jj
   std::vector<std::vector<std::pair<int, double>>> below_;  // per column j: (i > j, Z_ij), i sorted
