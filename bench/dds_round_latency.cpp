@@ -132,14 +132,14 @@ DdsperfRtt ddsperf_rtt(int domain, int seconds, const std::string& dir) {
   // "... mean 52.3us min 35.1us 50% 50.2us 90% 61.0us 99% 90.4us max 120.3us cnt 100": one line per
   // second; the run's p50 is the median of the seconds' medians, its p99 the median of their p99s.
   std::ifstream in(out);
-  const std::regex re(R"(50% ([0-9.]+)us 90% ([0-9.]+)us 99% ([0-9.]+)us max ([0-9.]+)us cnt (\d+))");
+  const std::regex re(R"(50% ([0-9.]+)us 90% [0-9.]+us 99% ([0-9.]+)us max [0-9.]+us cnt (\d+))");
   std::vector<double> p50, p99;
   for (std::string line; std::getline(in, line);) {
     std::smatch m;
     if (!std::regex_search(line, m, re)) continue;
     p50.push_back(std::stod(m[1]));
-    p99.push_back(std::stod(m[3]));
-    r.roundtrips += std::stol(m[5]);
+    p99.push_back(std::stod(m[2]));
+    r.roundtrips += std::stol(m[3]);
   }
   r.ran = !p50.empty();
   r.p50_us = percentile(p50, 0.5);
@@ -371,9 +371,10 @@ int main(int argc, char** argv) {
 
   std::cout << fmt::format("bare Fast DDS ping-pong (2 processes, reliable, loopback profile): one-way p50 {:.1f} us, p99 {:.1f} us ({} samples)\n",
                            percentile(one_way, 0.5), percentile(one_way, 0.99), one_way.size());
+  const double rtt_p50_us = 2.0 * percentile(one_way, 0.5);  // ours, against ddsperf's round trip
   if (floor.ran)
     std::cout << fmt::format("ddsperf ping-pong (Cyclone DDS, loopback): round trip p50 {:.1f} us, p99 {:.1f} us ({} round trips); ours {:.1f} us: {:.2f}x\n",
-                             floor.p50_us, floor.p99_us, floor.roundtrips, 2.0 * percentile(one_way, 0.5), 2.0 * percentile(one_way, 0.5) / floor.p50_us);
+                             floor.p50_us, floor.p99_us, floor.roundtrips, rtt_p50_us, rtt_p50_us / floor.p50_us);
   else
     std::cout << "ddsperf not found (Debian cyclonedds-tools): no floor measured\n";
   std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10} {:>10} {:>10} {:>9} {:>16} {:>14} {:>15} {:>15} {:>22}\n", "drones", "drones/pr", "recorder",
@@ -387,7 +388,7 @@ int main(int argc, char** argv) {
   j["ping_one_way_us"] = {{"p50", percentile(one_way, 0.5)}, {"p99", percentile(one_way, 0.99)}, {"samples", one_way.size()}};
   if (floor.ran) {
     j["ddsperf_rtt_us"] = {{"p50", floor.p50_us}, {"p99", floor.p99_us}, {"roundtrips", floor.roundtrips}};
-    j["hop_rtt_ratio"] = 2.0 * percentile(one_way, 0.5) / floor.p50_us;
+    j["hop_rtt_ratio"] = rtt_p50_us / floor.p50_us;
   }
   for (const MissionNumbers& n : runs)
     j[fmt::format("mission_{}{}", n.drones, n.recorded ? "_recorded" : "")] = {

@@ -21,12 +21,13 @@ constexpr auto kMusterPeriod = std::chrono::milliseconds(250);
 
 }  // namespace
 
-DroneAgent::DroneAgent(DroneAgentOptions options, const HardwareFactory& make_hardware) : options_(std::move(options)) {
+DroneAgent::DroneAgent(DroneAgentOptions options, const HardwareFactory& make_hardware)
+    : options_(std::move(options)), ids_text_(dds::format_id_list(options_.ids)) {
   const std::optional<DroneState> saved = load_state();  // before anyone hears of this drone
   dds::ParticipantOptions po;
   po.domain = options_.domain;
-  po.name = "swarm-drone " + dds::format_id_list(options_.ids);
-  po.user_data = "swarm-drone ids=" + dds::format_id_list(options_.ids);
+  po.name = "swarm-drone " + ids_text_;
+  po.user_data = "swarm-drone ids=" + ids_text_;
   po.type_information = options_.type_information;
   po.lease = dds::kLivelinessLease;  // a dead drone's participant is dropped after this
   participant_ = std::make_unique<dds::Participant>(po);
@@ -255,7 +256,7 @@ void DroneAgent::resume(const DroneState& state) {
     round = std::max(round, saved.last_participated);
   }
   started_ = round >= 1;
-  spdlog::info("event=resumed source=state_file drones={} last_round={} next_step={}", dds::format_id_list(options_.ids), round,
+  spdlog::info("event=resumed source=state_file drones={} last_round={} next_step={}", ids_text_, round,
                hosted_.begin()->second.next_step);
 }
 
@@ -316,7 +317,7 @@ int DroneAgent::run() {
       h.imu = h.hw.airframe->imu();
       publish_imu(h);
     }
-  spdlog::info("event=start drones={} domain={} flying={}", dds::format_id_list(options_.ids), options_.domain, options_.flying);
+  spdlog::info("event=start drones={} domain={} flying={}", ids_text_, options_.domain, options_.flying);
   auto next_muster = Clock::now();
   while (loop_.run_until(Clock::now() + kTick)) {
     if (!started_ && Clock::now() >= next_muster) {

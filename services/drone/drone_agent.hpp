@@ -79,6 +79,7 @@ class DroneAgent {
   std::uint32_t signal_of(int drone, int round) const;
 
   DroneAgentOptions options_;
+  std::string ids_text_;  // options_.ids as ranges ("0-99"): the participant's name, user data and logs
   std::map<int, Hosted> hosted_;
   dds::EventLoop loop_;
   std::unique_ptr<dds::Participant> participant_;

@@ -18,8 +18,8 @@
 //   sim/emission                simulated emitter → simulated receivers: the signal (the emitter's true
 //                               pose when it emits)      RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 8 per drone
 // The simulated signal has a topic of its own rather than a content filter on sim/ground_truth: Fast
-// DDS 2.9 evaluates an SQL filter through DynamicData for every sample and reader (measured: about a
-// sixth of a drone agent's CPU), and a receiver needs the signals only.
+// DDS 2.9 evaluates an SQL filter through DynamicData for every sample and reader (measured with 10
+// drones: 7.2 → 4.7 ms of CPU per drone per round without it), and a receiver needs the signals only.
 
 #include "swarm/msg/swarmPubSubTypes.h"
 
