@@ -19,6 +19,14 @@ void FlightObserver::on_status(const msg::FormationStatus& st) {
     if (d.state() == msg::DRONE_LOST) lost_.insert(d.drone());
 }
 
+int FlightObserver::poses_missing() const {
+  int missing = 0;
+  for (const auto& [step, drones] : poses_)
+    for (int id : formation_.ids())
+      if (!lost_.count(id) && !drones.count(id)) ++missing;
+  return missing;
+}
+
 sim::FlightResult FlightObserver::result() const {
   sim::FlightResult r;
   r.scenario = scenario_.name();

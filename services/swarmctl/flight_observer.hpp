@@ -21,6 +21,9 @@ class FlightObserver {
   [[nodiscard]] int rounds() const { return rounds_; }
   [[nodiscard]] int steps_seen() const { return poses_.empty() ? 0 : poses_.rbegin()->first; }
   [[nodiscard]] const std::set<int>& lost() const { return lost_; }
+  // Poses of drones never lost that did not reach this scorer: a step missing one is scored over
+  // the others, so a figure with any missing is not the flight's (a lossy or saturated host).
+  [[nodiscard]] int poses_missing() const;
   // The PID flight as flown: every step whose poses arrived, scored.
   [[nodiscard]] sim::FlightResult result() const;
 

@@ -116,12 +116,17 @@ int fly(const scenario::Scenario& s, const RunOptions& o, int domain, dds::Event
   }
   const sim::FlightResult pid = observer.result();
   const sim::FlightResult none = sim::run_flight_mission(s, {}, false);
+  if (const int missing = observer.poses_missing())
+    err << fmt::format("swarmctl run: {} true poses never reached this scorer (sim/ground_truth): the steps they belong to are scored over the "
+                       "other drones, so these figures are not exactly the flight's\n",
+                       missing);
   if (o.json) {
     for (const auto& row : flight_leg_rows(pid, none)) out << row.dump() << "\n";
     nlohmann::ordered_json summary = flight_summary(pid, none);
     summary["rounds"] = observer.rounds();
     summary["completed"] = rc == 0;
     summary["steps_scored"] = pid.samples.size();
+    summary["poses_missing"] = observer.poses_missing();
     summary["lost"] = std::vector<int>(observer.lost().begin(), observer.lost().end());
     summary["domain"] = domain;
     summary["restarts"] = supervisor.restarts();

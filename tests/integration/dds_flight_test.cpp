@@ -33,6 +33,8 @@ TEST(DdsFlight, FlownOverDdsEqualsSimulateLegByLegWithTheScenariosNoise) {
   ASSERT_EQ(Harness::wait_exit(simulate, 30s), std::optional<int>(0));
   const auto dds = json_lines(run_out), offline = json_lines(sim_out);
   const auto dds_legs = legs_of(dds), offline_legs = legs_of(offline);
+  // Every true pose reached the scorer (else a step is scored over fewer drones: not the flight's figure).
+  ASSERT_EQ(dds.back()["summary"]["poses_missing"].get<int>(), 0) << h.read("swarmctl-run");
   ASSERT_EQ(dds_legs.size(), 5u);
   ASSERT_EQ(offline_legs.size(), 5u);
   for (std::size_t k = 0; k < 5; ++k) {

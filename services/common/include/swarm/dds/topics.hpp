@@ -14,7 +14,10 @@
 // a late reader receives are discarded by round number.
 //   swarm/formation_status      formation → all          RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
 //   swarm/imu_state             drone → formation        RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 4 per drone, liveliness lease
-//   sim/ground_truth            simulated drone → sim    RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 8 per drone
+//   sim/ground_truth            simulated drone → sim    RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 64 per drone
+//                               (a pose per control step: at --time-scale 40 a scorer descheduled for
+//                               20 ms fell 8 behind and a sample lost on the way could not be repaired;
+//                               a flight figure was then scored over six drones instead of seven)
 //   sim/emission                simulated emitter → simulated receivers: the signal (the emitter's true
 //                               pose when it emits)      RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 8 per drone
 // The simulated signal has a topic of its own rather than a content filter on sim/ground_truth: Fast
@@ -54,7 +57,7 @@ inline constexpr Topic<msg::BearingMeasurement, msg::BearingMeasurementPubSubTyp
 inline constexpr Topic<msg::PositionEstimate, msg::PositionEstimatePubSubType> kPositionEstimate{"swarm/position_estimate", 4, true, false};
 inline constexpr Topic<msg::MotionCommand, msg::MotionCommandPubSubType> kMotionCommand{"swarm/motion_command", 4, true, false};
 inline constexpr Topic<msg::FormationStatus, msg::FormationStatusPubSubType> kFormationStatus{"swarm/formation_status", 1, true, false};
-inline constexpr Topic<msg::GroundTruth, msg::GroundTruthPubSubType> kGroundTruth{"sim/ground_truth", 8, true, false};
+inline constexpr Topic<msg::GroundTruth, msg::GroundTruthPubSubType> kGroundTruth{"sim/ground_truth", 64, true, false};
 inline constexpr Topic<msg::GroundTruth, msg::GroundTruthPubSubType> kEmission{"sim/emission", 8, true, false};
 // Flying: every drone's IMU after each control step (the formation's control loop waits for them).
 inline constexpr Topic<msg::ImuState, msg::ImuStatePubSubType> kImuState{"swarm/imu_state", 4, true, true};
