@@ -44,9 +44,15 @@ DroneAgent::DroneAgent(DroneAgentOptions options, const HardwareFactory& make_ha
   measurements_.emplace(participant_->writer(dds::kBearingMeasurement));
   if (options_.flying) imu_.emplace(participant_->writer(dds::kImuState));
   participant_->reader(dds::kEmitterSchedule, [this](const msg::EmitterSchedule& s, const auto&) { loop_.post([this, s] { on_schedule(s); }); });
-  // (Filtering motion commands by drone id was measured slower at 100 drones, 263 ms against 200 ms
-  // p50 round latency: the writer evaluates every reader's filter.)
-  participant_->reader(dds::kMotionCommand, [this](const msg::MotionCommand& c, const auto&) { loop_.post([this, c] { on_command(c); }); });
+  // One sample per round or step; this process acts on its own drones' entries.
+  participant_->reader(dds::kMotionCommands, [this](const msg::MotionCommands& b, const auto&) {
+    std::vector<msg::MotionCommand> mine;
+    for (const auto& c : b.commands())
+      if (hosted_.count(c.drone())) mine.push_back(c);
+    if (!mine.empty()) loop_.post([this, mine = std::move(mine)] {
+      for (const auto& c : mine) on_command(c);
+    });
+  });
 }
 
 DroneAgent::~DroneAgent() {

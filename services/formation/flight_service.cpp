@@ -32,7 +32,7 @@ FlightService::FlightService(const scenario::Scenario& s, FlightOptions options)
   po.type_information = options_.type_information;
   participant_ = std::make_unique<dds::Participant>(po, [this](const dds::PeerEvent& e) { loop_.post([this, e] { on_peer(e); }); });
   schedules_.emplace(participant_->writer(dds::kEmitterSchedule));
-  commands_.emplace(participant_->writer(dds::kMotionCommand));
+  commands_.emplace(participant_->writer(dds::kMotionCommands));
   status_.emplace(participant_->writer(dds::kFormationStatus));
   participant_->reader(dds::kPositionEstimate, [this](const msg::PositionEstimate& e, const auto&) {
     loop_.post([this, e] {
@@ -194,16 +194,19 @@ void FlightService::publish_commands(int step, const std::vector<control::Veloci
     m.step(static_cast<std::uint32_t>(step));
     return m;
   };
+  // One sample for the step, an entry per drone.
+  msg::MotionCommands batch;
+  batch.round(static_cast<std::uint32_t>(round_));
+  batch.step(static_cast<std::uint32_t>(step));
   for (const auto& c : commands) {
     msg::MotionCommand m = base(c.drone, msg::COMMAND_VELOCITY);
     m.speed_mps(c.speed_mps);
     m.yaw_rate_rad_s(c.yaw_rate_rad_s);
-    m.stamp_ns(dds::now_ns());
-    commands_->write(m);
+    batch.commands().push_back(m);
   }
-  msg::MotionCommand lead = base(leader_, msg::COMMAND_FLIGHT_PLAN);
-  lead.stamp_ns(dds::now_ns());
-  commands_->write(lead);
+  batch.commands().push_back(base(leader_, msg::COMMAND_FLIGHT_PLAN));
+  batch.stamp_ns(dds::now_ns());
+  commands_->write(batch);
 }
 
 int FlightService::run() {

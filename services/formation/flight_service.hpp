@@ -74,7 +74,7 @@ class FlightService {
   dds::EventLoop loop_;
   std::unique_ptr<dds::Participant> participant_;
   std::optional<dds::Participant::Writer<msg::EmitterSchedule>> schedules_;
-  std::optional<dds::Participant::Writer<msg::MotionCommand>> commands_;
+  std::optional<dds::Participant::Writer<msg::MotionCommands>> commands_;
   std::optional<dds::Participant::Writer<msg::FormationStatus>> status_;
 };
 

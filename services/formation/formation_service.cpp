@@ -62,7 +62,7 @@ FormationService::FormationService(const scenario::Scenario& scenario, Formation
   po.type_information = options_.type_information;
   participant_ = std::make_unique<dds::Participant>(po, [this](const dds::PeerEvent& e) { loop_.post([this, e] { on_peer(e); }); });
   schedules_.emplace(participant_->writer(dds::kEmitterSchedule));
-  commands_.emplace(participant_->writer(dds::kMotionCommand));
+  commands_.emplace(participant_->writer(dds::kMotionCommands));
   status_.emplace(participant_->writer(dds::kFormationStatus));
   participant_->reader(dds::kPositionEstimate, [this](const msg::PositionEstimate& e, const auto&) { loop_.post([this, e] { on_estimate(e); }); });
   // Only for a resume without a state file: the drones' announcements name rounds an earlier
@@ -91,7 +91,7 @@ void FormationService::on_peer(const dds::PeerEvent& e) {
   const bool joined = e.kind == dds::PeerEvent::joined;
   spdlog::debug("event=peer_{} guid={} user_data=\"{}\"", joined ? "joined" : "left", e.guid, e.user_data);
   if (!options_.await_peer.empty() && e.user_data == options_.await_peer) {
-    mission_.observer_present(joined);
+    observer_peer_ = joined;
     spdlog::info("event=observer_{} guid={}", joined ? "joined" : "left", e.guid);
     return;
   }
@@ -195,16 +195,27 @@ void FormationService::resume_from_history() {
 // A hold (zero displacement) for those rounds lets it go on; a drone ignores a command for a round
 // it did not take part in or has flown already.
 void FormationService::publish_holds(const control::RoundPlan& plan) {
-  for (int round : std::exchange(hold_rounds_, {}))
-    for (const auto& [id, b] : plan.participants) {
-      msg::MotionCommand c;
-      c.drone(id);
-      c.round(static_cast<std::uint32_t>(round));
-      c.kind(msg::COMMAND_DISPLACEMENT);
-      c.displacement(dds::to_msg(positioning::Vec2(positioning::Vec2::Zero())));
-      c.stamp_ns(dds::now_ns());
-      commands_->write(c);
-    }
+  for (int round : std::exchange(hold_rounds_, {})) {
+    std::map<int, positioning::Vec2> holds;
+    for (const auto& [id, b] : plan.participants) holds[id] = positioning::Vec2::Zero();
+    publish_commands(round, holds);
+  }
+}
+
+// One sample for the round's commands, an entry per drone.
+void FormationService::publish_commands(int round, const std::map<int, positioning::Vec2>& displacements) {
+  msg::MotionCommands batch;
+  batch.round(static_cast<std::uint32_t>(round));
+  for (const auto& [id, displacement] : displacements) {
+    msg::MotionCommand c;
+    c.drone(id);
+    c.round(static_cast<std::uint32_t>(round));
+    c.kind(msg::COMMAND_DISPLACEMENT);
+    c.displacement(dds::to_msg(displacement));
+    batch.commands().push_back(c);
+  }
+  batch.stamp_ns(dds::now_ns());
+  commands_->write(batch);
 }
 
 void FormationService::save_state() {
@@ -262,15 +273,7 @@ void FormationService::publish_status(int round, msg::FormationPhase phase, cons
 }
 
 void FormationService::publish_report(const control::RoundReport& r) {
-  for (const auto& [id, displacement] : r.commands) {
-    msg::MotionCommand c;
-    c.drone(id);
-    c.round(static_cast<std::uint32_t>(r.round));
-    c.kind(msg::COMMAND_DISPLACEMENT);
-    c.displacement(dds::to_msg(displacement));
-    c.stamp_ns(dds::now_ns());
-    commands_->write(c);
-  }
+  publish_commands(r.round, r.commands);
   publish_status(r.round, to_msg(r.phase), r.emitters, &r);
   spdlog::info("event=round round={} emitters={} estimates={}/{} latency_ms={:.3f} max_estimated_error_m={:.3e} cooperative={} converged={} "
                "lost={} absent={}",
@@ -285,6 +288,10 @@ int FormationService::run() {
   if (!resumed_) publish_status(0, msg::PHASE_WAITING_FOR_DRONES, {}, nullptr);
   while (true) {
     mission_.links_ready(links_ready());
+    // The awaited observer counts once its status reader is matched too, not at its discovery: on a
+    // lossy link the endpoints matched seconds later, and a mission converged in two rounds ended
+    // before any status reached the scorer (network_faults at 20 % loss). Only observers read the status.
+    if (!options_.await_peer.empty()) mission_.observer_present(observer_peer_ && status_->matched() > 0);
     if (mustering_) mission_.muster_acknowledged(schedules_->wait_acknowledged(std::chrono::milliseconds(0)));
     resume_from_history();
     const control::Mission::Action a = mission_.next(Clock::now());

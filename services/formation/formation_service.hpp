@@ -57,8 +57,10 @@ class FormationService {
   void resume_from_history();
   void save_state();
   void publish_holds(const control::RoundPlan& plan);
+  void publish_commands(int round, const std::map<int, positioning::Vec2>& displacements);
 
   control::Mission mission_;
+  bool observer_peer_ = false;  // the --await-peer participant is discovered
   FormationOptions options_;
   bool mustering_ = false;  // the round-0 plan is out and round 1 is not: watch its acknowledgement
   bool resumed_ = false;
@@ -75,7 +77,7 @@ class FormationService {
   dds::EventLoop loop_;
   std::unique_ptr<dds::Participant> participant_;
   std::optional<dds::Participant::Writer<msg::EmitterSchedule>> schedules_;
-  std::optional<dds::Participant::Writer<msg::MotionCommand>> commands_;
+  std::optional<dds::Participant::Writer<msg::MotionCommands>> commands_;
   std::optional<dds::Participant::Writer<msg::FormationStatus>> status_;
 };
 

@@ -36,7 +36,7 @@ void for_each_channel(F&& f) {
   f(channel(dds::kEmitterAnnouncement, &R::emitter_announcement, &R::has_emitter_announcement, &R::mutable_emitter_announcement));
   f(channel(dds::kBearingMeasurement, &R::bearing_measurement, &R::has_bearing_measurement, &R::mutable_bearing_measurement));
   f(channel(dds::kPositionEstimate, &R::position_estimate, &R::has_position_estimate, &R::mutable_position_estimate));
-  f(channel(dds::kMotionCommand, &R::motion_command, &R::has_motion_command, &R::mutable_motion_command));
+  f(channel(dds::kMotionCommands, &R::motion_commands, &R::has_motion_commands, &R::mutable_motion_commands));
   f(channel(dds::kImuState, &R::imu_state, &R::has_imu_state, &R::mutable_imu_state));
   f(channel(dds::kFormationStatus, &R::formation_status, &R::has_formation_status, &R::mutable_formation_status));
   f(channel(dds::kGroundTruth, &R::ground_truth, &R::has_ground_truth, &R::mutable_ground_truth));

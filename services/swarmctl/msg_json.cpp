@@ -104,6 +104,12 @@ J to_json(const msg::GroundTruth& m) {
           {"stamp_ns", m.stamp_ns()}};
 }
 
+J to_json(const msg::MotionCommands& m) {
+  J commands = J::array();
+  for (const auto& c : m.commands()) commands.push_back(to_json(c));
+  return {{"round", m.round()}, {"step", m.step()}, {"commands", commands}, {"stamp_ns", m.stamp_ns()}};
+}
+
 J to_json(const msg::ImuState& m) {
   return {{"drone", m.drone()}, {"step", m.step()}, {"speed_mps", m.speed_mps()}, {"heading_rad", m.heading_rad()}, {"stamp_ns", m.stamp_ns()}};
 }

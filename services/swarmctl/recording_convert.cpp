@@ -315,4 +315,22 @@ msg::ImuState from_proto(const recording::ImuState& p) {
   return m;
 }
 
+recording::MotionCommands to_proto(const msg::MotionCommands& m) {
+  recording::MotionCommands p;
+  p.set_round(m.round());
+  p.set_step(m.step());
+  for (const auto& c : m.commands()) *p.add_commands() = to_proto(c);
+  p.set_stamp_ns(m.stamp_ns());
+  return p;
+}
+
+msg::MotionCommands from_proto(const recording::MotionCommands& p) {
+  msg::MotionCommands m;
+  m.round(p.round());
+  m.step(p.step());
+  for (const auto& c : p.commands()) m.commands().push_back(from_proto(c));
+  m.stamp_ns(p.stamp_ns());
+  return m;
+}
+
 }  // namespace swarm::cli

@@ -404,7 +404,8 @@ TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstima
   EXPECT_EQ(recorded["swarm/position_estimate"].size(), 10 * (rounds + 1)) << "one estimate per drone per round, and the muster's answers";
   EXPECT_GE(recorded["swarm/bearing_measurement"].size(), 6 * rounds) << "every listener's measurement";
   EXPECT_EQ(recorded["swarm/emitter_announcement"].size(), 4 * rounds);
-  EXPECT_EQ(recorded["swarm/motion_command"].size(), 10 * rounds);
+  EXPECT_EQ(recorded["swarm/motion_commands"].size(), rounds) << "one sample per round";
+  for (const auto& r : recorded["swarm/motion_commands"]) EXPECT_EQ(r.motion_commands().commands_size(), 10) << "an entry per drone";
   ASSERT_FALSE(recorded["swarm/formation_status"].empty());
   EXPECT_TRUE(recorded["swarm/formation_status"].back().formation_status().converged());
   EXPECT_FALSE(recorded["sim/ground_truth"].empty());

@@ -31,7 +31,7 @@ TEST(Channels, EveryTopicOnceWithARecordingFieldOfItsOwn) {
   EXPECT_EQ(names.size(), 9u) << "a topic listed twice";
   EXPECT_EQ(fields.size(), 9u) << "two channels share a recording field";
   for (const char* t : {"swarm/emitter_schedule", "swarm/emitter_announcement", "swarm/bearing_measurement", "swarm/position_estimate",
-                        "swarm/motion_command", "swarm/imu_state", "swarm/formation_status", "sim/ground_truth", "sim/emission"})
+                        "swarm/motion_commands", "swarm/imu_state", "swarm/formation_status", "sim/ground_truth", "sim/emission"})
     EXPECT_TRUE(names.count(t)) << t;
 }
 

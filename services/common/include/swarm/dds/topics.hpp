@@ -6,7 +6,7 @@
 //   swarm/emitter_announcement  emitting drone → pos.    RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 64, liveliness lease
 //   swarm/bearing_measurement   receiving drone → pos.   RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 4 per receiver, liveliness lease
 //   swarm/position_estimate     positioning → formation  RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 4 per drone
-//   swarm/motion_command        formation → drone        RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 4 per drone
+//   swarm/motion_commands       formation → drones       RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 4 (one sample per round or step)
 //
 // TRANSIENT_LOCAL on the per-round topics too: endpoints of two peers match some time after the
 // peers discover each other, and a sample written in between would otherwise be lost to that
@@ -55,7 +55,7 @@ inline constexpr Topic<msg::EmitterSchedule, msg::EmitterSchedulePubSubType> kEm
 inline constexpr Topic<msg::EmitterAnnouncement, msg::EmitterAnnouncementPubSubType> kEmitterAnnouncement{"swarm/emitter_announcement", 64, true, true};
 inline constexpr Topic<msg::BearingMeasurement, msg::BearingMeasurementPubSubType> kBearingMeasurement{"swarm/bearing_measurement", 4, true, true};
 inline constexpr Topic<msg::PositionEstimate, msg::PositionEstimatePubSubType> kPositionEstimate{"swarm/position_estimate", 4, true, false};
-inline constexpr Topic<msg::MotionCommand, msg::MotionCommandPubSubType> kMotionCommand{"swarm/motion_command", 4, true, false};
+inline constexpr Topic<msg::MotionCommands, msg::MotionCommandsPubSubType> kMotionCommands{"swarm/motion_commands", 4, true, false};
 inline constexpr Topic<msg::FormationStatus, msg::FormationStatusPubSubType> kFormationStatus{"swarm/formation_status", 1, true, false};
 inline constexpr Topic<msg::GroundTruth, msg::GroundTruthPubSubType> kGroundTruth{"sim/ground_truth", 64, true, false};
 inline constexpr Topic<msg::GroundTruth, msg::GroundTruthPubSubType> kEmission{"sim/emission", 8, true, false};
