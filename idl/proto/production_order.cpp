@@ -9,7 +9,7 @@ std::int64_t stamp_ns(const Record& r) {
     case Record::kEmitterSchedule: return r.emitter_schedule().stamp_ns();
     case Record::kEmitterAnnouncement: return r.emitter_announcement().stamp_ns();
     case Record::kBearingMeasurement: return r.bearing_measurement().stamp_ns();
-    case Record::kPositionEstimate: return r.position_estimate().stamp_ns();
+    case Record::kPositionEstimates: return r.position_estimates().stamp_ns();
     case Record::kMotionCommands: return r.motion_commands().stamp_ns();
     case Record::kFormationStatus: return r.formation_status().stamp_ns();
     case Record::kGroundTruth: return r.ground_truth().stamp_ns();

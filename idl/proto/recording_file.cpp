@@ -113,8 +113,14 @@ RecordingReader::RecordingReader(const std::string& path, bool salvage) : path_(
     return;
   }
   version_ = first.header().version();
-  if (version_ != 1 && version_ != kVersion) {
-    error_ = fmt::format("{}: recording version {} (this swarmctl reads versions 1 and {})", path, version_, kVersion);
+  if (version_ == 1 || version_ == 2) {
+    error_ = fmt::format("{}: recording version {} holds estimates and commands one sample per drone, as swarmctl did before they were one "
+                         "sample per round (this swarmctl reads version {})",
+                         path, version_, kVersion);
+    return;
+  }
+  if (version_ != kVersion) {
+    error_ = fmt::format("{}: recording version {} (this swarmctl reads version {})", path, version_, kVersion);
     return;
   }
   if (version_ >= 2) {

@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <memory>
 #include <cmath>
 #include <stdexcept>
 
@@ -34,14 +35,16 @@ FlightService::FlightService(const scenario::Scenario& s, FlightOptions options)
   schedules_.emplace(participant_->writer(dds::kEmitterSchedule));
   commands_.emplace(participant_->writer(dds::kMotionCommands));
   status_.emplace(participant_->writer(dds::kFormationStatus));
-  participant_->reader(dds::kPositionEstimate, [this](const msg::PositionEstimate& e, const auto&) {
-    loop_.post([this, e] {
-      if (e.round() == 0) {
-        heard_.insert(e.drone());
-        return;
+  participant_->reader(dds::kPositionEstimates, [this](const msg::PositionEstimates& b, const auto&) {
+    loop_.post([this, b = std::make_shared<const msg::PositionEstimates>(b)] {
+      for (const auto& e : b->estimates()) {
+        if (e.round() == 0) {
+          heard_.insert(e.drone());
+          continue;
+        }
+        if (static_cast<int>(e.round()) != round_ || !participants_.count(e.drone())) continue;  // stale, or not asked for
+        estimates_[e.drone()] = dds::to_report(e, mission_.formation());
       }
-      if (static_cast<int>(e.round()) != round_ || !participants_.count(e.drone())) return;  // stale, or not asked for
-      estimates_[e.drone()] = dds::to_report(e, mission_.formation());
     });
   });
   participant_->reader(dds::kEmitterAnnouncement, [this](const msg::EmitterAnnouncement& a, const auto&) {

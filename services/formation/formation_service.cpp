@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <memory>
 #include <filesystem>
 #include <stdexcept>
 #include <utility>
@@ -64,7 +65,12 @@ FormationService::FormationService(const scenario::Scenario& scenario, Formation
   schedules_.emplace(participant_->writer(dds::kEmitterSchedule));
   commands_.emplace(participant_->writer(dds::kMotionCommands));
   status_.emplace(participant_->writer(dds::kFormationStatus));
-  participant_->reader(dds::kPositionEstimate, [this](const msg::PositionEstimate& e, const auto&) { loop_.post([this, e] { on_estimate(e); }); });
+  // A round's estimates in one sample: each entry as it was one sample of its own.
+  participant_->reader(dds::kPositionEstimates, [this](const msg::PositionEstimates& b, const auto&) {
+    loop_.post([this, b = std::make_shared<const msg::PositionEstimates>(b)] {
+      for (const auto& e : b->estimates()) on_estimate(e);
+    });
+  });
   // Only for a resume without a state file: the drones' announcements name rounds an earlier
   // instance scheduled, also those no estimate came back for (a round that timed out empty).
   participant_->reader(dds::kEmitterAnnouncement, [this](const msg::EmitterAnnouncement& a, const auto&) {

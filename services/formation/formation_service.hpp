@@ -5,7 +5,7 @@
 //
 //   discovery (participants whose user data names their drone ids) → Mission::drone_joined / lost
 //   Mission "schedule"  → EmitterSchedule (with the beliefs positioning needs)
-//   PositionEstimate    → Mission::estimate
+//   PositionEstimates   → Mission::estimate (each entry)
 //   Mission "report"    → one MotionCommand per participant (zero = hold), FormationStatus
 //
 // Never links libsim, never reads sim/ topics.

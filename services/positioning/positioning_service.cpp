@@ -37,7 +37,8 @@ PositioningService::PositioningService(const scenario::Scenario& scenario, Posit
   po.user_data = "swarm-positioning";
   po.type_information = options_.type_information;
   participant_ = std::make_unique<dds::Participant>(po);
-  estimates_.emplace(participant_->writer(dds::kPositionEstimate));
+  estimates_.emplace(participant_->writer(dds::kPositionEstimates));
+  loop_.on_idle([this] { answer_musters(); });
   participant_->reader(dds::kEmitterSchedule, [this](const msg::EmitterSchedule& s, const auto&) { loop_.post([this, s] { on_schedule(s); }); });
   participant_->reader(dds::kEmitterAnnouncement,
                        [this](const msg::EmitterAnnouncement& a, const auto& meta) {
@@ -122,19 +123,33 @@ void PositioningService::on_muster(const msg::BearingMeasurement& m) {
   }
   ++counters_.musters;
   if (!mustered_.insert(m.receiver()).second) return;  // answered already: a formation joining later reads it from history
-  msg::PositionEstimate e;
-  e.drone(m.receiver());
-  e.round(0);
-  e.status(msg::ESTIMATE_NO_MEASUREMENT);
-  e.method(msg::METHOD_NONE);
-  e.position(dds::to_msg(positioning::Vec2(positioning::Vec2::Constant(std::nan("")))));
-  e.heading_rad(std::nan(""));
-  e.cov_xx(std::nan(""));
-  e.cov_xy(std::nan(""));
-  e.cov_yy(std::nan(""));
-  e.residual_rad(std::nan(""));
-  e.stamp_ns(dds::now_ns());
-  estimates_->write(e);
+  muster_answer_due_ = true;  // written once the burst of samples is taken (answer_musters)
+}
+
+// One round-0 sample naming every drone heard so far: a burst of musters costs one write, and the
+// latest answer in the topic's durable history names them all.
+void PositioningService::answer_musters() {
+  if (!muster_answer_due_) return;
+  muster_answer_due_ = false;
+  msg::PositionEstimates answer;
+  answer.round(0);
+  for (int id : mustered_) {
+    msg::PositionEstimate e;
+    e.drone(id);
+    e.round(0);
+    e.status(msg::ESTIMATE_NO_MEASUREMENT);
+    e.method(msg::METHOD_NONE);
+    e.position(dds::to_msg(positioning::Vec2(positioning::Vec2::Constant(std::nan("")))));
+    e.heading_rad(std::nan(""));
+    e.cov_xx(std::nan(""));
+    e.cov_xy(std::nan(""));
+    e.cov_yy(std::nan(""));
+    e.residual_rad(std::nan(""));
+    e.stamp_ns(dds::now_ns());
+    answer.estimates().push_back(std::move(e));
+  }
+  answer.stamp_ns(dds::now_ns());
+  estimates_->write(answer);
 }
 
 void PositioningService::on_announcement(const msg::EmitterAnnouncement& a, std::uint64_t writer) {
@@ -301,7 +316,7 @@ void PositioningService::estimate(int round, Round& r) {
     it = it->second <= round + 1 ? odometry_reset_round_.erase(it) : std::next(it);
   }
 
-  // One estimate per participant.
+  // One estimate per participant, all in one sample.
   std::map<int, msg::PositionEstimate> by_drone;
   for (const control::DroneFix& f : out.fixes) by_drone[f.estimate.drone] = dds::to_msg(round, f);
   for (const auto& [id, b] : beliefs) {
@@ -318,7 +333,12 @@ void PositioningService::estimate(int round, Round& r) {
     e.stamp_ns(dds::now_ns());
     by_drone[id] = e;
   }
-  for (auto& [id, e] : by_drone) estimates_->write(e);
+  msg::PositionEstimates batch;
+  batch.round(static_cast<std::uint32_t>(round));
+  batch.estimates().reserve(by_drone.size());
+  for (auto& [id, e] : by_drone) batch.estimates().push_back(std::move(e));
+  batch.stamp_ns(dds::now_ns());
+  estimates_->write(batch);
   ++counters_.rounds;
   counters_.estimates += static_cast<long>(out.fixes.size());
   std::string codes;

@@ -5,7 +5,7 @@
 //     → validate every sample (bad ones are counted by reason and dropped; nothing accepted is lost)
 //     → when every listening participant has reported, or at the round's deadline:
 //        control::SwarmEstimator (own fixes, anonymous signals, cooperative window)
-//     → one PositionEstimate per participant, so the formation knows the round is complete.
+//     → one PositionEstimates sample, an entry per participant, so the formation knows the round is complete.
 //
 // It never links libsim and never reads sim/ topics: it sees measurements only.
 
@@ -76,6 +76,7 @@ class PositioningService {
   // cannot be offset to now: forgotten, counted (odometry_resets).
   void note_writer(std::map<int, std::uint64_t>& last, int drone, std::uint64_t writer, const char* topic, int round);
   void on_muster(const msg::BearingMeasurement& m);
+  void answer_musters();
   void reject(const std::string& reason, int receiver, long round, const std::string& detail);
   // Why a measurement cannot be used, or nullopt.
   std::optional<std::pair<std::string, std::string>> validate(const msg::BearingMeasurement& m) const;
@@ -100,10 +101,11 @@ class PositioningService {
   Counters counters_;
   std::map<int, std::uint64_t> measurement_writer_, announcement_writer_;  // by drone: the last writer heard
   std::map<int, int> odometry_reset_round_;  // by drone: the first round of its new writer (rounds before it are the old odometry's)
+  bool muster_answer_due_ = false;
   std::set<int> mustered_;  // drones whose muster was answered (once: the answer stays in the topic's durable history)
   dds::EventLoop loop_;
   std::unique_ptr<dds::Participant> participant_;
-  std::optional<dds::Participant::Writer<msg::PositionEstimate>> estimates_;
+  std::optional<dds::Participant::Writer<msg::PositionEstimates>> estimates_;
 };
 
 }  // namespace swarm::positioning_service

@@ -35,7 +35,7 @@ void for_each_channel(F&& f) {
   f(channel(dds::kEmitterSchedule, &R::emitter_schedule, &R::has_emitter_schedule, &R::mutable_emitter_schedule));
   f(channel(dds::kEmitterAnnouncement, &R::emitter_announcement, &R::has_emitter_announcement, &R::mutable_emitter_announcement));
   f(channel(dds::kBearingMeasurement, &R::bearing_measurement, &R::has_bearing_measurement, &R::mutable_bearing_measurement));
-  f(channel(dds::kPositionEstimate, &R::position_estimate, &R::has_position_estimate, &R::mutable_position_estimate));
+  f(channel(dds::kPositionEstimates, &R::position_estimates, &R::has_position_estimates, &R::mutable_position_estimates));
   f(channel(dds::kMotionCommands, &R::motion_commands, &R::has_motion_commands, &R::mutable_motion_commands));
   f(channel(dds::kImuState, &R::imu_state, &R::has_imu_state, &R::mutable_imu_state));
   f(channel(dds::kFormationStatus, &R::formation_status, &R::has_formation_status, &R::mutable_formation_status));

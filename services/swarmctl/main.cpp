@@ -151,7 +151,7 @@ int main(int argc, char** argv) {
   status_cmd->add_option("--profile", observe.profile, "Fast DDS XML profile");
   std::string topic;
   auto* echo_cmd = app.add_subcommand("echo", "Print a topic's samples as JSON lines");
-  echo_cmd->add_option("topic", topic, "e.g. swarm/position_estimate")->required();
+  echo_cmd->add_option("topic", topic, "e.g. swarm/position_estimates")->required();
   echo_cmd->add_option("--domain", observe.domain, "DDS domain (default: $SWARM_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
   echo_cmd->add_option("--count", observe.count, "Stop after this many samples")->check(CLI::Range(1L, 1000000000L));
   echo_cmd->add_option("--timeout", observe.wait_s, "Stop after this many seconds (0: until Ctrl-C)")->check(finite_range(0.0, 86400.0));

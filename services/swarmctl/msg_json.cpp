@@ -104,6 +104,12 @@ J to_json(const msg::GroundTruth& m) {
           {"stamp_ns", m.stamp_ns()}};
 }
 
+J to_json(const msg::PositionEstimates& m) {
+  J estimates = J::array();
+  for (const auto& e : m.estimates()) estimates.push_back(to_json(e));
+  return {{"round", m.round()}, {"estimates", estimates}, {"stamp_ns", m.stamp_ns()}};
+}
+
 J to_json(const msg::MotionCommands& m) {
   J commands = J::array();
   for (const auto& c : m.commands()) commands.push_back(to_json(c));

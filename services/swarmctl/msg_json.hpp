@@ -12,6 +12,7 @@ nlohmann::ordered_json to_json(const msg::EmitterSchedule& m);
 nlohmann::ordered_json to_json(const msg::EmitterAnnouncement& m);
 nlohmann::ordered_json to_json(const msg::BearingMeasurement& m);
 nlohmann::ordered_json to_json(const msg::PositionEstimate& m);
+nlohmann::ordered_json to_json(const msg::PositionEstimates& m);
 nlohmann::ordered_json to_json(const msg::MotionCommand& m);
 nlohmann::ordered_json to_json(const msg::MotionCommands& m);
 nlohmann::ordered_json to_json(const msg::FormationStatus& m);

@@ -39,7 +39,7 @@ class Recorder {
   long failed_ = 0;
 };
 
-// "swarm/formation_status 3, swarm/position_estimate 27": for summaries.
+// "swarm/formation_status 3, swarm/position_estimates 9": for summaries.
 std::string topic_counts(const std::map<std::string, long>& per_topic);
 
 }  // namespace swarm::cli

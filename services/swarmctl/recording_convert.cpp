@@ -333,4 +333,20 @@ msg::MotionCommands from_proto(const recording::MotionCommands& p) {
   return m;
 }
 
+recording::PositionEstimates to_proto(const msg::PositionEstimates& m) {
+  recording::PositionEstimates p;
+  p.set_round(m.round());
+  for (const auto& e : m.estimates()) *p.add_estimates() = to_proto(e);
+  p.set_stamp_ns(m.stamp_ns());
+  return p;
+}
+
+msg::PositionEstimates from_proto(const recording::PositionEstimates& p) {
+  msg::PositionEstimates m;
+  m.round(p.round());
+  for (const auto& e : p.estimates()) m.estimates().push_back(from_proto(e));
+  m.stamp_ns(p.stamp_ns());
+  return m;
+}
+
 }  // namespace swarm::cli

@@ -20,8 +20,8 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   for (int k = 0; k < 4; ++k) {
     swarm::recording::Record r;
     r.set_receive_ns(1000 * (k + 1));
-    r.set_topic("swarm/position_estimate");
-    auto* e = r.mutable_position_estimate();
+    r.set_topic("swarm/position_estimates");
+    auto* e = r.mutable_position_estimates()->add_estimates();
     e->set_drone(k);
     e->set_round(1);
     e->mutable_position()->set_x(10.0 * k);

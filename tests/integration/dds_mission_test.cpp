@@ -202,8 +202,9 @@ TEST(DdsMission, StatusAndEchoObserveARunningMission) {
   // Mid-mission: round 1 is done, round 2 is six seconds away.
   ASSERT_TRUE(w.pump_until([&] { return w.last_status() && w.last_status()->round() >= 1; }, 20s)) << h.read("swarm-formation");
   const std::string domain = std::to_string(h.domain());
-  // The durable history: per drone the muster's answer (round 0) and round 1's estimate.
-  auto& echo = h.start("echo", {"swarmctl", "echo", "swarm/position_estimate", "--domain", domain, "--count", "20", "--timeout", "30"},
+  // The durable history: the muster's answers (round 0) and round 1's estimates, a sample per round
+  // (more than the history holds are asked for: echo stops at its timeout, before round 2).
+  auto& echo = h.start("echo", {"swarmctl", "echo", "swarm/position_estimates", "--domain", domain, "--count", "5", "--timeout", "3"},
                        h.log("echo-stdout"));
   auto& status = h.start("status", {"swarmctl", "status", "--json", "--domain", domain, "--wait", "20"}, h.log("status-stdout"));
   EXPECT_EQ(Harness::wait_exit(echo, 30s), std::optional<int>(0)) << h.read("echo");
@@ -211,16 +212,27 @@ TEST(DdsMission, StatusAndEchoObserveARunningMission) {
   EXPECT_EQ(Harness::wait_exit(formation, 40s), std::optional<int>(0));
 
   std::ifstream echoed(h.log("echo-stdout"));
-  int lines = 0;
-  std::set<int> estimated;  // drones with a round-1 estimate
-  for (std::string line; std::getline(echoed, line); ++lines) {
+  std::set<int> mustered, estimated;  // drones in the last muster answer, drones with a round-1 estimate
+  int round1_samples = 0;
+  for (std::string line; std::getline(echoed, line);) {
     const auto j = nlohmann::json::parse(line);
-    EXPECT_TRUE(j.contains("drone") && j.contains("status") && j.contains("position")) << line;
-    EXPECT_LE(j["round"].get<int>(), 1) << line;
-    if (j["round"].get<int>() == 0) EXPECT_EQ(j["status"], "no_measurement") << "the muster's answer: " << line;
-    else estimated.insert(j["drone"].get<int>());
+    ASSERT_TRUE(j.contains("round") && j.contains("estimates")) << line;
+    ASSERT_LE(j["round"].get<int>(), 1) << line;
+    if (j["round"].get<int>() == 0) mustered.clear();
+    else ++round1_samples;
+    for (const auto& e : j["estimates"]) {
+      EXPECT_TRUE(e.contains("drone") && e.contains("status") && e.contains("position")) << line;
+      EXPECT_EQ(e["round"], j["round"]) << line;
+      if (j["round"].get<int>() == 0) {
+        EXPECT_EQ(e["status"], "no_measurement") << "the muster's answer: " << line;
+        mustered.insert(e["drone"].get<int>());
+      } else {
+        estimated.insert(e["drone"].get<int>());
+      }
+    }
   }
-  EXPECT_EQ(lines, 20);
+  EXPECT_EQ(mustered.size(), 10u) << "the latest muster answer names every drone heard";
+  EXPECT_EQ(round1_samples, 1) << "round 1 in one sample";
   EXPECT_EQ(estimated.size(), 10u) << "every drone's round-1 estimate";
   std::ifstream st(h.log("status-stdout"));
   const auto j = nlohmann::json::parse(st);
@@ -401,7 +413,13 @@ TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstima
   const sim::MissionResult offline = sim::run_adjustment_mission(load(sc));
   const std::size_t rounds = offline.rounds.size() - 1;  // without round 0
   EXPECT_EQ(recorded["swarm/emitter_schedule"].size(), rounds + 1) << "the rounds and the muster";
-  EXPECT_EQ(recorded["swarm/position_estimate"].size(), 10 * (rounds + 1)) << "one estimate per drone per round, and the muster's answers";
+  std::size_t round_samples = 0;
+  for (const auto& r : recorded["swarm/position_estimates"])
+    if (r.position_estimates().round() > 0) {
+      ++round_samples;
+      EXPECT_EQ(r.position_estimates().estimates_size(), 10) << "an entry per drone, round " << r.position_estimates().round();
+    }
+  EXPECT_EQ(round_samples, rounds) << "one sample per round (and the muster's answers)";
   EXPECT_GE(recorded["swarm/bearing_measurement"].size(), 6 * rounds) << "every listener's measurement";
   EXPECT_EQ(recorded["swarm/emitter_announcement"].size(), 4 * rounds);
   EXPECT_EQ(recorded["swarm/motion_commands"].size(), rounds) << "one sample per round";
@@ -422,10 +440,11 @@ TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstima
                                     "--wait-subscribers", "10"},
                          h.log("replay-stdout"));
   ASSERT_EQ(Harness::wait_exit(replay, 60s), std::optional<int>(0)) << h.read("replay");
-  const auto replayed = collector.wait_for(recorded["swarm/position_estimate"].size(), 10s);
-  ASSERT_EQ(replayed.size(), recorded["swarm/position_estimate"].size()) << h.read("swarm-positioning");
-  for (const auto& r : recorded["swarm/position_estimate"]) {
-    const auto& want = r.position_estimate();
+  // Every (round, drone) recorded: the rounds' estimates and the drones of the last muster answer.
+  const auto wanted = recorded_estimates(recorded["swarm/position_estimates"]);
+  const auto replayed = collector.wait_for(wanted.size(), 10s);
+  ASSERT_EQ(replayed.size(), wanted.size()) << h.read("swarm-positioning");
+  for (const auto& [key, want] : wanted) {
     const auto it = replayed.find({static_cast<int>(want.round()), want.drone()});
     ASSERT_NE(it, replayed.end()) << "round " << want.round() << " drone " << want.drone();
     EXPECT_EQ(static_cast<int>(it->second.status()), static_cast<int>(want.status()));
@@ -480,8 +499,9 @@ TEST(DdsMission, ADroneOnARecordedSensorLogIsLocatedWhereTheSimulatedDroneWas) {
   ASSERT_NE(heard, nullptr) << "no round-1 listener in the recording";
   const int id = heard->receiver();
   std::optional<msg::PositionEstimate> first;
-  for (const auto& r : recorded["swarm/position_estimate"])
-    if (r.position_estimate().round() == 1 && r.position_estimate().drone() == id) first = cli::from_proto(r.position_estimate());
+  for (const auto& r : recorded["swarm/position_estimates"])
+    for (const auto& e : r.position_estimates().estimates())
+      if (e.round() == 1 && e.drone() == id) first = cli::from_proto(e);
   ASSERT_TRUE(first.has_value());
   ASSERT_EQ(static_cast<int>(first->status()), static_cast<int>(msg::ESTIMATE_OK)) << "the simulated drone was located";
   // Its log, in the replay format (README "drone agent"), and a second line that is not its round.
@@ -535,7 +555,7 @@ std::set<std::string> writer_topics_of_a_positioning_service(Harness& h, const s
                               {{"FASTRTPS_DEFAULT_PROFILES_FILE", profile}});
   // Its own topic first (discovery done), then a moment for anything else it has.
   const auto until = Clock::now() + 15s;
-  while (Clock::now() < until && !listener.topics().count(std::string(dds::kPositionEstimate.name))) std::this_thread::sleep_for(50ms);
+  while (Clock::now() < until && !listener.topics().count(std::string(dds::kPositionEstimates.name))) std::this_thread::sleep_for(50ms);
   std::this_thread::sleep_for(1s);
   positioning.stop();
   if (p) {
@@ -549,10 +569,10 @@ TEST(DdsMission, StatisticsProfileOpensTheFastDdsMonitorTopics) {
   Harness h;
   const std::string deploy = std::string(SWARM_SOURCE_DIR) + "/deploy/fastdds/";
   const auto plain = writer_topics_of_a_positioning_service(h, deploy + "loopback.xml");
-  ASSERT_TRUE(plain.count(std::string(dds::kPositionEstimate.name)));
+  ASSERT_TRUE(plain.count(std::string(dds::kPositionEstimates.name)));
   EXPECT_FALSE(std::any_of(plain.begin(), plain.end(), [](const auto& t) { return t.rfind("_fastdds_statistics_", 0) == 0; }));
   const auto with = writer_topics_of_a_positioning_service(h, deploy + "statistics.xml");
-  ASSERT_TRUE(with.count(std::string(dds::kPositionEstimate.name)));
+  ASSERT_TRUE(with.count(std::string(dds::kPositionEstimates.name)));
   for (const char* t : {eprosima::fastdds::statistics::HISTORY_LATENCY_TOPIC, eprosima::fastdds::statistics::NETWORK_LATENCY_TOPIC,
                         eprosima::fastdds::statistics::PUBLICATION_THROUGHPUT_TOPIC, eprosima::fastdds::statistics::RTPS_LOST_TOPIC,
                         eprosima::fastdds::statistics::DISCOVERY_TOPIC, eprosima::fastdds::statistics::PHYSICAL_DATA_TOPIC})
@@ -572,7 +592,7 @@ TEST(DdsMission, RecorderKilledWithSigkillLeavesAReadableRecording) {
   auto recorded = read_recording(file, false);  // whole records up to the kill; a cut tail is allowed
   ASSERT_FALSE(recorded["swarm/formation_status"].empty());
   EXPECT_TRUE(recorded["swarm/formation_status"].back().formation_status().converged()) << "the last status was on disk before the kill";
-  EXPECT_FALSE(recorded["swarm/position_estimate"].empty());
+  EXPECT_FALSE(recorded["swarm/position_estimates"].empty());
 }
 
 TEST(DdsMission, ReplayOfACorruptRecordingNamesTheByteAndStops) {

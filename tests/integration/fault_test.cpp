@@ -49,11 +49,13 @@ class EstimateLog {
       latest_schedule_ = std::max(latest_schedule_, static_cast<int>(s.round()));
     });
     if (estimates)
-      w.participant().reader(dds::kPositionEstimate, [this](const msg::PositionEstimate& e, const auto&) {
+      w.participant().reader(dds::kPositionEstimates, [this](const msg::PositionEstimates& b, const auto&) {
         std::lock_guard lock(mutex_);
-        if (e.status() != msg::ESTIMATE_OK) return;
-        ++located_[static_cast<int>(e.round())];
-        positions_[{static_cast<int>(e.drone()), static_cast<int>(e.round())}] = {e.position().x(), e.position().y()};
+        for (const auto& e : b.estimates()) {
+          if (e.status() != msg::ESTIMATE_OK) continue;
+          ++located_[static_cast<int>(e.round())];
+          positions_[{static_cast<int>(e.drone()), static_cast<int>(e.round())}] = {e.position().x(), e.position().y()};
+        }
       });
   }
   // Drones that took part (emitted or measured) in a round, as they announce and measure.

@@ -34,6 +34,15 @@ inline std::map<std::string, std::vector<recording::Record>> read_recording(cons
   return by_topic;
 }
 
+// The entries of recorded swarm/position_estimates samples by (round, drone); a later sample's entry
+// wins (the muster's answers are cumulative: the last names every drone heard).
+inline std::map<std::pair<int, int>, recording::PositionEstimate> recorded_estimates(const std::vector<recording::Record>& samples) {
+  std::map<std::pair<int, int>, recording::PositionEstimate> out;
+  for (const auto& r : samples)
+    for (const auto& e : r.position_estimates().estimates()) out[{static_cast<int>(e.round()), e.drone()}] = e;
+  return out;
+}
+
 // Listeners' measurements per round (not the musters of round 0).
 inline std::map<int, long> measurements_per_round(const std::vector<recording::Record>& measurements) {
   std::map<int, long> out;
@@ -63,9 +72,9 @@ class EstimateCollector {
     po.domain = domain;
     po.name = "test estimate reader";
     participant_ = std::make_unique<dds::Participant>(po);
-    participant_->reader(dds::kPositionEstimate, [this](const msg::PositionEstimate& e, const auto&) {
+    participant_->reader(dds::kPositionEstimates, [this](const msg::PositionEstimates& b, const auto&) {
       std::lock_guard lock(mutex_);
-      estimates_[{static_cast<int>(e.round()), e.drone()}] = e;
+      for (const auto& e : b.estimates()) estimates_[{static_cast<int>(e.round()), e.drone()}] = e;
     });
   }
   // Waits (bounded) until `count` estimates are in, then stops reading and returns them.

@@ -1,5 +1,6 @@
 // A second vendor watching a mission: Cyclone DDS, built from the same swarm.idl by idlc, subscribes
-// to swarm/position_estimate and swarm/formation_status and prints every sample as a JSON line
+// to swarm/position_estimates and swarm/formation_status and prints every estimate (an entry of a
+// round's sample) and every status as a JSON line
 // ({"topic": ..., fields}), until a converged (or failed) status, then for --linger seconds more.
 //
 //   cyclone_observer --domain D [--timeout S] [--linger S]
@@ -30,10 +31,17 @@ using Clock = std::chrono::steady_clock;
 ordered_json number(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
 
 ordered_json to_json(const swarm_msg_PositionEstimate& e) {
-  return {{"topic", "swarm/position_estimate"}, {"drone", e.drone},          {"round", e.round},
-          {"status", static_cast<int>(e.status)}, {"x", number(e.position.x)}, {"y", number(e.position.y)},
-          {"confirmed", e.confirmed},            {"stamp_ns", e.stamp_ns}};
+  return {{"topic", "swarm/position_estimates"}, {"drone", e.drone},          {"round", e.round},
+          {"status", static_cast<int>(e.status)},  {"x", number(e.position.x)}, {"y", number(e.position.y)},
+          {"confirmed", e.confirmed},             {"stamp_ns", e.stamp_ns}};
 }
+
+void print(const swarm_msg_PositionEstimates& b) {
+  for (uint32_t k = 0; k < b.estimates._length; ++k) std::cout << to_json(b.estimates._buffer[k]).dump() << "\n";
+}
+
+ordered_json to_json(const swarm_msg_FormationStatus& s);
+void print(const swarm_msg_FormationStatus& s) { std::cout << to_json(s).dump() << "\n"; }
 
 ordered_json to_json(const swarm_msg_FormationStatus& s) {
   ordered_json emitters = ordered_json::array();
@@ -57,7 +65,7 @@ bool drain(dds_entity_t reader) {
     for (int k = 0; k < n; ++k) {
       if (!infos[k].valid_data) continue;
       const T& sample = *static_cast<const T*>(samples[k]);
-      std::cout << to_json(sample).dump() << "\n";
+      print(sample);
       if constexpr (std::is_same_v<T, swarm_msg_FormationStatus>)
         final_status = final_status || sample.phase == swarm_msg_PHASE_CONVERGED || sample.phase == swarm_msg_PHASE_FAILED;
     }
@@ -87,7 +95,7 @@ int main(int argc, char** argv) {
     std::cerr << "cyclone_observer: " << dds_strretcode(participant) << "\n";
     return 2;
   }
-  const dds_entity_t estimates_topic = dds_create_topic(participant, &swarm_msg_PositionEstimate_desc, "swarm/position_estimate", nullptr, nullptr);
+  const dds_entity_t estimates_topic = dds_create_topic(participant, &swarm_msg_PositionEstimates_desc, "swarm/position_estimates", nullptr, nullptr);
   const dds_entity_t status_topic = dds_create_topic(participant, &swarm_msg_FormationStatus_desc, "swarm/formation_status", nullptr, nullptr);
   const auto estimates_qos = swarm::interop::topic_qos(4), status_qos = swarm::interop::topic_qos(1);
   const dds_entity_t estimates = dds_create_reader(participant, estimates_topic, estimates_qos.get(), nullptr);
@@ -107,7 +115,7 @@ int main(int argc, char** argv) {
   std::optional<Clock::time_point> stop_at;
   while (Clock::now() < (stop_at ? *stop_at : deadline)) {
     dds_waitset_wait(waitset, nullptr, 0, DDS_MSECS(50));
-    drain<swarm_msg_PositionEstimate>(estimates);
+    drain<swarm_msg_PositionEstimates>(estimates);
     if (drain<swarm_msg_FormationStatus>(status) && !stop_at)
       stop_at = Clock::now() + std::chrono::milliseconds(static_cast<long>(linger_s * 1000));
   }

@@ -79,11 +79,10 @@ TEST_F(Interop, CycloneObserverSeesTheEstimatesAndStatusesSwarmctlReports) {
     EXPECT_EQ(s["drones"].get<int>(), 10);
   }
   // Every estimate the Fast DDS recorder of swarmctl got, Cyclone got with the same values.
-  const auto recorded = read_recording(file)["swarm/position_estimate"];
+  const auto recorded = recorded_estimates(read_recording(file)["swarm/position_estimates"]);
   EXPECT_EQ(recorded.size(), static_cast<std::size_t>(10 * (rounds + 1))) << "ten per round and the muster's answers";
   EXPECT_EQ(estimates.size(), recorded.size());
-  for (const auto& r : recorded) {
-    const auto& want = r.position_estimate();
+  for (const auto& [key, want] : recorded) {
     const auto it = estimates.find({static_cast<int>(want.round()), want.drone()});
     ASSERT_NE(it, estimates.end()) << "round " << want.round() << " drone " << want.drone();
     EXPECT_EQ(it->second["status"].get<int>(), static_cast<int>(want.status()));
@@ -103,7 +102,7 @@ TEST_F(Interop, PositioningAcceptsBearingMeasurementsWrittenWithCyclone) {
   ASSERT_FALSE(rows.empty());
   auto recording = read_recording(file);
   const auto& measurements = recording["swarm/bearing_measurement"];
-  const auto& recorded = recording["swarm/position_estimate"];
+  const auto recorded = recorded_estimates(recording["swarm/position_estimates"]);
   const std::map<int, long> measured = measurements_per_round(measurements);
   ASSERT_FALSE(measured.empty());
 
@@ -127,8 +126,7 @@ TEST_F(Interop, PositioningAcceptsBearingMeasurementsWrittenWithCyclone) {
   EXPECT_EQ(h.field("swarm-positioning", "stop", "rejected"), 0) << h.read("swarm-positioning");
   EXPECT_EQ(measurements_used_per_round(h.read("swarm-positioning")), measured) << "every round estimated from every Cyclone measurement";
   ASSERT_EQ(got.size(), recorded.size()) << h.read("swarm-positioning");
-  for (const auto& r : recorded) {
-    const auto& want = r.position_estimate();
+  for (const auto& [key, want] : recorded) {
     if (want.round() == 0) continue;  // the muster's answers hold no position
     const auto it = got.find({static_cast<int>(want.round()), want.drone()});
     ASSERT_NE(it, got.end()) << "round " << want.round() << " drone " << want.drone();

@@ -30,9 +30,53 @@ TEST(Channels, EveryTopicOnceWithARecordingFieldOfItsOwn) {
   EXPECT_EQ(count, 9);
   EXPECT_EQ(names.size(), 9u) << "a topic listed twice";
   EXPECT_EQ(fields.size(), 9u) << "two channels share a recording field";
-  for (const char* t : {"swarm/emitter_schedule", "swarm/emitter_announcement", "swarm/bearing_measurement", "swarm/position_estimate",
+  for (const char* t : {"swarm/emitter_schedule", "swarm/emitter_announcement", "swarm/bearing_measurement", "swarm/position_estimates",
                         "swarm/motion_commands", "swarm/imu_state", "swarm/formation_status", "sim/ground_truth", "sim/emission"})
     EXPECT_TRUE(names.count(t)) << t;
+}
+
+TEST(Channels, ARoundsEstimatesAndCommandsReadBackEntryByEntry) {
+  msg::PositionEstimates estimates;
+  estimates.round(7);
+  estimates.stamp_ns(11);
+  for (int id : {2, 5}) {
+    msg::PositionEstimate e;
+    e.drone(id);
+    e.round(7);
+    e.status(msg::ESTIMATE_OK);
+    e.position().x(10.0 * id);
+    e.position().y(-1.5);
+    e.cov_xx(0.25);
+    estimates.estimates().push_back(e);
+  }
+  const msg::PositionEstimates e = from_proto(to_proto(estimates));
+  EXPECT_EQ(e.round(), 7u);
+  EXPECT_EQ(e.stamp_ns(), 11);
+  ASSERT_EQ(e.estimates().size(), 2u);
+  EXPECT_EQ(e.estimates()[1].drone(), 5);
+  EXPECT_EQ(e.estimates()[1].position().x(), 50.0);
+  EXPECT_EQ(e.estimates()[1].position().y(), -1.5);
+  EXPECT_EQ(e.estimates()[0].cov_xx(), 0.25);
+  EXPECT_EQ(e.estimates()[0].status(), msg::ESTIMATE_OK);
+
+  msg::MotionCommands commands;
+  commands.round(3);
+  commands.step(40);
+  msg::MotionCommand c;
+  c.drone(4);
+  c.kind(msg::COMMAND_VELOCITY);
+  c.step(40);
+  c.speed_mps(9.5);
+  c.yaw_rate_rad_s(-0.01);
+  commands.commands().push_back(c);
+  const msg::MotionCommands back = from_proto(to_proto(commands));
+  EXPECT_EQ(back.round(), 3u);
+  EXPECT_EQ(back.step(), 40u);
+  ASSERT_EQ(back.commands().size(), 1u);
+  EXPECT_EQ(back.commands()[0].drone(), 4);
+  EXPECT_EQ(back.commands()[0].kind(), msg::COMMAND_VELOCITY);
+  EXPECT_EQ(back.commands()[0].speed_mps(), 9.5);
+  EXPECT_EQ(back.commands()[0].yaw_rate_rad_s(), -0.01);
 }
 
 TEST(Channels, TheRecordedImuStateReadsBackFieldByField) {

@@ -30,8 +30,9 @@ class RecordingFile : public ::testing::Test {
   static std::vector<Record> samples() {
     std::vector<Record> out(3);
     out[0].set_receive_ns(1000);
-    out[0].set_topic("swarm/position_estimate");
-    auto* e = out[0].mutable_position_estimate();
+    out[0].set_topic("swarm/position_estimates");
+    out[0].mutable_position_estimates()->set_round(2);
+    auto* e = out[0].mutable_position_estimates()->add_estimates();
     e->set_drone(3);
     e->set_round(2);
     e->set_status(ESTIMATE_OK);
@@ -95,9 +96,23 @@ TEST_F(RecordingFile, WhatIsWrittenReadsBackExactly) {
   ASSERT_EQ(got.size(), 3u);
   const auto want = samples();
   for (std::size_t k = 1; k < 3; ++k) EXPECT_EQ(got[k].SerializeAsString(), want[k].SerializeAsString());
-  EXPECT_TRUE(std::isnan(got[0].position_estimate().heading_rad())) << "NaN survives";
-  EXPECT_EQ(got[0].position_estimate().position().x(), 101.25);
+  ASSERT_EQ(got[0].position_estimates().estimates_size(), 1);
+  EXPECT_TRUE(std::isnan(got[0].position_estimates().estimates(0).heading_rad())) << "NaN survives";
+  EXPECT_EQ(got[0].position_estimates().estimates(0).position().x(), 101.25);
   EXPECT_EQ(r.offset(), ends.back());
+}
+
+TEST_F(RecordingFile, ARecordingOfPerDroneEstimatesIsRefusedWithTheReason) {
+  // Version 1 (no checksums, the simplest to write by hand): a length-prefixed header record.
+  Record first;
+  first.mutable_header()->set_magic(kMagic);
+  first.mutable_header()->set_version(1);
+  const std::string bytes = first.SerializeAsString();
+  ASSERT_LT(bytes.size(), 128u);  // a one-byte varint length
+  std::ofstream(path("old.swarmrec"), std::ios::binary) << static_cast<char>(bytes.size()) << bytes;
+  RecordingReader r(path("old.swarmrec"));
+  ASSERT_TRUE(r.error());
+  EXPECT_NE(r.error()->find("recording version 1 holds estimates and commands one sample per drone"), std::string::npos) << *r.error();
 }
 
 TEST_F(RecordingFile, ACutFileReadsUpToItsLastWholeRecordWhereverItIsCut) {

@@ -18,7 +18,9 @@
 namespace swarm::recording {
 
 inline constexpr const char* kMagic = "silentswarm-recording";
-inline constexpr std::uint32_t kVersion = 2;  // 1: no checksums (read, never written)
+// 3: a round's estimates and a round's (or step's) commands are one record each. 1 (no checksums)
+// and 2 held them per drone in fields this version no longer has: refused with that reason.
+inline constexpr std::uint32_t kVersion = 3;
 // A record larger than this is taken for a corrupt length prefix (the largest sample, a status of
 // 1024 drones, is about 60 kB).
 inline constexpr std::uint64_t kMaxRecordBytes = 16u << 20;

@@ -5,7 +5,7 @@
 //   swarm/emitter_schedule      formation → all          RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
 //   swarm/emitter_announcement  emitting drone → pos.    RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 64, liveliness lease
 //   swarm/bearing_measurement   receiving drone → pos.   RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 4 per receiver, liveliness lease
-//   swarm/position_estimate     positioning → formation  RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 4 per drone
+//   swarm/position_estimates    positioning → formation  RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 4 (one sample per round)
 //   swarm/motion_commands       formation → drones       RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 4 (one sample per round or step)
 //
 // TRANSIENT_LOCAL on the per-round topics too: endpoints of two peers match some time after the
@@ -54,7 +54,7 @@ inline constexpr std::chrono::milliseconds kAnnouncementPeriod{500};
 inline constexpr Topic<msg::EmitterSchedule, msg::EmitterSchedulePubSubType> kEmitterSchedule{"swarm/emitter_schedule", 1, true, false};
 inline constexpr Topic<msg::EmitterAnnouncement, msg::EmitterAnnouncementPubSubType> kEmitterAnnouncement{"swarm/emitter_announcement", 64, true, true};
 inline constexpr Topic<msg::BearingMeasurement, msg::BearingMeasurementPubSubType> kBearingMeasurement{"swarm/bearing_measurement", 4, true, true};
-inline constexpr Topic<msg::PositionEstimate, msg::PositionEstimatePubSubType> kPositionEstimate{"swarm/position_estimate", 4, true, false};
+inline constexpr Topic<msg::PositionEstimates, msg::PositionEstimatesPubSubType> kPositionEstimates{"swarm/position_estimates", 4, true, false};
 inline constexpr Topic<msg::MotionCommands, msg::MotionCommandsPubSubType> kMotionCommands{"swarm/motion_commands", 4, true, false};
 inline constexpr Topic<msg::FormationStatus, msg::FormationStatusPubSubType> kFormationStatus{"swarm/formation_status", 1, true, false};
 inline constexpr Topic<msg::GroundTruth, msg::GroundTruthPubSubType> kGroundTruth{"sim/ground_truth", 64, true, false};
