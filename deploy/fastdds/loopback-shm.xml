@@ -24,6 +24,9 @@
       <transport_descriptor>
         <transport_id>swarm_loopback_udp</transport_id>
         <type>UDPv4</type>
+        <!-- socket buffers as loopback.xml (a round's burst of samples must not overflow them) -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>

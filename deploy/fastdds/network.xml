@@ -15,6 +15,9 @@
       <transport_descriptor>
         <transport_id>swarm_udp</transport_id>
         <type>UDPv4</type>
+        <!-- socket buffers as loopback.xml (a round's burst of samples must not overflow them) -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="swarm_udp" is_default_profile="true">
