@@ -175,7 +175,23 @@ struct MissionNumbers {
   double cpu_ms_per_drone_round = 0, rss_mb_per_drone = 0, rss_mb_per_process = 0;
   double rounds_per_s = 0;   // rounds over the time from the first round's end to the last's
   double rss_mb_total = 0;   // every process of the mission: drones, positioning, formation
+  long udp_drops = -1;       // datagrams the kernel dropped for a full receive buffer meanwhile (-1: unknown)
 };
+
+// The kernel's count of UDP datagrams dropped because a socket's receive buffer was full
+// (/proc/net/snmp, Udp RcvbufErrors): host-wide, so read around a mission that runs alone.
+std::optional<long> udp_receive_buffer_errors() {
+  std::ifstream in("/proc/net/snmp");
+  std::string names, values;
+  while (std::getline(in, names) && std::getline(in, values)) {
+    if (names.rfind("Udp:", 0) != 0) continue;
+    std::istringstream n(names), v(values);
+    std::string name, value;
+    while (n >> name && v >> value)
+      if (name == "RcvbufErrors") return std::stol(value);
+  }
+  return std::nullopt;
+}
 
 // The time of a logfmt line (ts=2026-12-18T07:20:18.158758Z), in seconds of the day.
 std::optional<double> log_time_s(const std::string& line) {
@@ -191,6 +207,7 @@ MissionNumbers mission(const std::string& scenario, int drones, int per_process,
   n.drones = drones;
   n.per_process = per_process;
   n.recorded = record;
+  const std::optional<long> drops_before = udp_receive_buffer_errors();
   const std::string sc = kSource + "/bench/scenarios/" + scenario;
   std::vector<std::unique_ptr<ChildProcess>> ps;
   const std::string recording = dir + "/bench.swarmrec";
@@ -227,6 +244,7 @@ MissionNumbers mission(const std::string& scenario, int drones, int per_process,
     hwm += u.hwm_mb;
   }
   n.rss_mb_total = hwm + usage(ps.front()->pid()).hwm_mb + formation_hwm;
+  if (const auto after = udp_receive_buffer_errors(); after && drops_before) n.udp_drops = *after - *drops_before;
   formation->stop();
   for (auto it = ps.rbegin(); it != ps.rend(); ++it) (*it)->stop();
   if (recorder) {
@@ -377,13 +395,13 @@ int main(int argc, char** argv) {
                              floor.p50_us, floor.p99_us, floor.roundtrips, rtt_p50_us, rtt_p50_us / floor.p50_us);
   else
     std::cout << "ddsperf not found (Debian cyclonedds-tools): no floor measured\n";
-  std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10} {:>10} {:>10} {:>9} {:>16} {:>14} {:>15} {:>15} {:>22}\n", "drones", "drones/pr", "recorder",
+  std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10} {:>10} {:>10} {:>9} {:>16} {:>14} {:>15} {:>15} {:>22} {:>10}\n", "drones", "drones/pr", "recorder",
                            "rounds", "p50 (ms)", "p99 (ms)", "mean (ms)", "rounds/s", "CPU/drone/round", "RSS/drone (MB)", "RSS/process (MB)",
-                           "RSS total (MB)", "recording (kB, CPU s)");
+                           "RSS total (MB)", "recording (kB, CPU s)", "UDP drops");
   for (const MissionNumbers& n : runs)
-    std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10.2f} {:>10.2f} {:>10.2f} {:>9.2f} {:>13.3f} ms {:>14.1f} {:>15.1f} {:>15.1f} {:>22}\n", n.drones,
+    std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10.2f} {:>10.2f} {:>10.2f} {:>9.2f} {:>13.3f} ms {:>14.1f} {:>15.1f} {:>15.1f} {:>22} {:>10}\n", n.drones,
                              n.per_process, n.recorded ? "yes" : "no", n.rounds, n.p50_ms, n.p99_ms, n.mean_ms, n.rounds_per_s, n.cpu_ms_per_drone_round,
-                             n.rss_mb_per_drone, n.rss_mb_per_process, n.rss_mb_total, n.recorded ? fmt::format("{:.1f}, {:.2f}", static_cast<double>(n.recorded_bytes) / 1024.0, n.recorder_cpu_s) : "-");
+                             n.rss_mb_per_drone, n.rss_mb_per_process, n.rss_mb_total, n.recorded ? fmt::format("{:.1f}, {:.2f}", static_cast<double>(n.recorded_bytes) / 1024.0, n.recorder_cpu_s) : "-", n.udp_drops);
   nlohmann::ordered_json j;
   j["ping_one_way_us"] = {{"p50", percentile(one_way, 0.5)}, {"p99", percentile(one_way, 0.99)}, {"samples", one_way.size()}};
   if (floor.ran) {
@@ -395,7 +413,7 @@ int main(int argc, char** argv) {
         {"drones_per_process", n.per_process}, {"rounds", n.rounds}, {"p50_ms", n.p50_ms}, {"p99_ms", n.p99_ms}, {"mean_ms", n.mean_ms},
         {"cpu_ms_per_drone_round", n.cpu_ms_per_drone_round}, {"rss_mb_per_drone", n.rss_mb_per_drone}, {"rss_mb_per_process", n.rss_mb_per_process},
         {"recording_bytes", n.recorded_bytes}, {"recorder_cpu_s", n.recorder_cpu_s}, {"rounds_per_s", n.rounds_per_s},
-        {"rss_mb_total", n.rss_mb_total}};
+        {"rss_mb_total", n.rss_mb_total}, {"udp_drops", n.udp_drops}};
   std::cout << j.dump() << "\n";
   std::filesystem::remove_all(dir);
   return 0;
