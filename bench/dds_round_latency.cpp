@@ -8,10 +8,13 @@
 //     one more reliable reader per topic, one write(2) per sample), next to the runs without.
 //   * the floor: Cyclone DDS's `ddsperf` ping-pong round trip on the same machine (when installed),
 //   * 1000 drones, 10 processes of 100: rounds per second and the mission's total peak RSS,
+//   * --secure: the 10- and 100-drone missions again with DDS Security (deploy/security/make-pki.sh:
+//     authenticated, access-controlled, encrypted), and each mission's start to its first schedule
+//     (discovery, and the handshakes when secure),
 //   * --flight: the flying missions instead (bench/scenarios/flight-*.textproto, real time, 10 Hz):
 //     the control loop's latency, the round's last estimate in → the step's velocity commands out,
 //     and a whole step, every drone's IMU state in → commands out, with 7 and 100 drones.
-// Usage: dds_round_latency [--pings N] [--quick] [--flight]   (prints a table and one JSON line)
+// Usage: dds_round_latency [--pings N] [--quick] [--secure] [--flight]   (prints a table and one JSON line)
 #include "child_process.hpp"
 #include "swarm/dds/event_loop.hpp"
 #include "swarm/dds/participant.hpp"
@@ -168,7 +171,8 @@ ProcessUsage usage(pid_t pid) {
 
 struct MissionNumbers {
   int drones = 0, per_process = 0, rounds = 0;
-  bool recorded = false;
+  bool recorded = false, secure = false;
+  double start_ms = 0;       // the formation's start → its first schedule (discovery, muster, handshakes)
   long recorded_bytes = 0;
   double recorder_cpu_s = 0;
   double p50_ms = 0, p99_ms = 0, mean_ms = 0;
@@ -252,14 +256,21 @@ MissionNumbers mission(const std::string& scenario, int drones, int per_process,
     recorder->stop();
     n.recorded_bytes = static_cast<long>(std::filesystem::file_size(recording));
   }
+  n.secure = env.count("SWARM_SECURITY_DIR") > 0;
   std::ifstream log(dir + "/formation.log");
   std::vector<double> ms, ends;
+  std::optional<double> started;
   const std::regex re(" latency_ms=([0-9.]+)");
   for (std::string line; std::getline(log, line);) {
     std::smatch m;
+    if (!started && line.find("event=start ") != std::string::npos) started = log_time_s(line);
     if (!std::regex_search(line, m, re)) continue;
     ms.push_back(std::stod(m[1]));
-    if (const auto t = log_time_s(line)) ends.push_back(*t);
+    if (const auto t = log_time_s(line)) {
+      // The first round's line comes when it ends: its schedule went out its latency earlier.
+      if (ends.empty() && started) n.start_ms = 1000.0 * (*t - *started) - ms.back();
+      ends.push_back(*t);
+    }
   }
   if (ends.size() >= 2 && ends.back() > ends.front()) n.rounds_per_s = static_cast<double>(ends.size() - 1) / (ends.back() - ends.front());
   n.rounds = static_cast<int>(ms.size());
@@ -360,11 +371,12 @@ int run_flights(const std::vector<double>& one_way, int domain, const std::map<s
 int main(int argc, char** argv) {
   if (argc == 3 && std::string(argv[1]) == "--pong") return pong(std::stoi(argv[2]));
   int pings = 2000;
-  bool quick = false, flying = false;
+  bool quick = false, flying = false, secure = false;
   for (int k = 1; k < argc; ++k) {
     if (std::string(argv[k]) == "--pings" && k + 1 < argc) pings = std::stoi(argv[++k]);
     if (std::string(argv[k]) == "--quick") quick = true;
     if (std::string(argv[k]) == "--flight") flying = true;
+    if (std::string(argv[k]) == "--secure") secure = true;
   }
   const std::string profile = kSource + "/deploy/fastdds/loopback.xml";
   ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
@@ -386,6 +398,20 @@ int main(int argc, char** argv) {
     for (bool record : {false, true}) runs.push_back(mission(scenario, drones, per, domain, env, dir, record));
   // 1000 drones on this host: 10 processes of 100, without the recorder.
   runs.push_back(mission(quick ? "latency-1000-quick.textproto" : "latency-1000.textproto", 1000, 100, domain, env, dir, false));
+  // Secure: a PKI with an identity per process, as `swarmctl run --secure` makes one.
+  if (secure)
+    for (const auto& [scenario, drones, per] : {std::tuple{"latency-10.textproto", 10, 1}, std::tuple{"latency-100.textproto", 100, 10}}) {
+      const std::string pki = fmt::format("{}/pki-{}", dir, drones);
+      const std::string cmd = fmt::format("'{}/deploy/security/make-pki.sh' --dir '{}' --drones {} --per-process {} > '{}.log' 2>&1", kSource, pki,
+                                          drones, per, pki);
+      if (std::system(cmd.c_str()) != 0) {
+        std::cerr << "dds_round_latency: make-pki.sh failed, see " << pki << ".log\n";
+        return 1;
+      }
+      auto with = env;
+      with["SWARM_SECURITY_DIR"] = pki;
+      runs.push_back(mission(scenario, drones, per, domain, with, dir, false));
+    }
 
   std::cout << fmt::format("bare Fast DDS ping-pong (2 processes, reliable, loopback profile): one-way p50 {:.1f} us, p99 {:.1f} us ({} samples)\n",
                            percentile(one_way, 0.5), percentile(one_way, 0.99), one_way.size());
@@ -395,13 +421,14 @@ int main(int argc, char** argv) {
                              floor.p50_us, floor.p99_us, floor.roundtrips, rtt_p50_us, rtt_p50_us / floor.p50_us);
   else
     std::cout << "ddsperf not found (Debian cyclonedds-tools): no floor measured\n";
-  std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10} {:>10} {:>10} {:>9} {:>16} {:>14} {:>15} {:>15} {:>22} {:>10}\n", "drones", "drones/pr", "recorder",
+  std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10} {:>10} {:>10} {:>9} {:>16} {:>14} {:>15} {:>15} {:>22} {:>10} {:>7} {:>10}\n", "drones", "drones/pr", "recorder",
                            "rounds", "p50 (ms)", "p99 (ms)", "mean (ms)", "rounds/s", "CPU/drone/round", "RSS/drone (MB)", "RSS/process (MB)",
-                           "RSS total (MB)", "recording (kB, CPU s)", "UDP drops");
+                           "RSS total (MB)", "recording (kB, CPU s)", "UDP drops", "secure", "start (ms)");
   for (const MissionNumbers& n : runs)
-    std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10.2f} {:>10.2f} {:>10.2f} {:>9.2f} {:>13.3f} ms {:>14.1f} {:>15.1f} {:>15.1f} {:>22} {:>10}\n", n.drones,
+    std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10.2f} {:>10.2f} {:>10.2f} {:>9.2f} {:>13.3f} ms {:>14.1f} {:>15.1f} {:>15.1f} {:>22} {:>10} {:>7} {:>10.0f}\n", n.drones,
                              n.per_process, n.recorded ? "yes" : "no", n.rounds, n.p50_ms, n.p99_ms, n.mean_ms, n.rounds_per_s, n.cpu_ms_per_drone_round,
-                             n.rss_mb_per_drone, n.rss_mb_per_process, n.rss_mb_total, n.recorded ? fmt::format("{:.1f}, {:.2f}", static_cast<double>(n.recorded_bytes) / 1024.0, n.recorder_cpu_s) : "-", n.udp_drops);
+                             n.rss_mb_per_drone, n.rss_mb_per_process, n.rss_mb_total, n.recorded ? fmt::format("{:.1f}, {:.2f}", static_cast<double>(n.recorded_bytes) / 1024.0, n.recorder_cpu_s) : "-", n.udp_drops,
+                             n.secure ? "yes" : "no", n.start_ms);
   nlohmann::ordered_json j;
   j["ping_one_way_us"] = {{"p50", percentile(one_way, 0.5)}, {"p99", percentile(one_way, 0.99)}, {"samples", one_way.size()}};
   if (floor.ran) {
@@ -409,11 +436,11 @@ int main(int argc, char** argv) {
     j["hop_rtt_ratio"] = rtt_p50_us / floor.p50_us;
   }
   for (const MissionNumbers& n : runs)
-    j[fmt::format("mission_{}{}", n.drones, n.recorded ? "_recorded" : "")] = {
+    j[fmt::format("mission_{}{}{}", n.drones, n.recorded ? "_recorded" : "", n.secure ? "_secure" : "")] = {
         {"drones_per_process", n.per_process}, {"rounds", n.rounds}, {"p50_ms", n.p50_ms}, {"p99_ms", n.p99_ms}, {"mean_ms", n.mean_ms},
         {"cpu_ms_per_drone_round", n.cpu_ms_per_drone_round}, {"rss_mb_per_drone", n.rss_mb_per_drone}, {"rss_mb_per_process", n.rss_mb_per_process},
         {"recording_bytes", n.recorded_bytes}, {"recorder_cpu_s", n.recorder_cpu_s}, {"rounds_per_s", n.rounds_per_s},
-        {"rss_mb_total", n.rss_mb_total}, {"udp_drops", n.udp_drops}};
+        {"rss_mb_total", n.rss_mb_total}, {"udp_drops", n.udp_drops}, {"start_ms", n.start_ms}};
   std::cout << j.dump() << "\n";
   std::filesystem::remove_all(dir);
   return 0;

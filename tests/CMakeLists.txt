@@ -54,6 +54,15 @@ if(NOT SWARM_SANITIZE)
   target_compile_definitions(dds_fault_test PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(dds_fault_test swarm-drone swarm-positioning swarm-formation swarmctl)
   gtest_discover_tests(dds_fault_test PROPERTIES LABELS fault RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60)
+
+  # DDS Security (issue 15): secure missions with make-pki.sh's PKI, outsiders, refused certificates,
+  # roles and impersonation.
+  add_executable(dds_security_test security/security_test.cpp)
+  target_include_directories(dds_security_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(dds_security_test PRIVATE swarmctl_dds swarm::sim GTest::gtest_main fmt::fmt swarm_flags)
+  target_compile_definitions(dds_security_test PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(dds_security_test swarm-drone swarm-positioning swarm-formation swarmctl)
+  gtest_discover_tests(dds_security_test PROPERTIES LABELS security RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 endif()
 
 # A second DDS vendor (Cyclone DDS) on our topics, both ways; and swarmctl's recording commands.

@@ -30,6 +30,7 @@ FlightService::FlightService(const scenario::Scenario& s, FlightOptions options)
   po.domain = options_.domain;
   po.name = "swarm-formation";
   po.user_data = "swarm-formation";
+  po.identity = "formation";
   po.type_information = options_.type_information;
   participant_ = std::make_unique<dds::Participant>(po, [this](const dds::PeerEvent& e) { loop_.post([this, e] { on_peer(e); }); });
   schedules_.emplace(participant_->writer(dds::kEmitterSchedule));
@@ -47,8 +48,13 @@ FlightService::FlightService(const scenario::Scenario& s, FlightOptions options)
       }
     });
   });
-  participant_->reader(dds::kEmitterAnnouncement, [this](const msg::EmitterAnnouncement& a, const auto&) {
+  participant_->reader(dds::kEmitterAnnouncement, [this](const msg::EmitterAnnouncement& a, const auto& meta) {
     if (!a.leads()) return;
+    if (!participant_->speaks_for(meta.publication_handle, leader_)) {
+      spdlog::warn("event=rejected reason=impersonation emitter={} round={} detail=\"a track whose writer's credentials are not the leader's\"",
+                   a.emitter(), a.round());
+      return;
+    }
     const auto& t = a.track();
     // Only the leader's, and only a track that can be flown: finite, non-negative rates of change.
     const bool finite = std::isfinite(t.speed_mps()) && std::isfinite(t.commanded_speed_mps()) && std::isfinite(t.accel_mps2()) &&
@@ -67,7 +73,12 @@ FlightService::FlightService(const scenario::Scenario& s, FlightOptions options)
       tracks_[round] = track;
     });
   });
-  participant_->reader(dds::kImuState, [this](const msg::ImuState& m, const auto&) {
+  participant_->reader(dds::kImuState, [this](const msg::ImuState& m, const auto& meta) {
+    if (!participant_->speaks_for(meta.publication_handle, m.drone())) {
+      spdlog::warn("event=rejected reason=impersonation drone={} step={} detail=\"an IMU state whose writer's credentials are not drone {}'s\"",
+                   m.drone(), m.step(), m.drone());
+      return;
+    }
     loop_.post([this, m] {
       // A state for a step not yet due, or not finite, cannot be used: dropped and logged.
       if (!mission_.formation().slot(m.drone()) || m.step() > static_cast<std::uint32_t>(mission_.steps()) ||
@@ -209,6 +220,7 @@ void FlightService::publish_commands(int step, const std::vector<control::Veloci
   }
   batch.commands().push_back(base(leader_, msg::COMMAND_FLIGHT_PLAN));
   batch.stamp_ns(dds::now_ns());
+  for (auto& c : batch.commands()) c.stamp_ns(batch.stamp_ns());
   commands_->write(batch);
 }
 

@@ -60,6 +60,7 @@ FormationService::FormationService(const scenario::Scenario& scenario, Formation
   po.domain = options_.domain;
   po.name = "swarm-formation";
   po.user_data = "swarm-formation";
+  po.identity = "formation";
   po.type_information = options_.type_information;
   participant_ = std::make_unique<dds::Participant>(po, [this](const dds::PeerEvent& e) { loop_.post([this, e] { on_peer(e); }); });
   schedules_.emplace(participant_->writer(dds::kEmitterSchedule));
@@ -221,6 +222,7 @@ void FormationService::publish_commands(int round, const std::map<int, positioni
     batch.commands().push_back(c);
   }
   batch.stamp_ns(dds::now_ns());
+  for (auto& c : batch.commands()) c.stamp_ns(batch.stamp_ns());
   commands_->write(batch);
 }
 

@@ -6,7 +6,7 @@
 //   discovery (participants whose user data names their drone ids) → Mission::drone_joined / lost
 //   Mission "schedule"  → EmitterSchedule (with the beliefs positioning needs)
 //   PositionEstimates   → Mission::estimate (each entry)
-//   Mission "report"    → one MotionCommand per participant (zero = hold), FormationStatus
+//   Mission "report"    → one MotionCommands sample (an entry per participant, zero = hold), FormationStatus
 //
 // Never links libsim, never reads sim/ topics.
 

@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
                  "resume from this file if it exists, and keep it current (written atomically every round)");
   std::string await_peer;
   app.add_option("--await-peer", await_peer,
-                 "adjusting: start only once a participant with this user data is discovered, or at the start timeout "
+                 "adjusting: start only once a participant with this user data is discovered and a status reader matched, or at "
+                 "the start timeout "
                  "(swarmctl run passes its scorer's, \"swarmctl\")");
   app.add_option("--time-scale", time_scale, "flying: mission time runs this many times faster than real time")
       ->capture_default_str()

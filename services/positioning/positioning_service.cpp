@@ -35,6 +35,7 @@ PositioningService::PositioningService(const scenario::Scenario& scenario, Posit
   po.domain = options_.domain;
   po.name = "swarm-positioning";
   po.user_data = "swarm-positioning";
+  po.identity = "positioning";
   po.type_information = options_.type_information;
   participant_ = std::make_unique<dds::Participant>(po);
   estimates_.emplace(participant_->writer(dds::kPositionEstimates));
@@ -53,7 +54,7 @@ PositioningService::PositioningService(const scenario::Scenario& scenario, Posit
 }
 
 PositioningService::~PositioningService() {
-  if (!estimates_->wait_acknowledged(std::chrono::milliseconds(1000))) spdlog::warn("event=flush_timeout topic=swarm/position_estimate");
+  if (!estimates_->wait_acknowledged(std::chrono::milliseconds(1000))) spdlog::warn("event=flush_timeout topic=swarm/position_estimates");
   estimates_.reset();
   participant_.reset();
 }
@@ -91,6 +92,11 @@ void PositioningService::note_writer(std::map<int, std::uint64_t>& last, int dro
 }
 
 void PositioningService::on_measurement(const msg::BearingMeasurement& m, std::uint64_t writer) {
+  if (!participant_->speaks_for(writer, m.receiver())) {
+    reject("impersonation", m.receiver(), static_cast<long>(m.round()),
+           fmt::format("written by writer {:016x}, whose credentials do not speak for drone {}", writer, m.receiver()));
+    return;
+  }
   if (m.round() == 0) return on_muster(m);
   if (history(static_cast<int>(m.round())) && primed_) {
     ++counters_.history_samples;  // replayed after the window was rebuilt: the earlier instance used it
@@ -154,6 +160,10 @@ void PositioningService::answer_musters() {
 
 void PositioningService::on_announcement(const msg::EmitterAnnouncement& a, std::uint64_t writer) {
   const int round = static_cast<int>(a.round());
+  if (a.emitter() >= 0 && !participant_->speaks_for(writer, a.emitter())) {
+    reject("impersonation", a.emitter(), round, fmt::format("an announcement by writer {:016x}, whose credentials do not speak for drone {}", writer, a.emitter()));
+    return;
+  }
   if (history(round) && primed_) {
     ++counters_.history_samples;
     return;
@@ -352,7 +362,10 @@ int PositioningService::run() {
   spdlog::info("event=start domain={} model={} estimation={}", options_.domain,
                config_.model == positioning::MeasurementModel::bearings ? "bearings" : "pair_angles",
                config_.estimation == control::Estimation::cooperative ? "cooperative" : "individual");
-  while (loop_.run_until(Clock::now() + std::chrono::milliseconds(50))) process_ready(true);
+  while (loop_.run_until(Clock::now() + std::chrono::milliseconds(50))) {
+    answer_musters();  // also here: a loop that never runs dry (saturated) never calls its idle hook
+    process_ready(true);
+  }
   std::string rejected;
   long total = 0;
   for (const auto& [reason, n] : counters_.rejected) {

@@ -140,6 +140,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0, 1000));
   run_cmd->add_option("--record", run.record, "Also record every topic to this .swarmrec file (see swarmctl record)");
+  run_cmd->add_flag("--secure", run.secure, "DDS Security with a throw-away PKI made for this run (deploy/security/make-pki.sh)");
+  swarm::dds::add_security_option(*run_cmd);
   run_cmd->add_flag("--attach", run.attach,
                     "Start nothing: score a mission whose services run elsewhere (containers, hosts); domain default $SWARM_DOMAIN_ID");
 
@@ -149,6 +151,7 @@ int main(int argc, char** argv) {
   status_cmd->add_flag("--json", observe.json, "As one JSON object");
   status_cmd->add_option("--wait", observe.wait_s, "Seconds to wait for a status")->check(finite_range(0.1, 3600.0));
   status_cmd->add_option("--profile", observe.profile, "Fast DDS XML profile");
+  swarm::dds::add_security_option(*status_cmd);
   std::string topic;
   auto* echo_cmd = app.add_subcommand("echo", "Print a topic's samples as JSON lines");
   echo_cmd->add_option("topic", topic, "e.g. swarm/position_estimates")->required();
@@ -156,6 +159,7 @@ int main(int argc, char** argv) {
   echo_cmd->add_option("--count", observe.count, "Stop after this many samples")->check(CLI::Range(1L, 1000000000L));
   echo_cmd->add_option("--timeout", observe.wait_s, "Stop after this many seconds (0: until Ctrl-C)")->check(finite_range(0.0, 86400.0));
   echo_cmd->add_option("--profile", observe.profile, "Fast DDS XML profile");
+  swarm::dds::add_security_option(*echo_cmd);
 
   std::string record_output;
   auto* record_cmd = app.add_subcommand("record", "Record every topic of a mission to a .swarmrec file (length-delimited Protobuf)");
@@ -163,6 +167,7 @@ int main(int argc, char** argv) {
   record_cmd->add_option("--domain", observe.domain, "DDS domain (default: $SWARM_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
   record_cmd->add_option("--duration", observe.wait_s, "Stop after this many seconds (default: until Ctrl-C)")->check(finite_range(0.0, 864000.0));
   record_cmd->add_option("--profile", observe.profile, "Fast DDS XML profile");
+  swarm::dds::add_security_option(*record_cmd);
   std::string record_scenario;
   record_cmd->add_option("--scenario", record_scenario, "The mission's scenario file, kept in the recording for `swarmctl plot`")
       ->check(CLI::ExistingFile);
@@ -188,7 +193,7 @@ int main(int argc, char** argv) {
   info_cmd->add_option("recording", info_path, "The .swarmrec file")->required();
   info_cmd->add_flag("--samples", info_samples, "Every record as a JSON line: receive_ns, topic, sample");
   info_cmd->add_flag("--json", info_json, "The summary as one JSON object");
-  info_cmd->add_flag("--salvage", info_salvage, "Skip a damaged record to the next one whose length and checksum are right (version 2)");
+  info_cmd->add_flag("--salvage", info_salvage, "Skip a damaged record to the next one whose length and checksum are right");
 
   swarm::cli::PlotOptions plot;
   auto* plot_cmd = app.add_subcommand("plot", "Draw a recorded mission as SVG: trajectories, error per round, emitters, snapshots");

@@ -29,7 +29,8 @@ void use_profile(const ObserveOptions& o) {
   if (const std::string p = default_profile(); !p.empty()) ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", p.c_str(), 1);
 }
 
-std::unique_ptr<dds::Participant> observer(const ObserveOptions& o, const char* name,
+// `identity`: its role in secure mode (make-pki.sh): observer reads swarm/*, recorder also sim/*.
+std::unique_ptr<dds::Participant> observer(const ObserveOptions& o, const char* name, const char* identity = "observer",
                                            std::optional<std::chrono::milliseconds> lease = std::nullopt) {
   use_profile(o);
   dds::ParticipantOptions po;
@@ -37,6 +38,7 @@ std::unique_ptr<dds::Participant> observer(const ObserveOptions& o, const char* 
   po.name = name;
   po.user_data = "swarmctl";
   po.lease = lease;
+  po.identity = identity;
   return std::make_unique<dds::Participant>(po);
 }
 
@@ -106,7 +108,7 @@ int run_record(const std::string& output, const std::string& scenario_path, cons
   dds::EventLoop loop;
   dds::SignalWatcher watcher([&](int) { loop.stop(); });
   // A short lease: should the recorder die, writers stop waiting for its acknowledgements quickly.
-  auto p = observer(o, "swarmctl record", dds::kLivelinessLease);
+  auto p = observer(o, "swarmctl record", "recorder", dds::kLivelinessLease);
   const int domain = dds::resolve_domain(o.domain);
   std::unique_ptr<Recorder> recorder;
   try {

@@ -73,6 +73,7 @@ int run_replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
   po.domain = dds::resolve_domain(o.domain);
   po.name = "swarmctl replay";
   po.user_data = "swarmctl";
+  po.identity = "replay";  // no role of make-pki.sh's: replay is a plain-mode tool
   auto participant = std::make_unique<dds::Participant>(po);
 
   std::map<std::string, Publisher> all;

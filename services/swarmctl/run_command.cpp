@@ -146,6 +146,14 @@ int fly(const scenario::Scenario& s, const RunOptions& o, int domain, dds::Event
 
 std::string executable_dir() { return fs::read_symlink("/proc/self/exe").parent_path().string(); }
 
+std::string pki_script() {
+  const fs::path bin = executable_dir();
+  for (const fs::path& candidate : {bin / "../../deploy/security/make-pki.sh", bin / "../share/silentswarm/security/make-pki.sh",
+                                    fs::path(SWARM_SOURCE_DIR) / "deploy/security/make-pki.sh"})
+    if (fs::exists(candidate)) return fs::canonical(candidate).string();
+  return {};
+}
+
 std::string default_profile() {
   const fs::path bin = executable_dir();
   for (const fs::path& candidate : {bin / "../../deploy/fastdds/loopback.xml", bin / "../share/silentswarm/fastdds/loopback.xml",
@@ -175,7 +183,24 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   const std::string bin = executable_dir();
   const std::string log_dir = o.attach ? std::string{} : o.log_dir.empty() ? (fs::temp_directory_path() / fmt::format("swarmctl-run-{}", ::getpid())).string() : o.log_dir;
   if (!o.attach) fs::create_directories(log_dir);
-  const std::map<std::string, std::string> env{{"SWARM_DOMAIN_ID", std::to_string(domain)}, {"FASTRTPS_DEFAULT_PROFILES_FILE", profile}};
+  std::map<std::string, std::string> env{{"SWARM_DOMAIN_ID", std::to_string(domain)}, {"FASTRTPS_DEFAULT_PROFILES_FILE", profile}};
+  if (o.secure) {
+    if (o.attach) {
+      err << "swarmctl run: --secure makes a PKI for the processes it starts; attached, give the mission's --security-dir\n";
+      return exit_usage;
+    }
+    // A throw-away PKI for this run: an identity per process it starts, as make-pki.sh names them.
+    const std::string script = pki_script(), pki = log_dir + "/pki";
+    const int drones = formation.ids().empty() ? 0 : formation.ids().back() + 1;
+    const std::string cmd = fmt::format("'{}' --dir '{}' --drones {} --per-process {} > '{}/pki.log' 2>&1", script, pki, drones,
+                                        std::max(1, o.drones_per_process), log_dir);
+    if (script.empty() || std::system(cmd.c_str()) != 0) {
+      err << fmt::format("swarmctl run: could not make the run's PKI ({}; see {}/pki.log)\n", script.empty() ? "make-pki.sh not found" : cmd, log_dir);
+      return exit_usage;
+    }
+    ::setenv("SWARM_SECURITY_DIR", pki.c_str(), 1);
+  }
+  if (const std::string pki = dds::security_dir(); !pki.empty()) env["SWARM_SECURITY_DIR"] = fs::absolute(pki).string();
   // This process's own participant (the scorer) uses the same profile.
   ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
 
@@ -190,6 +215,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   po.domain = domain;
   po.name = o.attach ? "swarmctl run --attach" : "swarmctl run";
   po.user_data = "swarmctl";
+  po.identity = "recorder";  // the scorer reads sim/ground_truth, and --record records everything
   po.type_information = o.type_information;
   auto participant = std::make_unique<dds::Participant>(po);
   FlightObserver flight_observer(s);

@@ -31,6 +31,7 @@ struct RunOptions {
   std::string record;                  // also record every topic to this .swarmrec file
   double time_scale = 1.0;             // flying: mission time per real time
   RestartPolicy restart;               // --restart on-failure|never, --max-restarts
+  bool secure = false;                 // a throw-away PKI in the log folder, every participant secure
 };
 
 // exit_code.hpp: 0 converged (flying: completed), 1 not converged (failed), 2 bad scenario or setup,
@@ -41,5 +42,7 @@ int run_mission(const RunOptions& options, std::ostream& out, std::ostream& err)
 std::string executable_dir();
 // The shipped loopback profile: deploy/fastdds/loopback.xml of the source tree or share/ of an install.
 std::string default_profile();
+// deploy/security/make-pki.sh of the source tree or share/ of an install; empty when not found.
+std::string pki_script();
 
 }  // namespace swarm::cli

@@ -160,6 +160,7 @@ class Watcher {
     dds::ParticipantOptions po;
     po.domain = domain;
     po.name = "test watcher";
+    po.identity = "recorder";  // secure mode: it reads sim/ground_truth (plain mode ignores it)
     participant_ = std::make_unique<dds::Participant>(po);
     participant_->reader(dds::kFormationStatus, [this](const msg::FormationStatus& s, const auto&) {
       loop_.post([this, s] {

@@ -9,8 +9,10 @@
 #include <fastdds/dds/topic/Topic.hpp>
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <cstdlib>
 #include <mutex>
 #include <sstream>
@@ -43,11 +45,74 @@ std::uint64_t fold(const InstanceHandle_t& h) {
   return x;
 }
 
+// The DDS Security plugins with this identity's files from make-pki.sh's directory (file:// URIs,
+// which Fast DDS wants absolute). A missing file is named before Fast DDS gets to refuse it.
+void apply_security(DomainParticipantQos& qos, const std::string& dir, const std::string& identity) {
+  namespace fs = std::filesystem;
+  auto file = [&](const std::string& name) {
+    const fs::path p = fs::absolute(fs::path(dir) / name);
+    if (!fs::exists(p))
+      throw std::runtime_error(fmt::format("secure mode: {} is missing (make the PKI with deploy/security/make-pki.sh --dir {}; identity '{}')",
+                                           p.string(), dir, identity));
+    return "file://" + p.string();
+  };
+  auto& props = qos.properties().properties();
+  props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file("identity_ca.pem"));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(identity + ".pem"));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(identity + ".key"));
+  props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file("permissions_ca.pem"));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file("governance.smime"));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(identity + ".smime"));
+  props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 }  // namespace
+
+std::string security_dir() {
+  const char* dir = std::getenv("SWARM_SECURITY_DIR");
+  return dir ? dir : "";
+}
+
+std::vector<int> partition_drones(const std::vector<std::string>& partitions) {
+  std::vector<int> ids;
+  for (const auto& p : partitions) {
+    if (p.rfind("drone-", 0) != 0) continue;
+    const std::string n = p.substr(6);
+    if (n.empty() || n.size() > 9 || n.find_first_not_of("0123456789") != std::string::npos) continue;
+    ids.push_back(std::stoi(n));
+  }
+  return ids;
+}
+
+struct Participant::WriterRegistry {
+  mutable std::mutex mutex;
+  std::map<std::uint64_t, std::vector<std::string>> partitions;  // by folded writer GUID
+};
 
 class Participant::PeerListener : public DomainParticipantListener {
  public:
-  explicit PeerListener(std::function<void(const PeerEvent&)> f) : f_(std::move(f)) {}
+  PeerListener(std::function<void(const PeerEvent&)> f, std::shared_ptr<WriterRegistry> writers) : f_(std::move(f)), writers_(std::move(writers)) {}
+  // Secure mode: every remote writer's partitions as its authenticated discovery data says.
+  void on_publisher_discovery(DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    if (!writers_) return;
+    using W = eprosima::fastrtps::rtps::WriterDiscoveryInfo;
+    InstanceHandle_t handle;
+    handle = info.info.guid();
+    std::lock_guard lock(writers_->mutex);
+    if (info.status == W::REMOVED_WRITER) writers_->partitions.erase(fold(handle));
+    else writers_->partitions[fold(handle)] = info.info.m_qos.m_partition.names();
+  }
+  // A handshake that fails is only a Fast DDS warning: it goes to the service's log as one.
+  void onParticipantAuthentication(DomainParticipant*, eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    std::ostringstream g;
+    g << info.guid;
+    if (info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT)
+      spdlog::warn("event=authentication_failed guid={} detail=\"a participant failed the DDS Security handshake (certificate, CA or permissions)\"", g.str());
+    else
+      spdlog::debug("event=authenticated guid={}", g.str());
+  }
   void on_participant_discovery(DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
     if (!f_) return;
@@ -66,6 +131,7 @@ class Participant::PeerListener : public DomainParticipantListener {
 
  private:
   std::function<void(const PeerEvent&)> f_;
+  std::shared_ptr<WriterRegistry> writers_;
 };
 
 class Participant::ReaderListener : public DataReaderListener {
@@ -114,11 +180,32 @@ Participant::Participant(const ParticipantOptions& options, std::function<void(c
     announce_s = std::min(announce_s, s / 4.0);
   }
   discovery.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(announce_s);
-  if (on_peer) peer_listener_ = std::make_unique<PeerListener>(std::move(on_peer));
+  const std::string pki = security_dir();
+  std::vector<std::string> partitions;
+  if (!pki.empty()) {
+    secure_ = true;
+    identity_ = options.identity;
+    if (options.identity.empty()) throw std::runtime_error("secure mode (SWARM_SECURITY_DIR): this participant has no identity");
+    apply_security(qos, pki, options.identity);
+    partitions = options.partitions.empty() ? std::vector<std::string>{options.identity} : options.partitions;
+    writers_ = std::make_shared<WriterRegistry>();
+  }
+  if (on_peer || writers_) peer_listener_ = std::make_unique<PeerListener>(std::move(on_peer), writers_);
   participant_ = factory->create_participant(domain_, qos, peer_listener_.get(), StatusMask::none());
-  if (!participant_) throw std::runtime_error(fmt::format("cannot create a DDS participant on domain {}", domain_));
-  publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
+  if (!participant_)
+    throw std::runtime_error(secure_ ? fmt::format("cannot create a secure DDS participant '{}' on domain {} (its certificate, key or "
+                                                   "permissions in {} were refused: see Fast DDS's message above)",
+                                                   options.identity, domain_, pki)
+                                     : fmt::format("cannot create a DDS participant on domain {}", domain_));
+  PublisherQos pub = PUBLISHER_QOS_DEFAULT;
+  SubscriberQos sub = SUBSCRIBER_QOS_DEFAULT;
+  if (secure_) {
+    // Writers in this participant's own partitions, which only its permissions grant; readers in all.
+    for (const auto& p : partitions) pub.partition().push_back(p.c_str());
+    sub.partition().push_back("*");
+  }
+  publisher_ = participant_->create_publisher(pub);
+  subscriber_ = participant_->create_subscriber(sub);
   if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create a DDS publisher/subscriber");
 }
 
@@ -128,6 +215,22 @@ Participant::~Participant() {
   participant_->set_listener(nullptr);
   participant_->delete_contained_entities();
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+std::optional<std::vector<std::string>> Participant::writer_partitions(std::uint64_t publication_handle) const {
+  if (!writers_) return std::nullopt;
+  std::lock_guard lock(writers_->mutex);
+  const auto it = writers_->partitions.find(publication_handle);
+  if (it == writers_->partitions.end()) return std::nullopt;
+  return it->second;
+}
+
+bool Participant::speaks_for(std::uint64_t publication_handle, int drone) const {
+  if (!secure_) return true;
+  const auto partitions = writer_partitions(publication_handle);
+  if (!partitions) return false;
+  const std::vector<int> ids = partition_drones(*partitions);
+  return std::find(ids.begin(), ids.end(), drone) != ids.end();
 }
 
 DataWriterQos Participant::default_writer_qos() const { return publisher_->get_default_datawriter_qos(); }
@@ -153,7 +256,11 @@ eprosima::fastdds::dds::Topic* Participant::topic(std::string_view name, TypeSup
 
 DataWriter* Participant::create_writer(std::string_view topic_name, const DataWriterQos& qos, TypeSupport type) {
   DataWriter* w = publisher_->create_datawriter(topic(topic_name, std::move(type)), qos);
-  if (!w) throw std::runtime_error(fmt::format("cannot create a writer of {}", topic_name));
+  if (!w)
+    throw std::runtime_error(secure_ ? fmt::format("cannot create a writer of {}: the permissions of '{}' do not allow writing {} in "
+                                                   "its partitions (deploy/security/make-pki.sh roles)",
+                                                   topic_name, identity_, topic_name)
+                                     : fmt::format("cannot create a writer of {}", topic_name));
   return w;
 }
 
@@ -172,7 +279,11 @@ void Participant::create_reader(std::string_view topic_name, const DataReaderQos
     if (!description) throw std::runtime_error(fmt::format("cannot filter {} by '{}'", topic_name, filter.expression));
   }
   DataReader* r = subscriber_->create_datareader(description, qos, listener.get(), mask);
-  if (!r) throw std::runtime_error(fmt::format("cannot create a reader of {}", topic_name));
+  if (!r)
+    throw std::runtime_error(secure_ ? fmt::format("cannot create a reader of {}: the permissions of '{}' do not allow reading {} "
+                                                   "(deploy/security/make-pki.sh roles)",
+                                                   topic_name, identity_, topic_name)
+                                     : fmt::format("cannot create a reader of {}", topic_name));
   reader_listeners_.push_back(std::move(listener));
 }
 

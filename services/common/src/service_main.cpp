@@ -24,6 +24,15 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
                "announce type objects in discovery (for Fast DDS tools; Cyclone DDS 0.10 then cannot match)");
   if (const char* env = std::getenv("SWARM_HEALTH_FILE")) o.health_file = env;
   app.add_option("--health-file", o.health_file, "rewrite this file every second while healthy (default: $SWARM_HEALTH_FILE)");
+  add_security_option(app);
+}
+
+void add_security_option(CLI::App& app) {
+  app.add_option_function<std::string>(
+         "--security-dir", [](const std::string& dir) { ::setenv("SWARM_SECURITY_DIR", dir.c_str(), 1); },
+         "DDS Security: authenticate, check permissions and encrypt with the PKI in DIR (deploy/security/make-pki.sh; default: "
+         "$SWARM_SECURITY_DIR, else plain)")
+      ->check(CLI::ExistingDirectory);
 }
 
 std::vector<int> parse_id_list(const std::string& text) {

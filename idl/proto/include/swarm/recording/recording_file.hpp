@@ -1,7 +1,8 @@
 #pragma once
 // .swarmrec files (idl/proto/recording.proto): length-delimited Record messages, the first one the
-// Header. Version 2 follows every record with the CRC-32 of its bytes (4 bytes, little endian), so
-// that a flipped byte anywhere is found (version 1 files, without it, are still read). The writer
+// Header. Every record is followed by the CRC-32 of its bytes (4 bytes, little endian, since version
+// 2), so that a flipped byte anywhere is found. Version 3: a round's estimates and commands are one
+// record each (versions 1 and 2 are refused with that reason). The writer
 // hands every record to the kernel as it comes (one write(2) per record), so a recorder killed with
 // -9 loses at most the record being written; the reader takes a file up to its last whole record
 // and says where it was cut, names the byte offset and the kind of anything corrupt, and with

@@ -32,7 +32,20 @@ struct ParticipantOptions {
   // Participant liveliness lease (default: Fast DDS's 20 s). The participant announces itself every
   // quarter lease, and at least every kAnnouncementPeriod (participant.cpp says why).
   std::optional<std::chrono::milliseconds> lease;
+  // DDS Security (README "Security"), on when SWARM_SECURITY_DIR (--security-dir) names a PKI made by
+  // deploy/security/make-pki.sh: the identity this participant authenticates as (drone-3, drone-0-9,
+  // positioning, formation, observer, recorder), whose certificate, key and permissions are there.
+  std::string identity;
+  // Secure mode: the partitions this participant's writers publish in, which its permissions name
+  // (a drone process: drone-<id> for each of its drones; empty: the identity). Readers read every
+  // partition ("*"). A sample is bound to its writer's authenticated partitions (writer_partitions).
+  std::vector<std::string> partitions;
 };
+
+// The PKI directory of secure mode: $SWARM_SECURITY_DIR, empty when plain.
+std::string security_dir();
+// The drones a secure writer may speak for: the ids of its drone-<id> partitions.
+std::vector<int> partition_drones(const std::vector<std::string>& partitions);
 
 // Which other participant joined or left, with its user data.
 struct PeerEvent {
@@ -106,6 +119,13 @@ class Participant {
   }
 
   eprosima::fastdds::dds::DomainParticipant* raw() { return participant_; }
+  [[nodiscard]] bool secure() const { return secure_; }
+  // A matched remote writer's partitions, as its (authenticated) discovery announced them; nullopt
+  // when no such writer was discovered. Thread-safe.
+  [[nodiscard]] std::optional<std::vector<std::string>> writer_partitions(std::uint64_t publication_handle) const;
+  // Whether a sample of this writer may speak for `drone`: in secure mode only if the writer's
+  // partitions name drone-<drone> (which only that drone's permissions grant); plain, always.
+  [[nodiscard]] bool speaks_for(std::uint64_t publication_handle, int drone) const;
   [[nodiscard]] int domain() const { return domain_; }
 
  private:
@@ -125,8 +145,13 @@ class Participant {
   class PeerListener;
   class ReaderListener;
 
+  struct WriterRegistry;  // remote writers' partitions (secure mode)
+
   int domain_;
   bool type_information_;
+  bool secure_ = false;
+  std::string identity_;  // secure mode: make-pki.sh's name for this participant
+  std::shared_ptr<WriterRegistry> writers_;
   std::unique_ptr<PeerListener> peer_listener_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;

@@ -5,8 +5,10 @@
 //   swarm/emitter_schedule      formation → all          RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
 //   swarm/emitter_announcement  emitting drone → pos.    RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 64, liveliness lease
 //   swarm/bearing_measurement   receiving drone → pos.   RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 4 per receiver, liveliness lease
-//   swarm/position_estimates    positioning → formation  RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 4 (one sample per round)
-//   swarm/motion_commands       formation → drones       RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 4 (one sample per round or step)
+//   swarm/position_estimates    positioning → formation  RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 16 (one sample per round)
+//   swarm/motion_commands       formation → drones       RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 16 (one sample per round or step)
+//                               (16 rounds of history: a restarted drone or formation finds its last
+//                               command or fix there, as it did with 4 samples per drone)
 //
 // TRANSIENT_LOCAL on the per-round topics too: endpoints of two peers match some time after the
 // peers discover each other, and a sample written in between would otherwise be lost to that
@@ -54,8 +56,8 @@ inline constexpr std::chrono::milliseconds kAnnouncementPeriod{500};
 inline constexpr Topic<msg::EmitterSchedule, msg::EmitterSchedulePubSubType> kEmitterSchedule{"swarm/emitter_schedule", 1, true, false};
 inline constexpr Topic<msg::EmitterAnnouncement, msg::EmitterAnnouncementPubSubType> kEmitterAnnouncement{"swarm/emitter_announcement", 64, true, true};
 inline constexpr Topic<msg::BearingMeasurement, msg::BearingMeasurementPubSubType> kBearingMeasurement{"swarm/bearing_measurement", 4, true, true};
-inline constexpr Topic<msg::PositionEstimates, msg::PositionEstimatesPubSubType> kPositionEstimates{"swarm/position_estimates", 4, true, false};
-inline constexpr Topic<msg::MotionCommands, msg::MotionCommandsPubSubType> kMotionCommands{"swarm/motion_commands", 4, true, false};
+inline constexpr Topic<msg::PositionEstimates, msg::PositionEstimatesPubSubType> kPositionEstimates{"swarm/position_estimates", 16, true, false};
+inline constexpr Topic<msg::MotionCommands, msg::MotionCommandsPubSubType> kMotionCommands{"swarm/motion_commands", 16, true, false};
 inline constexpr Topic<msg::FormationStatus, msg::FormationStatusPubSubType> kFormationStatus{"swarm/formation_status", 1, true, false};
 inline constexpr Topic<msg::GroundTruth, msg::GroundTruthPubSubType> kGroundTruth{"sim/ground_truth", 64, true, false};
 inline constexpr Topic<msg::GroundTruth, msg::GroundTruthPubSubType> kEmission{"sim/emission", 8, true, false};
