@@ -204,7 +204,7 @@ TEST(DdsMission, StatusAndEchoObserveARunningMission) {
   const std::string domain = std::to_string(h.domain());
   // The durable history: the muster's answers (round 0) and round 1's estimates, a sample per round
   // (more than the history holds are asked for: echo stops at its timeout, before round 2).
-  auto& echo = h.start("echo", {"swarmctl", "echo", "swarm/position_estimates", "--domain", domain, "--count", "5", "--timeout", "3"},
+  auto& echo = h.start("echo", {"swarmctl", "echo", "swarm/position_estimates", "--domain", domain, "--count", "20", "--timeout", "3"},
                        h.log("echo-stdout"));
   auto& status = h.start("status", {"swarmctl", "status", "--json", "--domain", domain, "--wait", "20"}, h.log("status-stdout"));
   EXPECT_EQ(Harness::wait_exit(echo, 30s), std::optional<int>(0)) << h.read("echo");
