@@ -18,12 +18,13 @@ PACKAGES=(
 )
 # ... and the tests and benchmarks: GoogleTest, Google Benchmark, a second DDS vendor for the interop
 # tests (Cyclone DDS and its idlc), a browser for the plot's render test, clang and its libFuzzer
-# runtime for the fuzz targets.
+# runtime for the fuzz targets, tcpdump for the secure-wire capture.
 TEST_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   cyclonedds-dev cyclonedds-tools
   chromium-headless-shell fonts-dejavu-core
   clang libclang-rt-14-dev
+  tcpdump
 )
 
 log() { printf '\033[1m[run.sh]\033[0m %s\n' "$*" >&2; }

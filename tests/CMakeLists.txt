@@ -83,6 +83,12 @@ add_test(NAME multihost_300
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns/three_hosts_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
 set_tests_properties(multihost_300 PROPERTIES LABELS "integration;netns" RUN_SERIAL TRUE TIMEOUT 240 SKIP_RETURN_CODE 77)
 
+# DDS Security on the wire: a plain and a secure mission captured in a network namespace of the
+# test's own; the measurements' payload is in the plain capture and not in the secure one.
+add_test(NAME secure_wire
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns/secure_wire_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+set_tests_properties(secure_wire PROPERTIES LABELS "security;netns" RUN_SERIAL TRUE TIMEOUT 300 SKIP_RETURN_CODE 77)
+
 # Network faults: random loss (20 %, 40 %) and a drone's link cut for three rounds, in a network
 # namespace of the test's own (root only; skipped otherwise). The 0 % level is the other tests'.
 add_test(NAME network_faults
