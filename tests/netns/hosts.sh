@@ -54,3 +54,22 @@ remove_hosts() {
   comm -13 <(echo "$HOSTS_SHM_BEFORE") <(fastdds_shm) | while read -r seg; do [[ -n $seg ]] && rm -f "/dev/shm/$seg"; done
   return 0
 }
+
+# One "host" with only `lo` (the tests of what crosses one interface): lo_host NAME makes namespace
+# NAME with lo up, exits 77 (skipped) when namespaces cannot be made here, and removes it (with
+# whatever runs in it) when the test's shell exits.
+lo_host() {
+  LO_HOST=$1
+  trap remove_lo_host EXIT
+  trap 'exit 1' INT TERM
+  if ! ip netns add "$LO_HOST" 2>/dev/null; then echo "skipped: cannot create network namespaces here"; exit 77; fi
+  ip -n "$LO_HOST" link set lo up || exit 1
+}
+
+remove_lo_host() {
+  ip netns pids "$LO_HOST" 2>/dev/null | xargs -r kill -TERM 2>/dev/null
+  sleep 0.5
+  ip netns pids "$LO_HOST" 2>/dev/null | xargs -r kill -KILL 2>/dev/null
+  ip netns del "$LO_HOST" 2>/dev/null
+  return 0
+}

@@ -25,18 +25,8 @@ PROFILE=$SRC/deploy/fastdds/loopback.xml
 DOMAIN=$(( 10 + $$ % 200 ))
 CUT_UID=65534   # nobody: the cut drone runs as this uid, so that its packets can be matched
 
-cleanup() {
-  ip netns pids $NS 2>/dev/null | xargs -r kill -TERM 2>/dev/null
-  sleep 0.5
-  ip netns pids $NS 2>/dev/null | xargs -r kill -KILL 2>/dev/null
-  ip netns del $NS 2>/dev/null
-  return 0
-}
-trap cleanup EXIT
-trap 'exit 1' INT TERM
-
-if ! ip netns add $NS 2>/dev/null; then echo "skipped: cannot create network namespaces here"; exit 77; fi
-ip -n $NS link set lo up || exit 1
+source "$(dirname "$0")/hosts.sh"
+lo_host $NS
 in_ns() { ip netns exec $NS env FASTRTPS_DEFAULT_PROFILES_FILE="$PROFILE" SWARM_DOMAIN_ID=$DOMAIN "$@"; }
 loss() {   # loss PERCENT (0-99): replaces the namespace's loss rule; fails if it cannot be made
   ip netns exec $NS iptables -F INPUT || return 1

@@ -12,17 +12,8 @@ command -v tcpdump >/dev/null || { echo "tcpdump missing (./run.sh setup install
 NS=swwire$$
 LOGS=$(mktemp -d /tmp/swarm-wire-XXXX)
 DOMAIN=$(( 10 + $$ % 200 ))
-cleanup() {
-  ip netns pids $NS 2>/dev/null | xargs -r kill -TERM 2>/dev/null
-  sleep 0.5
-  ip netns pids $NS 2>/dev/null | xargs -r kill -KILL 2>/dev/null
-  ip netns del $NS 2>/dev/null
-  return 0
-}
-trap cleanup EXIT
-trap 'exit 1' INT TERM
-if ! ip netns add $NS 2>/dev/null; then echo "skipped: cannot create network namespaces here"; exit 77; fi
-ip -n $NS link set lo up || exit 1
+source "$(dirname "$0")/hosts.sh"
+lo_host $NS
 
 SC=$LOGS/mission.textproto
 sed 's/bearing_sigma_deg: 0 }/bearing_sigma_deg: 0.123456789 }/' "$SRC/scenarios/cumcm-q1-3.textproto" > "$SC"

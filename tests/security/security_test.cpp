@@ -42,6 +42,16 @@ cli::ChildProcess& start_secure_mission(Harness& h, const std::string& pki, cons
   return formation;
 }
 
+// A participant with drone 3's credentials (its identity and partition), in this test process.
+std::unique_ptr<dds::Participant> as_drone_3(Harness& h, const std::string& name) {
+  dds::ParticipantOptions po;
+  po.domain = h.domain();
+  po.name = name;
+  po.identity = "drone-3";
+  po.partitions = {"drone-3"};
+  return std::make_unique<dds::Participant>(po);
+}
+
 TEST_F(Secure, ASecureMissionGivesThePlainMissionsRoundsAndFinalError) {
   Harness h;
   const std::string sc = "cumcm-q1-3.textproto", run_out = h.log("run-stdout"), sim_out = h.log("simulate-stdout");
@@ -120,15 +130,10 @@ TEST_F(Secure, ACertificateOfAnotherCaOrAnExpiredOneIsRefused) {
 TEST_F(Secure, DroneCredentialsCannotWriteMotionCommands) {
   Harness h;
   use(make_pki(h, "pki"));
-  dds::ParticipantOptions po;
-  po.domain = h.domain();
-  po.name = "test drone 3";
-  po.identity = "drone-3";
-  po.partitions = {"drone-3"};
-  dds::Participant drone(po);
-  EXPECT_NO_THROW(drone.writer(dds::kBearingMeasurement)) << "its own role";
+  const auto drone = as_drone_3(h, "test drone 3");
+  EXPECT_NO_THROW(drone->writer(dds::kBearingMeasurement)) << "its own role";
   try {
-    drone.writer(dds::kMotionCommands);
+    drone->writer(dds::kMotionCommands);
     ADD_FAILURE() << "a drone created a swarm/motion_commands writer";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("permissions of 'drone-3' do not allow writing swarm/motion_commands"), std::string::npos) << e.what();
@@ -141,13 +146,8 @@ TEST_F(Secure, AMeasurementClaimingAnotherDroneIsRejectedCountedAndTheMissionCon
   use(pki);
   auto& formation = start_secure_mission(h, pki, sc, {"--round-period-ms", "300"});
   // Drone 3's credentials (its own partition), claiming to be drone 5, every round.
-  dds::ParticipantOptions po;
-  po.domain = h.domain();
-  po.name = "test impostor";
-  po.identity = "drone-3";
-  po.partitions = {"drone-3"};
-  dds::Participant impostor(po);
-  auto writer = impostor.writer(dds::kBearingMeasurement);
+  const auto impostor = as_drone_3(h, "test impostor");
+  auto writer = impostor->writer(dds::kBearingMeasurement);
   const auto until = Clock::now() + 60s;
   std::optional<int> rc;
   for (int k = 0; Clock::now() < until && !(rc = formation.poll()); ++k) {
