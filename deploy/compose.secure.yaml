@@ -2,6 +2,7 @@
 # swarm-formation and the ten drones of scenarios/cumcm-q1-3.textproto, one container each, every
 # participant authenticated with its own certificate, its permissions checked, its topics encrypted.
 #   deploy/security/make-pki.sh --dir deploy/security/pki --drones 10      (once; keep pki/ private)
+#   chown -R 10001 deploy/security/pki     (the image runs as user swarm, uid 10001; keys are mode 600)
 #   docker build -f deploy/docker/Dockerfile -t silentswarm .
 #   docker compose -f deploy/compose.secure.yaml up       (or: podman-compose -f deploy/compose.secure.yaml up)
 #
@@ -10,7 +11,7 @@
 # compose's own network, deploy/fastdds/network.xml). The PKI is mounted read-only at /pki; each
 # service picks its identity by role and id (drone-N, positioning, formation). Restarts and state as
 # in compose.yaml. Settings: SWARM_IMAGE, SWARM_DOMAIN_ID, SWARM_SCENARIO, SWARM_ROUND_PERIOD_MS as
-# there, SWARM_PKI (default ./security/pki).
+# there, SWARM_PKI (default ./security/pki). Run by the podman_mission test (part 4).
 
 x-participant: &participant
   image: ${SWARM_IMAGE:-silentswarm:latest}

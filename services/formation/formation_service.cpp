@@ -69,6 +69,10 @@ FormationService::FormationService(const scenario::Scenario& scenario, Formation
   // A round's estimates in one sample: each entry as it was one sample of its own.
   participant_->reader(dds::kPositionEstimates, [this](const msg::PositionEstimates& b, const auto&) {
     loop_.post([this, b = std::make_shared<const msg::PositionEstimates>(b)] {
+      // Before this instance scheduled anything, estimates may be positioning's durable history of a
+      // running mission: its round-0 answers (the muster's) come first in it, and must not start a
+      // new mission before the later rounds' estimates say that one is running (see run()).
+      if (!resumed_ && mission_.round() == 0) last_estimate_at_ = Clock::now();
       for (const auto& e : b->estimates()) on_estimate(e);
     });
   });
@@ -130,8 +134,8 @@ void FormationService::on_peer(const dds::PeerEvent& e) {
 }
 
 void FormationService::on_estimate(const msg::PositionEstimate& e) {
-  if (e.round() == 0) {  // the muster's answer: positioning hears this drone
-    mission_.muster_answered(e.drone());
+  if (e.round() == 0) {  // the muster's answer: positioning hears this drone (counted in run())
+    muster_answers_.insert(e.drone());
     return;
   }
   if (!resumed_ && mission_.round() == 0) return on_history(e);
@@ -175,8 +179,7 @@ void FormationService::on_history(const msg::PositionEstimate& e) {
 // taken part in). Beliefs: each drone's newest fix; the others start from their slots as in a new
 // mission. Emissions restart at 0.
 void FormationService::resume_from_history() {
-  constexpr auto kQuiet = std::chrono::milliseconds(200);  // the history arrives in one burst
-  if (resumed_ || history_round_ == 0 || mission_.round() != 0 || Clock::now() - last_history_at_ < kQuiet) return;
+  if (resumed_ || history_round_ == 0 || mission_.round() != 0 || Clock::now() - last_history_at_ < kHistoryQuiet) return;
   control::MissionState state;
   state.round = history_round_ + 1;
   for (const auto& [id, entry] : history_fixes_) {
@@ -302,6 +305,14 @@ int FormationService::run() {
     if (!options_.await_peer.empty()) mission_.observer_present(observer_peer_ && status_->matched() > 0);
     if (mustering_) mission_.muster_acknowledged(schedules_->wait_acknowledged(std::chrono::milliseconds(0)));
     resume_from_history();
+    // The muster's answers count once the estimates have been quiet for a moment: a restarted
+    // formation finds the running mission's answers in positioning's history just before that
+    // mission's rounds, and would otherwise start a new round 1 (seen in CI: positioning ignored it
+    // as stale, four rounds timed out) instead of resuming after them.
+    if (!muster_answers_.empty() && Clock::now() - last_estimate_at_ >= kHistoryQuiet) {
+      for (int id : muster_answers_) mission_.muster_answered(id);
+      muster_answers_.clear();
+    }
     const control::Mission::Action a = mission_.next(Clock::now());
     for (int id : mission_.take_added()) spdlog::info("event=drone_added drone={} round={}", id, mission_.round() + (a.what == control::Mission::Do::schedule ? 0 : 1));
     switch (a.what) {

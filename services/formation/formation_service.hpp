@@ -69,6 +69,9 @@ class FormationService {
   int history_round_ = 0;    // newest round in the estimate and announcement history (resume_from_history)
   int estimated_round_ = 0;  // newest round in positioning's estimate history
   std::chrono::steady_clock::time_point last_history_at_{};
+  std::chrono::steady_clock::time_point last_estimate_at_{};  // the last estimates sample before anything was scheduled
+  std::set<int> muster_answers_;  // drones positioning answered, not yet counted (run())
+  static constexpr std::chrono::milliseconds kHistoryQuiet{200};  // a history arrives in one burst
   std::map<int, std::pair<int, control::DroneFix>> history_fixes_;  // drone → (round, newest fix)
 
   // Membership, from discovery: participant GUID → drones it hosts.

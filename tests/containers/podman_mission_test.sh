@@ -5,7 +5,8 @@
 #     discovery-server clients over UDP; a scorer container (`swarmctl run --attach`) must report
 #     the same rounds and final error as `swarmctl simulate` on the host; the services' health checks
 #     must pass while they run;
-#  2. deploy/compose.yaml is brought up with podman-compose and must converge;
+#  2. deploy/compose.yaml is brought up with podman-compose and must converge (4.: and
+#     deploy/compose.secure.yaml, with DDS Security and a PKI of make-pki.sh's);
 #  3. and again on a mission that keeps adjusting (latency-10 cut to 16 rounds, 600 ms rounds):
 #     positioning, drone-4 and the formation are killed (SIGKILL) mid-mission; the compose restart
 #     policies bring each back, the formation from its state file on the mission-state volume, and
@@ -43,8 +44,11 @@ cleanup() {
       podman ps -aq --filter "label=io.podman.compose.project=$p" | xargs -r podman rm -f -t 0 >/dev/null 2>&1
       podman volume rm -f "${p}_mission-state" >/dev/null 2>&1
     done
+    (cd "$SRC" && SWARM_PKI="$WORK/pki" podman-compose -p "${T}s" -f deploy/compose.secure.yaml down -v -t 2 >/dev/null 2>&1)
+    podman ps -aq --filter "label=io.podman.compose.project=${T}s" | xargs -r podman rm -f -t 0 >/dev/null 2>&1
+    podman volume rm -f "${T}s_mission-state" >/dev/null 2>&1
   fi
-  podman network rm -f "$NET" "${T}_swarm" "${T}r_swarm" >/dev/null 2>&1
+  podman network rm -f "$NET" "${T}_swarm" "${T}r_swarm" "${T}s_swarm" >/dev/null 2>&1
   podman rmi -f "$IMAGE" >/dev/null 2>&1
   rm -rf "$WORK"
   return 0
@@ -205,4 +209,25 @@ for s in positioning drone-4 formation; do
   say "restarts: $s restarted $n time(s)"
 done
 say "restarts: the mission reached round 16 with every estimate after positioning, drone-4 and the formation were killed"
+
+# --- 4. deploy/compose.secure.yaml: the mission with DDS Security (simple discovery on the compose's
+# network: Fast DDS 2.9 has no discovery server with security), a PKI of make-pki.sh's
+say "podman-compose up (secure)"
+S=${T}s
+"$SRC/deploy/security/make-pki.sh" --dir "$WORK/pki" --drones 10 > "$WORK/pki.log" 2>&1 || { tail -5 "$WORK/pki.log"; fail "make-pki.sh"; }
+chown -R 10001 "$WORK/pki"   # the image's user reads its key
+t0=$(now)
+(cd "$SRC" && SWARM_PKI="$WORK/pki" podman-compose -p "$S" -f deploy/compose.secure.yaml up -d > "$WORK/compose-secure.log" 2>&1) ||
+  { tail -20 "$WORK/compose-secure.log"; fail "secure compose up"; }
+formation=$(podman ps -aq --filter "label=io.podman.compose.project=$S" --filter "label=com.docker.compose.service=formation")
+[[ -n $formation ]] || fail "secure compose started no formation container"
+rc=$(timeout 150 podman wait "$formation") || fail "secure compose: the formation did not finish within 150 s"
+secure_s=$(since "$t0")
+podman logs "$formation" > "$WORK/compose-secure-formation.log" 2>&1
+[[ $rc == 0 ]] || { tail -20 "$WORK/compose-secure-formation.log"; fail "secure compose: swarm-formation exited $rc"; }
+secure_rounds=$(grep -c 'event=round ' "$WORK/compose-secure-formation.log")
+[[ $secure_rounds == "$sim_rounds" ]] || fail "secure compose: $secure_rounds rounds, simulate needs $sim_rounds"
+! grep -q "authentication_failed" "$WORK/compose-secure-formation.log" || fail "secure compose: a handshake failed"
+say "secure compose: $secure_rounds rounds, converged; up to converged ${secure_s} s"
+(cd "$SRC" && SWARM_PKI="$WORK/pki" podman-compose -p "$S" -f deploy/compose.secure.yaml down -v -t 2 >/dev/null 2>&1)
 echo "PASS"
