@@ -198,7 +198,10 @@ for _ in $(seq 600); do podman logs "$formation" 2>&1 | grep -q "event=failed ro
 podman logs "$formation" > "$WORK/compose-restart-formation.log" 2>&1
 grep -q "event=resumed source=state_file" "$WORK/compose-restart-formation.log" ||
   { tail -5 "$WORK/compose-restart-formation.log"; podman ps -a --filter "label=io.podman.compose.project=$P"; fail "restarts: the formation did not resume from its state file"; }
-grep -q "event=round round=16 " "$WORK/compose-restart-formation.log" || { tail -5 "$WORK/compose-restart-formation.log"; fail "restarts: round 16 never came"; }
+grep -q "event=round round=16 " "$WORK/compose-restart-formation.log" ||
+  { keep=/tmp/swarm-podman-$T; mkdir -p "$keep"; cp "$WORK"/*.log "$keep"/;
+    for s in positioning drone-4; do podman logs "$(container $s)" > "$keep/$s.log" 2>&1; done
+    tail -5 "$WORK/compose-restart-formation.log"; fail "restarts: round 16 never came (logs kept in $keep)"; }
 [[ $(grep "event=round round=1[456] " "$WORK/compose-restart-formation.log" | grep -c "estimates=10/10") == 3 ]] ||
   { grep "event=round \|drone_lost\|drone_back\|event=resumed" "$WORK/compose-restart-formation.log" | tail -12
     echo "--- drone-4"; podman logs "$(container drone-4)" 2>&1 | grep -v "level=debug" | tail -8
@@ -213,6 +216,8 @@ say "restarts: the mission reached round 16 with every estimate after positionin
 # --- 4. deploy/compose.secure.yaml: the mission with DDS Security (simple discovery on the compose's
 # network: Fast DDS 2.9 has no discovery server with security), a PKI of make-pki.sh's
 say "podman-compose up (secure)"
+(cd "$SRC" && podman-compose -p "$P" -f deploy/compose.yaml down -v -t 2 >/dev/null 2>&1)   # part 3's mission, ended
+unset SWARM_SCENARIO SWARM_ROUND_PERIOD_MS   # the default scenario, as in part 2
 S=${T}s
 "$SRC/deploy/security/make-pki.sh" --dir "$WORK/pki" --drones 10 > "$WORK/pki.log" 2>&1 || { tail -5 "$WORK/pki.log"; fail "make-pki.sh"; }
 chown -R 10001 "$WORK/pki"   # the image's user reads its key

@@ -80,16 +80,14 @@ bool drain(dds_entity_t reader) {
 int main(int argc, char** argv) {
   int domain = -1;
   double timeout_s = 60, linger_s = 0.5;
-  std::string partition;  // SilentSwarm's secure mode: every writer in a partition of its own; "*" reads them all
   for (int k = 1; k + 1 < argc; k += 2) {
     const std::string a = argv[k];
     if (a == "--domain") domain = std::atoi(argv[k + 1]);
-    else if (a == "--partition") partition = argv[k + 1];
     else if (a == "--timeout") timeout_s = std::atof(argv[k + 1]);
     else if (a == "--linger") linger_s = std::atof(argv[k + 1]);
   }
   if (domain < 0 || domain > 232) {
-    std::cerr << "usage: cyclone_observer --domain D [--timeout S] [--linger S] [--partition P]\n";
+    std::cerr << "usage: cyclone_observer --domain D [--timeout S] [--linger S]\n";
     return 2;
   }
   const dds_entity_t participant = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
@@ -100,14 +98,8 @@ int main(int argc, char** argv) {
   const dds_entity_t estimates_topic = dds_create_topic(participant, &swarm_msg_PositionEstimates_desc, "swarm/position_estimates", nullptr, nullptr);
   const dds_entity_t status_topic = dds_create_topic(participant, &swarm_msg_FormationStatus_desc, "swarm/formation_status", nullptr, nullptr);
   const auto estimates_qos = swarm::interop::topic_qos(4), status_qos = swarm::interop::topic_qos(1);
-  dds_entity_t subscriber = participant;
-  if (!partition.empty()) {
-    const swarm::interop::Qos sub(dds_create_qos());
-    dds_qset_partition1(sub.get(), partition.c_str());
-    subscriber = dds_create_subscriber(participant, sub.get(), nullptr);
-  }
-  const dds_entity_t estimates = dds_create_reader(subscriber, estimates_topic, estimates_qos.get(), nullptr);
-  const dds_entity_t status = dds_create_reader(subscriber, status_topic, status_qos.get(), nullptr);
+  const dds_entity_t estimates = dds_create_reader(participant, estimates_topic, estimates_qos.get(), nullptr);
+  const dds_entity_t status = dds_create_reader(participant, status_topic, status_qos.get(), nullptr);
   if (estimates < 0 || status < 0) {
     std::cerr << "cyclone_observer: cannot create readers: " << dds_strretcode(estimates < 0 ? estimates : status) << "\n";
     dds_delete(participant);
