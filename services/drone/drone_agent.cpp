@@ -31,7 +31,7 @@ DroneAgent::DroneAgent(DroneAgentOptions options, const HardwareFactory& make_ha
   po.type_information = options_.type_information;
   po.lease = dds::kLivelinessLease;  // a dead drone's participant is dropped after this
   po.identity = "drone-" + ids_text_;  // make-pki.sh's name for a process of these drones
-  for (int id : options_.ids) po.partitions.push_back(fmt::format("drone-{}", id));
+  for (int id : options_.ids) po.partitions.push_back(dds::drone_partition(id));
   participant_ = std::make_unique<dds::Participant>(po);
   loop_.on_idle([this] { flush(); });
   hardware_ = make_hardware(*participant_, [this] { signal_arrived(); });

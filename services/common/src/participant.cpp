@@ -15,8 +15,10 @@
 #include <filesystem>
 #include <cstdlib>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 namespace swarm::dds {
 
@@ -75,20 +77,28 @@ std::string security_dir() {
   return dir ? dir : "";
 }
 
-std::vector<int> partition_drones(const std::vector<std::string>& partitions) {
-  std::vector<int> ids;
+std::string drone_partition(int drone) { return fmt::format("drone-{}", drone); }
+
+namespace {
+
+// The drones a writer's partitions speak for: the ids of its drone_partition(id) entries.
+std::set<int> partition_drones(const std::vector<std::string>& partitions) {
+  constexpr std::string_view kPrefix = "drone-";
+  std::set<int> ids;
   for (const auto& p : partitions) {
-    if (p.rfind("drone-", 0) != 0) continue;
-    const std::string n = p.substr(6);
+    if (p.rfind(kPrefix, 0) != 0) continue;
+    const std::string n = p.substr(kPrefix.size());
     if (n.empty() || n.size() > 9 || n.find_first_not_of("0123456789") != std::string::npos) continue;
-    ids.push_back(std::stoi(n));
+    ids.insert(std::stoi(n));
   }
   return ids;
 }
 
+}  // namespace
+
 struct Participant::WriterRegistry {
   mutable std::mutex mutex;
-  std::map<std::uint64_t, std::vector<std::string>> partitions;  // by folded writer GUID
+  std::map<std::uint64_t, std::set<int>> drones;  // by folded writer GUID: parsed once, at discovery
 };
 
 class Participant::PeerListener : public DomainParticipantListener {
@@ -101,8 +111,8 @@ class Participant::PeerListener : public DomainParticipantListener {
     InstanceHandle_t handle;
     handle = info.info.guid();
     std::lock_guard lock(writers_->mutex);
-    if (info.status == W::REMOVED_WRITER) writers_->partitions.erase(fold(handle));
-    else writers_->partitions[fold(handle)] = info.info.m_qos.m_partition.names();
+    if (info.status == W::REMOVED_WRITER) writers_->drones.erase(fold(handle));
+    else writers_->drones[fold(handle)] = partition_drones(info.info.m_qos.m_partition.names());
   }
   // A handshake that fails is only a Fast DDS warning: it goes to the service's log as one.
   void onParticipantAuthentication(DomainParticipant*, eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
@@ -217,20 +227,11 @@ Participant::~Participant() {
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
-std::optional<std::vector<std::string>> Participant::writer_partitions(std::uint64_t publication_handle) const {
-  if (!writers_) return std::nullopt;
-  std::lock_guard lock(writers_->mutex);
-  const auto it = writers_->partitions.find(publication_handle);
-  if (it == writers_->partitions.end()) return std::nullopt;
-  return it->second;
-}
-
 bool Participant::speaks_for(std::uint64_t publication_handle, int drone) const {
   if (!secure_) return true;
-  const auto partitions = writer_partitions(publication_handle);
-  if (!partitions) return false;
-  const std::vector<int> ids = partition_drones(*partitions);
-  return std::find(ids.begin(), ids.end(), drone) != ids.end();
+  std::lock_guard lock(writers_->mutex);
+  const auto it = writers_->drones.find(publication_handle);
+  return it != writers_->drones.end() && it->second.count(drone) > 0;
 }
 
 DataWriterQos Participant::default_writer_qos() const { return publisher_->get_default_datawriter_qos(); }

@@ -38,14 +38,14 @@ struct ParticipantOptions {
   std::string identity;
   // Secure mode: the partitions this participant's writers publish in, which its permissions name
   // (a drone process: drone-<id> for each of its drones; empty: the identity). Readers read every
-  // partition ("*"). A sample is bound to its writer's authenticated partitions (writer_partitions).
+  // partition ("*"). A sample is bound to its writer's authenticated partitions (speaks_for).
   std::vector<std::string> partitions;
 };
 
 // The PKI directory of secure mode: $SWARM_SECURITY_DIR, empty when plain.
 std::string security_dir();
-// The drones a secure writer may speak for: the ids of its drone-<id> partitions.
-std::vector<int> partition_drones(const std::vector<std::string>& partitions);
+// A drone's own partition in secure mode, "drone-<id>": what its permissions grant (make-pki.sh).
+std::string drone_partition(int drone);
 
 // Which other participant joined or left, with its user data.
 struct PeerEvent {
@@ -120,11 +120,9 @@ class Participant {
 
   eprosima::fastdds::dds::DomainParticipant* raw() { return participant_; }
   [[nodiscard]] bool secure() const { return secure_; }
-  // A matched remote writer's partitions, as its (authenticated) discovery announced them; nullopt
-  // when no such writer was discovered. Thread-safe.
-  [[nodiscard]] std::optional<std::vector<std::string>> writer_partitions(std::uint64_t publication_handle) const;
   // Whether a sample of this writer may speak for `drone`: in secure mode only if the writer's
-  // partitions name drone-<drone> (which only that drone's permissions grant); plain, always.
+  // partitions, as its authenticated discovery announced them, name drone_partition(drone) (which
+  // only that drone's permissions grant); plain, always. Thread-safe; no copy per sample.
   [[nodiscard]] bool speaks_for(std::uint64_t publication_handle, int drone) const;
   [[nodiscard]] int domain() const { return domain_; }
 
