@@ -116,7 +116,8 @@ int fly(const scenario::Scenario& s, const RunOptions& o, int domain, dds::Event
   }
   const sim::FlightResult pid = observer.result();
   const sim::FlightResult none = sim::run_flight_mission(s, {}, false);
-  if (const int missing = observer.poses_missing())
+  const int missing = observer.poses_missing();
+  if (missing > 0)
     err << fmt::format("swarmctl run: {} true poses never reached this scorer (sim/ground_truth): the steps they belong to are scored over the "
                        "other drones, so these figures are not exactly the flight's\n",
                        missing);
@@ -126,7 +127,7 @@ int fly(const scenario::Scenario& s, const RunOptions& o, int domain, dds::Event
     summary["rounds"] = observer.rounds();
     summary["completed"] = rc == 0;
     summary["steps_scored"] = pid.samples.size();
-    summary["poses_missing"] = observer.poses_missing();
+    summary["poses_missing"] = missing;
     summary["lost"] = std::vector<int>(observer.lost().begin(), observer.lost().end());
     summary["domain"] = domain;
     summary["restarts"] = supervisor.restarts();
@@ -146,21 +147,23 @@ int fly(const scenario::Scenario& s, const RunOptions& o, int domain, dds::Event
 
 std::string executable_dir() { return fs::read_symlink("/proc/self/exe").parent_path().string(); }
 
-std::string pki_script() {
+namespace {
+
+// A file shipped under deploy/ (`dir`/`name`): next to the build tree, in an install's
+// share/silentswarm/, or in the source tree; empty when none has it.
+std::string shipped(const std::string& dir, const std::string& name) {
   const fs::path bin = executable_dir();
-  for (const fs::path& candidate : {bin / "../../deploy/security/make-pki.sh", bin / "../share/silentswarm/security/make-pki.sh",
-                                    fs::path(SWARM_SOURCE_DIR) / "deploy/security/make-pki.sh"})
+  for (const fs::path& candidate : {bin / "../../deploy" / dir / name, bin / "../share/silentswarm" / dir / name,
+                                    fs::path(SWARM_SOURCE_DIR) / "deploy" / dir / name})
     if (fs::exists(candidate)) return fs::canonical(candidate).string();
   return {};
 }
 
-std::string default_profile() {
-  const fs::path bin = executable_dir();
-  for (const fs::path& candidate : {bin / "../../deploy/fastdds/loopback.xml", bin / "../share/silentswarm/fastdds/loopback.xml",
-                                    fs::path(SWARM_SOURCE_DIR) / "deploy/fastdds/loopback.xml"})
-    if (fs::exists(candidate)) return fs::canonical(candidate).string();
-  return {};
-}
+}  // namespace
+
+std::string pki_script() { return shipped("security", "make-pki.sh"); }
+
+std::string default_profile() { return shipped("fastdds", "loopback.xml"); }
 
 int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   scenario::Scenario s;
