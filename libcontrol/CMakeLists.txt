@@ -4,6 +4,7 @@ add_library(swarm_control
   src/adjustment.cpp
   src/emitter_policy.cpp
   src/estimator.cpp
+  src/information.cpp
   src/formation.cpp
   src/flight_controller.cpp
   src/flight_mission.cpp

@@ -48,6 +48,8 @@ void AdjustmentController::add_drone(int drone) {
   if (formation_.slot(drone) && !belief_.count(drone)) belief_[drone] = initial_belief(drone);
 }
 
+bool AdjustmentController::filtered() const { return config_.estimation == Estimation::cooperative && config_.keep_history; }
+
 double AdjustmentController::effective_sigma() const { return config_.sigma_rad > 0 ? config_.sigma_rad : kDefaultSigmaRad; }
 
 std::vector<int> AdjustmentController::schedule(int round) {
@@ -85,12 +87,15 @@ void AdjustmentController::command(int round, const DroneEstimate& e, RoundOutco
     return;
   }
   b.moved_since_fix = true;
-  // Well above the noise, move by the commanded fraction of the error. Within noise, average: the
-  // n-th fine fix moves by 1/(n+1) of its error, so the slot error shrinks like σ/√n instead of
-  // staying at one fix's noise.
-  double gain = config_.gain;
   const double noise = config_.sigma_rad > 0 ? std::sqrt(e.covariance.trace()) : 0.0;
-  if (error.norm() <= 3.0 * noise) {
+  double gain = config_.gain;
+  if (filtered()) {
+    // The estimate already fuses every round (the estimator's history): within noise it is the best
+    // guess there is, so the whole remaining error is commanded, and the belief is as good as the fix.
+    if (error.norm() <= 3.0 * noise) gain = 1.0;
+  } else if (error.norm() <= 3.0 * noise) {
+    // Fixes from one round (or a short window) only: within noise, average. The n-th fine fix moves
+    // by 1/(n+1) of its error, so the slot error shrinks like σ/√n instead of staying at one fix's noise.
     ++b.fine_rounds;
     gain = 1.0 / (b.fine_rounds + 1.0);
   } else {
@@ -101,7 +106,6 @@ void AdjustmentController::command(int round, const DroneEstimate& e, RoundOutco
   // (Eigen vectors are not zeroed by default construction: insert zero explicitly.)
   commanded_total_.try_emplace(e.drone, Vec2::Zero()).first->second += displacement;
   b.position = e.position + displacement;
-  // The belief is as good as the fix, and better for every averaged fine fix.
   b.covariance = e.covariance / (b.fine_rounds + 1.0);
 }
 

@@ -101,14 +101,15 @@ SwarmEstimator::SwarmEstimator(Formation formation, const AdjustmentConfig& conf
       sigma_rad_(config.sigma_rad > 0 ? config.sigma_rad : kDefaultSigmaRad),
       tolerance_m_(config.tolerance_m),
       cooperative_(config.estimation == Estimation::cooperative),
-      window_rounds_(std::max(1, config.window_rounds)) {}
+      window_rounds_(std::max(1, config.window_rounds)),
+      keep_history_(config.keep_history) {}
 
 DroneEstimate SwarmEstimator::make_estimate(int drone, const Vec2& position, const Eigen::Matrix2d& covariance) const {
   const auto slot = formation_.slot(drone);
   return {drone, position, covariance, slot ? (*slot - position).norm() : 0.0};
 }
 
-bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, RoundEstimates& out) const {
+bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, RoundEstimates& out) {
   // Nodes: every drone believed in, in id order.
   std::vector<int> ids;
   std::map<int, int> node;
@@ -131,6 +132,7 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
     return now.at(id) - w.odometry.at(id);
   };
   std::vector<bool> observed(ids.size(), false);
+  std::vector<const WindowRound*> observation_round;  // per observation of `net`
   for (const WindowRound& w : window_) {
     if (std::any_of(w.emitters.begin(), w.emitters.end(), [&](int id) { return !node.count(id) || !knows(w, id); })) continue;
     for (const ReceiverMeasurement& m : w.receivers) {
@@ -158,8 +160,11 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
       for (const auto& b : m.bearings)
         if (const int i = index_of(b.emitter); i < k) ob.bearings.push_back({i, b.rad});
       net.observations.push_back(std::move(ob));
+      observation_round.push_back(&w);
     }
   }
+  // The rounds that left the window, as their information (carry_history put it at this round's odometry).
+  if (!history_.empty()) net.information = history_.to_prior(node, ids.size());
   // Three starts, first success wins: the beliefs (after a joint fix they lie on the set of positions
   // the earlier rounds allow), this round's one-receiver fixes, and the slots. The window's cost is
   // not convex; near the concyclic degeneracy one start can fall into a local minimum another avoids.
@@ -191,6 +196,19 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
     return false;
   }
   out.cooperative = true;
+  // A full window hands its oldest round to the history, linearised at this solution: the best
+  // estimate that round will ever be solved at again.
+  if (keep_history_ && static_cast<int>(window_.size()) >= window_rounds_) {
+    positioning::NetworkProblem oldest = net;
+    oldest.observations.clear();
+    oldest.information = {};
+    for (std::size_t o = 0; o < net.observations.size(); ++o)
+      if (observation_round[o] == &window_.front()) oldest.observations.push_back(net.observations[o]);
+    if (auto lin = positioning::linearize_network(oldest, solution->nodes)) {
+      history_.add(*lin, ids, now);
+      window_.pop_front();
+    }
+  }
   for (std::size_t i = 0; i < ids.size(); ++i) {
     if (beliefs.at(ids[i]).trusted || !observed[i]) continue;
     DroneFix f;
@@ -282,9 +300,17 @@ RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const Sw
       if (std::find(round_emitters.begin(), round_emitters.end(), m.receiver) == round_emitters.end()) w.receivers.push_back(known_only(m));
     window_.push_back(std::move(w));
     while (static_cast<int>(window_.size()) > window_rounds_) window_.pop_front();
-    // An inconsistent window (a drone did not fly what it reported) falls back to this round.
-    if (!solve_window(beliefs, fixes, out) && window_.size() > 1) {
+    // The history moves with this round's odometry; a drone no longer planned with (or now a
+    // reference) leaves it, its information kept as coupling between the others.
+    for (int id : history_.drones()) {
+      const auto b = beliefs.find(id);
+      if (b == beliefs.end() || b->second.trusted) history_.marginalise_out(id);
+    }
+    history_.carry(round.odometry);
+    // An inconsistent window or history (a drone did not fly what it reported) falls back to this round.
+    if (!solve_window(beliefs, fixes, out) && (window_.size() > 1 || !history_.empty())) {
       window_.erase(window_.begin(), window_.end() - 1);
+      history_.clear();
       solve_window(beliefs, fixes, out);
     }
   }
@@ -295,6 +321,7 @@ RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const Sw
 
 void SwarmEstimator::forget_odometry(int drone) {
   for (WindowRound& w : window_) w.odometry.erase(drone);
+  history_.marginalise_out(drone);
 }
 
 void SwarmEstimator::remember(const RoundMeasurements& round) {

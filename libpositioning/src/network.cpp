@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
 
 namespace swarm::positioning {
@@ -59,74 +60,114 @@ struct Normal {
   int measurements = 0;
 };
 
+// One observation's share of the normal equations, in its local parameters: receiver (x, y), each
+// emitter (x, y), then the heading for bearings. `cols` maps them to columns (-1: anchored).
+struct LocalSystem {
+  std::vector<int> cols;
+  MatrixXd normal;
+  VectorXd rhs;
+  double sum_squared = 0.0;
+  int measurements = 0;
+};
+
+void local_system(const NetworkProblem& p, const Layout& l, const State& s, std::size_t o, LocalSystem& out, std::vector<double>& row) {
+  const bool bearings = p.model == MeasurementModel::bearings;
+  const NetworkObservation& ob = p.observations[o];
+  out.cols.clear();
+  auto add_node = [&](int node) {
+    const int c = l.node_col[node];
+    out.cols.push_back(c);
+    out.cols.push_back(c < 0 ? -1 : c + 1);
+  };
+  add_node(ob.receiver);
+  for (int e : ob.emitters) add_node(e);
+  if (bearings) out.cols.push_back(l.heading_col + static_cast<int>(o));
+  const int n = static_cast<int>(out.cols.size());
+  out.normal.setZero(n, n);
+  out.rhs.setZero(n);
+  out.sum_squared = 0.0;
+  out.measurements = 0;
+  row.assign(n, 0.0);
+  const Vec2 rp = s.nodes[ob.receiver] + ob.receiver_offset;
+  auto emitter_at = [&](int k) { return Vec2(s.nodes[ob.emitters[k]] + ob.emitter_offsets[k]); };
+  auto put = [&](int slot, const Vec2& v) {
+    row[slot] += v.x();
+    row[slot + 1] += v.y();
+  };
+  auto flush = [&](double r) {
+    for (int a = 0; a < n; ++a) {
+      if (row[a] == 0.0) continue;
+      out.rhs(a) += row[a] * r;
+      for (int b = 0; b < n; ++b) out.normal(a, b) += row[a] * row[b];
+    }
+    out.sum_squared += r * r;
+    ++out.measurements;
+    std::fill(row.begin(), row.end(), 0.0);
+  };
+  if (bearings) {
+    for (const IndexedBearing& m : ob.bearings) {
+      const Vec2 e = emitter_at(m.emitter);
+      const Vec2 g = bearing_gradient(rp, e);
+      put(0, g);                   // ∂θ/∂p = g
+      put(2 + 2 * m.emitter, -g);  // ∂θ/∂e = -g
+      row[n - 1] = -1.0;           // β = θ - ψ
+      flush(wrap_angle(m.rad - (bearing_to(rp, e) - s.headings[o])));
+    }
+  } else {
+    for (const IndexedAngle& m : ob.angles) {
+      const Vec2 ea = emitter_at(m.a), eb = emitter_at(m.b);
+      const double d = wrap_angle(bearing_to(rp, eb) - bearing_to(rp, ea));
+      const double sign = d < 0 ? -1.0 : 1.0;
+      const Vec2 ga = bearing_gradient(rp, ea), gb = bearing_gradient(rp, eb);
+      put(0, sign * (gb - ga));
+      put(2 + 2 * m.b, -sign * gb);
+      put(2 + 2 * m.a, sign * ga);
+      flush(m.rad - std::abs(d));
+    }
+  }
+}
+
+// The information prior's cost xᵀΛx − 2ηᵀx + c, its curvature Λ and descent direction η − Λx.
+void add_information(const NetworkProblem& p, const Layout& l, const State& s, Normal& out, bool with_rhs) {
+  const InformationPrior& prior = p.information;
+  if (prior.empty()) return;
+  double cost = prior.constant;
+  std::vector<Vec2> lambda_x(p.nodes.size(), Vec2::Zero());
+  for (const InformationBlock& b : prior.blocks) {
+    const int r = l.node_col[b.row], c = l.node_col[b.col];
+    if (r < 0 || c < 0) continue;  // check() refuses this; defensive
+    for (int a = 0; a < 2; ++a)
+      for (int k = 0; k < 2; ++k) out.triplets.emplace_back(r + a, c + k, b.value(a, k));
+    lambda_x[b.row] += b.value * s.nodes[b.col];
+  }
+  for (std::size_t i = 0; i < p.nodes.size(); ++i) {
+    const int c = l.node_col[i];
+    if (c < 0) continue;
+    const Vec2 eta = i < prior.eta.size() ? prior.eta[i] : Vec2::Zero();
+    cost += s.nodes[i].dot(lambda_x[i]) - 2.0 * eta.dot(s.nodes[i]);
+    if (with_rhs) out.rhs.segment<2>(c) += eta - lambda_x[i];
+  }
+  out.sum_squared += cost;
+  out.measurements += prior.measurements;
+}
+
 void accumulate(const NetworkProblem& p, const Layout& l, const State& s, Normal& out, bool with_rhs = true) {
   out.triplets.clear();
   out.rhs = VectorXd::Zero(l.cols);
   out.sum_squared = 0.0;
   out.measurements = 0;
-  const bool bearings = p.model == MeasurementModel::bearings;
-  std::vector<int> cols;
+  LocalSystem local;
   std::vector<double> row;
-  MatrixXd local;
-  VectorXd local_rhs;
   for (std::size_t o = 0; o < p.observations.size(); ++o) {
-    const NetworkObservation& ob = p.observations[o];
-    // Local parameter list: receiver, emitters, heading.
-    cols.clear();
-    auto add_node = [&](int node) {
-      const int c = l.node_col[node];
-      cols.push_back(c);
-      cols.push_back(c < 0 ? -1 : c + 1);
-    };
-    add_node(ob.receiver);
-    for (int e : ob.emitters) add_node(e);
-    if (bearings) cols.push_back(l.heading_col + static_cast<int>(o));
-    const int n = static_cast<int>(cols.size());
-    local.setZero(n, n);
-    local_rhs.setZero(n);
-    row.assign(n, 0.0);
-    const Vec2 rp = s.nodes[ob.receiver] + ob.receiver_offset;
-    auto emitter_at = [&](int k) { return Vec2(s.nodes[ob.emitters[k]] + ob.emitter_offsets[k]); };
-    auto put = [&](int slot, const Vec2& v) {
-      row[slot] += v.x();
-      row[slot + 1] += v.y();
-    };
-    auto flush = [&](double r) {
-      for (int a = 0; a < n; ++a) {
-        if (row[a] == 0.0) continue;
-        local_rhs(a) += row[a] * r;
-        for (int b = 0; b < n; ++b) local(a, b) += row[a] * row[b];
-      }
-      out.sum_squared += r * r;
-      ++out.measurements;
-      std::fill(row.begin(), row.end(), 0.0);
-    };
-    if (bearings) {
-      for (const IndexedBearing& m : ob.bearings) {
-        const Vec2 e = emitter_at(m.emitter);
-        const Vec2 g = bearing_gradient(rp, e);
-        put(0, g);                      // ∂θ/∂p = g
-        put(2 + 2 * m.emitter, -g);     // ∂θ/∂e = -g
-        row[n - 1] = -1.0;              // β = θ - ψ
-        flush(wrap_angle(m.rad - (bearing_to(rp, e) - s.headings[o])));
-      }
-    } else {
-      for (const IndexedAngle& m : ob.angles) {
-        const Vec2 ea = emitter_at(m.a), eb = emitter_at(m.b);
-        const double d = wrap_angle(bearing_to(rp, eb) - bearing_to(rp, ea));
-        const double sign = d < 0 ? -1.0 : 1.0;
-        const Vec2 ga = bearing_gradient(rp, ea), gb = bearing_gradient(rp, eb);
-        put(0, sign * (gb - ga));
-        put(2 + 2 * m.b, -sign * gb);
-        put(2 + 2 * m.a, sign * ga);
-        flush(m.rad - std::abs(d));
-      }
-    }
+    local_system(p, l, s, o, local, row);
+    out.sum_squared += local.sum_squared;
+    out.measurements += local.measurements;
+    const int n = static_cast<int>(local.cols.size());
     for (int a = 0; a < n; ++a) {
-      if (cols[a] < 0) continue;
-      if (with_rhs) out.rhs(cols[a]) += local_rhs(a);
+      if (local.cols[a] < 0) continue;
+      if (with_rhs) out.rhs(local.cols[a]) += local.rhs(a);
       for (int b = 0; b < n; ++b)
-        if (cols[b] >= 0 && local(a, b) != 0.0) out.triplets.emplace_back(cols[a], cols[b], local(a, b));
+        if (local.cols[b] >= 0 && local.normal(a, b) != 0.0) out.triplets.emplace_back(local.cols[a], local.cols[b], local.normal(a, b));
     }
   }
   for (std::size_t i = 0; i < p.nodes.size(); ++i) {
@@ -140,6 +181,7 @@ void accumulate(const NetworkProblem& p, const Layout& l, const State& s, Normal
     out.rhs.segment<2>(c) += w * d;
     out.sum_squared += d.dot(w * d);
   }
+  add_information(p, l, s, out, with_rhs);
 }
 
 SparseMatrix assemble(const Normal& n, int cols) {
@@ -171,6 +213,7 @@ void covariances(const NetworkProblem& p, const Layout& l, const SparseMatrix& j
     touched[ob.receiver] = true;
     for (int e : ob.emitters) touched[e] = true;
   }
+  for (const InformationBlock& b : p.information.blocks) touched[b.row] = touched[b.col] = true;
   for (std::size_t i = 0; i < nn; ++i) {
     const int c = l.node_col[i];
     if (c < 0) {
@@ -218,6 +261,15 @@ std::optional<Error> check(const NetworkProblem& p) {
     for (const IndexedBearing& b : ob.bearings)
       if (!in_range(b.emitter)) return make_error(ErrorCode::invalid_input, "network: a bearing names an emitter the observation does not list");
   }
+  const int nodes = static_cast<int>(p.nodes.size());
+  for (const InformationBlock& b : p.information.blocks) {
+    if (b.row < 0 || b.row >= nodes || b.col < 0 || b.col >= nodes)
+      return make_error(ErrorCode::invalid_input, "network: an information block names a node out of range");
+    if (p.anchored[b.row] || p.anchored[b.col]) return make_error(ErrorCode::invalid_input, "network: an information block names an anchored node");
+    if (!b.value.allFinite()) return make_error(ErrorCode::invalid_input, "network: an information block is not finite");
+  }
+  if (!p.information.eta.empty() && static_cast<int>(p.information.eta.size()) != nodes)
+    return make_error(ErrorCode::invalid_input, "network: the information vector needs one entry per node");
   if (std::count(p.anchored.begin(), p.anchored.end(), true) < 2) {
     bool priors = true;
     for (std::size_t i = 0; i < p.nodes.size(); ++i)
@@ -314,10 +366,67 @@ Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& 
   for (double h : s.headings) out.headings.push_back(wrap_angle(h));
   out.sum_squared = normal.sum_squared;
   out.measurements = normal.measurements;
-  out.parameters = l.cols;
+  out.parameters = l.cols + p.information.parameters;
   covariances(p, l, jtj, out);
   if (!out.converged)
     return make_error(ErrorCode::no_convergence, fmt::format("network: no convergence in {} iterations", out.iterations));
+  return out;
+}
+
+Result<InformationPrior> linearize_network(const NetworkProblem& p, const std::vector<Vec2>& at) {
+  if (auto e = check(p)) return *e;
+  if (!at.empty() && at.size() != p.nodes.size()) return make_error(ErrorCode::invalid_input, "network: one linearisation point per node is required");
+  NetworkProblem q = p;
+  if (!at.empty()) q.nodes = at;
+  const Layout l = layout(q);
+  const State s = start_state(q);  // headings at their best fit for these positions
+  const bool bearings = q.model == MeasurementModel::bearings;
+  // Per node pair, Σ over observations of the (heading-marginalised) local normal blocks.
+  std::map<std::pair<int, int>, Eigen::Matrix2d> blocks;
+  std::vector<Vec2> gradient(q.nodes.size(), Vec2::Zero());
+  InformationPrior out;
+  LocalSystem local;
+  std::vector<double> row;
+  for (std::size_t o = 0; o < q.observations.size(); ++o) {
+    local_system(q, l, s, o, local, row);
+    const NetworkObservation& ob = q.observations[o];
+    out.constant += local.sum_squared;
+    out.measurements += local.measurements;
+    const int n = static_cast<int>(local.cols.size()) - (bearings ? 1 : 0);
+    MatrixXd a = local.normal.topLeftCorner(n, n);
+    VectorXd g = local.rhs.head(n);
+    if (bearings) {
+      ++out.parameters;
+      const double hh = local.normal(n, n);
+      if (hh > 0) {
+        const VectorXd xh = local.normal.col(n).head(n);
+        a -= xh * xh.transpose() / hh;
+        g -= xh * (local.rhs(n) / hh);
+        out.constant -= local.rhs(n) * local.rhs(n) / hh;  // the heading's own best fit
+      }
+    }
+    auto node_of = [&](int k) { return k == 0 ? ob.receiver : ob.emitters[k - 1]; };
+    for (int i = 0; i < n / 2; ++i) {
+      if (local.cols[2 * i] < 0) continue;
+      gradient[node_of(i)] += g.segment<2>(2 * i);
+      for (int j = 0; j < n / 2; ++j) {
+        if (local.cols[2 * j] < 0) continue;
+        auto [it, fresh] = blocks.try_emplace({node_of(i), node_of(j)}, Eigen::Matrix2d::Zero());
+        it->second += a.block<2, 2>(2 * i, 2 * j);
+      }
+    }
+  }
+  // Cost of the linearised rounds at x: |r₀ − J(x − x₀)|² = xᵀΛx − 2(Λx₀ + g)ᵀx + r₀ᵀr₀ + 2gᵀx₀ + x₀ᵀΛx₀.
+  out.eta.assign(q.nodes.size(), Vec2::Zero());
+  std::vector<Vec2> lambda_x0(q.nodes.size(), Vec2::Zero());
+  for (const auto& [ij, value] : blocks) {
+    out.blocks.push_back({ij.first, ij.second, value});
+    lambda_x0[ij.first] += value * q.nodes[ij.second];
+  }
+  for (std::size_t i = 0; i < q.nodes.size(); ++i) {
+    out.eta[i] = lambda_x0[i] + gradient[i];
+    out.constant += 2.0 * gradient[i].dot(q.nodes[i]) + q.nodes[i].dot(lambda_x0[i]);
+  }
   return out;
 }
 

@@ -35,7 +35,10 @@ struct AdjustmentConfig {
   double tolerance_m = 1e-6;    // converged when every estimated slot error is below
   std::vector<int> trusted;     // references; empty = origin and axis drones
   double initial_uncertainty_m = 0.0;  // 1-σ belief of an untrusted drone before its first fix
-  int window_rounds = 3;        // cooperative: rounds of observations solved together
+  int window_rounds = 3;        // cooperative: rounds of observations solved together (relinearised)
+  // Cooperative: rounds leaving the window stay as an information prior, so every fix uses the whole
+  // mission. Needs odometry as exact as the commands (hovering); off in flight (dead reckoning).
+  bool keep_history = true;
 };
 
 struct RoundOutcome {
@@ -75,6 +78,8 @@ class AdjustmentController {
 
  private:
   double effective_sigma() const;
+  // The estimates come from the estimator's whole history (cooperative with keep_history).
+  bool filtered() const;
   DroneBelief initial_belief(int drone) const;
   // Records a fix and commands the drone towards its slot. Unconfirmed fixes move the drone but do not
   // count towards convergence.

@@ -7,10 +7,14 @@
 //      belief as prior; anonymous signals by assignment enumeration, then resolved where every
 //      located receiver agrees, and the undecided receivers located again with them known),
 //   2. cooperatively: all receivers and untrusted emitters jointly over a window of rounds
-//      (positioning::solve_network), each past round offset by the odometry flown since.
+//      (positioning::solve_network), each past round offset by the odometry flown since, and every
+//      round that left the window kept as an information prior (a sliding-window smoother with
+//      marginalisation): the fix uses every measurement of the mission, relinearising the recent
+//      ones, so it approaches the multi-round Cramér-Rao bound instead of a three-round one.
 
 #include "swarm/control/belief.hpp"
 #include "swarm/control/formation.hpp"
+#include "swarm/control/information.hpp"
 #include "swarm/control/measurements.hpp"
 #include "swarm/positioning/locate.hpp"
 
@@ -69,6 +73,8 @@ class SwarmEstimator {
   // estimation is individual; rounds at or before the window's newest are ignored.
   void remember(const RoundMeasurements& round);
   [[nodiscard]] std::size_t window_size() const { return window_.size(); }
+  // Rounds folded into the information prior so far (0 without history).
+  [[nodiscard]] int marginalised_rounds() const { return history_.rounds(); }
   // `drone`'s odometry started again (its agent restarted without its state): its positions in the
   // window's earlier rounds can no longer be offset to now, so those rounds' observations that
   // involve it are left out from here on.
@@ -85,7 +91,7 @@ class SwarmEstimator {
   std::variant<DroneFix, std::string> locate_one(const ReceiverMeasurement& m, const std::vector<positioning::Emitter>& emitters,
                                                  const SwarmBelief& beliefs, const std::vector<positioning::Emitter>& candidates) const;
   DroneEstimate make_estimate(int drone, const positioning::Vec2& position, const Eigen::Matrix2d& covariance) const;
-  bool solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, RoundEstimates& out) const;
+  bool solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, RoundEstimates& out);
 
   Formation formation_;
   positioning::MeasurementModel model_;
@@ -93,7 +99,9 @@ class SwarmEstimator {
   double tolerance_m_;
   bool cooperative_;
   int window_rounds_;
+  bool keep_history_;
   std::deque<WindowRound> window_;
+  InformationHistory history_;  // the rounds that left the window
 };
 
 }  // namespace swarm::control

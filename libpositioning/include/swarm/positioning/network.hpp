@@ -35,6 +35,24 @@ struct NetworkObservation {
   std::vector<IndexedBearing> bearings;
 };
 
+// What earlier rounds, no longer solved for, still say about the nodes: their linearised cost in
+// information form, xᵀΛx − 2ηᵀx + c over the node positions (cost units: rad², like the residuals).
+// A sliding-window smoother keeps it so that rounds leaving the window keep their information (the
+// prior of a marginalised round; see linearize_network).
+struct InformationBlock {
+  int row = 0, col = 0;  // node indices; both (i, j) and (j, i) are listed, Λ_ji = Λ_ijᵀ
+  Eigen::Matrix2d value = Eigen::Matrix2d::Zero();
+};
+
+struct InformationPrior {
+  std::vector<InformationBlock> blocks;
+  std::vector<Vec2> eta;     // per node (empty: zero)
+  double constant = 0.0;     // c, so that the cost stays a χ² of every measurement ever used
+  int measurements = 0;      // measurements folded in
+  int parameters = 0;        // nuisance parameters folded out with them (bearing headings)
+  [[nodiscard]] bool empty() const { return blocks.empty(); }
+};
+
 struct NetworkProblem {
   MeasurementModel model = MeasurementModel::pair_angles;
   std::vector<Vec2> nodes;     // start positions (now); exact for anchors
@@ -43,6 +61,7 @@ struct NetworkProblem {
   // zero: none. Fuses what earlier fixes knew when the noise is real.
   std::vector<Eigen::Matrix2d> prior_covariance;
   std::vector<NetworkObservation> observations;
+  InformationPrior information;  // marginalised rounds; no node it names may be anchored
   double sigma_rad = 1.7453292519943295e-3;
 };
 
@@ -52,13 +71,20 @@ struct NetworkSolution {
   std::vector<bool> determined;             // false: not observed, or in a direction the data leave free
   std::vector<double> headings;             // per observation (bearings)
   double sum_squared = 0.0;                 // rad² (plus priors)
-  int measurements = 0;
-  int parameters = 0;
+  int measurements = 0;                     // including the information prior's
+  int parameters = 0;                       // including the information prior's nuisance parameters
   int iterations = 0;
   bool converged = false;
 };
 
 Result<NetworkSolution> solve_network(const NetworkProblem& problem, const MlOptions& options = {});
+
+// The linearised cost of the problem's observations at node positions `at` (its own nodes when empty),
+// as an information prior over the free nodes: what a round leaving a sliding window leaves behind.
+// Headings of bearing observations are set to their best fit at `at` and marginalised out (Schur
+// complement), so the prior involves positions only. The problem's own information prior is not
+// included.
+Result<InformationPrior> linearize_network(const NetworkProblem& problem, const std::vector<Vec2>& at = {});
 
 // The Cramér-Rao bound of the joint fix at the problem's own node positions (measured values unused):
 // what a schedule would achieve. `determined` flags nodes the geometry leaves free.

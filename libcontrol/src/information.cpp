@@ -1,0 +1,87 @@
+#include "swarm/control/information.hpp"
+
+#include <Eigen/LU>
+
+#include <algorithm>
+
+namespace swarm::control {
+
+using positioning::Vec2;
+
+std::vector<int> InformationHistory::drones() const {
+  std::vector<int> out;
+  for (const auto& [ij, v] : info_)
+    if (ij.first == ij.second) out.push_back(ij.first);
+  return out;
+}
+
+void InformationHistory::add(const positioning::InformationPrior& round, const std::vector<int>& ids, const std::map<int, Vec2>& at) {
+  for (const positioning::InformationBlock& b : round.blocks) {
+    auto [it, fresh] = info_.try_emplace({ids[b.row], ids[b.col]}, Eigen::Matrix2d::Zero());
+    it->second += b.value;
+  }
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    if (!holds(ids[i])) continue;
+    if (i < round.eta.size()) eta_.try_emplace(ids[i], Vec2::Zero()).first->second += round.eta[i];
+    const auto odo = at.find(ids[i]);
+    at_[ids[i]] = odo != at.end() ? odo->second : Vec2::Zero();
+  }
+  constant_ += round.constant;
+  measurements_ += round.measurements;
+  parameters_ += round.parameters;
+  ++rounds_;
+}
+
+void InformationHistory::marginalise_out(int drone) {
+  const auto kk = info_.find({drone, drone});
+  if (kk != info_.end()) {
+    const Eigen::Matrix2d inverse = (kk->second + 1e-12 * std::max(kk->second.trace(), 1e-300) * Eigen::Matrix2d::Identity()).inverse();
+    std::map<int, Eigen::Matrix2d> link;  // Λ_ik for every neighbour i
+    for (const auto& [ij, v] : info_)
+      if (ij.second == drone && ij.first != drone) link[ij.first] = v;
+    const auto e = eta_.find(drone);
+    const Vec2 eta_k = e != eta_.end() ? e->second : Vec2::Zero();
+    for (const auto& [i, lik] : link) {
+      for (const auto& [j, ljk] : link) {
+        auto [it, fresh] = info_.try_emplace({i, j}, Eigen::Matrix2d::Zero());
+        it->second -= lik * inverse * ljk.transpose();
+      }
+      eta_.try_emplace(i, Vec2::Zero()).first->second -= lik * inverse * eta_k;
+    }
+    constant_ -= eta_k.dot(inverse * eta_k);
+    parameters_ += 2;
+    std::erase_if(info_, [&](const auto& kv) { return kv.first.first == drone || kv.first.second == drone; });
+  }
+  eta_.erase(drone);
+  at_.erase(drone);
+}
+
+void InformationHistory::carry(const std::map<int, Vec2>& now) {
+  std::vector<int> gone;
+  for (const auto& [id, at] : at_)
+    if (!now.count(id)) gone.push_back(id);
+  for (int id : gone) marginalise_out(id);
+  std::map<int, Vec2> d, lambda_d;
+  for (const auto& [id, at] : at_) d[id] = now.at(id) - at;
+  for (const auto& [ij, v] : info_) lambda_d.try_emplace(ij.first, Vec2::Zero()).first->second += v * d.at(ij.second);
+  for (auto& [id, eta] : eta_) {
+    const auto ld = lambda_d.find(id);
+    const Vec2 step = ld != lambda_d.end() ? ld->second : Vec2::Zero();
+    constant_ += d.at(id).dot(step) + 2.0 * eta.dot(d.at(id));
+    eta += step;
+  }
+  for (auto& [id, at] : at_) at = now.at(id);
+}
+
+positioning::InformationPrior InformationHistory::to_prior(const std::map<int, int>& node, std::size_t nodes) const {
+  positioning::InformationPrior prior;
+  for (const auto& [ij, v] : info_) prior.blocks.push_back({node.at(ij.first), node.at(ij.second), v});
+  prior.eta.assign(nodes, Vec2::Zero());
+  for (const auto& [id, eta] : eta_) prior.eta[node.at(id)] = eta;
+  prior.constant = constant_;
+  prior.measurements = measurements_;
+  prior.parameters = parameters_;
+  return prior;
+}
+
+}  // namespace swarm::control
