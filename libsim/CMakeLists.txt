@@ -2,6 +2,7 @@
 # sensor, scoring against truth, and the offline missions that drive libcontrol through measurements.
 add_library(swarm_sim
   src/airframe.cpp
+  src/bound.cpp
   src/flight.cpp
   src/kinematics.cpp
   src/mission.cpp

@@ -20,6 +20,7 @@ AdjustmentController::AdjustmentController(Formation formation, AdjustmentConfig
   pc.model = config_.model;
   pc.sigma_rad = effective_sigma();
   pc.emitters_are_estimated = config_.estimation == Estimation::cooperative;
+  pc.history = filtered();
   if (config_.policy == PolicyKind::fixed_schedule) policy_ = std::make_unique<FixedSchedulePolicy>(formation_, config_.max_emitters);
   else policy_ = std::make_unique<CrlbGreedyPolicy>(formation_, pc);
 }

@@ -24,6 +24,43 @@ std::vector<int> spread_sample(const std::vector<int>& ids, std::size_t limit) {
 
 }  // namespace
 
+bool CrlbGreedyPolicy::use_history(const SwarmBelief& belief) const {
+  return config_.history && config_.emitters_are_estimated && belief.size() <= config_.history_limit;
+}
+
+positioning::NetworkProblem CrlbGreedyPolicy::round_problem(const std::vector<int>& emitters, const std::vector<int>& listeners,
+                                                            const SwarmBelief& belief, std::map<int, int>& node) const {
+  positioning::NetworkProblem net;
+  net.model = config_.model;
+  net.sigma_rad = config_.sigma_rad;
+  auto add_node = [&](int id) {
+    const DroneBelief& b = belief.at(id);
+    node[id] = static_cast<int>(net.nodes.size());
+    net.nodes.push_back(b.position);
+    net.anchored.push_back(b.trusted);
+    net.prior_covariance.push_back(Eigen::Matrix2d::Zero());
+  };
+  for (int id : emitters) add_node(id);
+  for (int id : listeners) add_node(id);
+  for (int id : listeners) {
+    positioning::NetworkObservation ob;
+    ob.receiver = node.at(id);
+    for (int e : emitters) {
+      ob.emitters.push_back(node.at(e));
+      ob.emitter_offsets.push_back(Vec2::Zero());
+    }
+    const int n = static_cast<int>(emitters.size());
+    if (config_.model == positioning::MeasurementModel::pair_angles) {
+      for (int a = 0; a < n; ++a)
+        for (int b = a + 1; b < n; ++b) ob.angles.push_back({a, b, 0.0});
+    } else {
+      for (int e = 0; e < n; ++e) ob.bearings.push_back({e, 0.0});
+    }
+    net.observations.push_back(std::move(ob));
+  }
+  return net;
+}
+
 double CrlbGreedyPolicy::score(const std::vector<int>& emitters, const SwarmBelief& belief, int round) const {
   std::vector<int> listeners;
   for (const auto& [id, b] : belief)
@@ -53,32 +90,22 @@ double CrlbGreedyPolicy::score(const std::vector<int>& emitters, const SwarmBeli
     }
   };
 
-  // Cooperative: the joint bound covers receivers and untrusted emitters alike, with the emitters'
-  // beliefs as priors (so a poorly established emitter costs what it really costs), and catches sets
-  // that are fine one receiver at a time but jointly weak.
+  // Cooperative: the joint bound covers receivers and untrusted emitters alike, and catches sets that
+  // are fine one receiver at a time but jointly weak. With history it is the bound given every earlier
+  // schedule too; without, the emitters' beliefs are priors (a poorly established emitter costs what
+  // it really costs).
   if (config_.emitters_are_estimated && anchors >= 1) {
-    positioning::NetworkProblem net;
-    net.model = config_.model;
-    net.sigma_rad = config_.sigma_rad;
+    const bool history = use_history(belief) && !predicted_.empty();
+    std::vector<int> all;
+    if (history)
+      for (const auto& [id, b] : belief)
+        if (std::find(emitters.begin(), emitters.end(), id) == emitters.end()) all.push_back(id);
     std::map<int, int> node;
-    auto add_node = [&](int id) {
-      const DroneBelief& b = belief.at(id);
-      node[id] = static_cast<int>(net.nodes.size());
-      net.nodes.push_back(b.position);
-      net.anchored.push_back(b.trusted);
-      net.prior_covariance.push_back(b.covariance);
-    };
-    for (int id : emitters) add_node(id);
-    for (int id : listeners) add_node(id);
-    for (int id : listeners) {
-      positioning::NetworkObservation ob;
-      ob.receiver = node.at(id);
-      for (int e : emitters) {
-        ob.emitters.push_back(node.at(e));
-        ob.emitter_offsets.push_back(Vec2::Zero());
-      }
-      measurements(ob);
-      net.observations.push_back(std::move(ob));
+    positioning::NetworkProblem net = round_problem(emitters, history ? all : listeners, belief, node);
+    if (history) {
+      net.information = predicted_.to_prior(node, net.nodes.size());
+    } else {
+      for (const auto& [id, k] : node) net.prior_covariance[k] = belief.at(id).covariance;
     }
     const auto bound = positioning::network_crlb(net);
     if (!bound) return 1e12 + duty;
@@ -104,6 +131,29 @@ double CrlbGreedyPolicy::score(const std::vector<int>& emitters, const SwarmBeli
 }
 
 std::vector<int> CrlbGreedyPolicy::select(int round, const SwarmBelief& belief) {
+  const bool history = use_history(belief);
+  if (history)
+    for (int id : predicted_.drones())
+      if (!belief.count(id) || belief.at(id).trusted) predicted_.marginalise_out(id);
+  std::vector<int> chosen = choose(round, belief);
+  if (history && chosen.size() >= 2) {
+    // What this round will give the estimator, at today's beliefs: the history the next round is
+    // scored against. (Λ only; translations do not change it, so it needs no odometry.)
+    std::vector<int> listeners;
+    for (const auto& [id, b] : belief)
+      if (std::find(chosen.begin(), chosen.end(), id) == chosen.end()) listeners.push_back(id);
+    std::map<int, int> node;
+    const positioning::NetworkProblem net = round_problem(chosen, listeners, belief, node);
+    if (auto lin = positioning::linearize_network(net)) {
+      std::vector<int> ids(node.size());
+      for (const auto& [id, k] : node) ids[k] = id;
+      predicted_.add(*lin, ids);
+    }
+  }
+  return chosen;
+}
+
+std::vector<int> CrlbGreedyPolicy::choose(int round, const SwarmBelief& belief) const {
   const int origin = formation_.origin_id();
   // Without the origin there is no frame to score in; without anyone else nothing to choose (an
   // empty pool made k = -1 and filled a mask of -1 entries: the segfault of a restarted formation).

@@ -104,7 +104,7 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
   // every link is up, so no timeout ever fires. The estimator is positioning's.
   control::MissionTiming timing;
   timing.muster_settle = std::chrono::milliseconds(0);
-  control::Mission mission(formation, config, s.stop().max_rounds(), timing);
+  control::Mission mission(formation, config, overrides.max_rounds.value_or(s.stop().max_rounds()), timing);
   control::SwarmEstimator estimator(formation, config);
   for (int id : formation.ids()) {
     mission.drone_joined(id);

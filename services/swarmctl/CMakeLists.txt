@@ -5,6 +5,7 @@ add_library(swarmctl_core
   locate_json.cpp
   locate_command.cpp
   analyze_command.cpp
+  bound_command.cpp
   health_command.cpp
   plot_svg.cpp
   simulate_command.cpp

@@ -1,5 +1,6 @@
 // swarmctl: the one command a SilentSwarm user types.
 #include "analyze_command.hpp"
+#include "bound_command.hpp"
 #include "health_command.hpp"
 #include "info_command.hpp"
 #include "exit_code.hpp"
@@ -116,6 +117,17 @@ int main(int argc, char** argv) {
   unknown->add_flag("--bearings", analyze.bearings, "Measure body-frame bearings instead of pair angles");
   unknown->add_flag("--json", analyze.json, "One JSON object");
   unknown->add_option("--seed", analyze.seed, "Random seed for deviations and noise");
+
+  swarm::cli::BoundOptions bound;
+  auto* bound_cmd = analyze_cmd->add_subcommand("bound", "The multi-round Cramér-Rao bound of every drone's final position, for a mission as flown");
+  bound_cmd->add_option("scenario", bound.scenario_path, "Scenario file (Protobuf text format)")->required();
+  std::uint64_t bound_seed = 0;
+  double bound_sigma = 0;
+  int bound_rounds = 0;
+  auto* bound_seed_opt = bound_cmd->add_option("--seed", bound_seed, "Random seed (default: the scenario's)");
+  auto* bound_sigma_opt = bound_cmd->add_option("--sigma-deg", bound_sigma, "Override the bearing noise σ (degrees)")->check(finite_range(0.0, 10.0));
+  auto* bound_rounds_opt = bound_cmd->add_option("--rounds", bound_rounds, "Rounds to fly (default: the scenario's max_rounds)")->check(CLI::Range(1, 10000));
+  bound_cmd->add_flag("--json", bound.json, "One JSON object per drone, then a summary");
 
   swarm::cli::RunOptions run;
   std::string anonymous;
@@ -252,6 +264,12 @@ int main(int argc, char** argv) {
   if (*info_cmd) return swarm::cli::run_info(info_path, info_samples, info_json, info_salvage, std::cout, std::cerr);
   if (*tune_cmd) return swarm::cli::run_tune(tune, std::cout, std::cerr);
   if (*unknown) return swarm::cli::run_analyze_unknown_emitters(analyze, std::cout);
+  if (*bound_cmd) {
+    if (*bound_seed_opt) bound.overrides.seed = bound_seed;
+    if (*bound_sigma_opt) bound.overrides.sigma_deg = bound_sigma;
+    if (*bound_rounds_opt) bound.overrides.max_rounds = bound_rounds;
+    return swarm::cli::run_analyze_bound(bound, std::cout, std::cerr);
+  }
   if (*locate) return run_locate(input);
   if (*simulate) {
     if (*seed_opt) sim.overrides.seed = seed;

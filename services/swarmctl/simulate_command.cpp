@@ -1,5 +1,6 @@
 #include "simulate_command.hpp"
 
+#include "bound_command.hpp"
 #include "flight_plot_svg.hpp"
 #include "flight_report.hpp"
 #include "plot_svg.hpp"
@@ -135,6 +136,7 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
   std::vector<double> finals, crlbs;
   std::vector<int> rounds;
   int converged = 0;
+  DroneAccuracy accuracy;
   for (int k = 0; k < options.runs; ++k) {
     sim::MissionOverrides o = options.overrides;
     o.seed = base_seed + static_cast<std::uint64_t>(k);
@@ -143,6 +145,7 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
     crlbs.push_back(m.final_crlb_max_m);
     rounds.push_back(m.rounds_used);
     converged += m.converged ? 1 : 0;
+    accuracy.add(m, sim::mission_bound(s, m, o));
   }
   double mean = 0, crlb_mean = 0, rounds_mean = 0;
   for (int k = 0; k < options.runs; ++k) {
@@ -158,12 +161,17 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
     j["final_max_slot_error_m"] = {{"mean", mean}, {"p95", p95}, {"worst", worst}};
     j["final_crlb_max_m_mean"] = crlb_mean;
     j["rounds_mean"] = rounds_mean;
+    if (!accuracy.empty()) {
+      j["drones"] = accuracy.json();
+      j["worst_bound_ratio"] = accuracy.worst_ratio();
+    }
     out << nlohmann::ordered_json{{"monte_carlo", j}}.dump() << "\n";
   } else {
     out << fmt::format("scenario {}: {} runs (seeds {}..{}), {} converged, mean {:.2f} rounds\n", s.name(), options.runs, base_seed,
                        base_seed + static_cast<std::uint64_t>(options.runs) - 1, converged, rounds_mean);
     out << fmt::format("final max slot error: mean {:.4f} m, p95 {:.4f} m, worst {:.4f} m\n", mean, p95, worst);
     if (crlb_mean > 0) out << fmt::format("one-round CRLB of the final geometry (max over receivers): {:.4f} m\n", crlb_mean);
+    if (!accuracy.empty()) accuracy.print(out);
   }
   return converged == options.runs ? 0 : 1;
 }

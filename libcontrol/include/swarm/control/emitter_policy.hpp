@@ -4,6 +4,7 @@
 
 #include "swarm/control/belief.hpp"
 #include "swarm/control/formation.hpp"
+#include "swarm/control/information.hpp"
 #include "swarm/positioning/measurement.hpp"
 
 #include <memory>
@@ -28,11 +29,17 @@ struct PolicyConfig {
   // set is scored on an evenly spread sample of this many receivers.
   std::size_t candidate_limit = 24;
   std::size_t receiver_sample = 32;
+  // The estimator keeps every round (cooperative with history): score a set by what it adds to the
+  // information the earlier schedules gave, up to this many drones (above, by the beliefs' covariance).
+  bool history = false;
+  std::size_t history_limit = 128;
 };
 
 // Picks the set whose believed geometry gives the receivers the smallest predicted error (sum of the
 // CRLB's mean square over the receivers) plus the emitters' own belief uncertainty, so that the
-// best-established drones emit. A small penalty on past emissions rotates the duty; with individual
+// best-established drones emit. With history, the predicted error is the bound after this round given
+// every earlier schedule's information (kept at the beliefs of its round), so the set that covers what
+// the history leaves weakest wins, not the one that is best for a single round again and again. A small penalty on past emissions rotates the duty; with individual
 // estimation an emitter is not corrected in its round, so emitting twice running is penalised.
 // Exhaustive over the K-subsets when there are at most `exhaustive_limit` of them, otherwise the
 // best pair exhaustively and the rest greedily.
@@ -46,9 +53,16 @@ class CrlbGreedyPolicy final : public EmitterPolicy {
   [[nodiscard]] double score(const std::vector<int>& emitters, const SwarmBelief& belief, int round) const;
 
  private:
+  [[nodiscard]] bool use_history(const SwarmBelief& belief) const;
+  [[nodiscard]] std::vector<int> choose(int round, const SwarmBelief& belief) const;
+  // The joint problem of one round of `emitters` heard by `listeners`, at the beliefs.
+  positioning::NetworkProblem round_problem(const std::vector<int>& emitters, const std::vector<int>& listeners, const SwarmBelief& belief,
+                                            std::map<int, int>& node) const;
+
   const Formation& formation_;
   PolicyConfig config_;
   std::size_t exhaustive_limit_;
+  InformationHistory predicted_;  // Λ of the rounds scheduled so far (history mode)
 };
 
 // A fixed rotation through the non-origin drones in id order, K at a time.

@@ -28,6 +28,7 @@ struct MissionOverrides {
   std::optional<double> sigma_deg;     // bearing noise
   std::optional<bool> individual;      // estimation mode
   std::optional<bool> fixed_schedule;  // emitter policy
+  std::optional<int> max_rounds;       // the scenario's stop.max_rounds
 };
 
 struct RoundRecord {
