@@ -77,7 +77,7 @@ double CrlbGreedyPolicy::score(const std::vector<int>& emitters, const SwarmBeli
     anchors += b.trusted ? 1 : 0;
     duty += 1e-6 * b.emissions;  // rotate the duty between equally good sets
     // A drone not fixed since it last moved should listen: emitting, it may not be confirmed.
-    if (!b.trusted && b.moved_since_fix && b.last_fix_round >= 0) duty += 1e3;
+    if (!b.trusted && b.moved_since_fix && b.last_fix_round >= 0 && !config_.history) duty += 1e3;
     if (!config_.emitters_are_estimated && b.last_emit_round == round - 1) duty += 1e6;
   }
   const int n = static_cast<int>(positions.size());
