@@ -126,6 +126,10 @@ std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
     return at.error(s, {{"initial"}, {"random_deviation_fraction"}}, "random_deviation_fraction must be in [0, 0.5]");
   if (!(s.noise().bearing_sigma_deg() >= 0.0 && s.noise().bearing_sigma_deg() < 10.0))
     return at.error(s, {{"noise"}, {"bearing_sigma_deg"}}, "bearing_sigma_deg must be in [0, 10)");
+  if (!(s.noise().outlier_fraction() >= 0.0 && s.noise().outlier_fraction() <= 0.5))
+    return at.error(s, {{"noise"}, {"outlier_fraction"}}, "outlier_fraction must be in [0, 0.5]: a majority of gross errors is no longer an outlier");
+  if (!(s.noise().outlier_deg() >= 0.0 && s.noise().outlier_deg() <= 90.0))
+    return at.error(s, {{"noise"}, {"outlier_deg"}}, "outlier_deg must be in [0, 90]");
   const Attitude& j = s.noise().attitude_jitter_deg();
   for (const auto& [value, name] : {std::pair{j.roll(), "roll"}, {j.pitch(), "pitch"}, {j.yaw(), "yaw"}})
     if (!(value >= 0.0 && value < 45.0)) return at.error(s, {{"noise"}, {"attitude_jitter_deg"}, {name}}, "jitter must be in [0, 45) degrees");

@@ -114,6 +114,7 @@ RoundOutcome AdjustmentController::apply(const RoundEstimates& estimates) {
   RoundOutcome out;
   out.rejected = estimates.rejected;
   out.cooperative = estimates.cooperative;
+  for (const auto& [id, n] : estimates.outliers) out.outliers += n;
   for (const DroneFix& f : estimates.fixes) command(estimates.round, f.estimate, out, f.confirmed);
   // Converged when every untrusted drone's latest fix puts it within tolerance of its slot.
   out.converged = std::all_of(belief_.begin(), belief_.end(), [&](const auto& kv) {

@@ -14,6 +14,10 @@ namespace {
 using positioning::Vec2;
 
 constexpr double kDefaultSigmaRad = 1.7453292519943295e-3;  // 0.1°, weights when noise-free
+// A residual beyond this many σ is a gross error, not noise: at 4σ a window of ~100 Gaussian
+// measurements loses a good one about once in 160 solves, while multipath of degrees is caught.
+constexpr double kGateSigmas = 4.0;
+constexpr std::size_t kMaxGatedPerRound = 32;
 
 bool is_known(const positioning::SourceRef& ref) { return std::holds_alternative<positioning::EmitterId>(ref); }
 
@@ -132,11 +136,19 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
     return now.at(id) - w.odometry.at(id);
   };
   std::vector<bool> observed(ids.size(), false);
-  std::vector<const WindowRound*> observation_round;  // per observation of `net`
-  for (const WindowRound& w : window_) {
+  // Per observation of `net`: its round, receiver entry, and each measurement's entry there.
+  struct Source {
+    WindowRound* round;
+    std::size_t receiver;
+    std::vector<std::size_t> entries;
+  };
+  std::vector<Source> sources;
+  for (WindowRound& w : window_) {
     if (std::any_of(w.emitters.begin(), w.emitters.end(), [&](int id) { return !node.count(id) || !knows(w, id); })) continue;
-    for (const ReceiverMeasurement& m : w.receivers) {
+    for (std::size_t r = 0; r < w.receivers.size(); ++r) {
+      const ReceiverMeasurement& m = w.receivers[r];
       if (!node.count(m.receiver) || !knows(w, m.receiver)) continue;
+      Source source{&w, r, {}};
       observed[node.at(m.receiver)] = true;
       for (int id : w.emitters) observed[node.at(id)] = true;
       positioning::NetworkObservation ob;
@@ -153,14 +165,20 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
       // Only entries between this round's emitters: a signal announced by a drone outside the
       // round's plan is known by number but is no emitter of the window (fuzzing found the index).
       const int k = static_cast<int>(w.emitters.size());
-      for (const auto& a : m.angles) {
-        const int i = index_of(a.a), j = index_of(a.b);
-        if (i < k && j < k) ob.angles.push_back({i, j, a.rad});
+      for (std::size_t e = 0; e < m.angles.size(); ++e) {
+        const int i = index_of(m.angles[e].a), j = index_of(m.angles[e].b);
+        if (i < k && j < k) {
+          ob.angles.push_back({i, j, m.angles[e].rad});
+          source.entries.push_back(e);
+        }
       }
-      for (const auto& b : m.bearings)
-        if (const int i = index_of(b.emitter); i < k) ob.bearings.push_back({i, b.rad});
+      for (std::size_t e = 0; e < m.bearings.size(); ++e)
+        if (const int i = index_of(m.bearings[e].emitter); i < k) {
+          ob.bearings.push_back({i, m.bearings[e].rad});
+          source.entries.push_back(e);
+        }
       net.observations.push_back(std::move(ob));
-      observation_round.push_back(&w);
+      sources.push_back(std::move(source));
     }
   }
   // The rounds that left the window, as their information (carry_history put it at this round's odometry).
@@ -174,27 +192,74 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
     if (const auto it = fixes.find(ids[i]); it != fixes.end()) starts[1][i] = it->second.estimate.position;
     if (const auto slot = formation_.slot(ids[i])) starts[2][i] = *slot;
   }
+  // Per start: solve, then take out the worst measurement while one lies beyond the gate (a gross
+  // error: multipath, a wrong lock) and solve again. Then the window must fit within noise, or the
+  // start fell into a local minimum (or a drone did not fly what its odometry says).
   std::optional<positioning::NetworkSolution> solution;
+  positioning::NetworkProblem solved;
+  std::vector<std::pair<std::size_t, std::size_t>> gated;  // (observation, measurement) taken out, in `net`'s indices
   std::string failure = "network_inconsistent";
   for (const auto& start : starts) {
-    net.nodes = start;
-    auto attempt = positioning::solve_network(net);
+    positioning::NetworkProblem trial = net;
+    trial.nodes = start;
+    std::vector<std::pair<std::size_t, std::size_t>> removed;
+    std::vector<std::vector<std::size_t>> alive(trial.observations.size());  // measurement → index in net
+    for (std::size_t o = 0; o < alive.size(); ++o)
+      for (std::size_t k = 0; k < sources[o].entries.size(); ++k) alive[o].push_back(k);
+    auto attempt = positioning::solve_network(trial);
+    while (attempt && removed.size() < kMaxGatedPerRound) {
+      const auto residuals = positioning::network_residuals(trial, *attempt);
+      std::size_t worst_o = 0, worst_k = 0;
+      double worst = 0;
+      for (std::size_t o = 0; o < residuals.size(); ++o)
+        for (std::size_t k = 0; k < residuals[o].size(); ++k)
+          if (std::abs(residuals[o][k]) > worst) {
+            worst = std::abs(residuals[o][k]);
+            worst_o = o;
+            worst_k = k;
+          }
+      if (worst <= kGateSigmas * trial.sigma_rad) break;
+      removed.emplace_back(worst_o, alive[worst_o][worst_k]);
+      auto& ob = trial.observations[worst_o];
+      if (!ob.angles.empty()) ob.angles.erase(ob.angles.begin() + static_cast<long>(worst_k));
+      else ob.bearings.erase(ob.bearings.begin() + static_cast<long>(worst_k));
+      alive[worst_o].erase(alive[worst_o].begin() + static_cast<long>(worst_k));
+      trial.nodes = start;
+      attempt = positioning::solve_network(trial);
+    }
     if (!attempt) {
       failure = "network_" + std::string(positioning::to_string(attempt.error().code));
       continue;
     }
-    // The window must fit within noise, or the start fell into a local minimum (or a drone did not
-    // fly what its odometry says).
     const int dof = attempt->measurements - attempt->parameters;
     const double cost = attempt->sum_squared / (net.sigma_rad * net.sigma_rad);
     if (dof > 0 && cost > positioning::chi_square_quantile(0.999, dof)) continue;
     solution = std::move(attempt).value();
+    solved = std::move(trial);
+    gated = std::move(removed);
     break;
   }
   if (!solution) {
     ++out.rejected[failure];
     return false;
   }
+  // Gross errors leave the window for good, counted against the receiver that measured them.
+  {
+    std::map<std::pair<WindowRound*, std::size_t>, std::vector<std::size_t>> drop;  // (round, receiver) → entries
+    for (const auto& [o, k] : gated) {
+      drop[{sources[o].round, sources[o].receiver}].push_back(sources[o].entries[k]);
+      ++out.outliers[sources[o].round->receivers[sources[o].receiver].receiver];
+    }
+    for (auto& [where, entries] : drop) {
+      ReceiverMeasurement& m = where.first->receivers[where.second];
+      std::sort(entries.rbegin(), entries.rend());
+      for (std::size_t e : entries) {
+        if (!m.angles.empty()) m.angles.erase(m.angles.begin() + static_cast<long>(e));
+        else m.bearings.erase(m.bearings.begin() + static_cast<long>(e));
+      }
+    }
+  }
+  net = std::move(solved);
   out.cooperative = true;
   // A full window hands its oldest round to the history, linearised at this solution: the best
   // estimate that round will ever be solved at again.
@@ -203,7 +268,7 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
     oldest.observations.clear();
     oldest.information = {};
     for (std::size_t o = 0; o < net.observations.size(); ++o)
-      if (observation_round[o] == &window_.front()) oldest.observations.push_back(net.observations[o]);
+      if (sources[o].round == &window_.front()) oldest.observations.push_back(net.observations[o]);
     if (auto lin = positioning::linearize_network(oldest, solution->nodes)) {
       history_.add(*lin, ids, now);
       window_.pop_front();

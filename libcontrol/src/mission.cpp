@@ -31,6 +31,8 @@ std::vector<EstimateReport> reports_for(const RoundEstimates& estimates, const S
     else r.code = why != estimates.unlocated.end() ? why->second : "no_measurement";
     by_drone[id] = r;
   }
+  for (const auto& [id, n] : estimates.outliers)
+    if (const auto it = by_drone.find(id); it != by_drone.end()) it->second.outliers = n;
   std::vector<EstimateReport> out;
   for (auto& [id, r] : by_drone) out.push_back(std::move(r));
   return out;
@@ -175,6 +177,7 @@ RoundReport Mission::finish_round(MissionTime now) {
       continue;
     }
     const EstimateReport& e = it->second;
+    if (e.outliers > 0) est.outliers[id] = e.outliers;
     switch (e.kind) {
       case EstimateReport::Kind::fix:
         est.fixes.push_back(e.fix);

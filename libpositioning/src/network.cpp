@@ -68,6 +68,7 @@ struct LocalSystem {
   VectorXd rhs;
   double sum_squared = 0.0;
   int measurements = 0;
+  std::vector<double> residuals;  // per measurement, in the observation's order
 };
 
 void local_system(const NetworkProblem& p, const Layout& l, const State& s, std::size_t o, LocalSystem& out, std::vector<double>& row) {
@@ -87,6 +88,7 @@ void local_system(const NetworkProblem& p, const Layout& l, const State& s, std:
   out.rhs.setZero(n);
   out.sum_squared = 0.0;
   out.measurements = 0;
+  out.residuals.clear();
   row.assign(n, 0.0);
   const Vec2 rp = s.nodes[ob.receiver] + ob.receiver_offset;
   auto emitter_at = [&](int k) { return Vec2(s.nodes[ob.emitters[k]] + ob.emitter_offsets[k]); };
@@ -102,6 +104,7 @@ void local_system(const NetworkProblem& p, const Layout& l, const State& s, std:
     }
     out.sum_squared += r * r;
     ++out.measurements;
+    out.residuals.push_back(r);
     std::fill(row.begin(), row.end(), 0.0);
   };
   if (bearings) {
@@ -426,6 +429,23 @@ Result<InformationPrior> linearize_network(const NetworkProblem& p, const std::v
   for (std::size_t i = 0; i < q.nodes.size(); ++i) {
     out.eta[i] = lambda_x0[i] + gradient[i];
     out.constant += 2.0 * gradient[i].dot(q.nodes[i]) + q.nodes[i].dot(lambda_x0[i]);
+  }
+  return out;
+}
+
+std::vector<std::vector<double>> network_residuals(const NetworkProblem& p, const NetworkSolution& solution) {
+  std::vector<std::vector<double>> out;
+  if (solution.nodes.size() != p.nodes.size()) return out;
+  const Layout l = layout(p);
+  State s;
+  s.nodes = solution.nodes;
+  s.headings = solution.headings;
+  s.headings.resize(p.observations.size(), 0.0);
+  LocalSystem local;
+  std::vector<double> row;
+  for (std::size_t o = 0; o < p.observations.size(); ++o) {
+    local_system(p, l, s, o, local, row);
+    out.push_back(local.residuals);
   }
   return out;
 }

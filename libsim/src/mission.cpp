@@ -44,6 +44,8 @@ SensorModel sensor_model(const scenario::Scenario& s, const MissionOverrides& ov
   const auto& j = s.noise().attitude_jitter_deg();
   m.attitude_jitter_rad = Eigen::Vector3d(j.roll(), j.pitch(), j.yaw()) * kDegToRad;
   m.snapshots = s.snapshots_per_round();
+  m.outlier_fraction = overrides.outlier_fraction.value_or(s.noise().outlier_fraction());
+  m.outlier_rad = overrides.outlier_deg.value_or(s.noise().outlier_deg()) * kDegToRad;
   return m;
 }
 
@@ -158,6 +160,8 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
     for (const auto& [code, n] : report.outcome.rejected) r.rejected += n;
     r.rejected_by_code = report.outcome.rejected;
     r.cooperative = report.outcome.cooperative;
+    r.outliers = report.outcome.outliers;
+    for (const control::DroneEstimate& e : report.outcome.estimates) r.fix_sigma_m[e.drone] = std::sqrt(e.covariance.trace());
     result.rounds.push_back(r);
     result.rounds_used = report.round;
     result.emissions_total = report.emissions_total;

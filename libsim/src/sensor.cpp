@@ -25,7 +25,12 @@ control::ReceiverMeasurement BearingSensor::measure(const Body& receiver, const 
       if (model_.attitude_jitter_rad(k) > 0) attitude(k) += model_.attitude_jitter_rad(k) * unit(rng);
     std::vector<double> az;
     for (const Body* e : emitters) az.push_back(body_azimuth(receiver.position, attitude, e->position));
-    auto noise = [&] { return model_.sigma_rad > 0 ? model_.sigma_rad * unit(rng) : 0.0; };
+    auto noise = [&] {
+      double n = model_.sigma_rad > 0 ? model_.sigma_rad * unit(rng) : 0.0;
+      if (model_.outlier_fraction > 0 && std::uniform_real_distribution<double>(0.0, 1.0)(rng) < model_.outlier_fraction)
+        n += std::uniform_real_distribution<double>(-model_.outlier_rad, model_.outlier_rad)(rng);
+      return n;
+    };
     if (model_.model == positioning::MeasurementModel::bearings) {
       for (std::size_t i = 0; i < emitters.size(); ++i)
         m.bearings.push_back({emitters[i]->id, positioning::wrap_angle(az[i] + noise())});

@@ -31,18 +31,19 @@ nlohmann::ordered_json round_json(const sim::RoundRecord& r) {
   j["estimated_max_error_m"] = r.max_estimated_error_m;
   j["unlocated"] = r.rejected;
   if (!r.rejected_by_code.empty()) j["unlocated_by_code"] = r.rejected_by_code;
+  j["outliers"] = r.outliers;
   return j;
 }
 
 std::string table_header() {
-  return fmt::format("{:>5}  {:<22} {:>13} {:>13} {:>13} {:>11} {:>9}\n", "round", "emitters", "max slot (m)", "rms slot (m)", "r spread (m)",
-                     "gap (deg)", "emissions");
+  return fmt::format("{:>5}  {:<22} {:>13} {:>13} {:>13} {:>11} {:>9} {:>8}\n", "round", "emitters", "max slot (m)", "rms slot (m)", "r spread (m)",
+                     "gap (deg)", "emissions", "outliers");
 }
 
 std::string table_row(const sim::RoundRecord& r) {
-  return fmt::format("{:>5}  {:<22} {:>13.3e} {:>13.3e} {:>13} {:>11} {:>9}\n", r.round, r.round == 0 ? "(initial)" : emitter_list(r.emitters),
+  return fmt::format("{:>5}  {:<22} {:>13.3e} {:>13.3e} {:>13} {:>11} {:>9} {:>8}\n", r.round, r.round == 0 ? "(initial)" : emitter_list(r.emitters),
                      r.score.max_slot_error_m, r.score.rms_slot_error_m, optional_cell(r.score.radius_spread_m, "{:.3e}"),
-                     optional_cell(r.score.max_gap_error_deg, "{:.2e}"), r.emissions_total);
+                     optional_cell(r.score.max_gap_error_deg, "{:.2e}"), r.emissions_total, r.outliers);
 }
 
 std::string final_line(bool converged, int rounds, int emissions, const sim::FormationScore& last) {

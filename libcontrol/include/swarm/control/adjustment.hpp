@@ -46,6 +46,7 @@ struct RoundOutcome {
   std::vector<MotionCommand> commands;
   std::map<std::string, int> rejected;  // error code → receivers that could not be located
   bool cooperative = false;             // the joint solve was used this round
+  int outliers = 0;                     // measurements gated out as gross errors this round
   double max_estimated_error_m = 0.0;
   bool converged = false;
 };

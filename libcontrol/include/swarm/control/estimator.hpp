@@ -52,6 +52,7 @@ struct RoundEstimates {
   std::vector<DroneFix> fixes;            // drone order
   std::map<int, std::string> unlocated;   // receiver → why its own fix failed
   std::map<std::string, int> rejected;    // error code → count (own fixes and the joint solve)
+  std::map<int, int> outliers;            // receiver → its measurements gated out as gross errors this round
   bool cooperative = false;               // the joint solve was used
 };
 

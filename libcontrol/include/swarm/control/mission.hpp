@@ -47,6 +47,7 @@ struct EstimateReport {
   Kind kind = Kind::failed;
   DroneFix fix;      // kind == fix
   std::string code;  // kind == failed: why (a libpositioning error code, or no_measurement)
+  int outliers = 0;  // this drone's measurements gated out as gross errors this round
 };
 
 // One report per participant, as positioning publishes them: fixes, references (trusted drones),

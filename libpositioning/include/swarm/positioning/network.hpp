@@ -86,6 +86,10 @@ Result<NetworkSolution> solve_network(const NetworkProblem& problem, const MlOpt
 // included.
 Result<InformationPrior> linearize_network(const NetworkProblem& problem, const std::vector<Vec2>& at = {});
 
+// Each measurement's residual (measured − predicted, rad) at a solution of the problem: per observation,
+// its angles (pair angles) or bearings in order. For gating gross errors.
+std::vector<std::vector<double>> network_residuals(const NetworkProblem& problem, const NetworkSolution& solution);
+
 // The Cramér-Rao bound of the joint fix at the problem's own node positions (measured values unused):
 // what a schedule would achieve. `determined` flags nodes the geometry leaves free.
 Result<NetworkSolution> network_crlb(const NetworkProblem& problem);

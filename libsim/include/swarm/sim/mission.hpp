@@ -29,6 +29,8 @@ struct MissionOverrides {
   std::optional<bool> individual;      // estimation mode
   std::optional<bool> fixed_schedule;  // emitter policy
   std::optional<int> max_rounds;       // the scenario's stop.max_rounds
+  std::optional<double> outlier_fraction;  // the scenario's noise.outlier_fraction
+  std::optional<double> outlier_deg;       // and noise.outlier_deg
 };
 
 struct RoundRecord {
@@ -40,6 +42,8 @@ struct RoundRecord {
   int rejected = 0;                    // receivers that could not be located this round
   std::map<std::string, int> rejected_by_code;
   bool cooperative = false;
+  int outliers = 0;                          // measurements the estimator gated out as gross errors
+  std::map<int, double> fix_sigma_m;         // per drone fixed this round: sqrt(trace) of its fix's covariance
   std::map<int, Eigen::Vector2d> positions;  // true, formation frame, after the round's moves
 };
 

@@ -17,6 +17,8 @@ struct SensorModel {
   double sigma_rad = 0.0;                                       // per bearing / per pair angle
   Eigen::Vector3d attitude_jitter_rad = Eigen::Vector3d::Zero();  // σ of roll, pitch, yaw
   int snapshots = 1;                                            // measurements per emission
+  double outlier_fraction = 0.0;  // of bearings / pair angles, off by uniform ±outlier_rad
+  double outlier_rad = 0.0;
 };
 
 class BearingSensor {
