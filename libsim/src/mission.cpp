@@ -4,6 +4,7 @@
 #include "swarm/control/mission.hpp"
 #include "swarm/control/scenario_config.hpp"
 #include "swarm/positioning/crlb.hpp"
+#include "swarm/sim/airframe.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -65,6 +66,19 @@ control::RoundMeasurements measure_round(int round, std::vector<int> emitters, c
   return m;
 }
 
+control::RoundMeasurements measure_round(int round, std::vector<int> emitters, const std::map<int, Body>& bodies,
+                                         const BearingSensor& sensor, std::map<int, std::mt19937_64>& streams) {
+  control::RoundMeasurements m;
+  m.round = round;
+  m.emitters = std::move(emitters);
+  std::vector<const Body*> emitting;
+  for (int id : m.emitters) emitting.push_back(&bodies.at(id));
+  for (const auto& [id, body] : bodies)
+    if (std::find(m.emitters.begin(), m.emitters.end(), id) == m.emitters.end())
+      m.receivers.push_back(sensor.measure(body, emitting, streams.at(id)));
+  return m;
+}
+
 std::map<int, Eigen::Vector2d> initial_positions(const scenario::Scenario& s, const control::Formation& f, std::uint64_t seed) {
   std::map<int, Eigen::Vector2d> out;
   for (const control::Slot& slot : f.slots()) out[slot.id] = slot.position;
@@ -121,6 +135,7 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
   std::uniform_real_distribution<double> heading(-std::numbers::pi, std::numbers::pi);
   std::map<int, Body> bodies;
   std::map<int, Eigen::Vector2d> odometry;  // what each drone flew since the start, as its airframe reports it
+  std::map<int, std::mt19937_64> sensor_rng;  // each drone's own noise, as its process draws it
   for (const auto& [id, p] : initial_positions(s, formation, seed)) {
     Body b;
     b.id = id;
@@ -128,6 +143,7 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
     b.attitude.z() = heading(rng);
     bodies[id] = b;
     odometry[id] = Eigen::Vector2d::Zero();
+    sensor_rng.emplace(id, sensor_stream(seed, id));
   }
   const BearingSensor sensor(sensing);
   const KinematicLimits limits = kinematic_limits(s);
@@ -178,7 +194,7 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
       case control::Mission::Do::muster:
         break;
       case control::Mission::Do::schedule: {
-        control::RoundMeasurements m = measure_round(a.plan.round, a.plan.emitters, bodies, sensor, rng);
+        control::RoundMeasurements m = measure_round(a.plan.round, a.plan.emitters, bodies, sensor, sensor_rng);
         m.odometry = odometry;
         for (const control::EstimateReport& r : control::reports_for(estimator.estimate(m, a.plan.participants), a.plan.participants))
           mission.estimate(r);

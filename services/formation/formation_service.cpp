@@ -277,6 +277,7 @@ void FormationService::publish_status(int round, msg::FormationPhase phase, cons
     st.cooperative(report->outcome.cooperative);
     st.converged(report->outcome.converged);
     st.unlocated(static_cast<std::uint32_t>(report->unlocated));
+    st.outliers(static_cast<std::uint32_t>(report->outcome.outliers));
   }
   st.emissions_total(static_cast<std::uint32_t>(mission_.emissions_total()));
   st.stamp_ns(dds::now_ns());

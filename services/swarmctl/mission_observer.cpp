@@ -64,6 +64,7 @@ std::optional<sim::RoundRecord> MissionObserver::next() {
   r.max_estimated_error_m = s.max_estimated_error_m();
   r.rejected = static_cast<int>(s.unlocated());
   r.cooperative = s.cooperative();
+  r.outliers = static_cast<int>(s.outliers());
   last_phase_ = s.phase();
   last_states_.clear();
   for (const auto& d : s.drones()) last_states_[d.drone()] = d.state();

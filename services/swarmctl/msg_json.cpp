@@ -67,6 +67,7 @@ J to_json(const msg::PositionEstimate& m) {
           {"cov_yy", m.cov_yy()},
           {"residual_rad", num(m.residual_rad())},
           {"assignment", assignment},
+          {"outliers", m.outliers()},
           {"stamp_ns", m.stamp_ns()}};
 }
 
@@ -95,6 +96,7 @@ J to_json(const msg::FormationStatus& m) {
           {"unlocated", m.unlocated()},
           {"cooperative", m.cooperative()},
           {"converged", m.converged()},
+          {"outliers", m.outliers()},
           {"stamp_ns", m.stamp_ns()}};
 }
 

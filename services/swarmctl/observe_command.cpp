@@ -43,8 +43,9 @@ std::unique_ptr<dds::Participant> observer(const ObserveOptions& o, const char* 
 }
 
 void print_status(const msg::FormationStatus& s, std::ostream& out) {
-  out << fmt::format("round {}  phase {}  emissions {}  max estimated error {:.3e} m  unlocated {}{}\n", s.round(), dds::phase_name(s.phase()),
-                     s.emissions_total(), s.max_estimated_error_m(), s.unlocated(), s.converged() ? "  converged" : "");
+  out << fmt::format("round {}  phase {}  emissions {}  max estimated error {:.3e} m  unlocated {}  outliers {}{}\n", s.round(),
+                     dds::phase_name(s.phase()), s.emissions_total(), s.max_estimated_error_m(), s.unlocated(), s.outliers(),
+                     s.converged() ? "  converged" : "");
   out << fmt::format("{:>6}  {:<10} {:>12} {:>12} {:>14}\n", "drone", "state", "x (m)", "y (m)", "est. error (m)");
   for (const auto& d : s.drones())
     out << fmt::format("{:>6}  {:<10} {:>12.4f} {:>12.4f} {:>14.3e}\n", fmt::format("FY{:02d}", d.drone()), dds::state_name(d.state()),

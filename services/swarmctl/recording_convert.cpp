@@ -160,6 +160,7 @@ recording::PositionEstimate to_proto(const msg::PositionEstimate& m) {
   p.set_cov_xy(m.cov_xy());
   p.set_cov_yy(m.cov_yy());
   p.set_residual_rad(m.residual_rad());
+  p.set_outliers(m.outliers());
   for (const auto& a : m.assignment()) {
     auto* q = p.add_assignment();
     q->set_signal(a.signal());
@@ -182,6 +183,7 @@ msg::PositionEstimate from_proto(const recording::PositionEstimate& p) {
   m.cov_xy(p.cov_xy());
   m.cov_yy(p.cov_yy());
   m.residual_rad(p.residual_rad());
+  m.outliers(p.outliers());
   fill(m.assignment(), p.assignment(), msg::MAX_SIGNALS, [](const recording::SignalAssignment& q) {
     msg::SignalAssignment a;
     a.signal(q.signal());
@@ -235,6 +237,7 @@ recording::FormationStatus to_proto(const msg::FormationStatus& m) {
   p.set_unlocated(m.unlocated());
   p.set_cooperative(m.cooperative());
   p.set_converged(m.converged());
+  p.set_outliers(m.outliers());
   p.set_stamp_ns(m.stamp_ns());
   return p;
 }
@@ -257,6 +260,7 @@ msg::FormationStatus from_proto(const recording::FormationStatus& p) {
   m.unlocated(p.unlocated());
   m.cooperative(p.cooperative());
   m.converged(p.converged());
+  m.outliers(p.outliers());
   m.stamp_ns(p.stamp_ns());
   return m;
 }

@@ -105,6 +105,7 @@ control::EstimateReport to_report(const msg::PositionEstimate& e, const control:
   control::EstimateReport r;
   r.drone = e.drone();
   r.round = static_cast<int>(e.round());
+  r.outliers = static_cast<int>(e.outliers());
   if (e.status() == msg::ESTIMATE_OK) {
     r.kind = control::EstimateReport::Kind::fix;
     r.fix = from_msg(e, formation);

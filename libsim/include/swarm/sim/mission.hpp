@@ -67,6 +67,10 @@ KinematicLimits kinematic_limits(const scenario::Scenario& s);
 // One emission: every drone not in `emitters` measures them from the truth.
 control::RoundMeasurements measure_round(int round, std::vector<int> emitters, const std::map<int, Body>& bodies,
                                          const BearingSensor& sensor, std::mt19937_64& rng);
+// The same with each drone's own noise stream (sensor_stream), as each drone process has: the offline
+// mission then measures exactly what the DDS drones measure.
+control::RoundMeasurements measure_round(int round, std::vector<int> emitters, const std::map<int, Body>& bodies,
+                                         const BearingSensor& sensor, std::map<int, std::mt19937_64>& streams);
 
 // Seeded initial positions (Table 1 style explicit ones, plus random deviations): the truth.
 std::map<int, Eigen::Vector2d> initial_positions(const scenario::Scenario& s, const control::Formation& f, std::uint64_t seed);
