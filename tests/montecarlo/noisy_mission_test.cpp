@@ -1,34 +1,104 @@
-// cumcm-q1-3 at σ = 0.1°, 200 seeded runs: the mean final max slot error must be below 1 m.
-// Release build only (label "montecarlo"): it is a statistical acceptance test, not a unit test.
+// Estimation at the information limit (issue 16), σ = 0.1°, seeded runs: the smoother's final error
+// against the multi-round Cramér-Rao bound, the CRLB policy against the fixed rotation, and outliers.
+// Release build only (label "montecarlo"): statistical acceptance tests, not unit tests. The numbers
+// in the comments are what these runs measured; the margins are what a real regression would break.
 #include "swarm/scenario/scenario_file.hpp"
+#include "swarm/sim/bound.hpp"
 #include "swarm/sim/flight.hpp"
 #include "swarm/sim/mission.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <map>
+#include <tuple>
 
 namespace swarm::sim {
 namespace {
 
-TEST(NoisyMission, CumcmQ13MeanFinalMaxSlotErrorBelowOneMetre) {
+scenario::Scenario scenario_named(const std::string& name) {
   scenario::Scenario s;
-  ASSERT_FALSE(scenario::load_scenario(std::string(SWARM_SOURCE_DIR) + "/scenarios/cumcm-q1-3.textproto", s).has_value());
-  std::vector<double> finals;
-  double crlb = 0;
-  for (int k = 0; k < 200; ++k) {
-    MissionOverrides o;
-    o.sigma_deg = 0.1;
-    o.seed = 2022 + static_cast<std::uint64_t>(k);
+  EXPECT_FALSE(scenario::load_scenario(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".textproto", s).has_value());
+  return s;
+}
+
+struct Stats {
+  double mean = 0, worst = 0;
+  double worst_bound_ratio = 0;  // max over drones of RMSE over the runs / RMS of its bound
+  int outliers = 0;
+  int pushed_away = 0;  // drone-rounds moved away from the slot by more than 3σ of the fix that moved them
+};
+
+Stats measure(const std::string& name, int n, const MissionOverrides& base) {
+  const scenario::Scenario s = scenario_named(name);
+  Stats st;
+  std::map<int, double> error_sq, bound_sq;
+  for (int k = 0; k < n; ++k) {
+    MissionOverrides o = base;
+    if (!o.sigma_deg && s.noise().bearing_sigma_deg() == 0) o.sigma_deg = 0.1;
+    o.seed = s.seed() + static_cast<std::uint64_t>(k);
     const MissionResult m = run_adjustment_mission(s, o);
-    finals.push_back(m.rounds.back().score.max_slot_error_m);
-    crlb += m.final_crlb_max_m / 200;
+    const double final_max = m.rounds.back().score.max_slot_error_m;
+    st.mean += final_max / n;
+    st.worst = std::max(st.worst, final_max);
+    for (const auto& [id, b] : mission_bound(s, m, o).rmse_m) {
+      const double e = (m.rounds.back().positions.at(id) - *m.formation.slot(id)).norm();
+      error_sq[id] += e * e;
+      bound_sq[id] += b * b;
+    }
+    for (std::size_t r = 2; r < m.rounds.size(); ++r) {
+      st.outliers += m.rounds[r].outliers;
+      for (const auto& [id, sigma] : m.rounds[r].fix_sigma_m) {
+        const double before = (m.rounds[r - 1].positions.at(id) - *m.formation.slot(id)).norm();
+        const double after = (m.rounds[r].positions.at(id) - *m.formation.slot(id)).norm();
+        st.pushed_away += after - before > 3.0 * sigma ? 1 : 0;
+      }
+    }
   }
-  double mean = 0;
-  for (double f : finals) mean += f / 200;
-  std::sort(finals.begin(), finals.end());
-  std::printf("mean %.4f m, p95 %.4f m, worst %.4f m, one-round CRLB %.4f m\n", mean, finals[189], finals.back(), crlb);
-  EXPECT_LT(mean, 1.0);
+  for (const auto& [id, e] : error_sq) st.worst_bound_ratio = std::max(st.worst_bound_ratio, std::sqrt(e / bound_sq.at(id)));
+  std::printf("%s (%d runs): mean final max slot error %.4f m, worst %.4f m, worst RMSE/bound %.3f, outliers %d, pushed away %d\n",
+              name.c_str(), n, st.mean, st.worst, st.worst_bound_ratio, st.outliers, st.pushed_away);
+  return st;
+}
+
+// The same runs serve several tests: measured once.
+Stats runs(const std::string& name, int n, MissionOverrides base = {}) {
+  static std::map<std::tuple<std::string, int, bool>, Stats> done;
+  const auto key = std::make_tuple(name, n, base.fixed_schedule.value_or(false));
+  if (const auto it = done.find(key); it != done.end()) return it->second;
+  return done[key] = measure(name, n, base);
+}
+
+MissionOverrides fixed_schedule() {
+  MissionOverrides o;
+  o.fixed_schedule = true;
+  return o;
+}
+
+TEST(InformationLimit, CumcmQ13ReachesTheMultiRoundBound) {
+  const Stats st = runs("cumcm-q1-3", 200);
+  EXPECT_LE(st.mean, 0.10);                // measured 0.0896 m (the 3-round window and 1/(n+1) averaging: 0.176 m)
+  EXPECT_LE(st.worst, 3.0 * st.mean);      // measured 0.167 m (before: 2.74 m)
+  EXPECT_LE(st.worst_bound_ratio, 1.15);   // measured 1.01
+}
+
+TEST(InformationLimit, CrlbPolicyIsAtLeastAsGoodAsTheFixedRotationAtEqualEmissions) {
+  // Both spend 4 emissions a round over the same rounds.
+  for (const auto& [name, n] : {std::pair{"cumcm-q1-3", 200}, {"cumcm-q2-cone", 60}, {"hexagon", 60}}) {
+    const Stats crlb = runs(name, n), fixed = runs(name, n, fixed_schedule());
+    // Measured: cumcm-q1-3 0.090 against 0.116 m (200 runs); cone 0.052/0.064, hexagon 0.053/0.093 m (60).
+    EXPECT_LE(crlb.mean, fixed.mean) << name;
+  }
+}
+
+TEST(InformationLimit, OutliersAreGatedCountedAndCostAlmostNothing) {
+  const Stats clean = runs("cumcm-q1-3", 200);
+  const Stats dirty = runs("cumcm-q1-3-outliers", 200);  // σ 0.1°, 5 % of the angles off by up to ±10°
+  EXPECT_LE(dirty.mean, 1.25 * clean.mean);  // measured 0.0938 against 0.0896 m (ungated: 7.46 m)
+  EXPECT_LE(dirty.worst, 3.0 * dirty.mean);
+  EXPECT_GT(dirty.outliers, 200 * 11);       // about 1.8 expected per round (36 angles, 5 %), some within the gate
+  EXPECT_LE(dirty.pushed_away, clean.pushed_away + 2);
 }
 
 }  // namespace

@@ -32,7 +32,7 @@ struct PolicyConfig {
   // The estimator keeps every round (cooperative with history): score a set by what it adds to the
   // information the earlier schedules gave, up to this many drones (above, by the beliefs' covariance).
   bool history = false;
-  std::size_t history_limit = 128;
+  std::size_t history_limit = 32;
 };
 
 // Picks the set whose believed geometry gives the receivers the smallest predicted error (sum of the
