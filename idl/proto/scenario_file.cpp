@@ -133,6 +133,8 @@ std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
   const Attitude& j = s.noise().attitude_jitter_deg();
   for (const auto& [value, name] : {std::pair{j.roll(), "roll"}, {j.pitch(), "pitch"}, {j.yaw(), "yaw"}})
     if (!(value >= 0.0 && value < 45.0)) return at.error(s, {{"noise"}, {"attitude_jitter_deg"}, {name}}, "jitter must be in [0, 45) degrees");
+  if (!(s.emitter_policy().quiet_below_m() >= 0.0 && s.emitter_policy().quiet_below_m() < kMaxLengthM))
+    return at.error(s, {{"emitter_policy"}, {"quiet_below_m"}}, "quiet_below_m must be a length >= 0 (0: emission control off)");
   const int k = s.emitter_policy().max_emitters();
   if (k < 2 || k >= static_cast<int>(ids.size()) - 1)
     return at.error(s, {{"emitter_policy"}, {"max_emitters"}},
@@ -191,6 +193,10 @@ Scenario mission_only(const Scenario& s) {
   Scenario m = s;
   m.clear_initial();
   m.mutable_noise()->clear_attitude_jitter_deg();
+  // The outlier model is how the simulated sensor goes wrong: the estimator must find gross errors
+  // from the measurements alone, not from being told how many there are.
+  m.mutable_noise()->clear_outlier_fraction();
+  m.mutable_noise()->clear_outlier_deg();
   m.clear_seed();
   return m;
 }

@@ -49,6 +49,11 @@ void AdjustmentController::add_drone(int drone) {
   if (formation_.slot(drone) && !belief_.count(drone)) belief_[drone] = initial_belief(drone);
 }
 
+bool AdjustmentController::settled(const DroneBelief& b) const {
+  if (b.trusted || b.last_error_m < config_.tolerance_m) return true;
+  return config_.quiet_below_m > 0 && b.last_fix_round >= 0 && std::sqrt(b.covariance.trace()) < config_.quiet_below_m;
+}
+
 bool AdjustmentController::filtered() const { return config_.estimation == Estimation::cooperative && config_.keep_history; }
 
 double AdjustmentController::effective_sigma() const { return config_.sigma_rad > 0 ? config_.sigma_rad : kDefaultSigmaRad; }
@@ -116,10 +121,9 @@ RoundOutcome AdjustmentController::apply(const RoundEstimates& estimates) {
   out.cooperative = estimates.cooperative;
   for (const auto& [id, n] : estimates.outliers) out.outliers += n;
   for (const DroneFix& f : estimates.fixes) command(estimates.round, f.estimate, out, f.confirmed);
-  // Converged when every untrusted drone's latest fix puts it within tolerance of its slot.
-  out.converged = std::all_of(belief_.begin(), belief_.end(), [&](const auto& kv) {
-    return kv.second.trusted || kv.second.last_error_m < config_.tolerance_m;
-  });
+  // Converged when every untrusted drone's latest fix puts it within tolerance of its slot, or its
+  // predicted error below the emission-control target.
+  out.converged = std::all_of(belief_.begin(), belief_.end(), [&](const auto& kv) { return settled(kv.second); });
   return out;
 }
 

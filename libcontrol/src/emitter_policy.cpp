@@ -3,6 +3,8 @@
 #include "swarm/positioning/crlb.hpp"
 #include "swarm/positioning/network.hpp"
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <map>
 #include <limits>
@@ -24,8 +26,50 @@ std::vector<int> spread_sample(const std::vector<int>& ids, std::size_t limit) {
 
 }  // namespace
 
+double CrlbGreedyPolicy::history_score(const positioning::NetworkProblem& net, const std::map<int, int>& node) const {
+  // Σ over the free drones of trace(σ² M⁻¹), M = the history's information (the sample's marginal in
+  // large swarms) plus this round's, dense: M is small (2 per drone of the problem) and dense once the
+  // history couples everyone, where the sparse factorisation only added overhead (40 s a circle-100
+  // mission against 2 s).
+  const auto round = positioning::linearize_network(net);
+  if (!round) return 1e12;
+  std::vector<int> column(net.nodes.size(), -1);
+  int n = 0;
+  for (std::size_t k = 0; k < net.nodes.size(); ++k)
+    if (!net.anchored[k]) {
+      column[k] = n;
+      n += 2;
+    }
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
+  for (const auto& b : round->blocks) m.block<2, 2>(column[b.row], column[b.col]) += b.value;
+  if (sample_) {
+    std::vector<int> renumber(sample_->node.size(), -1);  // sample node → this problem's column
+    for (const auto& [id, k] : sample_->node)
+      if (const auto it = node.find(id); it != node.end()) renumber[k] = column[it->second];
+    for (const auto& b : sample_->prior.blocks)
+      if (renumber[b.row] >= 0 && renumber[b.col] >= 0) m.block<2, 2>(renumber[b.row], renumber[b.col]) += b.value;
+  } else {
+    for (const auto& b : predicted_.to_prior(node, net.nodes.size()).blocks) m.block<2, 2>(column[b.row], column[b.col]) += b.value;
+  }
+  if (n == 0) return 0.0;
+  const Eigen::VectorXd own = m.diagonal();
+  m.diagonal() += 1e-10 * own.cwiseMax(1e-300);
+  const Eigen::LLT<Eigen::MatrixXd> llt(m);
+  if (llt.info() != Eigen::Success) return 1e12;
+  const Eigen::MatrixXd inverse = llt.solve(Eigen::MatrixXd::Identity(n, n));
+  const double var = config_.sigma_rad * config_.sigma_rad;
+  double total = 0.0;
+  for (int c = 0; c < n; c += 2) {
+    const double trace = inverse(c, c) + inverse(c + 1, c + 1);
+    // Free: a direction the data leave to the regularisation (as network_crlb's `determined`).
+    const bool determined = trace < 1e6 / std::max(std::min(own(c), own(c + 1)), 1e-300);
+    total += determined ? var * trace : 1e6;
+  }
+  return total;
+}
+
 bool CrlbGreedyPolicy::use_history(const SwarmBelief& belief) const {
-  return config_.history && config_.emitters_are_estimated && belief.size() <= config_.history_limit;
+  return config_.history && config_.emitters_are_estimated && belief.size() <= config_.history_dense_limit;
 }
 
 positioning::NetworkProblem CrlbGreedyPolicy::round_problem(const std::vector<int>& emitters, const std::vector<int>& listeners,
@@ -96,17 +140,16 @@ double CrlbGreedyPolicy::score(const std::vector<int>& emitters, const SwarmBeli
   // it really costs).
   if (config_.emitters_are_estimated && anchors >= 1) {
     const bool history = use_history(belief) && !predicted_.empty();
-    std::vector<int> all;
+    // With history, every drone listens (small swarms), or the round's sample, with the history
+    // marginalised onto it (large ones; prepared once a round by select()).
+    std::vector<int> heard;
     if (history)
       for (const auto& [id, b] : belief)
-        if (std::find(emitters.begin(), emitters.end(), id) == emitters.end()) all.push_back(id);
+        if (std::find(emitters.begin(), emitters.end(), id) == emitters.end() && (!sample_ || sample_->node.count(id))) heard.push_back(id);
     std::map<int, int> node;
-    positioning::NetworkProblem net = round_problem(emitters, history ? all : listeners, belief, node);
-    if (history) {
-      net.information = predicted_.to_prior(node, net.nodes.size());
-    } else {
-      for (const auto& [id, k] : node) net.prior_covariance[k] = belief.at(id).covariance;
-    }
+    positioning::NetworkProblem net = round_problem(emitters, history ? heard : listeners, belief, node);
+    if (history) return duty + history_score(net, node);
+    for (const auto& [id, k] : node) net.prior_covariance[k] = belief.at(id).covariance;
     const auto bound = positioning::network_crlb(net);
     if (!bound) return 1e12 + duty;
     double total = duty;
@@ -130,11 +173,44 @@ double CrlbGreedyPolicy::score(const std::vector<int>& emitters, const SwarmBeli
   return total;
 }
 
+std::vector<int> CrlbGreedyPolicy::candidates(int round, const SwarmBelief& belief) const {
+  std::vector<int> pool, trusted, others;
+  for (const auto& [id, b] : belief) {
+    if (id == formation_.origin_id()) continue;
+    (b.trusted ? trusted : others).push_back(id);
+  }
+  // Rotate the sample with the round so every drone gets its turn in large swarms.
+  if (others.size() > config_.candidate_limit)
+    std::rotate(others.begin(), others.begin() + static_cast<long>((round * 7) % others.size()), others.end());
+  pool = trusted;
+  for (int id : spread_sample(others, config_.candidate_limit)) pool.push_back(id);
+  return pool;
+}
+
 std::vector<int> CrlbGreedyPolicy::select(int round, const SwarmBelief& belief) {
   const bool history = use_history(belief);
   if (history)
     for (int id : predicted_.drones())
       if (!belief.count(id) || belief.at(id).trusted) predicted_.marginalise_out(id);
+  sample_.reset();
+  if (history && belief.size() > config_.history_limit && !predicted_.empty() && belief.count(formation_.origin_id())) {
+    // Large swarm: score on the origin, the candidates and a spread sample of the others, with what
+    // the history says about them (one dense marginalisation a round, not one per candidate).
+    const std::vector<int> pool = candidates(round, belief);
+    std::vector<int> others;
+    for (const auto& [id, b] : belief)
+      if (id != formation_.origin_id() && std::find(pool.begin(), pool.end(), id) == pool.end()) others.push_back(id);
+    Sample s;
+    auto add = [&](int id) { s.node.try_emplace(id, static_cast<int>(s.node.size())); };
+    add(formation_.origin_id());
+    for (int id : pool) add(id);
+    for (int id : spread_sample(others, config_.receiver_sample)) add(id);
+    std::map<int, int> held;  // the history's drones in the sample
+    for (const auto& [id, k] : s.node)
+      if (predicted_.holds(id)) held[id] = k;
+    s.prior = predicted_.marginal(held, s.node.size());
+    sample_ = std::move(s);
+  }
   std::vector<int> chosen = choose(round, belief);
   if (history && chosen.size() >= 2) {
     // What this round will give the estimator, at today's beliefs: the history the next round is
@@ -158,16 +234,7 @@ std::vector<int> CrlbGreedyPolicy::choose(int round, const SwarmBelief& belief) 
   // Without the origin there is no frame to score in; without anyone else nothing to choose (an
   // empty pool made k = -1 and filled a mask of -1 entries: the segfault of a restarted formation).
   if (!belief.count(origin)) return {};
-  std::vector<int> pool, trusted, others;
-  for (const auto& [id, b] : belief) {
-    if (id == origin) continue;
-    (b.trusted ? trusted : others).push_back(id);
-  }
-  // Rotate the sample with the round so every drone gets its turn in large swarms.
-  if (others.size() > config_.candidate_limit)
-    std::rotate(others.begin(), others.begin() + static_cast<long>((round * 7) % others.size()), others.end());
-  pool = trusted;
-  for (int id : spread_sample(others, config_.candidate_limit)) pool.push_back(id);
+  const std::vector<int> pool = candidates(round, belief);
   const int k = std::max(0, std::min<int>(config_.max_emitters, static_cast<int>(pool.size()) - 1));
 
   // Number of K-subsets, capped to avoid overflow.

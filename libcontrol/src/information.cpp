@@ -1,5 +1,6 @@
 #include "swarm/control/information.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include <algorithm>
@@ -82,6 +83,48 @@ positioning::InformationPrior InformationHistory::to_prior(const std::map<int, i
   prior.measurements = measurements_;
   prior.parameters = parameters_;
   return prior;
+}
+
+positioning::InformationPrior InformationHistory::marginal(const std::map<int, int>& node, std::size_t nodes) const {
+  // Dense index: kept drones first, then the rest.
+  std::vector<int> kept, rest;
+  for (int id : drones()) (node.count(id) ? kept : rest).push_back(id);
+  std::map<int, int> at;
+  for (int id : kept) at[id] = static_cast<int>(at.size());
+  for (int id : rest) at[id] = static_cast<int>(at.size());
+  const int k = 2 * static_cast<int>(kept.size()), n = 2 * static_cast<int>(at.size());
+  Eigen::MatrixXd lambda = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd eta = Eigen::VectorXd::Zero(n);
+  for (const auto& [ij, v] : info_) lambda.block<2, 2>(2 * at.at(ij.first), 2 * at.at(ij.second)) = v;
+  for (const auto& [id, e] : eta_)
+    if (at.count(id)) eta.segment<2>(2 * at.at(id)) = e;
+  Eigen::MatrixXd kk = lambda.topLeftCorner(k, k);
+  Eigen::VectorXd ek = eta.head(k);
+  double constant = constant_;
+  if (n > k) {
+    Eigen::MatrixXd rr = lambda.bottomRightCorner(n - k, n - k);
+    rr.diagonal().array() += 1e-12 * std::max(rr.diagonal().maxCoeff(), 1e-300);
+    const Eigen::LDLT<Eigen::MatrixXd> f(rr);
+    const Eigen::MatrixXd kr = lambda.topRightCorner(k, n - k);
+    const Eigen::VectorXd er = eta.tail(n - k);
+    kk -= kr * f.solve(kr.transpose());
+    ek -= kr * f.solve(er);
+    constant -= er.dot(f.solve(er));
+  }
+  positioning::InformationPrior p;
+  p.eta.assign(nodes, Vec2::Zero());
+  for (std::size_t a = 0; a < kept.size(); ++a) {
+    const int ia = static_cast<int>(a);
+    p.eta[node.at(kept[a])] = ek.segment<2>(2 * ia);
+    for (std::size_t b = 0; b < kept.size(); ++b) {
+      const Eigen::Matrix2d v = kk.block<2, 2>(2 * ia, 2 * static_cast<int>(b));
+      if (!v.isZero(0.0)) p.blocks.push_back({node.at(kept[a]), node.at(kept[b]), v});
+    }
+  }
+  p.constant = constant;
+  p.measurements = measurements_;
+  p.parameters = parameters_ + 2 * static_cast<int>(rest.size());
+  return p;
 }
 
 }  // namespace swarm::control

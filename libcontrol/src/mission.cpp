@@ -208,9 +208,8 @@ RoundReport Mission::finish_round(MissionTime now) {
   apply_membership();  // lost drones leave the plan, late ones join it, from the next round on
   // A drone that joined during the round is not converged, whatever the round said.
   const auto& belief = controller_.belief();
-  const double tolerance = controller_.config().tolerance_m;
   const bool converged = report.outcome.converged && !belief.empty() &&
-                         std::all_of(belief.begin(), belief.end(), [&](const auto& kv) { return kv.second.trusted || kv.second.last_error_m < tolerance; });
+                         std::all_of(belief.begin(), belief.end(), [&](const auto& kv) { return controller_.settled(kv.second); });
   converged_ = converged;
   const bool references = references_present();
   report.phase = MissionPhase::adjusting;

@@ -32,6 +32,7 @@ AdjustmentConfig adjustment_config(const scenario::Scenario& s) {
   c.sigma_rad = s.noise().bearing_sigma_deg() * std::numbers::pi / 180.0;
   c.gain = s.controller().gain();
   c.tolerance_m = s.stop().tolerance_m();
+  c.quiet_below_m = s.emitter_policy().quiet_below_m();
   c.trusted.assign(s.trusted_reference().begin(), s.trusted_reference().end());
   // Flying, every follower is located alone each round: the cooperative window offsets past rounds by
   // odometry in a frame that does not move, and a flying formation's frame does.

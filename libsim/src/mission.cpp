@@ -115,6 +115,7 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
   if (overrides.individual) config.estimation = *overrides.individual ? control::Estimation::individual : control::Estimation::cooperative;
   if (overrides.fixed_schedule)
     config.policy = *overrides.fixed_schedule ? control::PolicyKind::fixed_schedule : control::PolicyKind::crlb_greedy;
+  if (overrides.quiet_below_m) config.quiet_below_m = *overrides.quiet_below_m;
 
   // The coordinator swarm-formation runs, on a virtual clock; everyone is present from the start and
   // every link is up, so no timeout ever fires. The estimator is positioning's.
@@ -212,6 +213,8 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
     }
   }
   result.final_crlb_max_m = final_crlb(bodies, last_emitters, config.model, sigma_rad);
+  for (const auto& [id, b] : mission.controller().belief())
+    if (!b.trusted) result.predicted_max_m = std::max(result.predicted_max_m, std::sqrt(b.covariance.trace()));
   return result;
 }
 

@@ -127,9 +127,21 @@ void FormationService::on_peer(const dds::PeerEvent& e) {
   } else {
     const auto it = drones_by_peer_.find(e.guid);
     if (it == drones_by_peer_.end()) return;
-    for (int id : it->second)
-      if (mission_.drone_lost(id)) spdlog::warn("event=drone_lost drone={} round={} guid={}", id, mission_.round(), e.guid);
+    const std::vector<int> hosted = it->second;
     drones_by_peer_.erase(it);
+    // A drone restarted while its old participant's lease ran out is already hosted by the new one
+    // (discovered first): the old one leaving does not lose it. (Seen as a drone never back after a
+    // restart: Fault.DroneWhoseOdometryStartsAgain…, a flake of the group runs.)
+    for (int id : hosted) {
+      const bool elsewhere = std::any_of(drones_by_peer_.begin(), drones_by_peer_.end(), [&](const auto& kv) {
+        return std::find(kv.second.begin(), kv.second.end(), id) != kv.second.end();
+      });
+      if (elsewhere) {
+        spdlog::info("event=drone_moved drone={} guid={} detail=\"its old participant left; a newer one hosts it\"", id, e.guid);
+        continue;
+      }
+      if (mission_.drone_lost(id)) spdlog::warn("event=drone_lost drone={} round={} guid={}", id, mission_.round(), e.guid);
+    }
   }
 }
 

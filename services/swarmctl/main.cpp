@@ -1,6 +1,7 @@
 // swarmctl: the one command a SilentSwarm user types.
 #include "analyze_command.hpp"
 #include "bound_command.hpp"
+#include "emissions_command.hpp"
 #include "health_command.hpp"
 #include "info_command.hpp"
 #include "exit_code.hpp"
@@ -128,6 +129,24 @@ int main(int argc, char** argv) {
   auto* bound_sigma_opt = bound_cmd->add_option("--sigma-deg", bound_sigma, "Override the bearing noise σ (degrees)")->check(finite_range(0.0, 10.0));
   auto* bound_rounds_opt = bound_cmd->add_option("--rounds", bound_rounds, "Rounds to fly (default: the scenario's max_rounds)")->check(CLI::Range(1, 10000));
   bound_cmd->add_flag("--json", bound.json, "One JSON object per drone, then a summary");
+
+  swarm::cli::EmissionsOptions emissions;
+  auto* emissions_cmd = analyze_cmd->add_subcommand("emissions", "Accuracy against emissions: emission-control targets, seeded runs each");
+  emissions_cmd->add_option("scenario", emissions.scenario_path, "Scenario file (Protobuf text format)")->required();
+  emissions_cmd->add_option("--targets", emissions.targets, "quiet_below_m values to try (m; 0 = off)")
+      ->delimiter(',')
+      ->check(finite_range(0.0, 1000.0))
+      ->capture_default_str();
+  emissions_cmd->add_option("--runs", emissions.runs, "Seeded runs per target")->check(CLI::Range(1, 100000))->capture_default_str();
+  std::uint64_t emissions_seed = 0;
+  double emissions_sigma = 0;
+  int emissions_rounds = 0;
+  auto* emissions_seed_opt = emissions_cmd->add_option("--seed", emissions_seed, "First seed (default: the scenario's)");
+  auto* emissions_sigma_opt =
+      emissions_cmd->add_option("--sigma-deg", emissions_sigma, "Override the bearing noise σ (degrees)")->check(finite_range(0.0, 10.0));
+  auto* emissions_rounds_opt =
+      emissions_cmd->add_option("--rounds", emissions_rounds, "At most this many rounds (default: the scenario's max_rounds)")->check(CLI::Range(1, 10000));
+  emissions_cmd->add_flag("--json", emissions.json, "One JSON object per target");
 
   swarm::cli::RunOptions run;
   std::string anonymous;
@@ -264,6 +283,12 @@ int main(int argc, char** argv) {
   if (*info_cmd) return swarm::cli::run_info(info_path, info_samples, info_json, info_salvage, std::cout, std::cerr);
   if (*tune_cmd) return swarm::cli::run_tune(tune, std::cout, std::cerr);
   if (*unknown) return swarm::cli::run_analyze_unknown_emitters(analyze, std::cout);
+  if (*emissions_cmd) {
+    if (*emissions_seed_opt) emissions.overrides.seed = emissions_seed;
+    if (*emissions_sigma_opt) emissions.overrides.sigma_deg = emissions_sigma;
+    if (*emissions_rounds_opt) emissions.overrides.max_rounds = emissions_rounds;
+    return swarm::cli::run_analyze_emissions(emissions, std::cout, std::cerr);
+  }
   if (*bound_cmd) {
     if (*bound_seed_opt) bound.overrides.seed = bound_seed;
     if (*bound_sigma_opt) bound.overrides.sigma_deg = bound_sigma;

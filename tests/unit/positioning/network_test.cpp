@@ -168,5 +168,83 @@ TEST(Network, CovarianceMatchesTheScatterOfNoisyRounds) {
   EXPECT_NEAR(std::sqrt(receiver_sq / receiver_pred), 1.0, 0.15);
 }
 
+// A round folded into an information prior (linearize_network) must say what the round itself says:
+// the same fix and covariance as solving both rounds jointly, for pair angles and for bearings (whose
+// headings the prior marginalises out).
+void expect_marginalised_round_equals_joint_solve(MeasurementModel model) {
+  std::mt19937_64 rng(7);
+  const double sigma = deg(0.1);
+  NetworkProblem joint = swarm_at_slots(model);
+  joint.sigma_rad = sigma;
+  add_round(joint, {0, 1, 4, 7}, table1(), sigma, &rng);
+  add_round(joint, {0, 1, 3, 6}, table1(), sigma, &rng);
+  const auto both = solve_network(joint);
+  ASSERT_TRUE(both.ok()) << both.error().message;
+
+  NetworkProblem first = joint, second = joint;
+  first.observations.resize(8);  // round one: eight receivers
+  second.observations.erase(second.observations.begin(), second.observations.begin() + 8);
+  const auto lin = linearize_network(first, both->nodes);
+  ASSERT_TRUE(lin.ok()) << lin.error().message;
+  EXPECT_EQ(lin->measurements, model == MeasurementModel::pair_angles ? 8 * 6 : 8 * 4);
+  EXPECT_EQ(lin->parameters, model == MeasurementModel::bearings ? 8 : 0);
+  second.information = *lin;
+  const auto folded = solve_network(second);
+  ASSERT_TRUE(folded.ok()) << folded.error().message;
+  EXPECT_EQ(folded->measurements, both->measurements);
+  EXPECT_EQ(folded->parameters, both->parameters);
+  // Linearised at the joint optimum, the folded cost has the same minimum, value and curvature there
+  // (to the solver's convergence: ~1e-6 m here; a wrong η or Schur complement is metres off).
+  EXPECT_NEAR(folded->sum_squared, both->sum_squared, 1e-9 * both->sum_squared);
+  for (int k = 2; k <= 9; ++k) {
+    EXPECT_LT((folded->nodes[k] - both->nodes[k]).norm(), 1e-5) << "FY0" << k;
+    EXPECT_LT((folded->covariance[k] - both->covariance[k]).norm(), 1e-6 * both->covariance[k].norm()) << "FY0" << k;
+  }
+}
+
+TEST(Network, MarginalisedPairAngleRoundEqualsTheJointSolve) { expect_marginalised_round_equals_joint_solve(MeasurementModel::pair_angles); }
+TEST(Network, MarginalisedBearingRoundEqualsTheJointSolve) { expect_marginalised_round_equals_joint_solve(MeasurementModel::bearings); }
+
+TEST(Network, InformationPriorNamingAnAnchorOrAMissingNodeIsRefused) {
+  NetworkProblem net = swarm_at_slots(MeasurementModel::pair_angles);
+  add_round(net, {0, 1, 4, 7}, table1());
+  net.information.blocks.push_back({0, 0, Eigen::Matrix2d::Identity()});
+  auto r = solve_network(net);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::invalid_input);
+  net.information.blocks = {{2, 12, Eigen::Matrix2d::Identity()}};
+  r = solve_network(net);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::invalid_input);
+  net.information.blocks = {{2, 2, Eigen::Matrix2d::Constant(std::nan(""))}};
+  r = solve_network(net);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::invalid_input);
+}
+
+TEST(Network, ResidualsNameTheGrossError) {
+  std::mt19937_64 rng(3);
+  NetworkProblem net = swarm_at_slots(MeasurementModel::pair_angles);
+  net.sigma_rad = deg(0.1);
+  add_round(net, {0, 1, 4, 7}, table1(), deg(0.1), &rng);
+  net.observations[3].angles[2].rad += deg(5.0);
+  const auto sol = solve_network(net);
+  ASSERT_TRUE(sol.ok()) << sol.error().message;
+  const auto r = network_residuals(net, *sol);
+  ASSERT_EQ(r.size(), net.observations.size());
+  double worst = 0;
+  std::size_t wo = 0, wk = 0;
+  for (std::size_t o = 0; o < r.size(); ++o)
+    for (std::size_t k = 0; k < r[o].size(); ++k)
+      if (std::abs(r[o][k]) > worst) {
+        worst = std::abs(r[o][k]);
+        wo = o;
+        wk = k;
+      }
+  EXPECT_EQ(wo, 3u);
+  EXPECT_EQ(wk, 2u);
+  EXPECT_GT(worst, 4.0 * deg(0.1));
+}
+
 }  // namespace
 }  // namespace swarm::positioning

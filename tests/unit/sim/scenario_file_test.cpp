@@ -10,7 +10,7 @@ namespace swarm::scenario {
 namespace {
 
 TEST(ScenarioFile, ShippedScenariosLoad) {
-  for (const char* name : {"cumcm-q1-3", "cumcm-q2-cone", "hexagon", "circle-100", "flight-pid", "flight-circle"}) {
+  for (const char* name : {"cumcm-q1-3", "cumcm-q1-3-outliers", "cumcm-q2-cone", "hexagon", "circle-100", "flight-pid", "flight-circle"}) {
     Scenario s;
     const auto e = load_scenario(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".textproto", s);
     EXPECT_FALSE(e.has_value()) << (e ? e->what() : "");
@@ -26,6 +26,11 @@ TEST(ScenarioFile, TheServicesPartHasNoTruth) {
   EXPECT_FALSE(m.has_initial()) << "initial positions and deviations are the simulator's";
   EXPECT_FALSE(m.has_seed());
   EXPECT_FALSE(m.noise().has_attitude_jitter_deg());
+  Scenario dirty;
+  ASSERT_FALSE(load_scenario(std::string(SWARM_SOURCE_DIR) + "/scenarios/cumcm-q1-3-outliers.textproto", dirty).has_value());
+  EXPECT_GT(dirty.noise().outlier_fraction(), 0.0);
+  EXPECT_FALSE(mission_only(dirty).noise().has_outlier_fraction()) << "the outlier model is the simulated sensor's";
+  EXPECT_FALSE(mission_only(dirty).noise().has_outlier_deg());
   // What the services need stays.
   EXPECT_EQ(m.noise().bearing_sigma_deg(), s.noise().bearing_sigma_deg());
   EXPECT_EQ(m.formation().SerializeAsString(), s.formation().SerializeAsString());
@@ -106,6 +111,15 @@ TEST(ScenarioFile, LimitsAreEnforcedBeforeAnyWork) {
   ASSERT_TRUE(huge.has_value());
   EXPECT_EQ(huge->field, "formation.slots.slot[1]");
   EXPECT_TRUE(parse_scenario(std::string(kMaxFileBytes + 1, ' '), "blank.textproto", s).has_value());
+  const std::string nine = "formation { circle { radius_m: 100 count: 9 } }\n";
+  for (const auto& [text, field] : {std::pair{"noise { outlier_fraction: 0.6 }", "noise.outlier_fraction"},
+                                    {"noise { outlier_fraction: nan }", "noise.outlier_fraction"},
+                                    {"noise { outlier_deg: -1 }", "noise.outlier_deg"},
+                                    {"emitter_policy { quiet_below_m: -0.1 }", "emitter_policy.quiet_below_m"}}) {
+    const auto e = parse_scenario(nine + text + "\n", "bad.textproto", s);
+    ASSERT_TRUE(e.has_value()) << text;
+    EXPECT_EQ(e->field, field) << text;
+  }
   // A file without a size (a device, a pipe) is read only up to the limit: /dev/zero was read for ever.
   const auto endless = load_scenario("/dev/zero", s);
   ASSERT_TRUE(endless.has_value());

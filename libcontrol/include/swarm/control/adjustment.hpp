@@ -33,6 +33,7 @@ struct AdjustmentConfig {
   double sigma_rad = 0.0;       // the sensor's noise; 0 = noise-free (full gain always)
   double gain = 1.0;            // fraction of the estimated error commanded while it is above noise
   double tolerance_m = 1e-6;    // converged when every estimated slot error is below
+  double quiet_below_m = 0.0;   // emission control: also converged once every fix's 1-σ radius is below (0: off)
   std::vector<int> trusted;     // references; empty = origin and axis drones
   double initial_uncertainty_m = 0.0;  // 1-σ belief of an untrusted drone before its first fix
   int window_rounds = 3;        // cooperative: rounds of observations solved together (relinearised)
@@ -76,6 +77,9 @@ class AdjustmentController {
   [[nodiscard]] const Formation& formation() const { return formation_; }
   [[nodiscard]] const char* policy_name() const { return policy_->name(); }
   [[nodiscard]] const AdjustmentConfig& config() const { return config_; }
+  // Needs no further round: a reference, within tolerance of its slot, or (emission control) fixed
+  // with a predicted error below quiet_below_m.
+  [[nodiscard]] bool settled(const DroneBelief& b) const;
 
  private:
   double effective_sigma() const;

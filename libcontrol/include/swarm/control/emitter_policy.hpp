@@ -7,7 +7,9 @@
 #include "swarm/control/information.hpp"
 #include "swarm/positioning/measurement.hpp"
 
+#include <map>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace swarm::control {
@@ -30,9 +32,12 @@ struct PolicyConfig {
   std::size_t candidate_limit = 24;
   std::size_t receiver_sample = 32;
   // The estimator keeps every round (cooperative with history): score a set by what it adds to the
-  // information the earlier schedules gave, up to this many drones (above, by the beliefs' covariance).
+  // information the earlier schedules gave. Up to history_limit drones every drone is scored; above,
+  // a sample (candidates plus receiver_sample others) with the history marginalised onto it; above
+  // history_dense_limit (a dense 2N×2N marginalisation a round), by the beliefs' covariances.
   bool history = false;
   std::size_t history_limit = 32;
+  std::size_t history_dense_limit = 400;
 };
 
 // Picks the set whose believed geometry gives the receivers the smallest predicted error (sum of the
@@ -54,7 +59,11 @@ class CrlbGreedyPolicy final : public EmitterPolicy {
 
  private:
   [[nodiscard]] bool use_history(const SwarmBelief& belief) const;
+  // The predicted error after one more round (`net`, nodes named by `node`) given the history.
+  [[nodiscard]] double history_score(const positioning::NetworkProblem& net, const std::map<int, int>& node) const;
   [[nodiscard]] std::vector<int> choose(int round, const SwarmBelief& belief) const;
+  // The trusted drones plus an evenly spread, round-rotated sample of the others (the origin apart).
+  [[nodiscard]] std::vector<int> candidates(int round, const SwarmBelief& belief) const;
   // The joint problem of one round of `emitters` heard by `listeners`, at the beliefs.
   positioning::NetworkProblem round_problem(const std::vector<int>& emitters, const std::vector<int>& listeners, const SwarmBelief& belief,
                                             std::map<int, int>& node) const;
@@ -63,6 +72,11 @@ class CrlbGreedyPolicy final : public EmitterPolicy {
   PolicyConfig config_;
   std::size_t exhaustive_limit_;
   InformationHistory predicted_;  // Λ of the rounds scheduled so far (history mode)
+  struct Sample {
+    std::map<int, int> node;  // drone → node
+    positioning::InformationPrior prior;
+  };
+  std::optional<Sample> sample_;  // large swarms: this round's scoring sample
 };
 
 // A fixed rotation through the non-origin drones in id order, K at a time.

@@ -36,6 +36,9 @@ class InformationHistory {
 
   // As the prior of a network problem whose node k is drone ids[k]. Every drone held must have a node.
   [[nodiscard]] positioning::InformationPrior to_prior(const std::map<int, int>& node, std::size_t nodes) const;
+  // The same restricted to the drones `node` names, every other drone held marginalised out (one dense
+  // Schur complement): what the history says about a sample of a large swarm.
+  [[nodiscard]] positioning::InformationPrior marginal(const std::map<int, int>& node, std::size_t nodes) const;
 
   void clear() { *this = {}; }
 

@@ -31,6 +31,7 @@ struct MissionOverrides {
   std::optional<int> max_rounds;       // the scenario's stop.max_rounds
   std::optional<double> outlier_fraction;  // the scenario's noise.outlier_fraction
   std::optional<double> outlier_deg;       // and noise.outlier_deg
+  std::optional<double> quiet_below_m;     // the scenario's emitter_policy.quiet_below_m
 };
 
 struct RoundRecord {
@@ -55,6 +56,7 @@ struct MissionResult {
   int rounds_used = 0;
   int emissions_total = 0;
   double final_crlb_max_m = 0.0;  // max over receivers of one round's CRLB at the final geometry
+  double predicted_max_m = 0.0;   // the controller's own view at the end: max over drones of its fix's 1-σ radius
   std::string policy;
   std::string estimation;
   int snapshots_per_round = 1;  // measurements per emission (reported when more than one)
