@@ -63,10 +63,51 @@ void round_cost(benchmark::State& state, control::Estimation estimation) {
   state.counters["drones"] = n;
 }
 
+// A round once the estimator and the policy have a history: five rounds at σ = 0.1° flown untimed,
+// then the sixth's schedule (the policy against its history) or its estimation and commands (the
+// window of three rounds plus the information prior of the rest) timed alone.
+enum class Part { schedule, estimate };
+void round_cost_with_history(benchmark::State& state, Part part) {
+  const int n = static_cast<int>(state.range(0));
+  const double sigma = 0.1 * std::numbers::pi / 180.0;
+  const sim::BearingSensor sensor({positioning::MeasurementModel::pair_angles, sigma, Eigen::Vector3d::Zero(), 1});
+  std::size_t allocations = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    Swarm s = make_swarm(n);
+    control::AdjustmentConfig config;
+    config.sigma_rad = sigma;
+    control::AdjustmentController controller(s.formation, config);
+    std::mt19937_64 rng(1);
+    for (int round = 1; round <= 5; ++round) {
+      const control::RoundMeasurements m = sim::measure_round(round, controller.schedule(round), s.bodies, sensor, rng);
+      for (const control::MotionCommand& c : controller.update(m).commands) s.bodies.at(c.drone).position.head<2>() += c.displacement;
+    }
+    std::size_t before = bench::allocations();
+    if (part == Part::schedule) state.ResumeTiming();
+    const std::vector<int> emitters = controller.schedule(6);
+    if (part == Part::schedule) {
+      state.PauseTiming();
+      allocations += bench::allocations() - before;
+    }
+    const control::RoundMeasurements m = sim::measure_round(6, emitters, s.bodies, sensor, rng);
+    before = bench::allocations();
+    state.ResumeTiming();
+    if (part == Part::estimate) benchmark::DoNotOptimize(controller.update(m));
+    if (part == Part::estimate) allocations += bench::allocations() - before;
+  }
+  state.counters["allocs/round"] = benchmark::Counter(static_cast<double>(allocations), benchmark::Counter::kAvgIterations);
+  state.counters["drones"] = n;
+}
+
 void BM_Round_Individual_Baseline(benchmark::State& s) { round_cost(s, control::Estimation::individual); }
 void BM_Round_Cooperative(benchmark::State& s) { round_cost(s, control::Estimation::cooperative); }
 BENCHMARK(BM_Round_Individual_Baseline)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Round_Cooperative)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+void BM_Estimate_WithHistory(benchmark::State& s) { round_cost_with_history(s, Part::estimate); }
+void BM_Schedule_WithHistory(benchmark::State& s) { round_cost_with_history(s, Part::schedule); }
+BENCHMARK(BM_Estimate_WithHistory)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_Schedule_WithHistory)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 }  // namespace
 

@@ -56,11 +56,13 @@ double CrlbGreedyPolicy::history_score(const positioning::NetworkProblem& net, c
   m.diagonal() += 1e-10 * own.cwiseMax(1e-300);
   const Eigen::LLT<Eigen::MatrixXd> llt(m);
   if (llt.info() != Eigen::Success) return 1e12;
-  const Eigen::MatrixXd inverse = llt.solve(Eigen::MatrixXd::Identity(n, n));
+  // Only the diagonal of M⁻¹ = L⁻ᵀL⁻¹ is wanted: the squared column norms of L⁻¹ (half of a full inverse).
+  const Eigen::MatrixXd inverse_l = llt.matrixL().solve(Eigen::MatrixXd::Identity(n, n));
+  const Eigen::VectorXd diagonal = inverse_l.colwise().squaredNorm().transpose();
   const double var = config_.sigma_rad * config_.sigma_rad;
   double total = 0.0;
   for (int c = 0; c < n; c += 2) {
-    const double trace = inverse(c, c) + inverse(c + 1, c + 1);
+    const double trace = diagonal(c) + diagonal(c + 1);
     // Free: a direction the data leave to the regularisation (as network_crlb's `determined`).
     const bool determined = trace < 1e6 / std::max(std::min(own(c), own(c + 1)), 1e-300);
     total += determined ? var * trace : 1e6;
