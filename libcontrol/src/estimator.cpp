@@ -14,10 +14,16 @@ namespace {
 using positioning::Vec2;
 
 constexpr double kDefaultSigmaRad = 1.7453292519943295e-3;  // 0.1°, weights when noise-free
-// A residual beyond this many σ is a gross error, not noise: at 4σ a window of ~100 Gaussian
-// measurements loses a good one about once in 160 solves, while multipath of degrees is caught.
-constexpr double kGateSigmas = 4.0;
+// A residual beyond the gate is a gross error, not noise. The gate grows with the window so that a
+// good measurement is taken out in about one solve in a hundred whatever the swarm's size: |z| > g
+// has probability below √(2/π)·e^(−g²/2)/g, so g = √(2 ln(N/0.01)) for N measurements (4.3σ at
+// 100, 5.4σ at 18 000, never below 4σ), while multipath of degrees (tens of σ) is caught.
+constexpr double kFalseGatePerSolve = 0.01;
 constexpr std::size_t kMaxGatedPerRound = 32;
+
+double gate_sigmas(std::size_t measurements) {
+  return std::max(4.0, std::sqrt(2.0 * std::log(std::max<double>(static_cast<double>(measurements), 1.0) / kFalseGatePerSolve)));
+}
 
 bool is_known(const positioning::SourceRef& ref) { return std::holds_alternative<positioning::EmitterId>(ref); }
 
@@ -206,6 +212,9 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
     std::vector<std::vector<std::size_t>> alive(trial.observations.size());  // measurement → index in net
     for (std::size_t o = 0; o < alive.size(); ++o)
       for (std::size_t k = 0; k < sources[o].entries.size(); ++k) alive[o].push_back(k);
+    std::size_t measured = 0;
+    for (const auto& ob : trial.observations) measured += ob.angles.size() + ob.bearings.size();
+    const double gate = gate_sigmas(measured) * trial.sigma_rad;
     auto attempt = positioning::solve_network(trial);
     while (attempt && removed.size() < kMaxGatedPerRound) {
       const auto residuals = positioning::network_residuals(trial, *attempt);
@@ -218,13 +227,15 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
             worst_o = o;
             worst_k = k;
           }
-      if (worst <= kGateSigmas * trial.sigma_rad) break;
+      if (worst <= gate) break;
       removed.emplace_back(worst_o, alive[worst_o][worst_k]);
       auto& ob = trial.observations[worst_o];
       if (!ob.angles.empty()) ob.angles.erase(ob.angles.begin() + static_cast<long>(worst_k));
       else ob.bearings.erase(ob.bearings.begin() + static_cast<long>(worst_k));
       alive[worst_o].erase(alive[worst_o].begin() + static_cast<long>(worst_k));
-      trial.nodes = start;
+      // Warm: one measurement among many moved the fix by little (a start that fell into a wrong
+      // minimum fails the χ² test below and the next start is tried).
+      trial.nodes = attempt->nodes;
       attempt = positioning::solve_network(trial);
     }
     if (!attempt) {

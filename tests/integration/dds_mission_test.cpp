@@ -83,6 +83,32 @@ TEST(DdsMission, CumcmQ13OverDdsMatchesSimulateRoundByRound) {
   EXPECT_EQ(lines.back()["summary"]["processes"].get<int>(), 12) << "10 drone processes and the two services";
 }
 
+// Noise and gross errors over DDS: every drone process draws its sensor's noise (and multipath) from
+// its own stream, as the offline mission does, so `run` must give simulate's rounds, the same
+// measurements gated out as outliers, and the same final error.
+TEST(DdsMission, OutlierScenarioOverDdsMatchesSimulateRoundByRound) {
+  Harness h;
+  const std::string out = h.log("swarmctl-run-stdout");
+  auto& run = h.start("swarmctl-run", {"swarmctl", "run", kScenarios + "cumcm-q1-3-outliers.textproto", "--json", "--domain", std::to_string(h.domain()),
+                                       "--log-dir", std::filesystem::path(h.log("x")).parent_path().string()},
+                      out);
+  const auto rc = Harness::wait_exit(run, 90s);
+  EXPECT_EQ(rc, std::optional<int>(1)) << "12 rounds under noise do not reach the 1e-6 m tolerance: not converged, exit 1";
+  const auto dds = json_lines(out);
+  const sim::MissionResult offline = sim::run_adjustment_mission(load("cumcm-q1-3-outliers.textproto"));
+  ASSERT_EQ(dds.size(), offline.rounds.size() + 1) << "one line per round plus the summary";
+  int outliers = 0;
+  for (std::size_t k = 0; k < offline.rounds.size(); ++k) {
+    const sim::RoundRecord& r = offline.rounds[k];
+    EXPECT_EQ(dds[k]["emitters"].get<std::vector<int>>(), r.emitters) << "round " << r.round;
+    EXPECT_NEAR(dds[k]["max_slot_error_m"].get<double>(), r.score.max_slot_error_m, 1e-9) << "round " << r.round;
+    EXPECT_EQ(dds[k]["outliers"].get<int>(), r.outliers) << "round " << r.round;
+    outliers += r.outliers;
+  }
+  EXPECT_GT(outliers, 5) << "5 % of 36 angles a round are off by up to 10°";
+  EXPECT_LT(offline.rounds.back().score.max_slot_error_m, 0.3);
+}
+
 TEST(DdsMission, ConeOverDdsMatchesSimulateRoundByRound) {
   Harness h;
   expect_same_as_simulate("cumcm-q2-cone.textproto", run_json(h, "cumcm-q2-cone.textproto"));
