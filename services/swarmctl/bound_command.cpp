@@ -38,13 +38,22 @@ double DroneAccuracy::worst_ratio() const {
   return worst;
 }
 
+double DroneAccuracy::overall_ratio() const {
+  double e = 0, b = 0;
+  for (const auto& [id, s] : drones_) {
+    e += s.error_sq;
+    b += s.bound_sq;
+  }
+  return b > 0 ? std::sqrt(e / b) : 0.0;
+}
+
 void DroneAccuracy::print(std::ostream& out) const {
   out << "drone  final RMSE (m)  multi-round bound (m)  ratio\n";
   for (const auto& [id, s] : drones_) {
     const double rmse = std::sqrt(s.error_sq / s.runs), bound = std::sqrt(s.bound_sq / s.runs);
     out << fmt::format("FY{:02d}   {:>14.4f}  {:>21.4f}  {:>5.2f}\n", id, rmse, bound, bound > 0 ? rmse / bound : 0.0);
   }
-  out << fmt::format("worst ratio {:.2f}\n", worst_ratio());
+  out << fmt::format("worst ratio {:.2f}, all drones together {:.3f}\n", worst_ratio(), overall_ratio());
 }
 
 nlohmann::ordered_json DroneAccuracy::json() const {

@@ -30,6 +30,9 @@ class DroneAccuracy {
   void add(const sim::MissionResult& mission, const sim::MissionBound& bound);
   [[nodiscard]] bool empty() const { return runs_ == 0; }
   [[nodiscard]] double worst_ratio() const;  // max over drones of RMSE / bound
+  // sqrt(Σ error² / Σ bound²) over all drones and runs: with few runs per drone the worst ratio is
+  // mostly the sampling noise of the largest of many estimates; this one is not.
+  [[nodiscard]] double overall_ratio() const;
   void print(std::ostream& out) const;
   [[nodiscard]] nlohmann::ordered_json json() const;
 

@@ -164,6 +164,7 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
     if (!accuracy.empty()) {
       j["drones"] = accuracy.json();
       j["worst_bound_ratio"] = accuracy.worst_ratio();
+      j["overall_bound_ratio"] = accuracy.overall_ratio();
     }
     out << nlohmann::ordered_json{{"monte_carlo", j}}.dump() << "\n";
   } else {
