@@ -364,6 +364,13 @@ int FormationService::run() {
         }
         if (a.exit_code == 0) spdlog::info("event=converged round={} emissions={} lost={}", mission_.round(), mission_.emissions_total(), fmt::join(mission_.lost(), ","));
         else spdlog::error("event=failed round={} reason={} references_present={}", mission_.round(), a.reason, mission_.references_present());
+        // What the start was waiting for (a start that never comes is otherwise a mystery: seen with
+        // security on shared memory and after compose restarted the formation).
+        if (a.reason == "start_failed")
+          spdlog::error("event=start_conditions peers={} commands_matched={} schedules_matched={} (needs peers + 1 with positioning) "
+                        "observer_awaited={} observer_seen={} status_matched={} muster_acknowledged={}",
+                        drones_by_peer_.size(), commands_->matched(), schedules_->matched(), !options_.await_peer.empty(), observer_peer_,
+                        status_->matched(), schedules_->wait_acknowledged(std::chrono::milliseconds(0)));
         return a.exit_code;
     }
   }
