@@ -36,17 +36,30 @@ Swarm make_swarm(int n) {
   return s;
 }
 
+// A swarm of n and its controller (σ: the sensor's noise, as the controller knows it).
+struct Mission {
+  Swarm swarm;
+  control::AdjustmentController controller;
+  std::mt19937_64 rng{1};
+  Mission(int n, control::Estimation estimation, double sigma) : swarm(make_swarm(n)), controller(swarm.formation, config(estimation, sigma)) {}
+  static control::AdjustmentConfig config(control::Estimation estimation, double sigma) {
+    control::AdjustmentConfig c;
+    c.estimation = estimation;
+    c.sigma_rad = sigma;
+    return c;
+  }
+};
+
 void round_cost(benchmark::State& state, control::Estimation estimation) {
   const int n = static_cast<int>(state.range(0));
   const sim::BearingSensor sensor({positioning::MeasurementModel::pair_angles, 0.0, Eigen::Vector3d::Zero(), 1});
   std::size_t allocations = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    Swarm s = make_swarm(n);
-    control::AdjustmentConfig config;
-    config.estimation = estimation;
-    control::AdjustmentController controller(s.formation, config);
-    std::mt19937_64 rng(1);
+    Mission mission(n, estimation, 0.0);
+    Swarm& s = mission.swarm;
+    control::AdjustmentController& controller = mission.controller;
+    std::mt19937_64& rng = mission.rng;
     const std::size_t before = bench::allocations();
     state.ResumeTiming();
 
@@ -74,11 +87,10 @@ void round_cost_with_history(benchmark::State& state, Part part) {
   std::size_t allocations = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    Swarm s = make_swarm(n);
-    control::AdjustmentConfig config;
-    config.sigma_rad = sigma;
-    control::AdjustmentController controller(s.formation, config);
-    std::mt19937_64 rng(1);
+    Mission mission(n, control::Estimation::cooperative, sigma);
+    Swarm& s = mission.swarm;
+    control::AdjustmentController& controller = mission.controller;
+    std::mt19937_64& rng = mission.rng;
     for (int round = 1; round <= 5; ++round) {
       const control::RoundMeasurements m = sim::measure_round(round, controller.schedule(round), s.bodies, sensor, rng);
       for (const control::MotionCommand& c : controller.update(m).commands) s.bodies.at(c.drone).position.head<2>() += c.displacement;

@@ -54,29 +54,32 @@ KinematicLimits kinematic_limits(const scenario::Scenario& s) {
   return {s.kinematics().max_speed_mps(), s.kinematics().max_accel_mps2(), s.kinematics().max_turn_rate_deg_s() * kDegToRad};
 }
 
-control::RoundMeasurements measure_round(int round, std::vector<int> emitters, const std::map<int, Body>& bodies,
-                                         const BearingSensor& sensor, std::mt19937_64& rng) {
+namespace {
+
+// Every drone not in `emitters` measures them; `noise(id)` is the generator its noise comes from.
+template <class Noise>
+control::RoundMeasurements measure_with(int round, std::vector<int> emitters, const std::map<int, Body>& bodies, const BearingSensor& sensor,
+                                        Noise&& noise) {
   control::RoundMeasurements m;
   m.round = round;
   m.emitters = std::move(emitters);
   std::vector<const Body*> emitting;
   for (int id : m.emitters) emitting.push_back(&bodies.at(id));
   for (const auto& [id, body] : bodies)
-    if (std::find(m.emitters.begin(), m.emitters.end(), id) == m.emitters.end()) m.receivers.push_back(sensor.measure(body, emitting, rng));
+    if (std::find(m.emitters.begin(), m.emitters.end(), id) == m.emitters.end()) m.receivers.push_back(sensor.measure(body, emitting, noise(id)));
   return m;
+}
+
+}  // namespace
+
+control::RoundMeasurements measure_round(int round, std::vector<int> emitters, const std::map<int, Body>& bodies,
+                                         const BearingSensor& sensor, std::mt19937_64& rng) {
+  return measure_with(round, std::move(emitters), bodies, sensor, [&](int) -> std::mt19937_64& { return rng; });
 }
 
 control::RoundMeasurements measure_round(int round, std::vector<int> emitters, const std::map<int, Body>& bodies,
                                          const BearingSensor& sensor, std::map<int, std::mt19937_64>& streams) {
-  control::RoundMeasurements m;
-  m.round = round;
-  m.emitters = std::move(emitters);
-  std::vector<const Body*> emitting;
-  for (int id : m.emitters) emitting.push_back(&bodies.at(id));
-  for (const auto& [id, body] : bodies)
-    if (std::find(m.emitters.begin(), m.emitters.end(), id) == m.emitters.end())
-      m.receivers.push_back(sensor.measure(body, emitting, streams.at(id)));
-  return m;
+  return measure_with(round, std::move(emitters), bodies, sensor, [&](int id) -> std::mt19937_64& { return streams.at(id); });
 }
 
 std::map<int, Eigen::Vector2d> initial_positions(const scenario::Scenario& s, const control::Formation& f, std::uint64_t seed) {
