@@ -1,5 +1,7 @@
 #include "flight_service.hpp"
 
+#include "flush.hpp"
+
 #include "swarm/control/scenario_config.hpp"
 #include "swarm/dds/convert.hpp"
 #include "swarm/dds/service_main.hpp"
@@ -94,8 +96,7 @@ FlightService::FlightService(const scenario::Scenario& s, FlightOptions options)
 }
 
 FlightService::~FlightService() {
-  constexpr auto kFlush = std::chrono::milliseconds(2000);
-  const bool delivered = commands_->wait_acknowledged(kFlush) && status_->wait_acknowledged(kFlush) && schedules_->wait_acknowledged(kFlush);
+  const bool delivered = flush_last_samples(*status_, *commands_, *schedules_);
   if (!delivered) spdlog::warn("event=flush_timeout detail=\"some reader did not acknowledge the last samples\"");
   schedules_.reset();
   commands_.reset();

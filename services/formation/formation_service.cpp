@@ -1,5 +1,7 @@
 #include "formation_service.hpp"
 
+#include "flush.hpp"
+
 #include "state_file.hpp"
 #include "swarm/control/scenario_config.hpp"
 #include "swarm/dds/convert.hpp"
@@ -88,9 +90,7 @@ FormationService::FormationService(const scenario::Scenario& scenario, Formation
 }
 
 FormationService::~FormationService() {
-  // The last round's commands and final status must reach everyone before the participant goes.
-  constexpr auto kFlush = std::chrono::milliseconds(2000);
-  const bool delivered = commands_->wait_acknowledged(kFlush) && status_->wait_acknowledged(kFlush) && schedules_->wait_acknowledged(kFlush);
+  const bool delivered = flush_last_samples(*status_, *commands_, *schedules_);
   if (!delivered) spdlog::warn("event=flush_timeout detail=\"some reader did not acknowledge the last samples\"");
   schedules_.reset();
   commands_.reset();
