@@ -78,9 +78,9 @@ MissionOverrides fixed_schedule() {
 
 TEST(InformationLimit, CumcmQ13ReachesTheMultiRoundBound) {
   const Stats st = runs("cumcm-q1-3", 200);
-  EXPECT_LE(st.mean, 0.10);                // measured 0.0896 m (the 3-round window and 1/(n+1) averaging: 0.176 m)
-  EXPECT_LE(st.worst, 3.0 * st.mean);      // measured 0.167 m (before: 2.74 m)
-  EXPECT_LE(st.worst_bound_ratio, 1.15);   // measured 1.01
+  EXPECT_LE(st.mean, 0.10);                // measured 0.0912 m (the 3-round window and 1/(n+1) averaging: 0.176 m)
+  EXPECT_LE(st.worst, 3.0 * st.mean);      // measured 0.181 m (before: 2.74 m)
+  EXPECT_LE(st.worst_bound_ratio, 1.15);   // measured 1.03
 }
 
 TEST(InformationLimit, CrlbPolicyIsAtLeastAsGoodAsTheFixedRotationAtEqualEmissions) {
@@ -95,7 +95,7 @@ TEST(InformationLimit, CrlbPolicyIsAtLeastAsGoodAsTheFixedRotationAtEqualEmissio
 TEST(InformationLimit, OutliersAreGatedCountedAndCostAlmostNothing) {
   const Stats clean = runs("cumcm-q1-3", 200);
   const Stats dirty = runs("cumcm-q1-3-outliers", 200);  // σ 0.1°, 5 % of the angles off by up to ±10°
-  EXPECT_LE(dirty.mean, 1.25 * clean.mean);  // measured 0.0938 against 0.0896 m (ungated: 7.46 m)
+  EXPECT_LE(dirty.mean, 1.25 * clean.mean);  // measured 0.0920 against 0.0912 m (ungated: 7.46 m)
   EXPECT_LE(dirty.worst, 3.0 * dirty.mean);
   EXPECT_GT(dirty.outliers, 200 * 11);       // about 1.8 expected per round (36 angles, 5 %), some within the gate
   EXPECT_LE(dirty.pushed_away, clean.pushed_away + 2);
