@@ -102,11 +102,15 @@ void round_cost_with_history(benchmark::State& state, Part part) {
       state.PauseTiming();
       allocations += bench::allocations() - before;
     }
-    const control::RoundMeasurements m = sim::measure_round(6, emitters, s.bodies, sensor, rng);
-    before = bench::allocations();
-    state.ResumeTiming();
-    if (part == Part::estimate) benchmark::DoNotOptimize(controller.update(m));
-    if (part == Part::estimate) allocations += bench::allocations() - before;
+    if (part == Part::estimate) {
+      const control::RoundMeasurements m = sim::measure_round(6, emitters, s.bodies, sensor, rng);
+      before = bench::allocations();
+      state.ResumeTiming();
+      benchmark::DoNotOptimize(controller.update(m));
+      allocations += bench::allocations() - before;
+    } else {
+      state.ResumeTiming();  // balanced with the PauseTiming at the top of the next iteration
+    }
   }
   state.counters["allocs/round"] = benchmark::Counter(static_cast<double>(allocations), benchmark::Counter::kAvgIterations);
   state.counters["drones"] = n;

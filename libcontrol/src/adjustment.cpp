@@ -95,17 +95,17 @@ void AdjustmentController::command(int round, const DroneEstimate& e, RoundOutco
   b.moved_since_fix = true;
   const double noise = config_.sigma_rad > 0 ? std::sqrt(e.covariance.trace()) : 0.0;
   double gain = config_.gain;
-  if (filtered()) {
+  if (error.norm() > 3.0 * noise) {
+    b.fine_rounds = 0;
+  } else if (filtered()) {
     // The estimate already fuses every round (the estimator's history): within noise it is the best
     // guess there is, so the whole remaining error is commanded, and the belief is as good as the fix.
-    if (error.norm() <= 3.0 * noise) gain = 1.0;
-  } else if (error.norm() <= 3.0 * noise) {
+    gain = 1.0;
+  } else {
     // Fixes from one round (or a short window) only: within noise, average. The n-th fine fix moves
     // by 1/(n+1) of its error, so the slot error shrinks like σ/√n instead of staying at one fix's noise.
     ++b.fine_rounds;
     gain = 1.0 / (b.fine_rounds + 1.0);
-  } else {
-    b.fine_rounds = 0;
   }
   const Vec2 displacement = gain * error;
   out.commands.push_back({e.drone, displacement});

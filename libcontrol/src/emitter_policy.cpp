@@ -42,15 +42,11 @@ double CrlbGreedyPolicy::history_score(const positioning::NetworkProblem& net, c
     }
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
   for (const auto& b : round->blocks) m.block<2, 2>(column[b.row], column[b.col]) += b.value;
-  if (sample_) {
-    std::vector<int> renumber(sample_->node.size(), -1);  // sample node → this problem's column
-    for (const auto& [id, k] : sample_->node)
-      if (const auto it = node.find(id); it != node.end()) renumber[k] = column[it->second];
-    for (const auto& b : sample_->prior.blocks)
-      if (renumber[b.row] >= 0 && renumber[b.col] >= 0) m.block<2, 2>(renumber[b.row], renumber[b.col]) += b.value;
-  } else {
-    for (const auto& b : predicted_.to_prior(node, net.nodes.size()).blocks) m.block<2, 2>(column[b.row], column[b.col]) += b.value;
-  }
+  std::vector<int> renumber(sample_->node.size(), -1);  // sample node → this problem's column
+  for (const auto& [id, k] : sample_->node)
+    if (const auto it = node.find(id); it != node.end()) renumber[k] = column[it->second];
+  for (const auto& b : sample_->prior.blocks)
+    if (renumber[b.row] >= 0 && renumber[b.col] >= 0) m.block<2, 2>(renumber[b.row], renumber[b.col]) += b.value;
   if (n == 0) return 0.0;
   const Eigen::VectorXd own = m.diagonal();
   m.diagonal() += 1e-10 * own.cwiseMax(1e-300);
@@ -141,13 +137,12 @@ double CrlbGreedyPolicy::score(const std::vector<int>& emitters, const SwarmBeli
   // schedule too; without, the emitters' beliefs are priors (a poorly established emitter costs what
   // it really costs).
   if (config_.emitters_are_estimated && anchors >= 1) {
-    const bool history = use_history(belief) && !predicted_.empty();
-    // With history, every drone listens (small swarms), or the round's sample, with the history
-    // marginalised onto it (large ones; prepared once a round by select()).
+    // With history, the drones of this round's scoring sample listen (select() prepared it).
+    const bool history = sample_.has_value();
     std::vector<int> heard;
     if (history)
       for (const auto& [id, b] : belief)
-        if (std::find(emitters.begin(), emitters.end(), id) == emitters.end() && (!sample_ || sample_->node.count(id))) heard.push_back(id);
+        if (std::find(emitters.begin(), emitters.end(), id) == emitters.end() && sample_->node.count(id)) heard.push_back(id);
     std::map<int, int> node;
     positioning::NetworkProblem net = round_problem(emitters, history ? heard : listeners, belief, node);
     if (history) return duty + history_score(net, node);
@@ -191,29 +186,32 @@ std::vector<int> CrlbGreedyPolicy::candidates(int round, const SwarmBelief& beli
 
 std::vector<int> CrlbGreedyPolicy::select(int round, const SwarmBelief& belief) {
   const bool history = use_history(belief);
-  if (history)
-    for (int id : predicted_.drones())
-      if (!belief.count(id) || belief.at(id).trusted) predicted_.marginalise_out(id);
+  if (history) predicted_.retain(belief);
   sample_.reset();
-  if (history && belief.size() > config_.history_limit && !predicted_.empty() && belief.count(formation_.origin_id())) {
-    // Large swarm: score on the origin, the candidates and a spread sample of the others, with what
-    // the history says about them (one dense marginalisation a round, not one per candidate).
-    const std::vector<int> pool = candidates(round, belief);
-    std::vector<int> others;
-    for (const auto& [id, b] : belief)
-      if (id != formation_.origin_id() && std::find(pool.begin(), pool.end(), id) == pool.end()) others.push_back(id);
+  if (history && !predicted_.empty() && belief.count(formation_.origin_id())) {
+    // The drones a candidate is scored on, with what the history says about them, prepared once a
+    // round (not per candidate): every drone of a small swarm; in a large one the origin, the
+    // candidates and a spread sample of the others, the rest marginalised out (one dense Schur
+    // complement).
     Sample s;
     auto add = [&](int id) { s.node.try_emplace(id, static_cast<int>(s.node.size())); };
-    add(formation_.origin_id());
-    for (int id : pool) add(id);
-    for (int id : spread_sample(others, config_.receiver_sample)) add(id);
-    std::map<int, int> held;  // the history's drones in the sample
-    for (const auto& [id, k] : s.node)
-      if (predicted_.holds(id)) held[id] = k;
-    s.prior = predicted_.marginal(held, s.node.size());
+    if (belief.size() <= config_.history_limit) {
+      for (const auto& [id, b] : belief) add(id);
+      s.prior = predicted_.to_prior(s.node, s.node.size());
+    } else {
+      const std::vector<int> pool = candidates(round, belief);
+      std::vector<int> others;
+      for (const auto& [id, b] : belief)
+        if (id != formation_.origin_id() && std::find(pool.begin(), pool.end(), id) == pool.end()) others.push_back(id);
+      add(formation_.origin_id());
+      for (int id : pool) add(id);
+      for (int id : spread_sample(others, config_.receiver_sample)) add(id);
+      s.prior = predicted_.marginal(s.node, s.node.size());
+    }
     sample_ = std::move(s);
   }
   std::vector<int> chosen = choose(round, belief);
+  sample_.reset();  // this round's: a later score() outside select() must not use it
   if (history && chosen.size() >= 2) {
     // What this round will give the estimator, at today's beliefs: the history the next round is
     // scored against. (Λ only; translations do not change it, so it needs no odometry.)

@@ -187,7 +187,7 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
       sources.push_back(std::move(source));
     }
   }
-  // The rounds that left the window, as their information (carry_history put it at this round's odometry).
+  // The rounds that left the window, as their information (carried to this round's odometry by estimate()).
   if (!history_.empty()) net.information = history_.to_prior(node, ids.size());
   // Three starts, first success wins: the beliefs (after a joint fix they lie on the set of positions
   // the earlier rounds allow), this round's one-receiver fixes, and the slots. The window's cost is
@@ -205,16 +205,18 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
   positioning::NetworkProblem solved;
   std::vector<std::pair<std::size_t, std::size_t>> gated;  // (observation, measurement) taken out, in `net`'s indices
   std::string failure = "network_inconsistent";
+  std::vector<std::vector<std::size_t>> all(net.observations.size());  // measurement → index in net
+  std::size_t measured = 0;
+  for (std::size_t o = 0; o < all.size(); ++o) {
+    for (std::size_t k = 0; k < sources[o].entries.size(); ++k) all[o].push_back(k);
+    measured += sources[o].entries.size();
+  }
+  const double gate = gate_sigmas(measured) * net.sigma_rad;
   for (const auto& start : starts) {
     positioning::NetworkProblem trial = net;
     trial.nodes = start;
     std::vector<std::pair<std::size_t, std::size_t>> removed;
-    std::vector<std::vector<std::size_t>> alive(trial.observations.size());  // measurement → index in net
-    for (std::size_t o = 0; o < alive.size(); ++o)
-      for (std::size_t k = 0; k < sources[o].entries.size(); ++k) alive[o].push_back(k);
-    std::size_t measured = 0;
-    for (const auto& ob : trial.observations) measured += ob.angles.size() + ob.bearings.size();
-    const double gate = gate_sigmas(measured) * trial.sigma_rad;
+    std::vector<std::vector<std::size_t>> alive = all;
     auto attempt = positioning::solve_network(trial);
     while (attempt && removed.size() < kMaxGatedPerRound) {
       const auto residuals = positioning::network_residuals(trial, *attempt);
@@ -378,10 +380,7 @@ RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const Sw
     while (static_cast<int>(window_.size()) > window_rounds_) window_.pop_front();
     // The history moves with this round's odometry; a drone no longer planned with (or now a
     // reference) leaves it, its information kept as coupling between the others.
-    for (int id : history_.drones()) {
-      const auto b = beliefs.find(id);
-      if (b == beliefs.end() || b->second.trusted) history_.marginalise_out(id);
-    }
+    history_.retain(beliefs);
     history_.carry(round.odometry);
     // An inconsistent window or history (a drone did not fly what it reported) falls back to this round.
     if (!solve_window(beliefs, fixes, out) && (window_.size() > 1 || !history_.empty())) {

@@ -30,7 +30,6 @@ void InformationHistory::add(const positioning::InformationPrior& round, const s
   constant_ += round.constant;
   measurements_ += round.measurements;
   parameters_ += round.parameters;
-  ++rounds_;
 }
 
 void InformationHistory::marginalise_out(int drone) {
@@ -55,6 +54,13 @@ void InformationHistory::marginalise_out(int drone) {
   }
   eta_.erase(drone);
   at_.erase(drone);
+}
+
+void InformationHistory::retain(const SwarmBelief& beliefs) {
+  for (int id : drones()) {
+    const auto b = beliefs.find(id);
+    if (b == beliefs.end() || b->second.trusted) marginalise_out(id);
+  }
 }
 
 void InformationHistory::carry(const std::map<int, Vec2>& now) {

@@ -379,8 +379,13 @@ Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& 
 Result<InformationPrior> linearize_network(const NetworkProblem& p, const std::vector<Vec2>& at) {
   if (auto e = check(p)) return *e;
   if (!at.empty() && at.size() != p.nodes.size()) return make_error(ErrorCode::invalid_input, "network: one linearisation point per node is required");
-  NetworkProblem q = p;
-  if (!at.empty()) q.nodes = at;
+  // A copy only to move the nodes (the policy calls this once per candidate set, at the problem's own).
+  std::optional<NetworkProblem> moved;
+  if (!at.empty()) {
+    moved.emplace(p);
+    moved->nodes = at;
+  }
+  const NetworkProblem& q = moved ? *moved : p;
   const Layout l = layout(q);
   const State s = start_state(q);  // headings at their best fit for these positions
   const bool bearings = q.model == MeasurementModel::bearings;

@@ -1,6 +1,5 @@
 #include "swarm/sim/bound.hpp"
 
-#include "swarm/control/scenario_config.hpp"
 #include "swarm/positioning/network.hpp"
 
 #include <algorithm>

@@ -63,8 +63,12 @@ control::RoundMeasurements measure_with(int round, std::vector<int> emitters, co
   control::RoundMeasurements m;
   m.round = round;
   m.emitters = std::move(emitters);
+  // In id order, as a drone process measures what it hears (SimulatedDrone::measure), so that the
+  // same noise falls on the same pair.
+  std::vector<int> heard = m.emitters;
+  std::sort(heard.begin(), heard.end());
   std::vector<const Body*> emitting;
-  for (int id : m.emitters) emitting.push_back(&bodies.at(id));
+  for (int id : heard) emitting.push_back(&bodies.at(id));
   for (const auto& [id, body] : bodies)
     if (std::find(m.emitters.begin(), m.emitters.end(), id) == m.emitters.end()) m.receivers.push_back(sensor.measure(body, emitting, noise(id)));
   return m;

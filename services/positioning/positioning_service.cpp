@@ -343,8 +343,11 @@ void PositioningService::estimate(int round, Round& r) {
     e.stamp_ns(dds::now_ns());
     by_drone[id] = e;
   }
-  for (const auto& [id, n] : out.outliers)
+  int outliers = 0;
+  for (const auto& [id, n] : out.outliers) {
+    outliers += n;
     if (const auto it = by_drone.find(id); it != by_drone.end()) it->second.outliers(static_cast<std::uint32_t>(n));
+  }
   msg::PositionEstimates batch;
   batch.round(static_cast<std::uint32_t>(round));
   batch.estimates().reserve(by_drone.size());
@@ -355,8 +358,6 @@ void PositioningService::estimate(int round, Round& r) {
   counters_.estimates += static_cast<long>(out.fixes.size());
   std::string codes;
   for (const auto& [code, n] : out.rejected) codes += fmt::format("{}{}:{}", codes.empty() ? "" : ",", code, n);
-  int outliers = 0;
-  for (const auto& [id, n] : out.outliers) outliers += n;
   spdlog::info("event=round round={} measurements={} fixes={} cooperative={} unlocated={} outliers={} codes={} ms={:.2f}", round,
                r.measurements.size(), out.fixes.size(), out.cooperative, out.unlocated.size(), outliers, codes.empty() ? "-" : codes,
                std::chrono::duration<double, std::milli>(Clock::now() - started).count());

@@ -21,7 +21,6 @@ double final_error(const sim::MissionResult& m, int drone) {
 }  // namespace
 
 void DroneAccuracy::add(const sim::MissionResult& mission, const sim::MissionBound& bound) {
-  ++runs_;
   for (const auto& [id, b] : bound.rmse_m) {
     Sums& s = drones_[id];
     const double e = final_error(mission, id);
@@ -65,16 +64,23 @@ nlohmann::ordered_json DroneAccuracy::json() const {
   return rows;
 }
 
-int run_analyze_bound(const BoundOptions& options, std::ostream& out, std::ostream& err) {
+std::optional<scenario::Scenario> load_adjustment_scenario(const std::string& path, const std::string& command, std::ostream& err) {
   scenario::Scenario s;
-  if (const auto e = scenario::load_scenario(options.scenario_path, s)) {
-    err << "swarmctl analyze bound: " << e->what() << "\n";
-    return 2;
+  if (const auto e = scenario::load_scenario(path, s)) {
+    err << "swarmctl analyze " << command << ": " << e->what() << "\n";
+    return std::nullopt;
   }
   if (s.has_flight_plan()) {
-    err << "swarmctl analyze bound: " << options.scenario_path << " is a flying scenario; the bound is of the adjustment missions\n";
-    return 2;
+    err << "swarmctl analyze " << command << ": " << path << " is a flying scenario; this analysis is of the adjustment missions\n";
+    return std::nullopt;
   }
+  return s;
+}
+
+int run_analyze_bound(const BoundOptions& options, std::ostream& out, std::ostream& err) {
+  const auto loaded = load_adjustment_scenario(options.scenario_path, "bound", err);
+  if (!loaded) return 2;
+  const scenario::Scenario& s = *loaded;
   const sim::MissionResult m = sim::run_adjustment_mission(s, options.overrides);
   const sim::MissionBound bound = sim::mission_bound(s, m, options.overrides);
   if (bound.rmse_m.empty()) {

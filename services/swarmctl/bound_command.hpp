@@ -4,7 +4,6 @@
 // And the per-drone accuracy table `simulate --runs` prints: each drone's final RMSE over the runs
 // beside the root mean square of its bound, and their ratio.
 
-#include "swarm/scenario/scenario.pb.h"
 #include "swarm/sim/bound.hpp"
 #include "swarm/sim/mission.hpp"
 
@@ -12,6 +11,7 @@
 
 #include <iosfwd>
 #include <map>
+#include <optional>
 #include <string>
 
 namespace swarm::cli {
@@ -24,11 +24,15 @@ struct BoundOptions {
 
 int run_analyze_bound(const BoundOptions& options, std::ostream& out, std::ostream& err);
 
+// The scenario at `path` for an analysis of adjustment missions, or nullopt with the reason on `err`
+// ("swarmctl analyze COMMAND: ...", a flying scenario included).
+std::optional<scenario::Scenario> load_adjustment_scenario(const std::string& path, const std::string& command, std::ostream& err);
+
 // Per drone, over Monte Carlo runs: Σ|final − slot|² and Σ bound².
 class DroneAccuracy {
  public:
   void add(const sim::MissionResult& mission, const sim::MissionBound& bound);
-  [[nodiscard]] bool empty() const { return runs_ == 0; }
+  [[nodiscard]] bool empty() const { return drones_.empty(); }  // no run had a bound (σ = 0)
   [[nodiscard]] double worst_ratio() const;  // max over drones of RMSE / bound
   // sqrt(Σ error² / Σ bound²) over all drones and runs: with few runs per drone the worst ratio is
   // mostly the sampling noise of the largest of many estimates; this one is not.
@@ -42,7 +46,6 @@ class DroneAccuracy {
     int runs = 0;
   };
   std::map<int, Sums> drones_;
-  int runs_ = 0;
 };
 
 }  // namespace swarm::cli

@@ -1,7 +1,6 @@
 #include "emissions_command.hpp"
 
-#include "swarm/scenario/scenario_file.hpp"
-#include "swarm/sim/bound.hpp"
+#include "bound_command.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -12,15 +11,9 @@
 namespace swarm::cli {
 
 int run_analyze_emissions(const EmissionsOptions& options, std::ostream& out, std::ostream& err) {
-  scenario::Scenario s;
-  if (const auto e = scenario::load_scenario(options.scenario_path, s)) {
-    err << "swarmctl analyze emissions: " << e->what() << "\n";
-    return 2;
-  }
-  if (s.has_flight_plan()) {
-    err << "swarmctl analyze emissions: " << options.scenario_path << " is a flying scenario; emission control is of the adjustment missions\n";
-    return 2;
-  }
+  const auto loaded = load_adjustment_scenario(options.scenario_path, "emissions", err);
+  if (!loaded) return 2;
+  const scenario::Scenario& s = *loaded;
   const std::uint64_t base_seed = options.overrides.seed.value_or(s.seed());
   if (!options.json)
     out << fmt::format("scenario {}: {} runs per target (seeds {}..{}), at most {} rounds\n"
@@ -28,7 +21,7 @@ int run_analyze_emissions(const EmissionsOptions& options, std::ostream& out, st
                        s.name(), options.runs, base_seed, base_seed + static_cast<std::uint64_t>(options.runs) - 1,
                        options.overrides.max_rounds.value_or(s.stop().max_rounds()));
   for (double target : options.targets) {
-    double rounds = 0, emissions = 0, predicted = 0, bound = 0, measured = 0;
+    double rounds = 0, emissions = 0, predicted = 0, bound = 0;
     std::vector<double> finals;
     for (int k = 0; k < options.runs; ++k) {
       sim::MissionOverrides o = options.overrides;
@@ -39,9 +32,10 @@ int run_analyze_emissions(const EmissionsOptions& options, std::ostream& out, st
       emissions += static_cast<double>(m.emissions_total) / options.runs;
       predicted += m.predicted_max_m / options.runs;
       bound += sim::mission_bound(s, m, o).max_m / options.runs;
-      measured += m.rounds.back().score.max_slot_error_m / options.runs;
       finals.push_back(m.rounds.back().score.max_slot_error_m);
     }
+    double measured = 0;
+    for (double f : finals) measured += f / options.runs;
     std::sort(finals.begin(), finals.end());
     const double p95 = finals[static_cast<std::size_t>(0.95 * static_cast<double>(finals.size() - 1))];
     if (options.json) {

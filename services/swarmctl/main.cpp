@@ -171,8 +171,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0, 1000));
   run_cmd->add_option("--record", run.record, "Also record every topic to this .swarmrec file (see swarmctl record)");
-  run_cmd->add_flag("--secure", run.secure, "DDS Security with a throw-away PKI made for this run (deploy/security/make-pki.sh)");
-  swarm::dds::add_security_option(*run_cmd);
+  auto* secure_flag = run_cmd->add_flag("--secure", run.secure, "DDS Security with a throw-away PKI made for this run (deploy/security/make-pki.sh)");
+  // --secure makes its own PKI and points every process at it: a --security-dir beside it was ignored.
+  swarm::dds::add_security_option(*run_cmd)->excludes(secure_flag);
   run_cmd->add_flag("--attach", run.attach,
                     "Start nothing: score a mission whose services run elsewhere (containers, hosts); domain default $SWARM_DOMAIN_ID");
 

@@ -49,14 +49,14 @@ cli::ChildProcess& start_mission(Harness& h, const std::string& scenario, std::v
   return formation;
 }
 
-// swarmctl run --json as a child process; its round lines, parsed.
-std::vector<nlohmann::json> run_json(Harness& h, const std::string& scenario) {
+// swarmctl run --json as a child process (expected to exit with `rc`); its round lines, parsed.
+std::vector<nlohmann::json> run_json(Harness& h, const std::string& scenario, int rc_expected = 0) {
   const std::string out = h.log("swarmctl-run-stdout");
   auto& run = h.start("swarmctl-run", {"swarmctl", "run", kScenarios + scenario, "--json", "--domain", std::to_string(h.domain()), "--log-dir",
                                        std::filesystem::path(h.log("x")).parent_path().string()},
                       out);
   const auto rc = Harness::wait_exit(run, 90s);
-  EXPECT_EQ(rc, std::optional<int>(0)) << h.read("swarmctl-run");
+  EXPECT_EQ(rc, std::optional<int>(rc_expected)) << h.read("swarmctl-run");
   return json_lines(out);
 }
 
@@ -88,13 +88,8 @@ TEST(DdsMission, CumcmQ13OverDdsMatchesSimulateRoundByRound) {
 // measurements gated out as outliers, and the same final error.
 TEST(DdsMission, OutlierScenarioOverDdsMatchesSimulateRoundByRound) {
   Harness h;
-  const std::string out = h.log("swarmctl-run-stdout");
-  auto& run = h.start("swarmctl-run", {"swarmctl", "run", kScenarios + "cumcm-q1-3-outliers.textproto", "--json", "--domain", std::to_string(h.domain()),
-                                       "--log-dir", std::filesystem::path(h.log("x")).parent_path().string()},
-                      out);
-  const auto rc = Harness::wait_exit(run, 90s);
-  EXPECT_EQ(rc, std::optional<int>(1)) << "12 rounds under noise do not reach the 1e-6 m tolerance: not converged, exit 1";
-  const auto dds = json_lines(out);
+  // 12 rounds under noise do not reach the 1e-6 m tolerance: not converged, exit 1.
+  const auto dds = run_json(h, "cumcm-q1-3-outliers.textproto", 1);
   const sim::MissionResult offline = sim::run_adjustment_mission(load("cumcm-q1-3-outliers.textproto"));
   ASSERT_EQ(dds.size(), offline.rounds.size() + 1) << "one line per round plus the summary";
   int outliers = 0;

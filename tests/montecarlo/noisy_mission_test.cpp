@@ -87,7 +87,7 @@ TEST(InformationLimit, CrlbPolicyIsAtLeastAsGoodAsTheFixedRotationAtEqualEmissio
   // Both spend 4 emissions a round over the same rounds.
   for (const auto& [name, n] : {std::pair{"cumcm-q1-3", 200}, {"cumcm-q2-cone", 60}, {"hexagon", 60}}) {
     const Stats crlb = runs(name, n), fixed = runs(name, n, fixed_schedule());
-    // Measured: cumcm-q1-3 0.090 against 0.116 m (200 runs); cone 0.052/0.064, hexagon 0.053/0.093 m (60).
+    // Measured: cumcm-q1-3 0.090 against 0.116 m (200 runs); cone 0.054/0.062, hexagon 0.053/0.093 m (60).
     EXPECT_LE(crlb.mean, fixed.mean) << name;
   }
 }

@@ -27,8 +27,8 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
   add_security_option(app);
 }
 
-void add_security_option(CLI::App& app) {
-  app.add_option_function<std::string>(
+CLI::Option* add_security_option(CLI::App& app) {
+  return app.add_option_function<std::string>(
          "--security-dir", [](const std::string& dir) { ::setenv("SWARM_SECURITY_DIR", dir.c_str(), 1); },
          "DDS Security: authenticate, check permissions and encrypt with the PKI in DIR (deploy/security/make-pki.sh; default: "
          "$SWARM_SECURITY_DIR, else plain)")

@@ -59,7 +59,8 @@ class CrlbGreedyPolicy final : public EmitterPolicy {
 
  private:
   [[nodiscard]] bool use_history(const SwarmBelief& belief) const;
-  // The predicted error after one more round (`net`, nodes named by `node`) given the history.
+  // The predicted error after one more round (`net`, nodes named by `node`) given the history on
+  // this round's sample.
   [[nodiscard]] double history_score(const positioning::NetworkProblem& net, const std::map<int, int>& node) const;
   [[nodiscard]] std::vector<int> choose(int round, const SwarmBelief& belief) const;
   // The trusted drones plus an evenly spread, round-rotated sample of the others (the origin apart).
@@ -76,7 +77,7 @@ class CrlbGreedyPolicy final : public EmitterPolicy {
     std::map<int, int> node;  // drone → node
     positioning::InformationPrior prior;
   };
-  std::optional<Sample> sample_;  // large swarms: this round's scoring sample
+  std::optional<Sample> sample_;  // history mode: this round's scoring sample (every drone of a small swarm)
 };
 
 // A fixed rotation through the non-origin drones in id order, K at a time.

@@ -71,11 +71,11 @@ class SwarmEstimator {
   // A round estimated before (by an earlier instance of the service) taken into the window without
   // solving, so that a restarted positioning continues with the window it had. Entries naming
   // anonymous signals are left out (their resolution was the earlier instance's). No-op when the
-  // estimation is individual; rounds at or before the window's newest are ignored.
+  // estimation is individual; rounds at or before the window's newest are ignored. Only the window
+  // is rebuilt: rounds older than it are not folded into the history (no solution to linearise them
+  // at), so a restarted positioning fixes from its window until new rounds leave it.
   void remember(const RoundMeasurements& round);
   [[nodiscard]] std::size_t window_size() const { return window_.size(); }
-  // Rounds folded into the information prior so far (0 without history).
-  [[nodiscard]] int marginalised_rounds() const { return history_.rounds(); }
   // `drone`'s odometry started again (its agent restarted without its state): its positions in the
   // window's earlier rounds can no longer be offset to now, so those rounds' observations that
   // involve it are left out from here on.

@@ -6,6 +6,7 @@
 // and the emitter policy keeps one of what its schedules will have given the estimator (Λ only), so a
 // candidate set is scored by what it adds to the history rather than by one round at the beliefs.
 
+#include "swarm/control/belief.hpp"
 #include "swarm/positioning/network.hpp"
 
 #include <Eigen/Core>
@@ -18,7 +19,6 @@ namespace swarm::control {
 class InformationHistory {
  public:
   [[nodiscard]] bool empty() const { return info_.empty(); }
-  [[nodiscard]] int rounds() const { return rounds_; }
   [[nodiscard]] bool holds(int drone) const { return info_.count({drone, drone}) > 0; }
   [[nodiscard]] std::vector<int> drones() const;
 
@@ -33,6 +33,8 @@ class InformationHistory {
   // Schur complement on the drone's block: its old position becomes a nuisance parameter, and what it
   // said about the others (through the rounds they shared) stays as coupling between them.
   void marginalise_out(int drone);
+  // Marginalises out every drone no longer believed in, or now a reference (references are exact).
+  void retain(const SwarmBelief& beliefs);
 
   // As the prior of a network problem whose node k is drone ids[k]. Every drone held must have a node.
   [[nodiscard]] positioning::InformationPrior to_prior(const std::map<int, int>& node, std::size_t nodes) const;
@@ -47,7 +49,7 @@ class InformationHistory {
   std::map<int, positioning::Vec2> eta_;
   std::map<int, positioning::Vec2> at_;  // odometry the prior is expressed at
   double constant_ = 0.0;
-  int measurements_ = 0, parameters_ = 0, rounds_ = 0;
+  int measurements_ = 0, parameters_ = 0;
 };
 
 }  // namespace swarm::control

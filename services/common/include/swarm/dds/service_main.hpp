@@ -14,6 +14,7 @@
 // CLI11 costs about 10 s of compile per translation unit: only the mains include it.
 namespace CLI {
 class App;
+class Option;
 }
 
 namespace swarm::dds {
@@ -28,7 +29,7 @@ struct CommonOptions {
 void add_common_options(CLI::App& app, CommonOptions& options);
 // --security-dir DIR: DDS Security with make-pki.sh's PKI in DIR (sets $SWARM_SECURITY_DIR, which
 // every participant of the process reads; participant.hpp). Part of add_common_options.
-void add_security_option(CLI::App& app);
+CLI::Option* add_security_option(CLI::App& app);
 
 // "1-9", "0,2,5", "0-3,7": ascending, unique. Throws std::invalid_argument naming the bad part.
 std::vector<int> parse_id_list(const std::string& text);
