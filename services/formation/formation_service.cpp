@@ -71,11 +71,8 @@ FormationService::FormationService(const scenario::Scenario& scenario, Formation
   // A round's estimates in one sample: each entry as it was one sample of its own.
   participant_->reader(dds::kPositionEstimates, [this](const msg::PositionEstimates& b, const auto&) {
     loop_.post([this, b = std::make_shared<const msg::PositionEstimates>(b)] {
-      // Before this instance scheduled anything, estimates may be positioning's durable history of a
-      // running mission: its round-0 answers (the muster's) come first in it, and must not start a
-      // new mission before the later rounds' estimates say that one is running (see run()).
-      if (!resumed_ && mission_.round() == 0) last_estimate_at_ = Clock::now();
       for (const auto& e : b->estimates()) on_estimate(e);
+      if (b->round() == 0) on_muster_answer(*b);
     });
   });
   // Only for a resume without a state file: the drones' announcements name rounds an earlier
@@ -84,7 +81,6 @@ FormationService::FormationService(const scenario::Scenario& scenario, Formation
     loop_.post([this, round = static_cast<int>(a.round())] {
       if (resumed_ || mission_.round() != 0 || round <= 0) return;
       history_round_ = std::max(history_round_, round);
-      last_history_at_ = Clock::now();
     });
   });
 }
@@ -169,15 +165,22 @@ void FormationService::resume_from_state_file() {
   }
 }
 
+// A round-0 sample: the drones positioning hears (on_estimate); the answer to this instance's own
+// muster also ends the history and names the newest round scheduled before it.
+void FormationService::on_muster_answer(const msg::PositionEstimates& answer) {
+  if (muster_stamp_ns_ == 0 || answer.muster_stamp_ns() != muster_stamp_ns_ || muster_answered_) return;
+  muster_answered_ = true;
+  if (!resumed_ && mission_.round() == 0) history_round_ = std::max(history_round_, static_cast<int>(answer.scheduled_round()));
+}
+
 // Estimates of rounds > 0 before this instance scheduled anything: positioning is serving a mission
 // an earlier formation ran (its writer keeps the last rounds for late joiners). Gathered here;
-// taken by resume_from_history once they stop arriving.
+// taken by resume_from_history once positioning answered this instance's muster.
 void FormationService::on_history(const msg::PositionEstimate& e) {
   const control::EstimateReport r = dds::to_report(e, mission_.formation());
   if (!mission_.formation().slot(r.drone)) return;
   history_round_ = std::max(history_round_, r.round);
   estimated_round_ = std::max(estimated_round_, r.round);
-  last_history_at_ = Clock::now();
   if (r.kind != control::EstimateReport::Kind::fix) return;
   auto& [round, fix] = history_fixes_[r.drone];
   if (r.round >= round) {
@@ -191,7 +194,7 @@ void FormationService::on_history(const msg::PositionEstimate& e) {
 // taken part in). Beliefs: each drone's newest fix; the others start from their slots as in a new
 // mission. Emissions restart at 0.
 void FormationService::resume_from_history() {
-  if (resumed_ || history_round_ == 0 || mission_.round() != 0 || Clock::now() - last_history_at_ < kHistoryQuiet) return;
+  if (resumed_ || !muster_answered_ || history_round_ == 0 || mission_.round() != 0) return;
   control::MissionState state;
   state.round = history_round_ + 1;
   for (const auto& [id, entry] : history_fixes_) {
@@ -258,13 +261,14 @@ bool FormationService::links_ready() const {
   return commands_->matched() >= peers && schedules_->matched() >= peers + 1;
 }
 
-void FormationService::publish_plan(const control::RoundPlan& plan) {
+std::int64_t FormationService::publish_plan(const control::RoundPlan& plan) {
   msg::EmitterSchedule s;
   s.round(static_cast<std::uint32_t>(plan.round));
   s.emitters(std::vector<std::int32_t>(plan.emitters.begin(), plan.emitters.end()));
   for (const auto& [id, b] : plan.participants) s.participants().push_back(dds::to_msg(id, b));
   s.stamp_ns(dds::now_ns());
   schedules_->write(s);
+  return s.stamp_ns();
 }
 
 void FormationService::publish_status(int round, msg::FormationPhase phase, const std::vector<int>& emitters, const control::RoundReport* report) {
@@ -318,11 +322,11 @@ int FormationService::run() {
     if (!options_.await_peer.empty()) mission_.observer_present(observer_peer_ && status_->matched() > 0);
     if (mustering_) mission_.muster_acknowledged(schedules_->wait_acknowledged(std::chrono::milliseconds(0)));
     resume_from_history();
-    // The muster's answers count once the estimates have been quiet for a moment: a restarted
+    // The muster's answers count once positioning answered this instance's muster: a restarted
     // formation finds the running mission's answers in positioning's history just before that
     // mission's rounds, and would otherwise start a new round 1 (seen in CI: positioning ignored it
     // as stale, four rounds timed out) instead of resuming after them.
-    if (!muster_answers_.empty() && Clock::now() - last_estimate_at_ >= kHistoryQuiet) {
+    if (!muster_answers_.empty() && muster_answered_) {
       for (int id : muster_answers_) mission_.muster_answered(id);
       muster_answers_.clear();
     }
@@ -339,7 +343,7 @@ int FormationService::run() {
         if (!loop_.run_until(std::min(a.until, Clock::now() + std::chrono::milliseconds(20)), [this] { return mission_.changed(); })) return 3;
         break;
       case control::Mission::Do::muster:
-        publish_plan(a.plan);
+        muster_stamp_ns_ = publish_plan(a.plan);
         mustering_ = true;
         break;
       case control::Mission::Do::schedule:

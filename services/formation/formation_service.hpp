@@ -48,12 +48,13 @@ class FormationService {
   void on_peer(const dds::PeerEvent& e);
   void on_estimate(const msg::PositionEstimate& e);
   [[nodiscard]] bool links_ready() const;
-  void publish_plan(const control::RoundPlan& plan);
+  std::int64_t publish_plan(const control::RoundPlan& plan);  // the schedule's stamp
   void publish_report(const control::RoundReport& report);
   void publish_status(int round, msg::FormationPhase phase, const std::vector<int>& emitters, const control::RoundReport* report);
   // Resuming: from the state file, else from positioning's estimate history (a mission under way).
   void resume_from_state_file();
   void on_history(const msg::PositionEstimate& e);
+  void on_muster_answer(const msg::PositionEstimates& answer);
   void resume_from_history();
   void save_state();
   void publish_holds(const control::RoundPlan& plan);
@@ -68,10 +69,11 @@ class FormationService {
   std::vector<int> hold_rounds_;  // resumed: rounds whose commands may never have gone out
   int history_round_ = 0;    // newest round in the estimate and announcement history (resume_from_history)
   int estimated_round_ = 0;  // newest round in positioning's estimate history
-  std::chrono::steady_clock::time_point last_history_at_{};
-  std::chrono::steady_clock::time_point last_estimate_at_{};  // the last estimates sample before anything was scheduled
+  std::int64_t muster_stamp_ns_ = 0;  // this instance's muster schedule
+  // Positioning answered this instance's muster: its estimate history, delivered in order before the
+  // answer, is all in (swarm.idl, PositionEstimates).
+  bool muster_answered_ = false;
   std::set<int> muster_answers_;  // drones positioning answered, not yet counted (run())
-  static constexpr std::chrono::milliseconds kHistoryQuiet{200};  // a history arrives in one burst
   std::map<int, std::pair<int, control::DroneFix>> history_fixes_;  // drone → (round, newest fix)
 
   // Membership, from discovery: participant GUID → drones it hosts.

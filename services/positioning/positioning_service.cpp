@@ -132,6 +132,15 @@ void PositioningService::on_muster(const msg::BearingMeasurement& m) {
   muster_answer_due_ = true;  // written once the burst of samples is taken (answer_musters)
 }
 
+// A formation's muster (a new one, or one restarted mid-mission): answered with every drone heard,
+// the newest round scheduled and the muster's stamp, after everything this writer wrote before
+// (swarm.idl, PositionEstimates).
+void PositioningService::on_muster_schedule(const msg::EmitterSchedule& s) {
+  if (s.stamp_ns() == muster_stamp_ns_) return;  // the same muster again (a late reader's history)
+  muster_stamp_ns_ = s.stamp_ns();
+  muster_answer_due_ = true;
+}
+
 // One round-0 sample naming every drone heard so far: a burst of musters costs one write, and the
 // latest answer in the topic's durable history names them all.
 void PositioningService::answer_musters() {
@@ -155,6 +164,8 @@ void PositioningService::answer_musters() {
     answer.estimates().push_back(std::move(e));
   }
   answer.stamp_ns(dds::now_ns());
+  answer.muster_stamp_ns(muster_stamp_ns_);
+  answer.scheduled_round(static_cast<std::uint32_t>(std::max(last_scheduled_, 0)));
   estimates_->write(answer);
 }
 
@@ -184,6 +195,7 @@ void PositioningService::on_announcement(const msg::EmitterAnnouncement& a, std:
 
 void PositioningService::on_schedule(const msg::EmitterSchedule& s) {
   const int round = static_cast<int>(s.round());
+  if (round == 0) return on_muster_schedule(s);
   if (round <= last_done_ || (rounds_.count(round) && rounds_.at(round).scheduled)) return;
   if (joined_ == 0) join(round);
   Round& r = rounds_[round];

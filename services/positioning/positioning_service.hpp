@@ -77,6 +77,7 @@ class PositioningService {
   void note_writer(std::map<int, std::uint64_t>& last, int drone, std::uint64_t writer, const char* topic, int round);
   void on_muster(const msg::BearingMeasurement& m);
   void answer_musters();
+  void on_muster_schedule(const msg::EmitterSchedule& s);
   void reject(const std::string& reason, int receiver, long round, const std::string& detail);
   // Why a measurement cannot be used, or nullopt.
   std::optional<std::pair<std::string, std::string>> validate(const msg::BearingMeasurement& m) const;
@@ -102,6 +103,7 @@ class PositioningService {
   std::map<int, std::uint64_t> measurement_writer_, announcement_writer_;  // by drone: the last writer heard
   std::map<int, int> odometry_reset_round_;  // by drone: the first round of its new writer (rounds before it are the old odometry's)
   bool muster_answer_due_ = false;
+  std::int64_t muster_stamp_ns_ = 0;  // the newest muster schedule received (its answer names it)
   std::set<int> mustered_;  // drones whose muster was answered (once: the answer stays in the topic's durable history)
   dds::EventLoop loop_;
   std::unique_ptr<dds::Participant> participant_;

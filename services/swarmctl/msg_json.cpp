@@ -109,7 +109,12 @@ J to_json(const msg::GroundTruth& m) {
 J to_json(const msg::PositionEstimates& m) {
   J estimates = J::array();
   for (const auto& e : m.estimates()) estimates.push_back(to_json(e));
-  return {{"round", m.round()}, {"estimates", estimates}, {"stamp_ns", m.stamp_ns()}};
+  J j{{"round", m.round()}, {"estimates", estimates}, {"stamp_ns", m.stamp_ns()}};
+  if (m.round() == 0) {
+    j["muster_stamp_ns"] = m.muster_stamp_ns();
+    j["scheduled_round"] = m.scheduled_round();
+  }
+  return j;
 }
 
 J to_json(const msg::MotionCommands& m) {

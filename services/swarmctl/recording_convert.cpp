@@ -342,6 +342,8 @@ recording::PositionEstimates to_proto(const msg::PositionEstimates& m) {
   p.set_round(m.round());
   for (const auto& e : m.estimates()) *p.add_estimates() = to_proto(e);
   p.set_stamp_ns(m.stamp_ns());
+  p.set_muster_stamp_ns(m.muster_stamp_ns());
+  p.set_scheduled_round(m.scheduled_round());
   return p;
 }
 
@@ -350,6 +352,8 @@ msg::PositionEstimates from_proto(const recording::PositionEstimates& p) {
   m.round(p.round());
   for (const auto& e : p.estimates()) m.estimates().push_back(from_proto(e));
   m.stamp_ns(p.stamp_ns());
+  m.muster_stamp_ns(p.muster_stamp_ns());
+  m.scheduled_round(p.scheduled_round());
   return m;
 }
 

@@ -222,7 +222,11 @@ TEST(Fault, FormationRestartedWithoutStateFileContinuesFromTheEstimateHistory) {
   EXPECT_TRUE(w.pump_until(continued, 30s)) << "killed after round " << at_kill << "\n" << h.read("swarm-formation-2");
   h.stop_all();
   const std::string second = h.read("swarm-formation-2");
-  EXPECT_NE(second.find("event=resumed source=estimate_history"), std::string::npos) << second;
+  const auto resumed = second.find("event=resumed source=estimate_history round=");
+  ASSERT_NE(resumed, std::string::npos) << second;
+  // The whole history, not its first samples: it resumes after the newest round the watcher saw
+  // located before the kill (positioning's answer to the new muster comes after all of it).
+  EXPECT_GE(std::stoi(second.substr(resumed + std::string("event=resumed source=estimate_history round=").size())), at_kill) << second;
 }
 
 // The pid of the process whose command line holds every one of `words` (bounded wait).

@@ -3,3 +3,7 @@
 add_executable(id_list_test id_list_test.cpp)
 target_link_libraries(id_list_test PRIVATE swarm::dds GTest::gtest_main swarm_flags)
 gtest_discover_tests(id_list_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(profiles_test profiles_test.cpp)
+target_link_libraries(profiles_test PRIVATE swarm::dds GTest::gtest_main swarm_flags)
+gtest_discover_tests(profiles_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

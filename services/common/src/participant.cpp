@@ -19,10 +19,36 @@
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
+#include <thread>
 
 namespace swarm::dds {
 
 using namespace eprosima::fastdds::dds;
+
+namespace {
+// A name in the profiles (the discovery server's) may resolve only some seconds after a container
+// (re)starts; a malformed file is refused after the same wait.
+constexpr std::chrono::milliseconds kProfilesPatience{30000};
+constexpr std::chrono::milliseconds kProfilesRetry{500};
+}  // namespace
+
+bool load_profiles_file(const std::string& path, std::chrono::milliseconds patience, std::chrono::milliseconds retry) {
+  auto* factory = DomainParticipantFactory::get_instance();
+  factory->load_profiles();  // once per process: after it, the default QoS follows the profiles
+  const auto until = std::chrono::steady_clock::now() + patience;
+  for (int attempt = 1;; ++attempt) {
+    // Already parsed: OK at once. Failed before: parsed again (Fast DDS keeps no failed file).
+    if (factory->load_XML_profiles_file(path) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      // The factory took its default QoS when it first loaded the profiles: again, from this file.
+      factory->set_default_participant_qos(PARTICIPANT_QOS_DEFAULT);
+      if (attempt > 1) spdlog::info("event=profiles_loaded file={} attempts={}", path, attempt);
+      return true;
+    }
+    if (std::chrono::steady_clock::now() + retry > until) return false;
+    spdlog::warn("event=profiles_retry file={} attempt={} detail=\"Fast DDS could not load it; trying again\"", path, attempt);
+    std::this_thread::sleep_for(retry);
+  }
+}
 
 int resolve_domain(std::optional<int> flag) {
   int domain = 0;
@@ -173,6 +199,11 @@ Participant::Participant(const ParticipantOptions& options, std::function<void(c
   auto* factory = DomainParticipantFactory::get_instance();
   // Profiles first: get_default_participant_qos() reflects FASTRTPS_DEFAULT_PROFILES_FILE only after this.
   factory->load_profiles();
+  if (const char* file = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"); file && *file && !load_profiles_file(file, kProfilesPatience, kProfilesRetry))
+    throw std::runtime_error(fmt::format("the Fast DDS profiles file {} (FASTRTPS_DEFAULT_PROFILES_FILE) did not load within {} s (Fast DDS's "
+                                         "XMLPARSER errors above say why; a host name in it that does not resolve is one cause): not "
+                                         "running on Fast DDS's defaults instead",
+                                         file, kProfilesPatience.count() / 1000));
   if (options.type_information) registerswarmTypes();
   DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(options.name);
