@@ -53,11 +53,23 @@ Eigen::Matrix2d prior_information(const NetworkProblem& p, std::size_t node) {
 }
 
 // Normal equations JᵀJ Δ = Jᵀr at a state (J = ∂prediction/∂params, r = measured - predicted).
+// The matrix comes as contributions (row, column, value), in an order that depends only on the
+// problem: collected as triplets to assemble it, or, once its pattern is known (Pattern), added at
+// each one's slot of the pattern's values, without assembling again.
 struct Normal {
   std::vector<Eigen::Triplet<double>> triplets;
+  bool structural = false;                // also the zero entries (the pattern must not depend on the state)
+  const std::vector<int>* slots = nullptr;  // set: contributions go to `values`
+  std::vector<double> values;
+  std::size_t next = 0;
   VectorXd rhs;
   double sum_squared = 0.0;
   int measurements = 0;
+
+  void add(int r, int c, double v) {
+    if (slots) values[(*slots)[next++]] += v;
+    else if (v != 0.0 || structural) triplets.emplace_back(r, c, v);
+  }
 };
 
 // One observation's share of the normal equations, in its local parameters: receiver (x, y), each
@@ -71,7 +83,16 @@ struct LocalSystem {
   std::vector<double> residuals;  // per measurement, in the observation's order
 };
 
-void local_system(const NetworkProblem& p, const Layout& l, const State& s, std::size_t o, LocalSystem& out, std::vector<double>& row) {
+// Scratch of local_system, reused across observations: the Jacobian row of one measurement (and its
+// non-zero entries), and each emitter's bearing and its gradient from the receiver.
+struct LocalScratch {
+  std::vector<double> row;
+  std::vector<int> nonzero;
+  std::vector<double> bearing;
+  std::vector<Vec2> gradient;
+};
+
+void local_system(const NetworkProblem& p, const Layout& l, const State& s, std::size_t o, LocalSystem& out, LocalScratch& scratch) {
   const bool bearings = p.model == MeasurementModel::bearings;
   const NetworkObservation& ob = p.observations[o];
   out.cols.clear();
@@ -89,39 +110,49 @@ void local_system(const NetworkProblem& p, const Layout& l, const State& s, std:
   out.sum_squared = 0.0;
   out.measurements = 0;
   out.residuals.clear();
+  std::vector<double>& row = scratch.row;
   row.assign(n, 0.0);
   const Vec2 rp = s.nodes[ob.receiver] + ob.receiver_offset;
-  auto emitter_at = [&](int k) { return Vec2(s.nodes[ob.emitters[k]] + ob.emitter_offsets[k]); };
+  // One atan2 per emitter, not two per pair angle (the solver's hottest line at 1000 drones).
+  const std::size_t k = ob.emitters.size();
+  scratch.bearing.resize(k);
+  scratch.gradient.resize(k);
+  for (std::size_t e = 0; e < k; ++e) {
+    const Vec2 at = s.nodes[ob.emitters[e]] + ob.emitter_offsets[e];
+    scratch.bearing[e] = bearing_to(rp, at);
+    scratch.gradient[e] = bearing_gradient(rp, at);
+  }
   auto put = [&](int slot, const Vec2& v) {
     row[slot] += v.x();
     row[slot + 1] += v.y();
   };
   auto flush = [&](double r) {
-    for (int a = 0; a < n; ++a) {
-      if (row[a] == 0.0) continue;
+    scratch.nonzero.clear();
+    for (int a = 0; a < n; ++a)
+      if (row[a] != 0.0) scratch.nonzero.push_back(a);
+    for (int a : scratch.nonzero) {
       out.rhs(a) += row[a] * r;
-      for (int b = 0; b < n; ++b) out.normal(a, b) += row[a] * row[b];
+      for (int b : scratch.nonzero) out.normal(a, b) += row[a] * row[b];
     }
+    for (int a : scratch.nonzero) row[a] = 0.0;
     out.sum_squared += r * r;
     ++out.measurements;
     out.residuals.push_back(r);
-    std::fill(row.begin(), row.end(), 0.0);
   };
   if (bearings) {
     for (const IndexedBearing& m : ob.bearings) {
-      const Vec2 e = emitter_at(m.emitter);
-      const Vec2 g = bearing_gradient(rp, e);
+      const Vec2& g = scratch.gradient[m.emitter];
       put(0, g);                   // ∂θ/∂p = g
       put(2 + 2 * m.emitter, -g);  // ∂θ/∂e = -g
       row[n - 1] = -1.0;           // β = θ - ψ
-      flush(wrap_angle(m.rad - (bearing_to(rp, e) - s.headings[o])));
+      flush(wrap_angle(m.rad - (scratch.bearing[m.emitter] - s.headings[o])));
     }
   } else {
     for (const IndexedAngle& m : ob.angles) {
-      const Vec2 ea = emitter_at(m.a), eb = emitter_at(m.b);
-      const double d = wrap_angle(bearing_to(rp, eb) - bearing_to(rp, ea));
+      const double d = wrap_angle(scratch.bearing[m.b] - scratch.bearing[m.a]);
       const double sign = d < 0 ? -1.0 : 1.0;
-      const Vec2 ga = bearing_gradient(rp, ea), gb = bearing_gradient(rp, eb);
+      const Vec2& ga = scratch.gradient[m.a];
+      const Vec2& gb = scratch.gradient[m.b];
       put(0, sign * (gb - ga));
       put(2 + 2 * m.b, -sign * gb);
       put(2 + 2 * m.a, sign * ga);
@@ -140,7 +171,7 @@ void add_information(const NetworkProblem& p, const Layout& l, const State& s, N
     const int r = l.node_col[b.row], c = l.node_col[b.col];
     if (r < 0 || c < 0) continue;  // check() refuses this; defensive
     for (int a = 0; a < 2; ++a)
-      for (int k = 0; k < 2; ++k) out.triplets.emplace_back(r + a, c + k, b.value(a, k));
+      for (int k = 0; k < 2; ++k) out.add(r + a, c + k, b.value(a, k));
     lambda_x[b.row] += b.value * s.nodes[b.col];
   }
   for (std::size_t i = 0; i < p.nodes.size(); ++i) {
@@ -156,13 +187,15 @@ void add_information(const NetworkProblem& p, const Layout& l, const State& s, N
 
 void accumulate(const NetworkProblem& p, const Layout& l, const State& s, Normal& out, bool with_rhs = true) {
   out.triplets.clear();
+  out.next = 0;
+  if (out.slots) std::fill(out.values.begin(), out.values.end(), 0.0);
   out.rhs = VectorXd::Zero(l.cols);
   out.sum_squared = 0.0;
   out.measurements = 0;
   LocalSystem local;
-  std::vector<double> row;
+  LocalScratch scratch;
   for (std::size_t o = 0; o < p.observations.size(); ++o) {
-    local_system(p, l, s, o, local, row);
+    local_system(p, l, s, o, local, scratch);
     out.sum_squared += local.sum_squared;
     out.measurements += local.measurements;
     const int n = static_cast<int>(local.cols.size());
@@ -170,7 +203,7 @@ void accumulate(const NetworkProblem& p, const Layout& l, const State& s, Normal
       if (local.cols[a] < 0) continue;
       if (with_rhs) out.rhs(local.cols[a]) += local.rhs(a);
       for (int b = 0; b < n; ++b)
-        if (local.cols[b] >= 0 && local.normal(a, b) != 0.0) out.triplets.emplace_back(local.cols[a], local.cols[b], local.normal(a, b));
+        if (local.cols[b] >= 0) out.add(local.cols[a], local.cols[b], local.normal(a, b));
     }
   }
   for (std::size_t i = 0; i < p.nodes.size(); ++i) {
@@ -180,7 +213,7 @@ void accumulate(const NetworkProblem& p, const Layout& l, const State& s, Normal
     if (w.isZero(0.0)) continue;
     const Vec2 d = p.nodes[i] - s.nodes[i];
     for (int a = 0; a < 2; ++a)
-      for (int b = 0; b < 2; ++b) out.triplets.emplace_back(c + a, c + b, w(a, b));
+      for (int b = 0; b < 2; ++b) out.add(c + a, c + b, w(a, b));
     out.rhs.segment<2>(c) += w * d;
     out.sum_squared += d.dot(w * d);
   }
@@ -193,9 +226,41 @@ SparseMatrix assemble(const Normal& n, int cols) {
   return m;
 }
 
+// The normal matrix's pattern is fixed by the problem (which nodes each observation and prior block
+// ties), not by the state: assembled once per solve, with every diagonal entry, then each
+// linearisation writes its values in place and the factorisation's ordering is computed once. (At
+// 1000 drones the solver spent a third of its time sorting triplets, copying matrices and ordering
+// them again every Levenberg-Marquardt iteration.)
+struct Pattern {
+  SparseMatrix matrix;    // the values of the accepted state
+  std::vector<int> slots;     // per contribution of accumulate(), its index in the values
+  std::vector<int> diagonal;  // per column, the index of its diagonal entry
+
+  // From a `structural` accumulation.
+  Pattern(Normal& structural, int cols) {
+    const std::size_t contributions = structural.triplets.size();
+    for (int k = 0; k < cols; ++k) structural.triplets.emplace_back(k, k, 0.0);
+    matrix.resize(cols, cols);
+    matrix.setFromTriplets(structural.triplets.begin(), structural.triplets.end());  // sorted, compressed
+    structural.triplets.resize(contributions);
+    auto slot = [&](int r, int c) {
+      const int* begin = matrix.innerIndexPtr() + matrix.outerIndexPtr()[c];
+      const int* end = matrix.innerIndexPtr() + matrix.outerIndexPtr()[c + 1];
+      return static_cast<int>(std::lower_bound(begin, end, r) - matrix.innerIndexPtr());
+    };
+    slots.reserve(contributions);
+    for (const auto& t : structural.triplets) slots.push_back(slot(t.row(), t.col()));
+    for (int k = 0; k < cols; ++k) diagonal.push_back(slot(k, k));
+  }
+  [[nodiscard]] double diag(int k) const { return matrix.valuePtr()[diagonal[k]]; }
+  void take(const Normal& n) { std::copy(n.values.begin(), n.values.end(), matrix.valuePtr()); }
+};
+
 // σ² blocks of the inverse normal matrix for the free nodes. Directions the data leave free are
 // regularised (relative 1e-9), which makes their variance enormous; `determined` reports them.
-void covariances(const NetworkProblem& p, const Layout& l, const SparseMatrix& jtj, NetworkSolution& out) {
+// `analysed`: an LDLT whose ordering was computed on `jtj`'s pattern (with every diagonal entry).
+void covariances(const NetworkProblem& p, const Layout& l, const SparseMatrix& jtj, NetworkSolution& out,
+                 Eigen::SimplicialLDLT<SparseMatrix>* analysed = nullptr) {
   const std::size_t nn = p.nodes.size();
   out.covariance.assign(nn, Eigen::Matrix2d::Zero());
   out.determined.assign(nn, false);
@@ -206,7 +271,10 @@ void covariances(const NetworkProblem& p, const Layout& l, const SparseMatrix& j
   // Regularise each column relative to its own curvature, so metres and radians mix.
   SparseMatrix reg = jtj;
   for (int k = 0; k < l.cols; ++k) reg.coeffRef(k, k) += 1e-10 * std::max(jtj.coeff(k, k), 1e-300);
-  Eigen::SimplicialLDLT<SparseMatrix> ldlt(reg);
+  Eigen::SimplicialLDLT<SparseMatrix> fresh;
+  Eigen::SimplicialLDLT<SparseMatrix>& ldlt = analysed ? *analysed : fresh;
+  if (analysed) ldlt.factorize(reg);
+  else ldlt.compute(reg);
   // Only each node's 2×2 block of the inverse is wanted: selected inversion of the factor.
   std::optional<SelectedInverse> inverse;
   if (ldlt.info() == Eigen::Success) inverse.emplace(ldlt);
@@ -312,34 +380,44 @@ Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& 
   const Layout l = layout(p);
   State s = start_state(p);
   Normal normal;
+  normal.structural = true;
   accumulate(p, l, s, normal);
+  Pattern pattern(normal, l.cols);
+  normal.values.assign(pattern.matrix.valuePtr(), pattern.matrix.valuePtr() + pattern.matrix.nonZeros());
+  normal.slots = &pattern.slots;
+  normal.triplets = {};
+  Normal trial = normal;
   NetworkSolution out;
-  detail::Damping damping;
+  detail::GainDamping damping;
   Eigen::SimplicialLDLT<SparseMatrix> ldlt;
-  SparseMatrix jtj = assemble(normal, l.cols);
+  SparseMatrix damped = pattern.matrix;
+  if (l.cols > 0) ldlt.analyzePattern(damped);
   // Converged also when the residual is (numerically) orthogonal to every parameter's column: then no
   // step can reduce the cost, whatever the conditioning (Ceres calls this the gradient tolerance).
-  auto stationary = [&](const Normal& n, const SparseMatrix& m) {
+  auto stationary = [&](const Normal& n) {
     if (n.sum_squared <= 1e-28 * std::max(1, n.measurements)) return true;
     for (int k = 0; k < l.cols; ++k) {
-      const double d = m.coeff(k, k);
+      const double d = pattern.diag(k);
       if (d > 0 && std::abs(n.rhs(k)) > 1e-10 * std::sqrt(d * n.sum_squared)) return false;
     }
     return true;
   };
+  State next = s;
   for (int it = 0; it < options.max_iterations && l.cols > 0; ++it) {
-    if (stationary(normal, jtj)) {
+    if (stationary(normal)) {
       out.converged = true;
       break;
     }
-    SparseMatrix damped = jtj;
-    double scale_sq = 0.0;
-    for (int k = 0; k < l.cols; ++k) damped.coeffRef(k, k) += damping.lambda() * std::max(jtj.coeff(k, k), 1e-12);
-    ldlt.compute(damped);
+    std::copy(normal.values.begin(), normal.values.end(), damped.valuePtr());
+    for (int k = 0; k < l.cols; ++k) damped.valuePtr()[pattern.diagonal[k]] += damping.lambda() * std::max(pattern.diag(k), 1e-12);
+    ldlt.factorize(damped);
     if (ldlt.info() != Eigen::Success) return make_error(ErrorCode::degenerate_geometry, "network: normal equations not factorisable");
     const VectorXd delta = ldlt.solve(normal.rhs);
-    State next = s;
-    double step_sq = 0.0;
+    // The linear model's cost decrease, δᵀ(Jᵀr + λDδ) (from (JᵀJ + λD)δ = Jᵀr): ρ compares it with the real one.
+    double predicted = delta.dot(normal.rhs);
+    for (int k = 0; k < l.cols; ++k) predicted += damping.lambda() * std::max(pattern.diag(k), 1e-12) * delta(k) * delta(k);
+    next = s;
+    double step_sq = 0.0, scale_sq = 0.0;
     for (std::size_t i = 0; i < p.nodes.size(); ++i) {
       const int c = l.node_col[i];
       if (c < 0) continue;
@@ -352,15 +430,15 @@ Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& 
     ++out.iterations;
     const double tol = options.step_tolerance * (std::sqrt(scale_sq) + options.step_tolerance);
     const bool small_step = std::sqrt(step_sq) <= tol;
-    Normal trial;
     accumulate(p, l, next, trial);
     const bool improved = std::isfinite(trial.sum_squared) && trial.sum_squared <= normal.sum_squared;
+    const double rho = predicted > 0 ? (normal.sum_squared - trial.sum_squared) / predicted : 0.0;
     if (improved) {
-      s = std::move(next);
-      normal = std::move(trial);
-      jtj = assemble(normal, l.cols);
+      std::swap(s, next);
+      std::swap(normal, trial);
+      pattern.take(normal);
     }
-    const auto step = damping.after(improved, small_step);
+    const auto step = damping.after(improved, rho, small_step);
     if (step == detail::Damping::Next::converged) out.converged = true;
     if (step != detail::Damping::Next::iterate) break;
   }
@@ -370,7 +448,7 @@ Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& 
   out.sum_squared = normal.sum_squared;
   out.measurements = normal.measurements;
   out.parameters = l.cols + p.information.parameters;
-  covariances(p, l, jtj, out);
+  covariances(p, l, pattern.matrix, out, l.cols > 0 ? &ldlt : nullptr);
   if (!out.converged)
     return make_error(ErrorCode::no_convergence, fmt::format("network: no convergence in {} iterations", out.iterations));
   return out;
@@ -394,9 +472,9 @@ Result<InformationPrior> linearize_network(const NetworkProblem& p, const std::v
   std::vector<Vec2> gradient(q.nodes.size(), Vec2::Zero());
   InformationPrior out;
   LocalSystem local;
-  std::vector<double> row;
+  LocalScratch scratch;
   for (std::size_t o = 0; o < q.observations.size(); ++o) {
-    local_system(q, l, s, o, local, row);
+    local_system(q, l, s, o, local, scratch);
     const NetworkObservation& ob = q.observations[o];
     out.constant += local.sum_squared;
     out.measurements += local.measurements;
@@ -447,9 +525,9 @@ std::vector<std::vector<double>> network_residuals(const NetworkProblem& p, cons
   s.headings = solution.headings;
   s.headings.resize(p.observations.size(), 0.0);
   LocalSystem local;
-  std::vector<double> row;
+  LocalScratch scratch;
   for (std::size_t o = 0; o < p.observations.size(); ++o) {
-    local_system(p, l, s, o, local, row);
+    local_system(p, l, s, o, local, scratch);
     out.push_back(local.residuals);
   }
   return out;
