@@ -416,6 +416,13 @@ Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& 
     // The linear model's cost decrease, δᵀ(Jᵀr + λDδ) (from (JᵀJ + λD)δ = Jᵀr): ρ compares it with the real one.
     double predicted = delta.dot(normal.rhs);
     for (int k = 0; k < l.cols; ++k) predicted += damping.lambda() * std::max(pattern.diag(k), 1e-12) * delta(k) * delta(k);
+    // At the minimum to rounding: the step promises less than the cost's own rounding (with an
+    // information prior, xᵀΛx − 2ηᵀx + c cancels large terms: at 1000 drones the cost of a state
+    // scattered by 1e-9 of itself, and nine of twenty iterations were rejected steps promising 1e-14).
+    if (predicted <= 1e-12 * normal.sum_squared) {
+      out.converged = true;
+      break;
+    }
     next = s;
     double step_sq = 0.0, scale_sq = 0.0;
     for (std::size_t i = 0; i < p.nodes.size(); ++i) {
