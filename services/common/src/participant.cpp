@@ -33,12 +33,19 @@ constexpr std::chrono::milliseconds kProfilesRetry{500};
 }  // namespace
 
 bool load_profiles_file(const std::string& path, std::chrono::milliseconds patience, std::chrono::milliseconds retry) {
+  // Loaded once in this process: done. (Fast DDS 2.9.1 keeps a file that failed once marked failed
+  // even after a later parse succeeded, and parses it again, host names included, at every call.)
+  static std::mutex mutex;
+  static std::set<std::string> loaded;
+  std::lock_guard lock(mutex);
+  if (loaded.count(path)) return true;
   auto* factory = DomainParticipantFactory::get_instance();
   factory->load_profiles();  // once per process: after it, the default QoS follows the profiles
   const auto until = std::chrono::steady_clock::now() + patience;
   for (int attempt = 1;; ++attempt) {
-    // Already parsed: OK at once. Failed before: parsed again (Fast DDS keeps no failed file).
+    // Parsed at once if Fast DDS loaded it fine at start-up; a failed file is parsed again.
     if (factory->load_XML_profiles_file(path) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      loaded.insert(path);
       // The factory took its default QoS when it first loaded the profiles: again, from this file.
       factory->set_default_participant_qos(PARTICIPANT_QOS_DEFAULT);
       if (attempt > 1) spdlog::info("event=profiles_loaded file={} attempts={}", path, attempt);
