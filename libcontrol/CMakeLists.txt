@@ -11,6 +11,7 @@ add_library(swarm_control
   src/frames.cpp
   src/mission.cpp
   src/pid.cpp
+  src/triangular_inverse.cpp
   src/scenario_config.cpp
 )
 add_library(swarm::control ALIAS swarm_control)

@@ -1,5 +1,7 @@
 #include "swarm/control/emitter_policy.hpp"
 
+#include "swarm/control/triangular_inverse.hpp"
+
 #include "swarm/positioning/crlb.hpp"
 #include "swarm/positioning/network.hpp"
 
@@ -53,7 +55,8 @@ double CrlbGreedyPolicy::history_score(const positioning::NetworkProblem& net, c
   const Eigen::LLT<Eigen::MatrixXd> llt(m);
   if (llt.info() != Eigen::Success) return 1e12;
   // Only the diagonal of M⁻¹ = L⁻ᵀL⁻¹ is wanted: the squared column norms of L⁻¹ (half of a full inverse).
-  const Eigen::MatrixXd inverse_l = llt.matrixL().solve(Eigen::MatrixXd::Identity(n, n));
+  Eigen::MatrixXd inverse_l = llt.matrixL();
+  invert_lower(inverse_l);
   const Eigen::VectorXd diagonal = inverse_l.colwise().squaredNorm().transpose();
   const double var = config_.sigma_rad * config_.sigma_rad;
   double total = 0.0;
