@@ -14,7 +14,7 @@
 //   * --flight: the flying missions instead (bench/scenarios/flight-*.textproto, real time, 10 Hz):
 //     the control loop's latency, the round's last estimate in → the step's velocity commands out,
 //     and a whole step, every drone's IMU state in → commands out, with 7 and 100 drones.
-// Usage: dds_round_latency [--pings N] [--quick] [--secure] [--flight]   (prints a table and one JSON line)
+// Usage: dds_round_latency [--pings N] [--quick] [--secure] [--flight] [--profile FILE]   (prints a table and one JSON line)
 #include "child_process.hpp"
 #include "swarm/dds/event_loop.hpp"
 #include "swarm/dds/participant.hpp"
@@ -69,8 +69,11 @@ int pong(int domain) {
   return 0;
 }
 
-// One-way latencies (RTT / 2) in microseconds.
-std::vector<double> ping(int domain, int count, const std::map<std::string, std::string>& env, const std::string& log) {
+// One-way latencies (RTT / 2) in microseconds. `from_listener`: the next ping is written from the
+// reader's listener as the pong arrives (no hand-off to another thread, as ddsperf's ping does);
+// else the main thread waits for each pong on a condition variable (one thread wake-up more per
+// round trip, as a service's event loop has).
+std::vector<double> ping(int domain, int count, const std::map<std::string, std::string>& env, const std::string& log, bool from_listener) {
   ChildProcess child({kBin + "/dds_round_latency", "--pong", std::to_string(domain)}, env, log);
   swarm::dds::ParticipantOptions po;
   po.domain = domain;
@@ -80,23 +83,38 @@ std::vector<double> ping(int domain, int count, const std::map<std::string, std:
   std::mutex m;
   std::condition_variable cv;
   std::uint32_t got = 0;
+  const int total = count + 50;  // 50 warm-up rounds
+  std::vector<double> us;
+  Clock::time_point t0;
+  auto send = [&](int k) {
+    swarm::msg::MotionCommand c;
+    c.round(static_cast<std::uint32_t>(k));
+    t0 = Clock::now();
+    out.write(c);
+  };
   p.reader(kPong, [&](const swarm::msg::MotionCommand& c, const auto&) {
     std::lock_guard lock(m);
     got = c.round();
+    if (from_listener && static_cast<int>(got) <= total) {
+      if (static_cast<int>(got) > 50) us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / 2.0);
+      if (static_cast<int>(got) < total) send(static_cast<int>(got) + 1);
+    }
     cv.notify_one();
   });
   const auto until = Clock::now() + 15s;
   while (out.matched() < 1 && Clock::now() < until) std::this_thread::sleep_for(10ms);
   std::this_thread::sleep_for(500ms);  // the pong's writer matches our reader too
-  std::vector<double> us;
-  for (int k = 1; k <= count + 50; ++k) {  // 50 warm-up rounds
-    swarm::msg::MotionCommand c;
-    c.round(static_cast<std::uint32_t>(k));
-    const auto t0 = Clock::now();
-    out.write(c);
+  if (from_listener) {
     std::unique_lock lock(m);
-    if (!cv.wait_for(lock, 1s, [&] { return got == static_cast<std::uint32_t>(k); })) continue;
-    if (k > 50) us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / 2.0);
+    send(1);
+    cv.wait_for(lock, 60s, [&] { return static_cast<int>(got) >= total; });
+  } else {
+    for (int k = 1; k <= total; ++k) {
+      std::unique_lock lock(m);
+      send(k);
+      if (!cv.wait_for(lock, 1s, [&] { return got == static_cast<std::uint32_t>(k); })) continue;
+      if (k > 50) us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / 2.0);
+    }
   }
   child.stop();
   return us;
@@ -372,20 +390,23 @@ int main(int argc, char** argv) {
   if (argc == 3 && std::string(argv[1]) == "--pong") return pong(std::stoi(argv[2]));
   int pings = 2000;
   bool quick = false, flying = false, secure = false;
+  std::string profile = kSource + "/deploy/fastdds/loopback.xml";
   for (int k = 1; k < argc; ++k) {
     if (std::string(argv[k]) == "--pings" && k + 1 < argc) pings = std::stoi(argv[++k]);
+    // Another loopback-only profile, e.g. deploy/fastdds/loopback-shm.xml (shared memory).
+    if (std::string(argv[k]) == "--profile" && k + 1 < argc) profile = std::filesystem::absolute(argv[++k]).string();
     if (std::string(argv[k]) == "--quick") quick = true;
     if (std::string(argv[k]) == "--flight") flying = true;
     if (std::string(argv[k]) == "--secure") secure = true;
   }
-  const std::string profile = kSource + "/deploy/fastdds/loopback.xml";
   ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
   const int domain = 10 + static_cast<int>(::getpid() % 200);
   const std::map<std::string, std::string> env{{"FASTRTPS_DEFAULT_PROFILES_FILE", profile}, {"SWARM_DOMAIN_ID", std::to_string(domain)}};
   const std::string dir = (std::filesystem::temp_directory_path() / fmt::format("swarm-bench-{}", ::getpid())).string();
   std::filesystem::create_directories(dir);
 
-  const std::vector<double> one_way = ping(domain, quick ? 200 : pings, env, dir + "/pong.log");
+  const std::vector<double> one_way = ping(domain, quick ? 200 : pings, env, dir + "/pong.log", false);
+  const std::vector<double> one_way_listener = ping(domain, quick ? 200 : pings, env, dir + "/pong-listener.log", true);
   if (flying) {
     const int rc = run_flights(one_way, domain, env, dir);
     std::filesystem::remove_all(dir);
@@ -421,6 +442,10 @@ int main(int argc, char** argv) {
                              floor.p50_us, floor.p99_us, floor.roundtrips, rtt_p50_us, rtt_p50_us / floor.p50_us);
   else
     std::cout << "ddsperf not found (Debian cyclonedds-tools): no floor measured\n";
+  const double listener_rtt_p50_us = 2.0 * percentile(one_way_listener, 0.5);
+  std::cout << fmt::format("the same, each ping written from the pong's listener (no thread hand-off): one-way p50 {:.1f} us, p99 {:.1f} us{}\n",
+                           percentile(one_way_listener, 0.5), percentile(one_way_listener, 0.99),
+                           floor.ran ? fmt::format("; round trip {:.2f}x ddsperf's", listener_rtt_p50_us / floor.p50_us) : "");
   std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10} {:>10} {:>10} {:>9} {:>16} {:>14} {:>15} {:>15} {:>22} {:>10} {:>7} {:>10}\n", "drones", "drones/pr", "recorder",
                            "rounds", "p50 (ms)", "p99 (ms)", "mean (ms)", "rounds/s", "CPU/drone/round", "RSS/drone (MB)", "RSS/process (MB)",
                            "RSS total (MB)", "recording (kB, CPU s)", "UDP drops", "secure", "start (ms)");
@@ -431,9 +456,11 @@ int main(int argc, char** argv) {
                              n.secure ? "yes" : "no", n.start_ms);
   nlohmann::ordered_json j;
   j["ping_one_way_us"] = {{"p50", percentile(one_way, 0.5)}, {"p99", percentile(one_way, 0.99)}, {"samples", one_way.size()}};
+  j["ping_listener_one_way_us"] = {{"p50", percentile(one_way_listener, 0.5)}, {"p99", percentile(one_way_listener, 0.99)}, {"samples", one_way_listener.size()}};
   if (floor.ran) {
     j["ddsperf_rtt_us"] = {{"p50", floor.p50_us}, {"p99", floor.p99_us}, {"roundtrips", floor.roundtrips}};
     j["hop_rtt_ratio"] = rtt_p50_us / floor.p50_us;
+    j["hop_rtt_ratio_listener"] = listener_rtt_p50_us / floor.p50_us;
   }
   for (const MissionNumbers& n : runs)
     j[fmt::format("mission_{}{}{}", n.drones, n.recorded ? "_recorded" : "", n.secure ? "_secure" : "")] = {
