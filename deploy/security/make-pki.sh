@@ -22,11 +22,14 @@
 #   observer      reads every swarm/* topic (swarmctl status, echo, observe), writes nothing
 #   recorder      reads every swarm/* and sim/* topic (swarmctl record, swarmctl run's scorer)
 #
-# Usage: make-pki.sh --dir DIR [--drones N] [--per-process K] [--days D]
+# Usage: make-pki.sh --dir DIR [--drones N] [--per-process K] [--process A[-B]]... [--days D]
 #                    [--not-before YYYYMMDDHHMMSSZ] [--not-after YYYYMMDDHHMMSSZ] [--identity NAME]...
 #   --drones N        drone identities for drones 0..N-1 (default 10)
 #   --per-process K   K drones per identity (drone-0-9, drone-10-19, ...), as `swarmctl run
 #                     --drones-per-process K` starts them (default 1: drone-0, drone-1, ...)
+#   --process A[-B]   instead of --drones/--per-process: one identity per drone process, of drones
+#                     A..B (repeatable; drone-A or drone-A-B), for formations whose ids do not
+#                     start at 0 (`swarmctl run --secure` passes the groups it starts)
 #   --days D          validity of certificates and grants from now (default 365)
 #   --not-before/--not-after  explicit validity of the participants' certificates (openssl ca
 #                     dates), e.g. an expired one for a test
@@ -37,11 +40,14 @@ set -euo pipefail
 
 dir="" drones=10 per=1 days=365 not_before="" not_after=""
 only=()
+processes=()
 while (($#)); do
   case "$1" in
     --dir) dir="$2"; shift 2 ;;
     --drones) drones="$2"; shift 2 ;;
     --per-process) per="$2"; shift 2 ;;
+    --process) [[ $2 =~ ^[0-9]+(-[0-9]+)?$ ]] || { echo "make-pki.sh: --process takes A or A-B (drone ids), not '$2'" >&2; exit 2; }
+               processes+=("$2"); shift 2 ;;
     --days) days="$2"; shift 2 ;;
     --not-before) not_before="$2"; shift 2 ;;
     --not-after) not_after="$2"; shift 2 ;;
@@ -218,13 +224,23 @@ issue() {   # issue NAME "pub" "pub partitions" "sub"
   permissions "$@"
 }
 
-for ((first = 0; first < drones; first += per)); do
-  last=$((first + per - 1 < drones - 1 ? first + per - 1 : drones - 1))
+drone_process() {   # drone_process FIRST LAST: the identity of a process of drones FIRST..LAST
+  local first=$1 last=$2 name parts="" id
   if ((first == last)); then name="drone-$first"; else name="drone-$first-$last"; fi
-  parts=""
   for ((id = first; id <= last; ++id)); do parts+="drone-$id "; done
   issue "$name" "$DRONE_PUB" "$parts" "$DRONE_SUB"
-done
+}
+if ((${#processes[@]})); then
+  for spec in "${processes[@]}"; do
+    first=${spec%-*} last=${spec#*-}
+    ((first <= last)) || { echo "make-pki.sh: --process $spec: the range is empty" >&2; exit 2; }
+    drone_process "$first" "$last"
+  done
+else
+  for ((first = 0; first < drones; first += per)); do
+    drone_process "$first" $((first + per - 1 < drones - 1 ? first + per - 1 : drones - 1))
+  done
+fi
 issue positioning "swarm/position_estimates" "positioning" "swarm/emitter_schedule swarm/emitter_announcement swarm/bearing_measurement"
 issue formation "swarm/emitter_schedule swarm/motion_commands swarm/formation_status" "formation" \
   "swarm/position_estimates swarm/emitter_announcement swarm/imu_state"

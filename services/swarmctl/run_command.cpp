@@ -163,6 +163,16 @@ std::string shipped(const std::string& dir, const std::string& name) {
 
 std::string pki_script() { return shipped("security", "make-pki.sh"); }
 
+namespace {
+// The drones of each drone process swarmctl run starts: the formation's ids in order, `per` a process.
+std::vector<std::vector<int>> drone_groups(const std::vector<int>& ids, int per) {
+  std::vector<std::vector<int>> groups;
+  for (std::size_t k = 0; k < ids.size(); k += static_cast<std::size_t>(per))
+    groups.emplace_back(ids.begin() + static_cast<long>(k), ids.begin() + static_cast<long>(std::min(ids.size(), k + static_cast<std::size_t>(per))));
+  return groups;
+}
+}  // namespace
+
 std::string default_profile() { return shipped("fastdds", "loopback.xml"); }
 
 int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
@@ -193,10 +203,20 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
       return exit_usage;
     }
     // A throw-away PKI for this run: an identity per process it starts, as make-pki.sh names them.
+    // One `--process A-B` per drone process, as they are started below (a formation's ids need not
+    // start at 0: the cone's are 1..15).
     const std::string script = pki_script(), pki = log_dir + "/pki";
-    const int drones = formation.ids().empty() ? 0 : formation.ids().back() + 1;
-    const std::string cmd = fmt::format("'{}' --dir '{}' --drones {} --per-process {} > '{}/pki.log' 2>&1", script, pki, drones,
-                                        std::max(1, o.drones_per_process), log_dir);
+    std::string processes;
+    for (const std::vector<int>& group : drone_groups(formation.ids(), std::max(1, o.drones_per_process))) {
+      if (group.back() - group.front() + 1 != static_cast<int>(group.size())) {
+        err << fmt::format("swarmctl run --secure: drones {} would share a process but their ids are not consecutive (make-pki.sh names a "
+                           "drone process's identity by its range); use --drones-per-process 1\n",
+                           fmt::join(group, ","));
+        return exit_usage;
+      }
+      processes += group.size() == 1 ? fmt::format(" --process {}", group.front()) : fmt::format(" --process {}-{}", group.front(), group.back());
+    }
+    const std::string cmd = fmt::format("'{}' --dir '{}'{} > '{}/pki.log' 2>&1", script, pki, processes, log_dir);
     if (script.empty() || std::system(cmd.c_str()) != 0) {
       err << fmt::format("swarmctl run: could not make the run's PKI ({}; see {}/pki.log)\n", script.empty() ? "make-pki.sh not found" : cmd, log_dir);
       return exit_usage;
@@ -278,10 +298,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
                                                  // this scorer must see the mission from its first round
                                                  "--await-peer", "swarmctl"}),
                                         env, log_dir + "/swarm-formation.log"});
-    const std::vector<int> ids = formation.ids();
-    const int per = std::max(1, o.drones_per_process);
-    for (std::size_t k = 0; k < ids.size(); k += static_cast<std::size_t>(per)) {
-      std::vector<int> group(ids.begin() + static_cast<long>(k), ids.begin() + static_cast<long>(std::min(ids.size(), k + per)));
+    for (const std::vector<int>& group : drone_groups(formation.ids(), std::max(1, o.drones_per_process))) {
       // A restarted drone goes on from its state file (rounds, commands flown, the simulated body).
       std::vector<std::string> argv =
           common({bin + "/swarm-drone", "--ids", fmt::format("{}", fmt::join(group, ",")), "--state-file", drone_state_file(group.front())});

@@ -73,6 +73,24 @@ TEST_F(Secure, ASecureMissionGivesThePlainMissionsRoundsAndFinalError) {
   for (const char* service : {"swarm-positioning", "swarm-formation"}) EXPECT_EQ(h.read(service).find("authentication_failed"), std::string::npos);
 }
 
+// The cone's drones are 1..15: run --secure makes an identity per process it starts (drone-1-5,
+// drone-6-10, drone-11-15), not make-pki.sh's groups from 0 (drone-0-4 …, whose drone-1-5 was
+// missing: the processes could not authenticate).
+TEST_F(Secure, RunSecureGivesEachDroneProcessOfAFormationNotFromZeroItsIdentity) {
+  Harness h;
+  const std::string logs = std::filesystem::path(h.log("x")).parent_path().string(), run_out = h.log("run-stdout");
+  auto& run = h.start("swarmctl-run", {"swarmctl", "run", kScenarios + "cumcm-q2-cone.textproto", "--secure", "--drones-per-process", "5", "--json",
+                                       "--domain", std::to_string(h.domain()), "--log-dir", logs},
+                      run_out);
+  ASSERT_EQ(Harness::wait_exit(run, 90s), std::optional<int>(0)) << h.read("swarmctl-run");
+  const auto rows = json_lines(run_out);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_TRUE(rows.back()["summary"]["converged"].get<bool>());
+  for (const char* identity : {"drone-1-5", "drone-6-10", "drone-11-15"})
+    EXPECT_TRUE(std::filesystem::exists(logs + "/pki/" + identity + ".pem")) << identity;
+  EXPECT_FALSE(std::filesystem::exists(logs + "/pki/drone-0-4.pem"));
+}
+
 TEST_F(Secure, WithoutCredentialsAParticipantSeesNothingAndReachesNoOne) {
   Harness h;
   const std::string sc = "cumcm-q1-3.textproto", pki = make_pki(h, "pki");
