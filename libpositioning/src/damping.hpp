@@ -37,6 +37,7 @@ class Damping {
 class GainDamping {
  public:
   using Next = Damping::Next;
+  explicit GainDamping(double lambda = 1e-3) : lambda_(lambda) {}
   [[nodiscard]] double lambda() const { return lambda_; }
   Next after(bool improved, double rho, bool small_step) {
     if (small_step) return Next::converged;

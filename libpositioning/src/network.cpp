@@ -388,7 +388,10 @@ Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& 
   normal.triplets = {};
   Normal trial = normal;
   NetworkSolution out;
-  detail::GainDamping damping;
+  // τ = 1e-6: Madsen, Nielsen & Tingleff's choice for a start believed good (every start here is a
+  // belief, a fix or a slot near the answer); 1e-3 spent the first iterations only undamping
+  // (1000 drones with history: 83 → 64 ms a round, 100: 5.5 → 4.8 ms).
+  detail::GainDamping damping(1e-6);
   Eigen::SimplicialLDLT<SparseMatrix> ldlt;
   SparseMatrix damped = pattern.matrix;
   if (l.cols > 0) ldlt.analyzePattern(damped);
