@@ -20,16 +20,34 @@ SelectedInverse::SelectedInverse(const Eigen::SimplicialLDLT<Eigen::SparseMatrix
   }
   diag_.assign(n, 0.0);
   below_.assign(n, {});
+  // Σ_k Z_ik L_kj for every row i of column j, by walking the Z columns of the rows k of column j
+  // once each (Z_ik with i > k is in Z's column k, with i < k in column i: each pair is met once and
+  // serves both), with `where` marking column j's rows. The pairwise binary searches this replaces
+  // were 20 ms of a 1000-drone round with history (its columns hold every emitter ever).
+  std::vector<int> where(n, -1);
+  std::vector<double> acc;
   for (int j = n - 1; j >= 0; --j) {
     const auto& col = lower[j];
-    below_[j].reserve(col.size());
-    for (const auto& [i, unused] : col) {
-      double sum = 0.0;
-      for (const auto& [k, lkj] : col) sum += *(i >= k ? z(i, k) : z(k, i)) * lkj;  // on the pattern: see the header
-      below_[j].emplace_back(i, -sum);
+    const std::size_t q = col.size();
+    for (std::size_t t = 0; t < q; ++t) where[col[t].first] = static_cast<int>(t);
+    acc.assign(q, 0.0);
+    for (std::size_t t = 0; t < q; ++t) {
+      const auto [k, lkj] = col[t];
+      acc[t] += diag_[k] * lkj;
+      for (const auto& [r, zrk] : below_[k]) {  // on the pattern: see the header
+        const int at = where[r];
+        if (at < 0) continue;
+        acc[at] += zrk * lkj;
+        acc[t] += zrk * col[at].second;
+      }
     }
+    below_[j].reserve(q);
     double sum = 0.0;
-    for (std::size_t q = 0; q < col.size(); ++q) sum += below_[j][q].second * col[q].second;
+    for (std::size_t t = 0; t < q; ++t) {
+      below_[j].emplace_back(col[t].first, -acc[t]);
+      sum -= acc[t] * col[t].second;
+      where[col[t].first] = -1;
+    }
     diag_[j] = 1.0 / d(j) - sum;
   }
 }
