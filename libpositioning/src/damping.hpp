@@ -53,7 +53,7 @@ class GainDamping {
   }
 
  private:
-  double lambda_ = 1e-3;
+  double lambda_;
   double nu_ = 2.0;
 };
 

@@ -232,7 +232,7 @@ SparseMatrix assemble(const Normal& n, int cols) {
 // 1000 drones the solver spent a third of its time sorting triplets, copying matrices and ordering
 // them again every Levenberg-Marquardt iteration.)
 struct Pattern {
-  SparseMatrix matrix;    // the values of the accepted state
+  SparseMatrix matrix;        // the pattern (its values: a Normal's, once take() copied them)
   std::vector<int> slots;     // per contribution of accumulate(), its index in the values
   std::vector<int> diagonal;  // per column, the index of its diagonal entry
 
@@ -252,7 +252,7 @@ struct Pattern {
     for (const auto& t : structural.triplets) slots.push_back(slot(t.row(), t.col()));
     for (int k = 0; k < cols; ++k) diagonal.push_back(slot(k, k));
   }
-  [[nodiscard]] double diag(int k) const { return matrix.valuePtr()[diagonal[k]]; }
+  [[nodiscard]] double diag(const Normal& n, int k) const { return n.values[diagonal[k]]; }
   void take(const Normal& n) { std::copy(n.values.begin(), n.values.end(), matrix.valuePtr()); }
 };
 
@@ -400,25 +400,28 @@ Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& 
   auto stationary = [&](const Normal& n) {
     if (n.sum_squared <= 1e-28 * std::max(1, n.measurements)) return true;
     for (int k = 0; k < l.cols; ++k) {
-      const double d = pattern.diag(k);
+      const double d = pattern.diag(n, k);
       if (d > 0 && std::abs(n.rhs(k)) > 1e-10 * std::sqrt(d * n.sum_squared)) return false;
     }
     return true;
   };
   State next = s;
+  VectorXd damping_diagonal(l.cols);  // λD, D the accepted state's curvature per column
   for (int it = 0; it < options.max_iterations && l.cols > 0; ++it) {
     if (stationary(normal)) {
       out.converged = true;
       break;
     }
     std::copy(normal.values.begin(), normal.values.end(), damped.valuePtr());
-    for (int k = 0; k < l.cols; ++k) damped.valuePtr()[pattern.diagonal[k]] += damping.lambda() * std::max(pattern.diag(k), 1e-12);
+    for (int k = 0; k < l.cols; ++k) {
+      damping_diagonal(k) = damping.lambda() * std::max(pattern.diag(normal, k), 1e-12);
+      damped.valuePtr()[pattern.diagonal[k]] += damping_diagonal(k);
+    }
     ldlt.factorize(damped);
     if (ldlt.info() != Eigen::Success) return make_error(ErrorCode::degenerate_geometry, "network: normal equations not factorisable");
     const VectorXd delta = ldlt.solve(normal.rhs);
     // The linear model's cost decrease, δᵀ(Jᵀr + λDδ) (from (JᵀJ + λD)δ = Jᵀr): ρ compares it with the real one.
-    double predicted = delta.dot(normal.rhs);
-    for (int k = 0; k < l.cols; ++k) predicted += damping.lambda() * std::max(pattern.diag(k), 1e-12) * delta(k) * delta(k);
+    const double predicted = delta.dot(normal.rhs) + delta.dot(damping_diagonal.cwiseProduct(delta));
     // At the minimum to rounding: the step promises less than the cost's own rounding (with an
     // information prior, xᵀΛx − 2ηᵀx + c cancels large terms: at 1000 drones the cost of a state
     // scattered by 1e-9 of itself, and nine of twenty iterations were rejected steps promising 1e-14).
@@ -446,7 +449,6 @@ Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& 
     if (improved) {
       std::swap(s, next);
       std::swap(normal, trial);
-      pattern.take(normal);
     }
     const auto step = damping.after(improved, rho, small_step);
     if (step == detail::Damping::Next::converged) out.converged = true;
@@ -458,6 +460,7 @@ Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& 
   out.sum_squared = normal.sum_squared;
   out.measurements = normal.measurements;
   out.parameters = l.cols + p.information.parameters;
+  pattern.take(normal);  // the accepted state's matrix, for its covariances
   covariances(p, l, pattern.matrix, out, l.cols > 0 ? &ldlt : nullptr);
   if (!out.converged)
     return make_error(ErrorCode::no_convergence, fmt::format("network: no convergence in {} iterations", out.iterations));
