@@ -50,8 +50,17 @@ std::optional<sim::RoundRecord> MissionObserver::next() {
     next_round_ = 1;
     return r;
   }
-  const auto it = statuses_.find(next_round_);
-  if (it == statuses_.end()) return std::nullopt;
+  auto it = statuses_.find(next_round_);
+  if (it == statuses_.end()) {
+    // A later round's status is in: this round's never will be. The topic keeps the latest status
+    // only (KEEP_LAST 1) and delivers in order, so on a lossy link a status not yet repaired when the
+    // next one is written is gone (network_faults at 20 %: round 1's, and the scorer waited for it
+    // until the formation had ended). The round is skipped and named.
+    it = statuses_.upper_bound(next_round_);
+    if (it == statuses_.end()) return std::nullopt;
+    for (int round = next_round_; round < it->first; ++round) skipped_.push_back(round);
+    next_round_ = it->first;
+  }
   const msg::FormationStatus& s = it->second.status;
   // Every drone that took part publishes its pose after flying its command of the round.
   if (!poses_complete(s, next_round_) && Clock::now() - it->second.arrived < pose_grace_) return std::nullopt;

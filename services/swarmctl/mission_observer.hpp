@@ -11,6 +11,7 @@
 #include <chrono>
 #include <map>
 #include <optional>
+#include <vector>
 
 namespace swarm::cli {
 
@@ -27,6 +28,8 @@ class MissionObserver {
   // The phase of the last round handed out by next().
   [[nodiscard]] std::optional<msg::FormationPhase> last_phase() const { return last_phase_; }
   [[nodiscard]] const std::map<int, msg::DroneState>& last_states() const { return last_states_; }
+  // Rounds whose status never came (a later one did): not scored.
+  [[nodiscard]] const std::vector<int>& skipped() const { return skipped_; }
 
  private:
   struct Status {
@@ -44,6 +47,7 @@ class MissionObserver {
   int next_round_ = 0;
   std::optional<msg::FormationPhase> last_phase_;
   std::map<int, msg::DroneState> last_states_;
+  std::vector<int> skipped_;
 };
 
 }  // namespace swarm::cli

@@ -358,6 +358,10 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   stop_children(supervisor, err);
   participant.reset();
   report_recording(recorder.get(), err);
+  if (!observer.skipped().empty())
+    err << fmt::format("swarmctl run: the status of round(s) {} never reached this scorer (a later one did; the topic keeps only the "
+                       "latest): not scored\n",
+                       fmt::join(observer.skipped(), ","));
 
   std::vector<int> lost;
   for (const auto& [id, state] : observer.last_states())

@@ -7,3 +7,7 @@ gtest_discover_tests(id_list_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_executable(profiles_test profiles_test.cpp)
 target_link_libraries(profiles_test PRIVATE swarm::dds GTest::gtest_main swarm_flags)
 gtest_discover_tests(profiles_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(mission_observer_test mission_observer_test.cpp)
+target_link_libraries(mission_observer_test PRIVATE swarmctl_dds GTest::gtest_main swarm_flags)
+gtest_discover_tests(mission_observer_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

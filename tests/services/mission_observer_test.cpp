@@ -1,0 +1,66 @@
+// The scorer of a DDS mission and the formation status topic's KEEP_LAST 1: a status that a later one
+// replaced before it was repaired never comes, and the scorer goes on past it instead of waiting for
+// it until the mission has ended (network_faults at 20 % loss: nothing scored).
+#include "mission_observer.hpp"
+
+#include <gtest/gtest.h>
+
+namespace swarm::cli {
+namespace {
+
+msg::FormationStatus status(int round, msg::FormationPhase phase, const std::vector<int>& drones) {
+  msg::FormationStatus s;
+  s.round(static_cast<std::uint32_t>(round));
+  s.phase(phase);
+  for (int id : drones) {
+    msg::DroneStatus d;
+    d.drone(id);
+    d.state(msg::DRONE_OK);
+    s.drones().push_back(d);
+  }
+  return s;
+}
+
+msg::GroundTruth pose(int drone, int round) {
+  msg::GroundTruth g;
+  g.drone(drone);
+  g.round(static_cast<std::uint32_t>(round));
+  g.x(10.0 * drone);
+  return g;
+}
+
+TEST(MissionObserver, ARoundWhoseStatusALaterOneReplacedIsSkippedAndNamed) {
+  const control::Formation formation = control::Formation::circle(100.0, 3);
+  MissionObserver observer(formation);
+  const std::vector<int> ids = formation.ids();
+  for (int id : ids) observer.on_truth(pose(id, 0));
+  for (int id : ids) observer.on_truth(pose(id, 2));
+  observer.on_status(status(2, msg::PHASE_CONVERGED, ids));  // round 1's status was lost
+  const auto initial = observer.next();
+  ASSERT_TRUE(initial);
+  EXPECT_EQ(initial->round, 0);
+  const auto second = observer.next();
+  ASSERT_TRUE(second) << "the scorer waited for round 1";
+  EXPECT_EQ(second->round, 2);
+  EXPECT_EQ(observer.last_phase(), std::optional<msg::FormationPhase>(msg::PHASE_CONVERGED));
+  EXPECT_EQ(observer.skipped(), std::vector<int>{1});
+  EXPECT_FALSE(observer.next());
+}
+
+TEST(MissionObserver, RoundsInOrderSkipNothing) {
+  const control::Formation formation = control::Formation::circle(100.0, 3);
+  MissionObserver observer(formation);
+  const std::vector<int> ids = formation.ids();
+  for (int round = 0; round <= 2; ++round)
+    for (int id : ids) observer.on_truth(pose(id, round));
+  observer.on_status(status(1, msg::PHASE_ADJUSTING, ids));
+  ASSERT_TRUE(observer.next());
+  ASSERT_EQ(observer.next()->round, 1);
+  EXPECT_FALSE(observer.next()) << "round 2 has no status yet";
+  observer.on_status(status(2, msg::PHASE_CONVERGED, ids));
+  ASSERT_EQ(observer.next()->round, 2);
+  EXPECT_TRUE(observer.skipped().empty());
+}
+
+}  // namespace
+}  // namespace swarm::cli
