@@ -64,9 +64,13 @@ cd "$dir"
 umask 077
 
 readonly ORG="SilentSwarm"
+# Domains 0..230: the DDS Security specification's range, and all Cyclone DDS 0.10 accepts in a
+# governance or permissions document (a 231 there makes it refuse the whole file, code 137/138).
+readonly MAX_DOMAIN=230
 # Grant validity (the permissions' own dates, UTC), from a day ago (clocks of hosts differ) for --days.
 # (Fast DDS compares the grant's subject_name with the certificate's subject in RFC 2253 order,
-# the last RDN first: CN=..., O=....)
+# the last RDN first: CN=...,O=...; Cyclone DDS splits it at the commas and compares exactly, so no
+# space after them.)
 grant_from=$(date -u -d "-1 day" +%Y-%m-%dT%H:%M:%S)
 grant_until=$(date -u -d "+$days days" +%Y-%m-%dT%H:%M:%S)
 
@@ -139,13 +143,13 @@ permissions() {
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
   <permissions>
     <grant name="$name">
-      <subject_name>CN=$name, O=$ORG</subject_name>
+      <subject_name>CN=$name,O=$ORG</subject_name>
       <validity>
         <not_before>$grant_from</not_before>
         <not_after>$grant_until</not_after>
       </validity>
       <allow_rule>
-        <domains><id_range><min>0</min><max>232</max></id_range></domains>
+        <domains><id_range><min>0</min><max>$MAX_DOMAIN</max></id_range></domains>
 EOF
     if [[ -n $pub ]]; then
       echo "        <publish>"
@@ -177,7 +181,7 @@ governance() {
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
   <domain_access_rules>
     <domain_rule>
-      <domains><id_range><min>0</min><max>232</max></id_range></domains>
+      <domains><id_range><min>0</min><max>$MAX_DOMAIN</max></id_range></domains>
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>

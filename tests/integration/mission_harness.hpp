@@ -154,6 +154,15 @@ class Harness {
 };
 
 // The test's own window on the mission: status and truth through a MissionObserver.
+// deploy/security/make-pki.sh into the test's log folder (`extra`: more options); the directory.
+inline std::string make_pki(Harness& h, const std::string& name, const std::string& extra = "") {
+  const std::string dir = std::filesystem::path(h.log("x")).parent_path() / name;
+  const std::string cmd = "'" + std::string(SWARM_SOURCE_DIR) + "/deploy/security/make-pki.sh' --dir '" + dir + "' --drones 10 " + extra + " > '" +
+                          h.log("make-pki-" + name) + "' 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << h.read("make-pki-" + name);
+  return dir;
+}
+
 class Watcher {
  public:
   Watcher(int domain, const control::Formation& formation) : observer_(formation) {

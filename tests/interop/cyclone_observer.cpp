@@ -3,9 +3,10 @@
 // round's sample) and every status as a JSON line
 // ({"topic": ..., fields}), until a converged (or failed) status, then for --linger seconds more.
 //
-//   cyclone_observer --domain D [--timeout S] [--linger S]
-// Exit 0 after a final status, 1 on timeout, 2 on a DDS error. Discovery is whatever CYCLONEDDS_URI
-// says (the tests use deploy/cyclonedds/loopback.xml).
+//   cyclone_observer --domain D [--timeout S] [--linger S] [--partition P]
+// Exit 0 after a final status, 1 on timeout, 2 on a DDS error. Discovery (and DDS Security) is
+// whatever CYCLONEDDS_URI says (the tests use deploy/cyclonedds/loopback.xml). --partition: the
+// readers' partition ("*" reads a secure mission, whose writers each publish in their own).
 
 #include "cyclone_qos.hpp"
 #include "swarm.h"
@@ -80,14 +81,16 @@ bool drain(dds_entity_t reader) {
 int main(int argc, char** argv) {
   int domain = -1;
   double timeout_s = 60, linger_s = 0.5;
+  std::string partition;
   for (int k = 1; k + 1 < argc; k += 2) {
     const std::string a = argv[k];
     if (a == "--domain") domain = std::atoi(argv[k + 1]);
     else if (a == "--timeout") timeout_s = std::atof(argv[k + 1]);
     else if (a == "--linger") linger_s = std::atof(argv[k + 1]);
+    else if (a == "--partition") partition = argv[k + 1];
   }
   if (domain < 0 || domain > 232) {
-    std::cerr << "usage: cyclone_observer --domain D [--timeout S] [--linger S]\n";
+    std::cerr << "usage: cyclone_observer --domain D [--timeout S] [--linger S] [--partition P]\n";
     return 2;
   }
   const dds_entity_t participant = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
@@ -98,8 +101,14 @@ int main(int argc, char** argv) {
   const dds_entity_t estimates_topic = dds_create_topic(participant, &swarm_msg_PositionEstimates_desc, "swarm/position_estimates", nullptr, nullptr);
   const dds_entity_t status_topic = dds_create_topic(participant, &swarm_msg_FormationStatus_desc, "swarm/formation_status", nullptr, nullptr);
   const auto estimates_qos = swarm::interop::topic_qos(4), status_qos = swarm::interop::topic_qos(1);
-  const dds_entity_t estimates = dds_create_reader(participant, estimates_topic, estimates_qos.get(), nullptr);
-  const dds_entity_t status = dds_create_reader(participant, status_topic, status_qos.get(), nullptr);
+  dds_entity_t subscriber = participant;
+  if (!partition.empty()) {
+    const swarm::interop::Qos sub(dds_create_qos());
+    dds_qset_partition1(sub.get(), partition.c_str());
+    subscriber = dds_create_subscriber(participant, sub.get(), nullptr);
+  }
+  const dds_entity_t estimates = dds_create_reader(subscriber, estimates_topic, estimates_qos.get(), nullptr);
+  const dds_entity_t status = dds_create_reader(subscriber, status_topic, status_qos.get(), nullptr);
   if (estimates < 0 || status < 0) {
     std::cerr << "cyclone_observer: cannot create readers: " << dds_strretcode(estimates < 0 ? estimates : status) << "\n";
     dds_delete(participant);

@@ -16,9 +16,11 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <fstream>
 #include <cstdlib>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 namespace swarm::test {
@@ -93,6 +95,57 @@ TEST_F(Interop, CycloneObserverSeesTheEstimatesAndStatusesSwarmctlReports) {
       EXPECT_EQ(it->second["y"].get<double>(), want.position().y()) << "round " << want.round() << " drone " << want.drone();
     }
   }
+}
+
+// DDS Security across vendors: a Cyclone observer with the `observer` identity of make-pki.sh's PKI
+// (Debian's Cyclone plugins) authenticates to a secure mission's positioning and formation, reads
+// their encrypted topics in every partition ("*": secure writers publish in their own) and sees what
+// swarmctl reports. It works because Cyclone starts those handshakes: the participant with the lower
+// GUID starts, the GUID begins with SHA-256 of the certificate's subject, and "O=SilentSwarm,
+// CN=observer" hashes below positioning's and formation's. With a drone whose subject hashes lower,
+// Fast DDS 2.9 starts, proposes DH-MODP with a raw key Cyclone 0.10 cannot decode, and the handshake
+// fails (logged by Cyclone; the README's security section lists which).
+TEST_F(Interop, CycloneObserverWithItsCredentialsReadsASecureMission) {
+  Harness h;
+  const std::string pki = make_pki(h, "pki"), security = h.log("cyclone-security.xml");
+  {
+    std::ofstream x(security);
+    x << "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain id=\"any\"><Security><Authentication>"
+      << "<IdentityCA>file://" << pki << "/identity_ca.pem</IdentityCA><IdentityCertificate>file://" << pki
+      << "/observer.pem</IdentityCertificate><PrivateKey>file://" << pki << "/observer.key</PrivateKey></Authentication><AccessControl>"
+      << "<PermissionsCA>file://" << pki << "/permissions_ca.pem</PermissionsCA><Governance>file://" << pki
+      << "/governance.smime</Governance><Permissions>file://" << pki << "/observer.smime</Permissions></AccessControl>"
+      << "</Security></Domain></CycloneDDS>\n";
+  }
+  const std::string uri = kCycloneProfile + ",file://" + security;
+  ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+  auto& observer = h.start_external("cyclone-observer",
+                                    {kBin + "/cyclone_observer", "--domain", std::to_string(h.domain()), "--timeout", "90", "--partition", "*"},
+                                    h.log("cyclone-observer-stdout"));
+  const auto rows = run_recorded(h, "cumcm-q1-3.textproto", h.log("mission") + ".swarmrec", h.domain(),
+                                 {"--round-period-ms", "1000", "--security-dir", pki});
+  ASSERT_EQ(Harness::wait_exit(observer, 30s), std::optional<int>(0)) << h.read("cyclone-observer");
+  std::map<int, nlohmann::json> statuses;
+  std::set<std::pair<int, int>> estimated;
+  for (const auto& j : json_lines(h.log("cyclone-observer-stdout"))) {
+    if (j["topic"] == "swarm/formation_status") statuses[j["round"].get<int>()] = j;
+    else if (j["round"].get<int>() > 0) estimated.insert({j["round"].get<int>(), j["drone"].get<int>()});
+  }
+  std::map<int, nlohmann::json> reported;  // swarmctl's rows by round
+  for (const auto& row : rows)
+    if (row.contains("round")) reported[row["round"].get<int>()] = row;
+  ASSERT_FALSE(rows.empty());
+  ASSERT_TRUE(rows.back().contains("summary"));
+  const int rounds = rows.back()["summary"]["rounds"].get<int>();
+  ASSERT_GE(rounds, 1);
+  for (int r = 1; r <= rounds; ++r) {
+    ASSERT_TRUE(statuses.count(r)) << "round " << r << " missing in " << h.read("cyclone-observer-stdout");
+    ASSERT_TRUE(reported.count(r)) << "round " << r;
+    EXPECT_EQ(statuses[r]["emitters"], reported[r]["emitters"]) << "round " << r;
+    EXPECT_EQ(statuses[r]["max_estimated_error_m"].get<double>(), reported[r]["estimated_max_error_m"].get<double>()) << "round " << r;
+    for (int d = 0; d <= 9; ++d) EXPECT_TRUE(estimated.count({r, d})) << "round " << r << " drone " << d;
+  }
+  EXPECT_TRUE(statuses[rounds]["converged"].get<bool>());
 }
 
 TEST_F(Interop, PositioningAcceptsBearingMeasurementsWrittenWithCyclone) {

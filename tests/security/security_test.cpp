@@ -15,14 +15,6 @@ using namespace std::chrono_literals;
 
 const std::string kMakePki = std::string(SWARM_SOURCE_DIR) + "/deploy/security/make-pki.sh";
 
-// make-pki.sh into the test's log folder; the directory.
-std::string make_pki(Harness& h, const std::string& name, const std::string& extra = "") {
-  const std::string dir = std::filesystem::path(h.log("x")).parent_path() / name;
-  const std::string cmd = fmt::format("'{}' --dir '{}' --drones 10 {} > '{}' 2>&1", kMakePki, dir, extra, h.log("make-pki-" + name));
-  EXPECT_EQ(std::system(cmd.c_str()), 0) << h.read("make-pki-" + name);
-  return dir;
-}
-
 // SWARM_SECURITY_DIR for this test process's own participants, restored after.
 class Secure : public ::testing::Test {
  protected:
@@ -155,6 +147,23 @@ TEST_F(Secure, DroneCredentialsCannotWriteMotionCommands) {
     ADD_FAILURE() << "a drone created a swarm/motion_commands writer";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("permissions of 'drone-3' do not allow writing swarm/motion_commands"), std::string::npos) << e.what();
+  }
+}
+
+// The PKI grants domains 0..230 (the DDS Security range; Cyclone DDS 0.10 refuses documents past it):
+// a secure participant past them is refused with that reason, not with Fast DDS's bare failure.
+TEST_F(Secure, ADomainThePkiDoesNotGrantIsRefusedWithItsReason) {
+  Harness h;
+  use(make_pki(h, "pki"));
+  dds::ParticipantOptions po;
+  po.domain = 231;
+  po.name = "test domain 231";
+  po.identity = "observer";
+  try {
+    dds::Participant p(po);
+    ADD_FAILURE() << "a secure participant was created on domain 231";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("domain 231 is outside 0..230"), std::string::npos) << e.what();
   }
 }
 

@@ -30,6 +30,8 @@ namespace {
 // (re)starts; a malformed file is refused after the same wait.
 constexpr std::chrono::milliseconds kProfilesPatience{30000};
 constexpr std::chrono::milliseconds kProfilesRetry{500};
+// The domains make-pki.sh grants (the DDS Security range; Cyclone DDS 0.10 refuses documents past it).
+constexpr int kMaxSecureDomain = 230;
 }  // namespace
 
 bool load_profiles_file(const std::string& path, std::chrono::milliseconds patience, std::chrono::milliseconds retry) {
@@ -234,6 +236,10 @@ Participant::Participant(const ParticipantOptions& options, std::function<void(c
     secure_ = true;
     identity_ = options.identity;
     if (options.identity.empty()) throw std::runtime_error("secure mode (SWARM_SECURITY_DIR): this participant has no identity");
+    if (domain_ > kMaxSecureDomain)
+      throw std::invalid_argument(fmt::format("secure mode: DDS domain {} is outside 0..{}, the domains the governance and permissions "
+                                              "documents grant (deploy/security/make-pki.sh)",
+                                              domain_, kMaxSecureDomain));
     apply_security(qos, pki, options.identity);
     partitions = options.partitions.empty() ? std::vector<std::string>{options.identity} : options.partitions;
     writers_ = std::make_shared<WriterRegistry>();
