@@ -10,6 +10,13 @@
   transports are off, and discovery goes to unicast initial peers on 127.0.0.1 (participant ids
   0..maxInitialPeersRange-1 of the domain) instead of the multicast group. Nothing leaves the machine.
 
+  Discovery (and with DDS Security the handshakes, key exchange and crypto tokens) goes over UDP
+  only (metatrafficUnicastLocatorList), user data over shared memory: the default of Fast DDS 2.10.2
+  and later ("no metatraffic over SHM", eProsima/Fast-DDS#3753), not of 2.9.1. With discovery over
+  the default SHM port (512 KB, 512 message slots, overflows dropped silently) a secure mission of
+  12 participants lost builtin traffic: endpoints stayed unmatched and the mission failed to start
+  in 2 of 2 runs (48 s each); with it over UDP and a larger segment, 4 of 4 converged in 5 s.
+
   Use:  FASTRTPS_DEFAULT_PROFILES_FILE=deploy/fastdds/loopback-shm.xml swarm-formation ...
   (Fast DDS 2.9 reads FASTRTPS_DEFAULT_PROFILES_FILE; the services call load_profiles() first.)
   The domain comes from --domain or SWARM_DOMAIN_ID, not from this file.
@@ -20,6 +27,10 @@
       <transport_descriptor>
         <transport_id>swarm_shm</transport_id>
         <type>SHM</type>
+        <!-- a round's burst (the 2.9.1 defaults: 512 KB, 512 slots, 1 s health timeout on a busy host) -->
+        <segment_size>8388608</segment_size>
+        <port_queue_capacity>4096</port_queue_capacity>
+        <healthy_check_timeout_ms>5000</healthy_check_timeout_ms>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>swarm_loopback_udp</transport_id>
@@ -43,6 +54,14 @@
           <transport_id>swarm_loopback_udp</transport_id>
         </userTransports>
         <builtin>
+          <!-- discovery over UDP on 127.0.0.1 only (the port comes from the participant id) -->
+          <metatrafficUnicastLocatorList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </metatrafficUnicastLocatorList>
           <initialPeersList>
             <locator>
               <udpv4>
