@@ -21,6 +21,8 @@
 #                 estimates, announcements, swarm/imu_state
 #   observer      reads every swarm/* topic (swarmctl status, echo, observe), writes nothing
 #   recorder      reads every swarm/* and sim/* topic (swarmctl record, swarmctl run's scorer)
+# With --hardware (real drones, no simulator) nobody may write or read sim/*: the drones publish
+# only what their sensors and airframes give, and the recorder reads swarm/* only.
 #
 # Usage: make-pki.sh --dir DIR [--drones N] [--per-process K] [--process A[-B]]... [--days D]
 #                    [--not-before YYYYMMDDHHMMSSZ] [--not-after YYYYMMDDHHMMSSZ] [--identity NAME]...
@@ -34,11 +36,12 @@
 #   --not-before/--not-after  explicit validity of the participants' certificates (openssl ca
 #                     dates), e.g. an expired one for a test
 #   --identity NAME   only (re)issue these identities (repeatable); default: all of the roles
+#   --hardware        a PKI for real drones: no sim/* rights in any permissions document
 # Idempotent: the CAs and existing keys and certificates are kept; the governance and permissions
 # documents are written again (cheap, and they follow --drones). Nothing here leaves DIR.
 set -euo pipefail
 
-dir="" drones=10 per=1 days=365 not_before="" not_after=""
+dir="" drones=10 per=1 days=365 not_before="" not_after="" hardware=0
 only=()
 processes=()
 while (($#)); do
@@ -52,7 +55,8 @@ while (($#)); do
     --not-before) not_before="$2"; shift 2 ;;
     --not-after) not_after="$2"; shift 2 ;;
     --identity) only+=("$2"); shift 2 ;;
-    -h|--help) sed -n '2,38p' "$0"; exit 0 ;;
+    --hardware) hardware=1; shift ;;
+    -h|--help) sed -n '2,41p' "$0"; exit 0 ;;
     *) echo "make-pki.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -218,8 +222,10 @@ make_ca identity "SilentSwarm identity CA"
 make_ca permissions "SilentSwarm permissions CA"
 governance
 
-readonly DRONE_PUB="swarm/bearing_measurement swarm/emitter_announcement swarm/imu_state sim/ground_truth sim/emission"
-readonly DRONE_SUB="swarm/emitter_schedule swarm/motion_commands sim/emission"
+# The simulator's topics: a simulated drone publishes its truth and its signal, and hears the others'.
+if ((hardware)); then SIM_PUB="" SIM_SUB="" SIM_READ=""; else SIM_PUB="sim/ground_truth sim/emission" SIM_SUB="sim/emission" SIM_READ="sim/ground_truth sim/emission"; fi
+readonly DRONE_PUB="swarm/bearing_measurement swarm/emitter_announcement swarm/imu_state${SIM_PUB:+ $SIM_PUB}"
+readonly DRONE_SUB="swarm/emitter_schedule swarm/motion_commands${SIM_SUB:+ $SIM_SUB}"
 readonly ALL_SWARM="swarm/emitter_schedule swarm/emitter_announcement swarm/bearing_measurement swarm/position_estimates swarm/motion_commands swarm/imu_state swarm/formation_status"
 
 issue() {   # issue NAME "pub" "pub partitions" "sub"
@@ -249,5 +255,5 @@ issue positioning "swarm/position_estimates" "positioning" "swarm/emitter_schedu
 issue formation "swarm/emitter_schedule swarm/motion_commands swarm/formation_status" "formation" \
   "swarm/position_estimates swarm/emitter_announcement swarm/imu_state"
 issue observer "" "" "$ALL_SWARM"
-issue recorder "" "" "$ALL_SWARM sim/ground_truth sim/emission"
+issue recorder "" "" "$ALL_SWARM${SIM_READ:+ $SIM_READ}"
 echo "make-pki.sh: PKI in $(pwd): identity and permissions CAs, governance, $(ls ./*.smime | grep -vc governance) identities"

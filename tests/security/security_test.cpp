@@ -150,6 +150,23 @@ TEST_F(Secure, DroneCredentialsCannotWriteMotionCommands) {
   }
 }
 
+// A PKI for real drones (make-pki.sh --hardware) grants nobody the simulator's topics: a drone can
+// no longer publish "truth", which a simulated drone's identity may.
+TEST_F(Secure, WithAHardwarePkiADroneCannotWriteTheSimulatorsTruth) {
+  Harness h;
+  use(make_pki(h, "sim-pki"));
+  EXPECT_NO_THROW(as_drone_3(h, "simulated drone 3")->writer(dds::kGroundTruth)) << "a simulated drone publishes its pose";
+  use(make_pki(h, "hardware-pki", "--hardware"));
+  const auto drone = as_drone_3(h, "real drone 3");
+  EXPECT_NO_THROW(drone->writer(dds::kBearingMeasurement));
+  try {
+    drone->writer(dds::kGroundTruth);
+    ADD_FAILURE() << "a drone of a hardware PKI created a sim/ground_truth writer";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("permissions of 'drone-3' do not allow writing sim/ground_truth"), std::string::npos) << e.what();
+  }
+}
+
 // The PKI grants domains 0..230 (the DDS Security range; Cyclone DDS 0.10 refuses documents past it):
 // a secure participant past them is refused with that reason, not with Fast DDS's bare failure.
 TEST_F(Secure, ADomainThePkiDoesNotGrantIsRefusedWithItsReason) {
