@@ -130,6 +130,10 @@ std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
     return at.error(s, {{"noise"}, {"outlier_fraction"}}, "outlier_fraction must be in [0, 0.5]: a majority of gross errors is no longer an outlier");
   if (!(s.noise().outlier_deg() >= 0.0 && s.noise().outlier_deg() <= 90.0))
     return at.error(s, {{"noise"}, {"outlier_deg"}}, "outlier_deg must be in [0, 90]");
+  if (!(s.noise().drift_m() >= 0.0 && s.noise().drift_m() < kMaxLengthM))
+    return at.error(s, {{"noise"}, {"drift_m"}}, "drift_m must be a length >= 0 (0: no drift)");
+  if (s.noise().drift_m() > 0.0 && s.has_flight_plan())
+    return at.error(s, {{"noise"}, {"drift_m"}}, "drift_m is for hovering formations: a flight models its own dead reckoning (controller.dead_reckoning_noise_m)");
   const Attitude& j = s.noise().attitude_jitter_deg();
   for (const auto& [value, name] : {std::pair{j.roll(), "roll"}, {j.pitch(), "pitch"}, {j.yaw(), "yaw"}})
     if (!(value >= 0.0 && value < 45.0)) return at.error(s, {{"noise"}, {"attitude_jitter_deg"}, {name}}, "jitter must be in [0, 45) degrees");
@@ -149,6 +153,13 @@ std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
   if (!finite_positive(s.stop().tolerance_m())) return at.error(s, {{"stop"}, {"tolerance_m"}}, "tolerance_m must be positive");
   if (s.stop().max_rounds() < 1 || s.stop().max_rounds() > 100000)
     return at.error(s, {{"stop"}, {"max_rounds"}}, "max_rounds must be in [1, 100000]");
+  if (s.stop().keep_station_rounds() < 0 || s.stop().keep_station_rounds() > 100000)
+    return at.error(s, {{"stop"}, {"keep_station_rounds"}}, "keep_station_rounds must be in [0, 100000]");
+  if (s.stop().keep_station_rounds() > 0 && !(s.emitter_policy().quiet_below_m() > 0.0))
+    return at.error(s, {{"stop"}, {"keep_station_rounds"}},
+                    "keep_station_rounds needs emitter_policy.quiet_below_m > 0: the predicted error that calls a round");
+  if (s.stop().keep_station_rounds() > 0 && s.has_flight_plan())
+    return at.error(s, {{"stop"}, {"keep_station_rounds"}}, "keep_station_rounds is for hovering formations, not flights");
   if (s.snapshots_per_round() < 1 || s.snapshots_per_round() > 1000)
     return at.error(s, {{"snapshots_per_round"}}, "snapshots_per_round must be in [1, 1000]");
   const Kinematics& kin = s.kinematics();

@@ -21,6 +21,7 @@ AdjustmentController::AdjustmentController(Formation formation, AdjustmentConfig
   pc.sigma_rad = effective_sigma();
   pc.emitters_are_estimated = config_.estimation == Estimation::cooperative;
   pc.history = filtered();
+  pc.drift_m = config_.drift_m;
   if (config_.policy == PolicyKind::fixed_schedule) policy_ = std::make_unique<FixedSchedulePolicy>(formation_, config_.max_emitters);
   else policy_ = std::make_unique<CrlbGreedyPolicy>(formation_, pc);
 }
@@ -52,6 +53,20 @@ void AdjustmentController::add_drone(int drone) {
 bool AdjustmentController::settled(const DroneBelief& b) const {
   if (b.trusted || b.last_error_m < config_.tolerance_m) return true;
   return config_.quiet_below_m > 0 && b.last_fix_round >= 0 && std::sqrt(b.covariance.trace()) < config_.quiet_below_m;
+}
+
+bool AdjustmentController::quiet_after(int periods) const {
+  const double grown = 2.0 * config_.drift_m * config_.drift_m * periods;  // trace of periods·drift²·I
+  return config_.quiet_below_m > 0 && std::all_of(belief_.begin(), belief_.end(), [&](const auto& kv) {
+           const DroneBelief& b = kv.second;
+           return b.trusted || (b.last_fix_round >= 0 && std::sqrt(b.covariance.trace() + grown) < config_.quiet_below_m);
+         });
+}
+
+void AdjustmentController::drift(int periods) {
+  if (!(config_.drift_m > 0.0) || periods <= 0) return;
+  for (auto& [id, b] : belief_)
+    if (!b.trusted) b.covariance += config_.drift_m * config_.drift_m * periods * Eigen::Matrix2d::Identity();
 }
 
 bool AdjustmentController::filtered() const { return config_.estimation == Estimation::cooperative && config_.keep_history; }

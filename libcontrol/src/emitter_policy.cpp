@@ -190,6 +190,10 @@ std::vector<int> CrlbGreedyPolicy::candidates(int round, const SwarmBelief& beli
 std::vector<int> CrlbGreedyPolicy::select(int round, const SwarmBelief& belief) {
   const bool history = use_history(belief);
   if (history) predicted_.retain(belief);
+  // The rounds since the last schedule (more than one after silent periods) let every drone drift.
+  if (history && last_round_ > 0 && round > last_round_)
+    predicted_.add_drift(config_.drift_m * config_.drift_m * (round - last_round_), config_.sigma_rad);
+  last_round_ = round;
   sample_.reset();
   if (history && !predicted_.empty() && belief.count(formation_.origin_id())) {
     // The drones a candidate is scored on, with what the history says about them, prepared once a

@@ -111,8 +111,11 @@ SwarmEstimator::SwarmEstimator(Formation formation, const AdjustmentConfig& conf
       sigma_rad_(config.sigma_rad > 0 ? config.sigma_rad : kDefaultSigmaRad),
       tolerance_m_(config.tolerance_m),
       cooperative_(config.estimation == Estimation::cooperative),
-      window_rounds_(std::max(1, config.window_rounds)),
-      keep_history_(config.keep_history) {}
+      // With drift the positions of past rounds are not the ones now minus the odometry: each round
+      // goes to the history (where the drift is added) as soon as it is solved, a filter.
+      window_rounds_(config.drift_m > 0 ? 1 : std::max(1, config.window_rounds)),
+      keep_history_(config.keep_history),
+      drift_m_(config.drift_m) {}
 
 DroneEstimate SwarmEstimator::make_estimate(int drone, const Vec2& position, const Eigen::Matrix2d& covariance) const {
   const auto slot = formation_.slot(drone);
@@ -382,6 +385,9 @@ RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const Sw
     // reference) leaves it, its information kept as coupling between the others.
     history_.retain(beliefs);
     history_.carry(round.odometry);
+    // Every round period since the last round (more than one after silent ones) let the drones drift.
+    if (drift_m_ > 0 && last_round_ > 0 && round.round > last_round_) history_.add_drift(drift_m_ * drift_m_ * (round.round - last_round_), sigma_rad_);
+    last_round_ = round.round;
     // An inconsistent window or history (a drone did not fly what it reported) falls back to this round.
     if (!solve_window(beliefs, fixes, out) && (window_.size() > 1 || !history_.empty())) {
       window_.erase(window_.begin(), window_.end() - 1);

@@ -56,6 +56,31 @@ void InformationHistory::marginalise_out(int drone) {
   at_.erase(drone);
 }
 
+void InformationHistory::add_drift(double variance_m2, double sigma_rad) {
+  if (!(variance_m2 > 0.0) || !(sigma_rad > 0.0)) return;
+  const double s = sigma_rad * sigma_rad / variance_m2;
+  for (int k : drones()) {
+    const Eigen::Matrix2d inverse = (info_.at({k, k}) + s * Eigen::Matrix2d::Identity()).inverse();
+    std::map<int, Eigen::Matrix2d> link;  // Λ_ik for every neighbour i
+    for (const auto& [ij, v] : info_)
+      if (ij.second == k && ij.first != k) link[ij.first] = v;
+    const auto e = eta_.find(k);
+    const Vec2 eta_k = e != eta_.end() ? e->second : Vec2::Zero();
+    for (const auto& [i, lik] : link) {
+      for (const auto& [j, ljk] : link) info_.try_emplace({i, j}, Eigen::Matrix2d::Zero()).first->second -= lik * inverse * ljk.transpose();
+      eta_.try_emplace(i, Vec2::Zero()).first->second -= lik * inverse * eta_k;
+      const Eigen::Matrix2d coupling = s * lik * inverse;
+      info_.at({i, k}) = coupling;
+      info_.at({k, i}) = coupling.transpose();
+    }
+    info_.at({k, k}) = s * Eigen::Matrix2d::Identity() - s * s * inverse;
+    constant_ -= eta_k.dot(inverse * eta_k);
+    if (e != eta_.end()) e->second = s * inverse * eta_k;
+    measurements_ += 2;  // the drift's two components, each weighed as a measurement
+    parameters_ += 2;    // the old position, now a nuisance parameter
+  }
+}
+
 void InformationHistory::retain(const SwarmBelief& beliefs) {
   for (int id : drones()) {
     const auto b = beliefs.find(id);

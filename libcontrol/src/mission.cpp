@@ -1,6 +1,7 @@
 #include "swarm/control/mission.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <iterator>
 #include <utility>
 
@@ -286,6 +287,7 @@ Mission::Action Mission::next(MissionTime now) {
         return Action{Do::finished, {}, {}, std::nullopt, 1, "max_rounds", {}};
       }
       ++round_;
+      if (round_ > 1) controller_.drift(1);  // the round period since the last one
       round_start_ = now;
       emitters_ = controller_.schedule(round_);
       participants_.clear();
@@ -301,6 +303,19 @@ Mission::Action Mission::next(MissionTime now) {
       if (estimates_.size() < participants_.size() && now < deadline_) return wait_until(deadline_);
       Action a{Do::report, {}, {}, finish_round(now), 0, {}, {}};
       const RoundReport& r = *a.report;
+      const int keep = controller_.config().keep_station_rounds;
+      if (r.phase == MissionPhase::converged && keep > 0 && (!station_until_ || round_ < *station_until_)) {
+        if (!station_until_) {
+          station_until_ = round_ + keep;
+          max_rounds_ = std::max(max_rounds_, *station_until_ + max_rounds_);  // rounds to correct drift within the watch
+        }
+        a.report->phase = MissionPhase::keeping_station;
+        last_report_->phase = MissionPhase::keeping_station;
+        stage_ = Stage::keeping_station;
+        a.reason = "keeping station: converged; silent while every predicted error stays below quiet_below_m";
+        round_start_ += timing_.round_period;
+        return a;
+      }
       if (r.phase != MissionPhase::adjusting) {
         stage_ = Stage::done;
         a.what = Do::finished;
@@ -341,6 +356,39 @@ Mission::Action Mission::next(MissionTime now) {
         return Action{Do::finished, {}, {}, again, 0, "join_timeout", {}};
       }
       return wait_until(std::min(join_deadline_, now + kPoll));
+    }
+    case Stage::keeping_station: {
+      if (now < round_start_) return wait_until(round_start_);
+      apply_membership();
+      if (round_ >= *station_until_) {
+        stage_ = Stage::done;
+        return Action{Do::finished, {}, {}, std::nullopt, 0, "station_kept", {}};
+      }
+      if (!references_present()) {
+        stage_ = Stage::done;
+        return Action{Do::finished, {}, {}, last_report_, 1, "references_lost", {}};
+      }
+      // Someone joined or left, or one more period of drift would take a predicted error past the
+      // target: a round (scheduling counts the period and adds its drift).
+      if (planned_.size() != participants_.size() || absent() > 0 || !controller_.quiet_after(1)) {
+        stage_ = Stage::scheduling;
+        return next(now);
+      }
+      ++round_;
+      controller_.drift(1);
+      round_start_ += timing_.round_period;
+      RoundReport quiet;
+      quiet.round = round_;
+      quiet.phase = round_ >= *station_until_ ? MissionPhase::converged : MissionPhase::keeping_station;
+      quiet.outcome.converged = true;
+      quiet.states = states();
+      quiet.emissions_total = emissions_total_;
+      quiet.lost = static_cast<int>(lost_.size());
+      quiet.participants = static_cast<int>(participants_.size());
+      for (int id : participants_) quiet.commands[id] = Vec2::Zero();  // everyone holds
+      if (last_report_) quiet.outcome.max_estimated_error_m = last_report_->outcome.max_estimated_error_m;  // no new fix
+      last_report_ = quiet;
+      return Action{Do::quiet, {}, {}, quiet, 0, {}, {}};
     }
     case Stage::done:
       return Action{Do::finished, {}, {}, std::nullopt, phase() == MissionPhase::converged ? 0 : 1, "done", {}};

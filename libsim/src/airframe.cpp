@@ -16,6 +16,14 @@ std::mt19937_64 imu_stream(std::uint64_t seed, int drone) {
   return std::mt19937_64((seed ^ 0x1a2b3c4d5e6f7081ULL) ^ (kGolden * static_cast<std::uint64_t>(drone + 1)));
 }
 
+Eigen::Vector2d drift_step(double drift_m, std::uint64_t seed, int drone, int period) {
+  std::mt19937_64 rng((seed ^ 0x7f4a7c15d1b54a32ULL) ^ (kGolden * static_cast<std::uint64_t>(drone + 1)) ^
+                      (0xd1b54a32d192ed03ULL * static_cast<std::uint64_t>(period)));
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const double x = unit(rng);
+  return drift_m * Eigen::Vector2d(x, unit(rng));
+}
+
 control::ImuState read_imu(const Body& body, double yaw_jitter_rad, std::mt19937_64& rng) {
   std::normal_distribution<double> unit(0.0, 1.0);
   const double jitter = yaw_jitter_rad > 0.0 ? yaw_jitter_rad * unit(rng) : 0.0;

@@ -167,6 +167,18 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
   initial.score = score(formation, initial.positions);
   result.rounds.push_back(initial);
 
+  std::map<int, Eigen::Vector2d> measured_at;  // the geometry of the round being measured
+  // Round period `round` (from the second on) moved every untrusted drone by its drift, unobserved.
+  const double drift_m = s.noise().drift_m();
+  auto drift = [&](int round) {
+    if (!(drift_m > 0.0) || round < 2) return;
+    for (auto& [id, b] : bodies) {
+      const auto& refs = config.trusted;
+      const bool reference = refs.empty() ? (id == formation.origin_id() || id == formation.axis_id())
+                                          : std::find(refs.begin(), refs.end(), id) != refs.end();
+      if (!reference) b.position.head<2>() += drift_step(drift_m, seed, id, round);
+    }
+  };
   auto on_report = [&](const control::RoundReport& report) {
     for (const auto& [id, displacement] : report.commands) {
       Body& b = bodies.at(id);
@@ -176,6 +188,7 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
     }
     RoundRecord r;
     r.round = report.round;
+    if (!report.emitters.empty()) r.measured_at = measured_at;
     r.emitters = report.emitters;
     r.positions = planar(bodies);
     r.score = score(formation, r.positions);
@@ -202,6 +215,8 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
       case control::Mission::Do::muster:
         break;
       case control::Mission::Do::schedule: {
+        drift(a.plan.round);
+        measured_at = planar(bodies);
         control::RoundMeasurements m = measure_round(a.plan.round, a.plan.emitters, bodies, sensor, sensor_rng);
         m.odometry = odometry;
         for (const control::EstimateReport& r : control::reports_for(estimator.estimate(m, a.plan.participants), a.plan.participants))
@@ -210,6 +225,10 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
         break;
       }
       case control::Mission::Do::report:
+        on_report(*a.report);
+        break;
+      case control::Mission::Do::quiet:
+        drift(a.report->round);
         on_report(*a.report);
         break;
       case control::Mission::Do::finished:

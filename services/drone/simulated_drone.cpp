@@ -59,6 +59,10 @@ SimulatedDrone::SimulatedDrone(const scenario::Scenario& s, int id, std::uint64_
       sky_(sky) {
   const control::Formation formation = control::formation_from_spec(s.formation());
   leader_ = id == formation.origin_id();
+  // The references define the frame: drift is relative to them (as in the offline mission).
+  const std::vector<int> refs(s.trusted_reference().begin(), s.trusted_reference().end());
+  const bool reference = refs.empty() ? (id == formation.origin_id() || id == formation.axis_id()) : std::find(refs.begin(), refs.end(), id) != refs.end();
+  if (!reference) drift_m_ = s.noise().drift_m();
   const bool flying = s.has_flight_plan();
   if (flying) {
     legs_ = control::leg_spans(s.flight_plan());
@@ -138,6 +142,13 @@ positioning::Vec2 SimulatedDrone::move_by(int round, const positioning::Vec2& d)
   return flown;
 }
 
+void SimulatedDrone::hover(int round) {
+  if (round <= hovered_) return;
+  for (int period = hovered_ + 1; period <= round; ++period)
+    if (drift_m_ > 0.0) body_.position.head<2>() += sim::drift_step(drift_m_, seed_, id_, period);
+  hovered_ = round;
+}
+
 void SimulatedDrone::fly(int step, double speed_mps, double yaw_rate_rad_s) {
   sim::fly(body_, speed_mps, yaw_rate_rad_s, dt_s_, limits_);
   publish_pose(0, step + 1);
@@ -163,7 +174,8 @@ std::map<std::string, double> SimulatedDrone::remember() const {
   return {{"x", body_.position.x()},       {"y", body_.position.y()},         {"z", body_.position.z()},
           {"roll", body_.attitude.x()},    {"pitch", body_.attitude.y()},     {"yaw", body_.attitude.z()},
           {"speed_mps", body_.speed_mps},  {"turn_rate_rad_s", body_.turn_rate_rad_s}, {"vx", body_.velocity.x()}, {"vy", body_.velocity.y()}, {"vz", body_.velocity.z()},
-          {"odometry_x", odometry_.x()},   {"odometry_y", odometry_.y()},     {"generation", generation_}};
+          {"odometry_x", odometry_.x()},   {"odometry_y", odometry_.y()},     {"generation", generation_},
+          {"hovered", hovered_}};
 }
 
 void SimulatedDrone::recall(const std::map<std::string, double>& m) {
@@ -177,6 +189,7 @@ void SimulatedDrone::recall(const std::map<std::string, double>& m) {
   body_.turn_rate_rad_s = get("turn_rate_rad_s", body_.turn_rate_rad_s);
   body_.velocity = {get("vx", body_.velocity.x()), get("vy", body_.velocity.y()), get("vz", body_.velocity.z())};
   odometry_ = {get("odometry_x", 0.0), get("odometry_y", 0.0)};
+  hovered_ = static_cast<int>(get("hovered", hovered_));
   // Not the first life's draws again: the same seed, a stream of its own per generation.
   generation_ = static_cast<int>(get("generation", 0.0)) + 1;
   const std::uint64_t reseed = seed_ + 0xd1b54a32d192ed03ULL * static_cast<std::uint64_t>(generation_);

@@ -37,6 +37,7 @@ msg::FormationPhase to_msg(control::MissionPhase p) {
     case control::MissionPhase::adjusting: return msg::PHASE_ADJUSTING;
     case control::MissionPhase::converged: return msg::PHASE_CONVERGED;
     case control::MissionPhase::failed: return msg::PHASE_FAILED;
+    case control::MissionPhase::keeping_station: return msg::PHASE_KEEPING_STATION;
   }
   return msg::PHASE_FAILED;
 }
@@ -356,6 +357,11 @@ int FormationService::run() {
         publish_report(*a.report);
         save_state();
         if (!a.reason.empty()) spdlog::info("event={}", a.reason);
+        break;
+      case control::Mission::Do::quiet:
+        // A silent round period: every drone holds (its hold tells a simulated drone the period passed).
+        publish_report(*a.report);
+        save_state();
         break;
       case control::Mission::Do::finished:
         if (a.report) {

@@ -59,6 +59,10 @@ PositioningService::~PositioningService() {
   participant_.reset();
 }
 
+// Keeping station, the formation may leave up to keep_station_rounds periods silent between two
+// schedules: a measurement of the next round may still overtake its schedule.
+int PositioningService::max_rounds_ahead() const { return kMaxRoundsAhead + config_.keep_station_rounds; }
+
 void PositioningService::reject(const std::string& reason, int receiver, long round, const std::string& detail) {
   ++counters_.rejected[reason];
   spdlog::warn("event=rejected reason={} receiver={} round={} detail=\"{}\" total_{}={}", reason, receiver, round, detail, reason,
@@ -70,7 +74,7 @@ std::optional<std::pair<std::string, std::string>> PositioningService::validate(
   c.last_done = last_done_;
   c.last_scheduled = last_scheduled_;
   c.joined = joined_ > 0;
-  c.max_rounds_ahead = kMaxRoundsAhead;
+  c.max_rounds_ahead = max_rounds_ahead();
   if (const auto it = rounds_.find(static_cast<int>(m.round())); it != rounds_.end()) {
     if (it->second.scheduled) c.schedule = &it->second.schedule;
     c.duplicate = it->second.measurements.count(m.receiver()) > 0;
@@ -179,7 +183,7 @@ void PositioningService::on_announcement(const msg::EmitterAnnouncement& a, std:
     ++counters_.history_samples;
     return;
   }
-  if (round <= last_done_ || (joined_ > 0 && round > last_scheduled_ + kMaxRoundsAhead)) return;  // late or unscheduled: nothing to do with it
+  if (round <= last_done_ || (joined_ > 0 && round > last_scheduled_ + max_rounds_ahead())) return;  // late or unscheduled: nothing to do with it
   if (a.emitter() >= 0 && !formation_.slot(a.emitter())) {
     reject("unknown_emitter", a.emitter(), round, fmt::format("signal {} announced by drone {} outside the formation", a.signal(), a.emitter()));
     return;

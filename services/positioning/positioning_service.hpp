@@ -90,6 +90,8 @@ class PositioningService {
   bool history(int round) const { return joined_ > 0 && round < joined_; }
   control::RoundMeasurements round_measurements(int round, const Round& r, const std::function<bool(int)>& known) const;
 
+  [[nodiscard]] int max_rounds_ahead() const;
+
   control::Formation formation_;
   control::AdjustmentConfig config_;
   PositioningOptions options_;

@@ -50,11 +50,12 @@ cli::ChildProcess& start_mission(Harness& h, const std::string& scenario, std::v
 }
 
 // swarmctl run --json as a child process (expected to exit with `rc`); its round lines, parsed.
-std::vector<nlohmann::json> run_json(Harness& h, const std::string& scenario, int rc_expected = 0) {
+std::vector<nlohmann::json> run_json(Harness& h, const std::string& scenario, int rc_expected = 0, const std::vector<std::string>& extra = {}) {
   const std::string out = h.log("swarmctl-run-stdout");
-  auto& run = h.start("swarmctl-run", {"swarmctl", "run", kScenarios + scenario, "--json", "--domain", std::to_string(h.domain()), "--log-dir",
-                                       std::filesystem::path(h.log("x")).parent_path().string()},
-                      out);
+  std::vector<std::string> argv{"swarmctl", "run", kScenarios + scenario, "--json", "--domain", std::to_string(h.domain()), "--log-dir",
+                                std::filesystem::path(h.log("x")).parent_path().string()};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  auto& run = h.start("swarmctl-run", argv, out);
   const auto rc = Harness::wait_exit(run, 90s);
   EXPECT_EQ(rc, std::optional<int>(rc_expected)) << h.read("swarmctl-run");
   return json_lines(out);
@@ -102,6 +103,28 @@ TEST(DdsMission, OutlierScenarioOverDdsMatchesSimulateRoundByRound) {
   }
   EXPECT_GT(outliers, 5) << "5 % of 36 angles a round are off by up to 10°";
   EXPECT_LT(offline.rounds.back().score.max_slot_error_m, 0.3);
+}
+
+// Station keeping over DDS: the simulated drones drift in every round period (told of a silent one
+// by its hold), positioning adds the drift between rounds, the formation stays silent while the
+// predicted errors allow: the same periods, rounds, emitters and errors as simulate. (Rounds 50 ms
+// apart: the status topic keeps only the latest, and the scorer must see every period's.)
+TEST(DdsMission, KeepingStationAgainstDriftOverDdsMatchesSimulatePeriodByPeriod) {
+  Harness h;
+  const auto dds = run_json(h, "cumcm-q1-3-station.textproto", 0, {"--round-period-ms", "50"});
+  const sim::MissionResult offline = sim::run_adjustment_mission(load("cumcm-q1-3-station.textproto"));
+  ASSERT_EQ(dds.size(), offline.rounds.size() + 1) << "one line per round period plus the summary";
+  int silent = 0;
+  for (std::size_t k = 0; k < offline.rounds.size(); ++k) {
+    const sim::RoundRecord& r = offline.rounds[k];
+    EXPECT_EQ(dds[k]["round"].get<int>(), r.round);
+    EXPECT_EQ(dds[k]["emitters"].get<std::vector<int>>(), r.emitters) << "round " << r.round;
+    EXPECT_NEAR(dds[k]["max_slot_error_m"].get<double>(), r.score.max_slot_error_m, 1e-9) << "round " << r.round;
+    EXPECT_EQ(dds[k]["emissions_total"].get<int>(), r.emissions_total) << "round " << r.round;
+    silent += k > 0 && r.emitters.empty() ? 1 : 0;
+  }
+  EXPECT_GT(silent, 20) << "most of the 40 watched periods are silent";
+  EXPECT_TRUE(dds.back()["summary"]["converged"].get<bool>());
 }
 
 TEST(DdsMission, ConeOverDdsMatchesSimulateRoundByRound) {

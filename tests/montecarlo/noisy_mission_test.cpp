@@ -101,6 +101,46 @@ TEST(InformationLimit, OutliersAreGatedCountedAndCostAlmostNothing) {
   EXPECT_LE(dirty.pushed_away, clean.pushed_away + 2);
 }
 
+// Station keeping against drift (emission control): cumcm-q1-3-station drifts every untrusted drone
+// 2 cm per axis per round period; for 40 periods after converging the swarm stays silent while every
+// predicted error stays below 15 cm. The estimator must stay at the bound of the random walk
+// (drift between the rounds, the periods after the last one), the prediction must hold, and most
+// periods must be silent.
+TEST(InformationLimit, StationKeepingEmitsOnlyWhenTheDriftCallsForIt) {
+  const scenario::Scenario s = scenario_named("cumcm-q1-3-station");
+  constexpr int kRuns = 100;
+  std::map<int, double> error_sq, bound_sq;
+  int periods = 0, emitting = 0;
+  double predicted_worst = 0, final_mean = 0, prediction_gap = 0;
+  for (int k = 0; k < kRuns; ++k) {
+    MissionOverrides o;
+    o.seed = s.seed() + static_cast<std::uint64_t>(k);
+    const MissionResult m = run_adjustment_mission(s, o);
+    ASSERT_TRUE(m.converged) << "seed " << *o.seed;
+    periods += m.rounds.back().round;
+    for (const RoundRecord& r : m.rounds) emitting += r.emitters.empty() ? 0 : 1;
+    predicted_worst = std::max(predicted_worst, m.predicted_max_m);
+    final_mean += m.rounds.back().score.max_slot_error_m / kRuns;
+    const MissionBound bound = mission_bound(s, m, o);
+    ASSERT_EQ(bound.rmse_m.size(), 8u) << "seed " << *o.seed;
+    prediction_gap = std::max(prediction_gap, std::abs(m.predicted_max_m - bound.max_m));
+    for (const auto& [id, b] : bound.rmse_m) {
+      const double e = (m.rounds.back().positions.at(id) - *m.formation.slot(id)).norm();
+      error_sq[id] += e * e;
+      bound_sq[id] += b * b;
+    }
+  }
+  double worst_ratio = 0;
+  for (const auto& [id, e] : error_sq) worst_ratio = std::max(worst_ratio, std::sqrt(e / bound_sq.at(id)));
+  std::printf("cumcm-q1-3-station (%d runs): %d periods, %d with a round (%.1f %%), final max slot error mean %.4f m, "
+              "predicted worst %.4f m (off the bound by at most %.2e m), worst RMSE/bound %.3f\n",
+              kRuns, periods, emitting, 100.0 * emitting / periods, final_mean, predicted_worst, prediction_gap, worst_ratio);
+  EXPECT_LT(predicted_worst, 0.15);         // the target holds at the end of every run (measured 0.1472 m)
+  EXPECT_LT(prediction_gap, 2e-3);          // the controller's own prediction is the bound (measured 1.98e-4 m)
+  EXPECT_LE(worst_ratio, 1.15);             // measured 1.073
+  EXPECT_LE(4 * emitting, periods);         // at most a quarter of the periods with a round (measured 18.6 %)
+}
+
 }  // namespace
 }  // namespace swarm::sim
 

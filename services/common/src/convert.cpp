@@ -127,6 +127,7 @@ std::string_view phase_name(msg::FormationPhase phase) {
     case msg::PHASE_FAILED: return "failed";
     case msg::PHASE_FLYING: return "flying";
     case msg::PHASE_COMPLETED: return "completed";
+    case msg::PHASE_KEEPING_STATION: return "keeping_station";
   }
   return "unknown";
 }

@@ -83,5 +83,39 @@ TEST(InformationHistory, MarginalisingADroneOutKeepsTheOthersMeanAndCovariance) 
   EXPECT_EQ(h.drones(), (std::vector<int>{2}));
 }
 
+// Drift (an unobserved random displacement of every drone held) grows each drone's covariance block by
+// its variance and leaves the mean and the cost's minimum where they were.
+TEST(InformationHistory, DriftGrowsEachDronesCovarianceByItsVarianceAndKeepsTheMean) {
+  std::mt19937_64 rng(3);
+  Eigen::MatrixXd lambda;
+  Eigen::VectorXd eta;
+  InformationHistory h;
+  positioning::InformationPrior p = random_prior(rng, lambda, eta);
+  // Drones 2 and 4 coupled only through 3 (the fill-in between them must appear).
+  std::erase_if(p.blocks, [](const positioning::InformationBlock& b) { return (b.row == 0 && b.col == 2) || (b.row == 2 && b.col == 0); });
+  p.constant = 7.0;
+  h.add(p, {2, 3, 4});
+  Eigen::VectorXd before, after;
+  Eigen::MatrixXd cov_before, cov_after;
+  moments(h, {2, 3, 4}, before, cov_before);
+  const double sigma = 2e-3, variance = 0.04;
+  h.add_drift(variance, sigma);
+  moments(h, {2, 3, 4}, after, cov_after);
+  EXPECT_LT((after - before).norm(), 1e-9 * before.norm());
+  const Eigen::MatrixXd grown = cov_before + variance / (sigma * sigma) * Eigen::MatrixXd::Identity(6, 6);
+  EXPECT_LT((cov_after - grown).norm(), 1e-9 * grown.norm()) << cov_after << "\n\n" << grown;
+  // The minimum of xᵀΛx − 2ηᵀx + c is c − ηᵀΛ⁻¹η: the drift moves nothing, so it stays.
+  const positioning::InformationPrior q = h.to_prior({{2, 0}, {3, 1}, {4, 2}}, 3);
+  Eigen::MatrixXd l2 = Eigen::MatrixXd::Zero(6, 6);
+  Eigen::VectorXd e2(6), e1(6);
+  for (const auto& b : q.blocks) l2.block<2, 2>(2 * b.row, 2 * b.col) = b.value;
+  for (int k = 0; k < 3; ++k) e2.segment<2>(2 * k) = q.eta[static_cast<std::size_t>(k)];
+  Eigen::MatrixXd l1 = Eigen::MatrixXd::Zero(6, 6);
+  for (const auto& b : p.blocks) l1.block<2, 2>(2 * b.row, 2 * b.col) = b.value;
+  for (int k = 0; k < 3; ++k) e1.segment<2>(2 * k) = p.eta[static_cast<std::size_t>(k)];
+  EXPECT_NEAR(q.constant - e2.dot(l2.ldlt().solve(e2)), p.constant - e1.dot(l1.ldlt().solve(e1)), 1e-9);
+  EXPECT_EQ(q.measurements, p.measurements + 6);
+}
+
 }  // namespace
 }  // namespace swarm::control

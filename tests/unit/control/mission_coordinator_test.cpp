@@ -46,7 +46,7 @@ EstimateReport failed(int drone, int round, std::string code) {
 struct Driver {
   Mission mission;
   MissionTime now{};
-  explicit Driver(int max_rounds = 5) : mission(hexagon(), AdjustmentConfig{}, max_rounds, timing()) {}
+  explicit Driver(int max_rounds = 5, AdjustmentConfig config = {}) : mission(hexagon(), std::move(config), max_rounds, timing()) {}
 
   Mission::Action until_action(std::chrono::milliseconds budget = 60000ms) {
     const MissionTime end = now + budget;
@@ -183,6 +183,55 @@ TEST(Mission, ARoundEndsWhenEveryParticipantAnsweredAndIgnoresStaleEstimates) {
   EXPECT_EQ(end.report->phase, MissionPhase::converged);
   EXPECT_EQ(end.report->commands.size(), 7u);  // every participant is told its round is over
   for (const auto& [id, c] : end.report->commands) EXPECT_EQ(c.norm(), 0.0) << id;
+}
+
+// Station keeping: converged at round 1 with fixes of 1-σ radius √(2·10⁻⁴) m; each silent period's
+// drift (0.01 m per axis) adds 2·10⁻⁴ m² to the trace, so the radius stays below 0.05 m for eleven
+// more periods (2..12) and would pass it in period 13: a round then, silent again after its fixes.
+TEST(Mission, KeepingStationIsSilentUntilTheDriftWouldTakeAPredictedErrorPastTheTarget) {
+  AdjustmentConfig c;
+  c.quiet_below_m = 0.05;
+  c.drift_m = 0.01;
+  c.keep_station_rounds = 15;
+  Driver d(5, c);
+  d.everyone_up(all_ids());
+  const auto r1 = d.start();
+  ASSERT_EQ(r1.what, Do::schedule);
+  d.answer_all(r1.plan);
+  const auto report1 = d.until_action();
+  ASSERT_EQ(report1.what, Do::report);
+  EXPECT_EQ(report1.report->phase, MissionPhase::keeping_station);
+  const int emissions = report1.report->emissions_total;
+  for (int round = 2; round <= 12; ++round) {
+    const auto q = d.until_action();
+    ASSERT_EQ(q.what, Do::quiet) << "period " << round;
+    EXPECT_EQ(q.report->round, round);
+    EXPECT_EQ(q.report->phase, MissionPhase::keeping_station);
+    EXPECT_TRUE(q.report->emitters.empty());
+    EXPECT_EQ(q.report->emissions_total, emissions);
+    EXPECT_EQ(q.report->commands.size(), 7u);  // everyone holds
+  }
+  // Every untrusted belief has grown by eleven periods of drift.
+  for (const auto& [id, b] : d.mission.controller().belief()) {
+    if (b.trusted) continue;
+    EXPECT_NEAR(b.covariance.trace(), 2e-4 + 11 * 2e-4, 1e-12) << id;
+  }
+  const auto r13 = d.until_action();
+  ASSERT_EQ(r13.what, Do::schedule);
+  EXPECT_EQ(r13.plan.round, 13);
+  d.answer_all(r13.plan);
+  const auto report13 = d.until_action();
+  ASSERT_EQ(report13.what, Do::report);
+  EXPECT_EQ(report13.report->phase, MissionPhase::keeping_station);
+  for (int round = 14; round <= 16; ++round) {
+    const auto q = d.until_action();
+    ASSERT_EQ(q.what, Do::quiet) << "period " << round;
+    EXPECT_EQ(q.report->phase, round == 16 ? MissionPhase::converged : MissionPhase::keeping_station);
+  }
+  const auto end = d.until_action();
+  ASSERT_EQ(end.what, Do::finished);
+  EXPECT_EQ(end.exit_code, 0);
+  EXPECT_EQ(end.reason, "station_kept");
 }
 
 TEST(Mission, MissingEstimatesAtTheRoundTimeoutCountAsUnlocated) {

@@ -40,6 +40,12 @@ struct AdjustmentConfig {
   // Cooperative: rounds leaving the window stay as an information prior, so every fix uses the whole
   // mission. Needs odometry as exact as the commands (hovering); off in flight (dead reckoning).
   bool keep_history = true;
+  // Drift: σ per axis of every untrusted drone's unobserved displacement per round period (the
+  // estimator's and the policy's process noise; the beliefs' covariances grow by it).
+  double drift_m = 0.0;
+  // Station keeping: once converged, this many more round periods, silent while every drone's
+  // predicted error stays below quiet_below_m (Mission).
+  int keep_station_rounds = 0;
 };
 
 struct RoundOutcome {
@@ -80,6 +86,11 @@ class AdjustmentController {
   // Needs no further round: a reference, within tolerance of its slot, or (emission control) fixed
   // with a predicted error below quiet_below_m.
   [[nodiscard]] bool settled(const DroneBelief& b) const;
+  // Station keeping: every drone a reference, or fixed with a predicted error below quiet_below_m
+  // after `periods` more round periods of drift.
+  [[nodiscard]] bool quiet_after(int periods) const;
+  // `periods` round periods passed: every untrusted belief's covariance grows by the drift.
+  void drift(int periods);
 
  private:
   double effective_sigma() const;

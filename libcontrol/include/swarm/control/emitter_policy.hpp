@@ -36,6 +36,7 @@ struct PolicyConfig {
   // a sample (candidates plus receiver_sample others) with the history marginalised onto it; above
   // history_dense_limit (a dense 2N×2N marginalisation a round), by the beliefs' covariances.
   bool history = false;
+  double drift_m = 0.0;  // σ per axis of each drone's drift per round period (the history's process noise)
   std::size_t history_limit = 32;
   std::size_t history_dense_limit = 400;
 };
@@ -73,6 +74,7 @@ class CrlbGreedyPolicy final : public EmitterPolicy {
   PolicyConfig config_;
   std::size_t exhaustive_limit_;
   InformationHistory predicted_;  // Λ of the rounds scheduled so far (history mode)
+  int last_round_ = 0;            // the round predicted_ was last given (drift since grows it)
   struct Sample {
     std::map<int, int> node;  // drone → node
     positioning::InformationPrior prior;

@@ -101,6 +101,8 @@ class SwarmEstimator {
   bool cooperative_;
   int window_rounds_;
   bool keep_history_;
+  double drift_m_;     // σ per axis per round period of each drone's unobserved drift
+  int last_round_ = 0;  // the last round estimated (the drift since grows the history)
   std::deque<WindowRound> window_;
   InformationHistory history_;  // the rounds that left the window
 };

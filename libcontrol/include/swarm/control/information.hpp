@@ -30,6 +30,14 @@ class InformationHistory {
   // η' = η + Λd and c' = c + dᵀΛd + 2ηᵀd. Drones without odometry in `now` are marginalised out.
   void carry(const std::map<int, positioning::Vec2>& now);
 
+  // Every drone held has moved by an unobserved random displacement of covariance variance_m2·I since
+  // (drift: wind, odometry error), independent per drone: the prior's covariance grows by that on each
+  // drone's block, its mean stays. In information form, per drone k (cost units rad², so the noise
+  // weighs s = σ²/variance): the old position is marginalised out of the cost plus s·|x'_k − x_k|²,
+  // A = Λ_kk + sI: Λ_ij −= Λ_ik A⁻¹ Λ_kj, Λ_ik' = s Λ_ik A⁻¹, Λ_k'k' = sI − s²A⁻¹,
+  // η_i −= Λ_ik A⁻¹ η_k, η_k' = s A⁻¹ η_k, c −= η_kᵀ A⁻¹ η_k.
+  void add_drift(double variance_m2, double sigma_rad);
+
   // Schur complement on the drone's block: its old position becomes a nuisance parameter, and what it
   // said about the others (through the rounds they shared) stays as coupling between them.
   void marginalise_out(int drone);

@@ -9,7 +9,9 @@
 //   heard ──▶ scheduling ──▶ collecting ── every participant's estimate, or the round timeout ──▶
 //   (report) ──▶ scheduling … until converged (with every drone present), failed (references lost,
 //   max rounds) or, converged while drones are absent, holding: silent until they join or the join
-//   timeout passes.
+//   timeout passes. With keep_station_rounds, converged goes on to keeping station: a silent round
+//   period at a time (quiet) while every drone's predicted error, grown by the drift, stays below
+//   quiet_below_m, a round (scheduling) when it would not, until that many periods have passed.
 //
 // The coordinator never waits itself: next(now) says what to do and until when nothing will change;
 // the driver sleeps until then or until an event arrives (changed() says one did).
@@ -36,7 +38,8 @@ struct MissionTiming {
   std::chrono::milliseconds muster_settle{100};    // after the muster, before round 1
 };
 
-enum class MissionPhase { waiting_for_drones, adjusting, converged, failed };
+// keeping_station: converged, watched until stop.keep_station_rounds have passed (converged after).
+enum class MissionPhase { waiting_for_drones, adjusting, converged, failed, keeping_station };
 enum class MemberState { ok, unlocated, lost, absent };
 
 // What positioning said about one participant of a round.
@@ -95,6 +98,8 @@ class Mission {
     muster,     // publish the round-0 plan
     schedule,   // publish `plan`
     report,     // deliver `report` (commands, status); more follows
+    quiet,      // station keeping: round period `report->round` passed in silence (no schedule, no
+                // emission); deliver its status
     finished,   // the mission is over: `exit_code`, `report` when the end came with one
   };
   struct Action {
@@ -149,7 +154,7 @@ class Mission {
   [[nodiscard]] bool references_present() const;
 
  private:
-  enum class Stage { starting, mustering, settling, scheduling, collecting, holding, done };
+  enum class Stage { starting, mustering, settling, scheduling, collecting, holding, keeping_station, done };
   void apply_membership();
   [[nodiscard]] int absent() const;
   RoundReport finish_round(MissionTime now);
@@ -164,6 +169,7 @@ class Mission {
   MissionTime deadline_{};       // of the current stage
   MissionTime join_deadline_{};
   std::optional<MissionTime> references_deadline_;  // scheduling waits for absent references until then
+  std::optional<int> station_until_;  // keeping station up to this round period (set at the first convergence)
   MissionTime round_start_{};
   MissionTime scheduled_at_{};
   MissionTime last_estimate_at_{};

@@ -16,6 +16,11 @@ namespace swarm::sim {
 std::mt19937_64 sensor_stream(std::uint64_t seed, int drone);
 std::mt19937_64 imu_stream(std::uint64_t seed, int drone);
 
+// A hovering drone's drift over round period `period` (noise.drift_m, σ per axis): the displacement
+// nothing on board observes. A function of (seed, drone, period) alone, so that the offline mission
+// and a drone process (restarted or not, told of the period late or not) draw the same.
+Eigen::Vector2d drift_step(double drift_m, std::uint64_t seed, int drone, int period);
+
 // What the drone's IMU reports: its speed, and its heading with the yaw jitter (σ in rad).
 control::ImuState read_imu(const Body& body, double yaw_jitter_rad, std::mt19937_64& rng);
 

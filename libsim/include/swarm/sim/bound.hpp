@@ -21,8 +21,13 @@ struct MissionBound {
 // Every drone not emitting in a round is taken as a receiver of all that round's emitters
 // (`snapshots` times), as the simulator measures; `trusted` are exact. Empty when σ is 0 or the
 // history leaves some drone undetermined (then it is absent from rmse_m).
+// With drift (σ drift_m per axis and round period, every untrusted drone, unobserved) the positions
+// are a random walk between rounds, and the bound is the posterior Cramér-Rao bound of that walk
+// (Tichavský et al. 1998; for a random walk the recursion is J ← (J⁻¹ + Q)⁻¹ + I_round): each round's
+// Fisher information at its true geometry, the drift added in between, and the periods after the
+// last round's measurement added to the end.
 MissionBound mission_bound(const MissionResult& mission, positioning::MeasurementModel model, double sigma_rad, const std::vector<int>& trusted,
-                           int snapshots = 1);
+                           int snapshots = 1, double drift_m = 0.0);
 
 // The same for a mission of scenario `s` run with `overrides`: its model, σ, references and snapshots.
 MissionBound mission_bound(const scenario::Scenario& s, const MissionResult& mission, const MissionOverrides& overrides = {});

@@ -46,6 +46,7 @@ struct RoundRecord {
   int outliers = 0;                          // measurements the estimator gated out as gross errors
   std::map<int, double> fix_sigma_m;         // per drone fixed this round: sqrt(trace) of its fix's covariance
   std::map<int, Eigen::Vector2d> positions;  // true, formation frame, after the round's moves
+  std::map<int, Eigen::Vector2d> measured_at;  // true, when the round's bearings were taken (empty: a silent period)
 };
 
 struct MissionResult {
