@@ -115,7 +115,11 @@ TEST(ScenarioFile, LimitsAreEnforcedBeforeAnyWork) {
   for (const auto& [text, field] : {std::pair{"noise { outlier_fraction: 0.6 }", "noise.outlier_fraction"},
                                     {"noise { outlier_fraction: nan }", "noise.outlier_fraction"},
                                     {"noise { outlier_deg: -1 }", "noise.outlier_deg"},
-                                    {"emitter_policy { quiet_below_m: -0.1 }", "emitter_policy.quiet_below_m"}}) {
+                                    {"emitter_policy { quiet_below_m: -0.1 }", "emitter_policy.quiet_below_m"},
+                                    {"noise { drift_m: -0.01 }", "noise.drift_m"},
+                                    {"noise { drift_m: inf }", "noise.drift_m"},
+                                    {"stop { keep_station_rounds: -1 }", "stop.keep_station_rounds"},
+                                    {"stop { keep_station_rounds: 10 }", "stop.keep_station_rounds"}}) {  // without quiet_below_m
     const auto e = parse_scenario(nine + text + "\n", "bad.textproto", s);
     ASSERT_TRUE(e.has_value()) << text;
     EXPECT_EQ(e->field, field) << text;
