@@ -15,11 +15,17 @@ int run_analyze_emissions(const EmissionsOptions& options, std::ostream& out, st
   if (!loaded) return 2;
   const scenario::Scenario& s = *loaded;
   const std::uint64_t base_seed = options.overrides.seed.value_or(s.seed());
-  if (!options.json)
-    out << fmt::format("scenario {}: {} runs per target (seeds {}..{}), at most {} rounds\n"
+  if (!options.json) {
+    const int watch = s.stop().keep_station_rounds();
+    out << fmt::format("scenario {}: {} runs per target (seeds {}..{}), at most {} rounds{}\n"
                        "quiet below (m)  rounds  emissions  predicted (m)  bound (m)  measured mean (m)  measured p95 (m)\n",
                        s.name(), options.runs, base_seed, base_seed + static_cast<std::uint64_t>(options.runs) - 1,
-                       options.overrides.max_rounds.value_or(s.stop().max_rounds()));
+                       options.overrides.max_rounds.value_or(s.stop().max_rounds()),
+                       watch > 0 ? fmt::format(" to converge, then {} periods keeping station (rounds: every period, silent ones included; "
+                                               "off: no emission control, so no watch either: rounds until max_rounds)",
+                                               watch)
+                                 : "");
+  }
   for (double target : options.targets) {
     double rounds = 0, emissions = 0, predicted = 0, bound = 0;
     std::vector<double> finals;
