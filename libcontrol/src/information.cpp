@@ -73,7 +73,9 @@ void InformationHistory::add_drift(double variance_m2, double sigma_rad) {
       info_.at({i, k}) = coupling;
       info_.at({k, i}) = coupling.transpose();
     }
-    info_.at({k, k}) = s * Eigen::Matrix2d::Identity() - s * s * inverse;
+    // sI − s²A⁻¹ = s·A⁻¹·Λ_kk (A = Λ_kk + sI), written so that a tiny drift (s ≫ Λ_kk) does not cancel.
+    const Eigen::Matrix2d kk = s * inverse * info_.at({k, k});
+    info_.at({k, k}) = 0.5 * (kk + kk.transpose());
     constant_ -= eta_k.dot(inverse * eta_k);
     if (e != eta_.end()) e->second = s * inverse * eta_k;
     measurements_ += 2;  // the drift's two components, each weighed as a measurement

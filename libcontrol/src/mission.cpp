@@ -124,6 +124,8 @@ bool Mission::resume(const MissionState& state) {
   round_ = state.round;
   emissions_total_ = state.emissions_total;
   converged_ = state.converged;
+  if (state.station_until > 0) station_until_ = state.station_until;
+  max_rounds_ = std::max(max_rounds_, state.max_rounds);
   resumed_.clear();
   for (const auto& [id, b] : state.beliefs)
     if (controller_.formation().slot(id)) resumed_[id] = b;
@@ -142,6 +144,8 @@ MissionState Mission::snapshot() const {
   for (const auto& [id, b] : resumed_) s.beliefs.emplace(id, b);  // saved, not seen again yet
   s.lost = lost_;
   s.converged = converged_;
+  s.station_until = station_until_.value_or(0);
+  s.max_rounds = max_rounds_;
   s.reported = stage_ != Stage::collecting;
   return s;
 }
@@ -307,7 +311,8 @@ Mission::Action Mission::next(MissionTime now) {
       if (r.phase == MissionPhase::converged && keep > 0 && (!station_until_ || round_ < *station_until_)) {
         if (!station_until_) {
           station_until_ = round_ + keep;
-          max_rounds_ = std::max(max_rounds_, *station_until_ + max_rounds_);  // rounds to correct drift within the watch
+          // A fresh budget after the watch: a round late in it that does not converge may still correct.
+          max_rounds_ += *station_until_;
         }
         a.report->phase = MissionPhase::keeping_station;
         last_report_->phase = MissionPhase::keeping_station;
@@ -358,22 +363,21 @@ Mission::Action Mission::next(MissionTime now) {
       return wait_until(std::min(join_deadline_, now + kPoll));
     }
     case Stage::keeping_station: {
-      if (now < round_start_) return wait_until(round_start_);
-      apply_membership();
-      if (round_ >= *station_until_) {
+      if (round_ >= *station_until_) {  // the last period was reported (converged): done
         stage_ = Stage::done;
         return Action{Do::finished, {}, {}, std::nullopt, 0, "station_kept", {}};
       }
-      if (!references_present()) {
-        stage_ = Stage::done;
-        return Action{Do::finished, {}, {}, last_report_, 1, "references_lost", {}};
-      }
-      // Someone joined or left, or one more period of drift would take a predicted error past the
-      // target: a round (scheduling counts the period and adds its drift).
-      if (planned_.size() != participants_.size() || absent() > 0 || !controller_.quiet_after(1)) {
+      if (now < round_start_) return wait_until(round_start_);
+      apply_membership();
+      // Someone joined, a reference is missing (scheduling waits for it, up to the join timeout), or
+      // one more period of drift would take a predicted error past the target: a round (scheduling
+      // counts the period and adds its drift). A drone lost meanwhile only leaves the holds.
+      const bool joined = !std::includes(participants_.begin(), participants_.end(), planned_.begin(), planned_.end());
+      if (joined || !references_present() || !controller_.quiet_after(1)) {
         stage_ = Stage::scheduling;
         return next(now);
       }
+      participants_ = planned_;
       ++round_;
       controller_.drift(1);
       round_start_ += timing_.round_period;

@@ -112,7 +112,7 @@ void DroneAgent::advance(Hosted& h, bool now) {
   h.last_participated = static_cast<int>(round.round());
   // Saved before acting: a restart does not take part in this round twice.
   after_saving([this, &h, round, emitting] {
-    h.hw.airframe->hover(static_cast<int>(round.round()));
+    h.hw.airframe->period_began(static_cast<int>(round.round()));
     if (emitting) emit(h, round);
     else listen(h, round);
   });
@@ -222,13 +222,15 @@ void DroneAgent::on_command(const msg::MotionCommand& c) {
     return;
   }
   const int round = static_cast<int>(c.round());
-  // A hold for a round period nobody was scheduled in (station keeping): the period passed.
-  // It is held like a zero move of that round (the simulated body drifts, and reports its pose).
-  if (round > h.last_participated && round > h.last_commanded && c.kind() == msg::COMMAND_DISPLACEMENT &&
-      c.displacement().x() == 0.0 && c.displacement().y() == 0.0) {
-    h.last_commanded = round;
+  // Keeping station, a hold for a round period it was not scheduled in is a silent period: it
+  // passed (the simulated body drifts) and is held like a zero move (its pose reported for it).
+  // Apart from last_commanded: a formation restarted without its state file may schedule that
+  // round number again, and this drone must then fly its command.
+  if (options_.keeps_station && round > h.last_participated && round > h.last_commanded && round > h.last_held &&
+      c.kind() == msg::COMMAND_DISPLACEMENT && c.displacement().x() == 0.0 && c.displacement().y() == 0.0) {
+    h.last_held = round;
     after_saving([this, &h, round] {
-      h.hw.airframe->hover(round);
+      h.hw.airframe->period_began(round);
       h.hw.airframe->move_by(round, positioning::Vec2::Zero());
       state_changed_ = true;
     });

@@ -29,6 +29,7 @@ struct DroneAgentOptions {
   std::uint64_t seed = 0;     // of the signal ids
   bool anonymous = false;     // announce signals without the emitter number
   bool flying = false;        // the mission has a flight plan: steps, velocity commands, IMU
+  bool keeps_station = false;  // the mission keeps station (stop.keep_station_rounds): silent periods' holds
   std::chrono::milliseconds listen_timeout{1000};   // wait this long for a round's signals
   std::chrono::milliseconds command_timeout{2000};  // ... and for the previous round's command
   std::string state_file;     // resume from it when it exists, write it after every change ("": none)
@@ -51,6 +52,7 @@ class DroneAgent {
     HostedDrone hw;
     int last_participated = 0;   // the last round it emitted or measured in
     int last_commanded = 0;      // adjusting: the last round whose command it flew
+    int last_held = 0;           // keeping station: the last silent period it held through
     int next_step = 0;           // flying: the control step it flies next
     Imu imu;                     // flying: its reading at the start of next_step
     std::optional<msg::EmitterSchedule> pending;  // a schedule waiting for its turn

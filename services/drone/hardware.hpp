@@ -45,7 +45,7 @@ class Airframe {
   virtual positioning::Vec2 move_by(int round, const positioning::Vec2& displacement) = 0;
   // Adjusting: round period `round` has begun (a schedule or a silent period's hold named it). A
   // simulated body drifts (noise.drift_m) for each period since the last; a real one drifts by itself.
-  virtual void hover(int /*round*/) {}
+  virtual void period_began(int /*round*/) {}
   // Dead-reckoned displacement since start-up (formation frame): what positioning offsets rounds by.
   [[nodiscard]] virtual positioning::Vec2 odometry() const = 0;
   // Emits this round's signal (`step`: the control step, flying).

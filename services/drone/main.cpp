@@ -88,6 +88,7 @@ int main(int argc, char** argv) {
     o.seed = seed.value_or(s.seed());
     o.anonymous = anonymous;
     o.flying = s.has_flight_plan();
+    o.keeps_station = s.stop().keep_station_rounds() > 0;
     o.type_information = common.type_information;
     o.state_file = state_file;
     swarm::drone::DroneAgent::HardwareFactory make;

@@ -142,11 +142,11 @@ positioning::Vec2 SimulatedDrone::move_by(int round, const positioning::Vec2& d)
   return flown;
 }
 
-void SimulatedDrone::hover(int round) {
-  if (round <= hovered_) return;
-  for (int period = hovered_ + 1; period <= round; ++period)
+void SimulatedDrone::period_began(int round) {
+  if (round <= drifted_to_) return;
+  for (int period = drifted_to_ + 1; period <= round; ++period)
     if (drift_m_ > 0.0) body_.position.head<2>() += sim::drift_step(drift_m_, seed_, id_, period);
-  hovered_ = round;
+  drifted_to_ = round;
 }
 
 void SimulatedDrone::fly(int step, double speed_mps, double yaw_rate_rad_s) {
@@ -175,7 +175,7 @@ std::map<std::string, double> SimulatedDrone::remember() const {
           {"roll", body_.attitude.x()},    {"pitch", body_.attitude.y()},     {"yaw", body_.attitude.z()},
           {"speed_mps", body_.speed_mps},  {"turn_rate_rad_s", body_.turn_rate_rad_s}, {"vx", body_.velocity.x()}, {"vy", body_.velocity.y()}, {"vz", body_.velocity.z()},
           {"odometry_x", odometry_.x()},   {"odometry_y", odometry_.y()},     {"generation", generation_},
-          {"hovered", hovered_}};
+          {"drifted_to", drifted_to_}};
 }
 
 void SimulatedDrone::recall(const std::map<std::string, double>& m) {
@@ -189,7 +189,7 @@ void SimulatedDrone::recall(const std::map<std::string, double>& m) {
   body_.turn_rate_rad_s = get("turn_rate_rad_s", body_.turn_rate_rad_s);
   body_.velocity = {get("vx", body_.velocity.x()), get("vy", body_.velocity.y()), get("vz", body_.velocity.z())};
   odometry_ = {get("odometry_x", 0.0), get("odometry_y", 0.0)};
-  hovered_ = static_cast<int>(get("hovered", hovered_));
+  drifted_to_ = static_cast<int>(get("drifted_to", drifted_to_));
   // Not the first life's draws again: the same seed, a stream of its own per generation.
   generation_ = static_cast<int>(get("generation", 0.0)) + 1;
   const std::uint64_t reseed = seed_ + 0xd1b54a32d192ed03ULL * static_cast<std::uint64_t>(generation_);

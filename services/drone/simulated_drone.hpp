@@ -52,7 +52,7 @@ class SimulatedDrone : public BearingSource, public Airframe {
   [[nodiscard]] double sigma_rad() const override { return sensing_.sigma_rad; }
 
   positioning::Vec2 move_by(int round, const positioning::Vec2& displacement) override;
-  void hover(int round) override;
+  void period_began(int round) override;
   [[nodiscard]] positioning::Vec2 odometry() const override { return odometry_; }
   void transmit(int round, int step, std::uint32_t signal) override;
   void fly(int step, double speed_mps, double yaw_rate_rad_s) override;
@@ -82,7 +82,7 @@ class SimulatedDrone : public BearingSource, public Airframe {
   double dt_s_ = 0.1;
   double round_duration_s_;
   double drift_m_ = 0.0;   // noise.drift_m; 0 for the references (the frame's own)
-  int hovered_ = 1;        // the last round period whose drift the body took (period 1 has none)
+  int drifted_to_ = 1;        // the last round period whose drift the body took (period 1 has none)
   std::uint64_t seed_;
   int generation_ = 0;  // restarts of its agent: a new noise stream each
   std::mt19937_64 sensor_rng_, imu_rng_;

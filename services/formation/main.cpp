@@ -52,6 +52,10 @@ int main(int argc, char** argv) {
     o.join_timeout = std::chrono::milliseconds(join_ms);
     o.round_timeout = std::chrono::milliseconds(round_ms);
     o.round_period = std::chrono::milliseconds(period_ms);
+    // Keeping station, a silent period is time the drones drift in: without a pace of its own, one
+    // period is the scenario's round duration (the time a round's move takes), in real time.
+    if (period_ms == 0 && s.stop().keep_station_rounds() > 0)
+      o.round_period = std::chrono::milliseconds(static_cast<long>(1000.0 * s.kinematics().round_duration_s()));
     o.state_file = state_file;
     o.await_peer = await_peer;
     swarm::formation_service::FormationService service(s, o);

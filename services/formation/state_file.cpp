@@ -12,7 +12,7 @@ namespace swarm::formation_service {
 namespace {
 
 using nlohmann::json;
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;  // 2: the station-keeping watch (station_until, max_rounds)
 using state::kMaxCount;
 
 }  // namespace
@@ -32,7 +32,8 @@ void write_state_file(const std::string& path, const control::MissionState& stat
                        {"fine_rounds", b.fine_rounds},
                        {"moved_since_fix", b.moved_since_fix}});
   const json j = {{"version", kVersion},   {"round", state.round},   {"emissions_total", state.emissions_total},
-                  {"converged", state.converged}, {"reported", state.reported}, {"lost", state.lost}, {"beliefs", beliefs}};
+                  {"converged", state.converged}, {"reported", state.reported}, {"lost", state.lost}, {"beliefs", beliefs},
+                  {"station_until", state.station_until}, {"max_rounds", state.max_rounds}};
   // Durable: the formation's state is the mission's memory (once per round, the fsync is cheap).
   state::write_atomically(path, j.dump() + "\n", true);
 }
@@ -46,6 +47,8 @@ control::MissionState read_state_file(const std::string& path, const control::Fo
   s.emissions_total = static_cast<int>(top.integer("emissions_total", 0, kMaxCount));
   s.converged = top.boolean("converged");
   s.reported = top.boolean("reported");
+  s.station_until = static_cast<int>(top.integer("station_until", 0, kMaxCount));
+  s.max_rounds = static_cast<int>(top.integer("max_rounds", 0, kMaxCount));
   for (const json& id : top.array("lost")) {
     if (!id.is_number_integer() || !formation.slot(id.get<int>())) top.bad(fmt::format(".lost names {}, not a drone of the formation", id.dump()));
     s.lost.insert(id.get<int>());

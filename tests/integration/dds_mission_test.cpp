@@ -107,11 +107,12 @@ TEST(DdsMission, OutlierScenarioOverDdsMatchesSimulateRoundByRound) {
 
 // Station keeping over DDS: the simulated drones drift in every round period (told of a silent one
 // by its hold), positioning adds the drift between rounds, the formation stays silent while the
-// predicted errors allow: the same periods, rounds, emitters and errors as simulate. (Rounds 50 ms
-// apart: the status topic keeps only the latest, and the scorer must see every period's.)
+// predicted errors allow: the same periods, rounds, emitters and errors as simulate. (Periods 100 ms
+// apart instead of the scenario's 10 s: the status topic keeps only the latest, and the scorer must
+// see every period's.)
 TEST(DdsMission, KeepingStationAgainstDriftOverDdsMatchesSimulatePeriodByPeriod) {
   Harness h;
-  const auto dds = run_json(h, "cumcm-q1-3-station.textproto", 0, {"--round-period-ms", "50"});
+  const auto dds = run_json(h, "cumcm-q1-3-station.textproto", 0, {"--round-period-ms", "100"});
   const sim::MissionResult offline = sim::run_adjustment_mission(load("cumcm-q1-3-station.textproto"));
   ASSERT_EQ(dds.size(), offline.rounds.size() + 1) << "one line per round period plus the summary";
   int silent = 0;

@@ -135,9 +135,9 @@ TEST(InformationLimit, StationKeepingEmitsOnlyWhenTheDriftCallsForIt) {
   std::printf("cumcm-q1-3-station (%d runs): %d periods, %d with a round (%.1f %%), final max slot error mean %.4f m, "
               "predicted worst %.4f m (off the bound by at most %.2e m), worst RMSE/bound %.3f\n",
               kRuns, periods, emitting, 100.0 * emitting / periods, final_mean, predicted_worst, prediction_gap, worst_ratio);
-  EXPECT_LT(predicted_worst, 0.15);         // the target holds at the end of every run (measured 0.1472 m)
-  EXPECT_LT(prediction_gap, 2e-3);          // the controller's own prediction is the bound (measured 1.98e-4 m)
-  EXPECT_LE(worst_ratio, 1.15);             // measured 1.073
+  EXPECT_LT(predicted_worst, 0.15);         // the target holds at the end of every run (measured 0.1440 m)
+  EXPECT_LT(prediction_gap, 2e-3);          // the controller's own prediction is the bound (measured 1.65e-4 m)
+  EXPECT_LE(worst_ratio, 1.15);             // measured 1.034
   EXPECT_LE(4 * emitting, periods);         // at most a quarter of the periods with a round (measured 18.6 %)
 }
 

@@ -234,6 +234,39 @@ TEST(Mission, KeepingStationIsSilentUntilTheDriftWouldTakeAPredictedErrorPastThe
   EXPECT_EQ(end.reason, "station_kept");
 }
 
+// A formation restarted from its state file during the watch goes on keeping station to the saved
+// end of the watch, with the round budget the watch raised (the scenario's 5 rounds are long past).
+TEST(Mission, AFormationResumedDuringTheWatchKeepsStationToTheWatchsEnd) {
+  AdjustmentConfig c;
+  c.quiet_below_m = 0.05;
+  c.drift_m = 0.01;
+  c.keep_station_rounds = 15;
+  Driver d(5, c);
+  d.everyone_up(all_ids());
+  MissionState saved;
+  saved.round = 20;
+  saved.converged = true;
+  saved.station_until = 26;
+  saved.max_rounds = 31;
+  ASSERT_TRUE(d.mission.resume(saved));
+  const auto r21 = d.start();
+  ASSERT_EQ(r21.what, Do::schedule);
+  EXPECT_EQ(r21.plan.round, 21);
+  d.answer_all(r21.plan);
+  const auto report = d.until_action();
+  ASSERT_EQ(report.what, Do::report);
+  EXPECT_EQ(report.report->phase, MissionPhase::keeping_station);
+  for (int round = 22; round <= 26; ++round) {
+    const auto q = d.until_action();
+    ASSERT_EQ(q.what, Do::quiet) << "period " << round;
+    EXPECT_EQ(q.report->phase, round == 26 ? MissionPhase::converged : MissionPhase::keeping_station);
+  }
+  const auto end = d.until_action();
+  ASSERT_EQ(end.what, Do::finished);
+  EXPECT_EQ(end.reason, "station_kept");
+  EXPECT_EQ(d.mission.snapshot().station_until, 26);
+}
+
 TEST(Mission, MissingEstimatesAtTheRoundTimeoutCountAsUnlocated) {
   Driver d;
   d.everyone_up(all_ids());

@@ -87,6 +87,8 @@ TEST_F(StateFiles, MissionStateIsReadBackAndAForeignDroneRefused) {
   s.round = 12;
   s.emissions_total = 31;
   s.lost = {4};
+  s.station_until = 43;
+  s.max_rounds = 55;
   control::DroneBelief b;
   b.position = {1.25, -3.5};
   b.covariance << 0.01, 0.002, 0.002, 0.03;
@@ -99,6 +101,8 @@ TEST_F(StateFiles, MissionStateIsReadBackAndAForeignDroneRefused) {
   EXPECT_EQ(back.round, 12);
   EXPECT_EQ(back.emissions_total, 31);
   EXPECT_EQ(back.lost, std::set<int>{4});
+  EXPECT_EQ(back.station_until, 43);
+  EXPECT_EQ(back.max_rounds, 55);
   ASSERT_EQ(back.beliefs.count(2), 1u);
   EXPECT_EQ(back.beliefs.at(2).position, b.position);
   EXPECT_EQ(back.beliefs.at(2).covariance, b.covariance);

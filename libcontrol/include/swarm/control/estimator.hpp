@@ -73,7 +73,8 @@ class SwarmEstimator {
   // anonymous signals are left out (their resolution was the earlier instance's). No-op when the
   // estimation is individual; rounds at or before the window's newest are ignored. Only the window
   // is rebuilt: rounds older than it are not folded into the history (no solution to linearise them
-  // at), so a restarted positioning fixes from its window until new rounds leave it.
+  // at), so a restarted positioning fixes from its window until new rounds leave it. With drift the
+  // window is one round, so a restarted positioning starts its filter again from the next round.
   void remember(const RoundMeasurements& round);
   [[nodiscard]] std::size_t window_size() const { return window_.size(); }
   // `drone`'s odometry started again (its agent restarted without its state): its positions in the

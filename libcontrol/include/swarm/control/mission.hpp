@@ -88,6 +88,8 @@ struct MissionState {
   SwarmBelief beliefs;  // the planned drones
   std::set<int> lost;
   bool converged = false;
+  int station_until = 0;  // keeping station up to this round period (0: not yet)
+  int max_rounds = 0;     // the round budget as the watch raised it (0: the scenario's)
   bool reported = false;  // round's commands went out (false: saved at its schedule)
 };
 
@@ -98,8 +100,8 @@ class Mission {
     muster,     // publish the round-0 plan
     schedule,   // publish `plan`
     report,     // deliver `report` (commands, status); more follows
-    quiet,      // station keeping: round period `report->round` passed in silence (no schedule, no
-                // emission); deliver its status
+    quiet,      // station keeping: round period `report->round` passes in silence (no schedule, no
+                // emission); deliver `report` (every drone's hold, the status)
     finished,   // the mission is over: `exit_code`, `report` when the end came with one
   };
   struct Action {

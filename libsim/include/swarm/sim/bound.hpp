@@ -25,7 +25,8 @@ struct MissionBound {
 // are a random walk between rounds, and the bound is the posterior Cramér-Rao bound of that walk
 // (Tichavský et al. 1998; for a random walk the recursion is J ← (J⁻¹ + Q)⁻¹ + I_round): each round's
 // Fisher information at its true geometry, the drift added in between, and the periods after the
-// last round's measurement added to the end.
+// last round's measurement added to the end. There `rounds` counts the rounds measured, and a drone
+// the rounds leave undetermined leaves the whole bound empty.
 MissionBound mission_bound(const MissionResult& mission, positioning::MeasurementModel model, double sigma_rad, const std::vector<int>& trusted,
                            int snapshots = 1, double drift_m = 0.0);
 
