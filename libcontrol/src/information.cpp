@@ -32,13 +32,18 @@ void InformationHistory::add(const positioning::InformationPrior& round, const s
   parameters_ += round.parameters;
 }
 
+std::map<int, Eigen::Matrix2d> InformationHistory::links_to(int drone) const {
+  std::map<int, Eigen::Matrix2d> link;
+  for (const auto& [ij, v] : info_)
+    if (ij.second == drone && ij.first != drone) link[ij.first] = v;
+  return link;
+}
+
 void InformationHistory::marginalise_out(int drone) {
   const auto kk = info_.find({drone, drone});
   if (kk != info_.end()) {
     const Eigen::Matrix2d inverse = (kk->second + 1e-12 * std::max(kk->second.trace(), 1e-300) * Eigen::Matrix2d::Identity()).inverse();
-    std::map<int, Eigen::Matrix2d> link;  // Λ_ik for every neighbour i
-    for (const auto& [ij, v] : info_)
-      if (ij.second == drone && ij.first != drone) link[ij.first] = v;
+    const std::map<int, Eigen::Matrix2d> link = links_to(drone);
     const auto e = eta_.find(drone);
     const Vec2 eta_k = e != eta_.end() ? e->second : Vec2::Zero();
     for (const auto& [i, lik] : link) {
@@ -61,9 +66,7 @@ void InformationHistory::add_drift(double variance_m2, double sigma_rad) {
   const double s = sigma_rad * sigma_rad / variance_m2;
   for (int k : drones()) {
     const Eigen::Matrix2d inverse = (info_.at({k, k}) + s * Eigen::Matrix2d::Identity()).inverse();
-    std::map<int, Eigen::Matrix2d> link;  // Λ_ik for every neighbour i
-    for (const auto& [ij, v] : info_)
-      if (ij.second == k && ij.first != k) link[ij.first] = v;
+    const std::map<int, Eigen::Matrix2d> link = links_to(k);
     const auto e = eta_.find(k);
     const Vec2 eta_k = e != eta_.end() ? e->second : Vec2::Zero();
     for (const auto& [i, lik] : link) {

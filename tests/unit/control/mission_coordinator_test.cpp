@@ -185,15 +185,37 @@ TEST(Mission, ARoundEndsWhenEveryParticipantAnsweredAndIgnoresStaleEstimates) {
   for (const auto& [id, c] : end.report->commands) EXPECT_EQ(c.norm(), 0.0) << id;
 }
 
-// Station keeping: converged at round 1 with fixes of 1-σ radius √(2·10⁻⁴) m; each silent period's
-// drift (0.01 m per axis) adds 2·10⁻⁴ m² to the trace, so the radius stays below 0.05 m for eleven
-// more periods (2..12) and would pass it in period 13: a round then, silent again after its fixes.
-TEST(Mission, KeepingStationIsSilentUntilTheDriftWouldTakeAPredictedErrorPastTheTarget) {
+// Station keeping with fixes of 1-σ radius √(2·10⁻⁴) m, 0.01 m of drift per axis a period and a
+// 0.05 m target (the radius passes it in the twelfth period of drift after a fix).
+AdjustmentConfig station_keeping() {
   AdjustmentConfig c;
   c.quiet_below_m = 0.05;
   c.drift_m = 0.01;
   c.keep_station_rounds = 15;
-  Driver d(5, c);
+  return c;
+}
+
+// After a round's report: silent periods `first`..`last` (the last converged), then the end.
+void expect_quiet_periods_then_the_end(Driver& d, int first, int last) {
+  for (int round = first; round <= last; ++round) {
+    const auto q = d.until_action();
+    ASSERT_EQ(q.what, Do::quiet) << "period " << round;
+    EXPECT_EQ(q.report->round, round);
+    EXPECT_EQ(q.report->phase, round == last ? MissionPhase::converged : MissionPhase::keeping_station);
+    EXPECT_TRUE(q.report->emitters.empty());
+    EXPECT_EQ(q.report->commands.size(), 7u);  // everyone holds
+  }
+  const auto end = d.until_action();
+  ASSERT_EQ(end.what, Do::finished);
+  EXPECT_EQ(end.exit_code, 0);
+  EXPECT_EQ(end.reason, "station_kept");
+}
+
+// Station keeping: converged at round 1 with fixes of 1-σ radius √(2·10⁻⁴) m; each silent period's
+// drift (0.01 m per axis) adds 2·10⁻⁴ m² to the trace, so the radius stays below 0.05 m for eleven
+// more periods (2..12) and would pass it in period 13: a round then, silent again after its fixes.
+TEST(Mission, KeepingStationIsSilentUntilTheDriftWouldTakeAPredictedErrorPastTheTarget) {
+  Driver d(5, station_keeping());
   d.everyone_up(all_ids());
   const auto r1 = d.start();
   ASSERT_EQ(r1.what, Do::schedule);
@@ -223,25 +245,13 @@ TEST(Mission, KeepingStationIsSilentUntilTheDriftWouldTakeAPredictedErrorPastThe
   const auto report13 = d.until_action();
   ASSERT_EQ(report13.what, Do::report);
   EXPECT_EQ(report13.report->phase, MissionPhase::keeping_station);
-  for (int round = 14; round <= 16; ++round) {
-    const auto q = d.until_action();
-    ASSERT_EQ(q.what, Do::quiet) << "period " << round;
-    EXPECT_EQ(q.report->phase, round == 16 ? MissionPhase::converged : MissionPhase::keeping_station);
-  }
-  const auto end = d.until_action();
-  ASSERT_EQ(end.what, Do::finished);
-  EXPECT_EQ(end.exit_code, 0);
-  EXPECT_EQ(end.reason, "station_kept");
+  expect_quiet_periods_then_the_end(d, 14, 16);
 }
 
 // A formation restarted from its state file during the watch goes on keeping station to the saved
 // end of the watch, with the round budget the watch raised (the scenario's 5 rounds are long past).
 TEST(Mission, AFormationResumedDuringTheWatchKeepsStationToTheWatchsEnd) {
-  AdjustmentConfig c;
-  c.quiet_below_m = 0.05;
-  c.drift_m = 0.01;
-  c.keep_station_rounds = 15;
-  Driver d(5, c);
+  Driver d(5, station_keeping());
   d.everyone_up(all_ids());
   MissionState saved;
   saved.round = 20;
@@ -256,15 +266,8 @@ TEST(Mission, AFormationResumedDuringTheWatchKeepsStationToTheWatchsEnd) {
   const auto report = d.until_action();
   ASSERT_EQ(report.what, Do::report);
   EXPECT_EQ(report.report->phase, MissionPhase::keeping_station);
-  for (int round = 22; round <= 26; ++round) {
-    const auto q = d.until_action();
-    ASSERT_EQ(q.what, Do::quiet) << "period " << round;
-    EXPECT_EQ(q.report->phase, round == 26 ? MissionPhase::converged : MissionPhase::keeping_station);
-  }
-  const auto end = d.until_action();
-  ASSERT_EQ(end.what, Do::finished);
-  EXPECT_EQ(end.reason, "station_kept");
   EXPECT_EQ(d.mission.snapshot().station_until, 26);
+  expect_quiet_periods_then_the_end(d, 22, 26);
 }
 
 TEST(Mission, MissingEstimatesAtTheRoundTimeoutCountAsUnlocated) {

@@ -53,6 +53,9 @@ class InformationHistory {
   void clear() { *this = {}; }
 
  private:
+  // Λ_ik for every neighbour i of drone k (a copy: the callers rewrite those blocks).
+  [[nodiscard]] std::map<int, Eigen::Matrix2d> links_to(int drone) const;
+
   std::map<std::pair<int, int>, Eigen::Matrix2d> info_;  // both (i, j) and (j, i)
   std::map<int, positioning::Vec2> eta_;
   std::map<int, positioning::Vec2> at_;  // odometry the prior is expressed at
