@@ -326,7 +326,12 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
                          supervisor.size(), log_dir);
     out << table_header() << std::flush;
   }
-  const auto deadline = Clock::now() + std::chrono::seconds(o.timeout_s.value_or(120));
+  // Keeping station, the watch takes its periods in real time (a period is the scenario's
+  // round_duration_s unless --round-period-ms says otherwise): the default covers them, 1.5 times over.
+  const double period_s = o.round_period_ms > 0 ? o.round_period_ms / 1000.0 : s.kinematics().round_duration_s();
+  const int watch = s.stop().keep_station_rounds();
+  const int timeout_s = o.timeout_s.value_or(watch > 0 ? 120 + static_cast<int>(1.5 * (watch + s.stop().max_rounds()) * period_s) : 120);
+  const auto deadline = Clock::now() + std::chrono::seconds(timeout_s);
   std::vector<sim::RoundRecord> rounds;
   std::optional<Clock::time_point> formation_exit;
   int rc = exit_timeout;
@@ -346,7 +351,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
       break;
     }
     if (Clock::now() > deadline) {
-      err << fmt::format("swarmctl run: timeout after {} s{}\n", o.timeout_s.value_or(120), o.attach ? "" : fmt::format(" (logs in {})", log_dir));
+      err << fmt::format("swarmctl run: timeout after {} s{}\n", timeout_s, o.attach ? "" : fmt::format(" (logs in {})", log_dir));
       rc = exit_timeout;
       break;
     }

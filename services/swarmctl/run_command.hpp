@@ -23,7 +23,7 @@ struct RunOptions {
   std::string profile;                 // Fast DDS XML; default: $FASTRTPS_DEFAULT_PROFILES_FILE, else deploy/fastdds/loopback.xml
   int drones_per_process = 1;          // 1 = one participant per drone, as on real airframes
   int round_period_ms = 0;
-  std::optional<int> timeout_s;        // default: 120 s; flying, the plan's duration at the time scale, three times over, + 60 s
+  std::optional<int> timeout_s;        // default: 120 s; keeping station, + the periods 1.5 times over; flying, the plan's duration at the time scale, three times over, + 60 s
   std::string log_dir;                 // the children's logs; default: a new folder under $TMPDIR
   bool type_information = false;
   std::vector<int> anonymous;          // drones that announce without their number
