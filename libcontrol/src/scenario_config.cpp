@@ -42,6 +42,12 @@ AdjustmentConfig adjustment_config(const scenario::Scenario& s) {
   return c;
 }
 
+std::vector<int> trusted_references(const scenario::Scenario& s, const Formation& formation) {
+  std::vector<int> trusted(s.trusted_reference().begin(), s.trusted_reference().end());
+  if (trusted.empty()) trusted = {formation.origin_id(), formation.axis_id()};
+  return trusted;
+}
+
 namespace {
 PidGains pid_gains(const scenario::PidGains& g) { return {g.kp(), g.ki(), g.kd(), g.integral_limit(), g.output_limit()}; }
 ErrorWeights weights(const scenario::PidGains& g) { return {g.position_weight(), g.rate_weight(), g.offset()}; }

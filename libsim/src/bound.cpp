@@ -1,6 +1,7 @@
 #include "swarm/sim/bound.hpp"
 
 #include "swarm/control/information.hpp"
+#include "swarm/control/scenario_config.hpp"
 #include "swarm/positioning/network.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -13,6 +14,17 @@ namespace swarm::sim {
 namespace {
 
 bool emitting(const std::vector<int>& emitters, int id) { return std::find(emitters.begin(), emitters.end(), id) != emitters.end(); }
+
+// A problem whose nodes stand at `positions` (id order), the trusted ones anchored; the node of each id.
+std::map<int, int> add_nodes(positioning::NetworkProblem& net, const std::map<int, Eigen::Vector2d>& positions, const std::vector<int>& trusted) {
+  std::map<int, int> node;
+  for (const auto& [id, p] : positions) {
+    node[id] = static_cast<int>(net.nodes.size());
+    net.nodes.push_back(p);
+    net.anchored.push_back(std::find(trusted.begin(), trusted.end(), id) != trusted.end());
+  }
+  return node;
+}
 
 // One round's observations: every drone of `geometry` not emitting hears all the emitters
 // (`snapshots` times); offsets from `node_at` (the positions the problem's nodes stand for).
@@ -56,21 +68,15 @@ MissionBound drifting_bound(const MissionResult& m, positioning::MeasurementMode
   MissionBound out;
   control::InformationHistory info;  // Σ of the rounds' (rad²) information, drift added between them
   int last_measured = 0;
-  std::vector<int> free;  // untrusted drones, in id order
   for (std::size_t r = 1; r < m.rounds.size(); ++r) {
     const RoundRecord& rec = m.rounds[r];
     if (rec.emitters.size() < 2 || rec.measured_at.empty()) continue;
     positioning::NetworkProblem net;
     net.model = model;
     net.sigma_rad = sigma_rad;
-    std::map<int, int> node;
+    const std::map<int, int> node = add_nodes(net, rec.measured_at, trusted);
     std::vector<int> ids;
-    for (const auto& [id, p] : rec.measured_at) {
-      node[id] = static_cast<int>(ids.size());
-      ids.push_back(id);
-      net.nodes.push_back(p);
-      net.anchored.push_back(std::find(trusted.begin(), trusted.end(), id) != trusted.end());
-    }
+    for (const auto& [id, k] : node) ids.push_back(id);
     if (!add_round(net, node, rec.emitters, rec.measured_at, rec.measured_at, snapshots)) continue;
     const auto lin = positioning::linearize_network(net);
     if (!lin) return {};
@@ -79,7 +85,7 @@ MissionBound drifting_bound(const MissionResult& m, positioning::MeasurementMode
     last_measured = rec.round;
     ++out.rounds;
   }
-  free = info.drones();
+  const std::vector<int> free = info.drones();  // untrusted drones, in id order
   if (free.empty()) return out;
   std::map<int, int> node;
   for (int id : free) node[id] = static_cast<int>(node.size());
@@ -113,14 +119,7 @@ MissionBound mission_bound(const MissionResult& m, positioning::MeasurementModel
   positioning::NetworkProblem net;
   net.model = model;
   net.sigma_rad = sigma_rad;
-  std::map<int, int> node;
-  std::vector<int> ids;
-  for (const auto& [id, p] : last) {
-    node[id] = static_cast<int>(ids.size());
-    ids.push_back(id);
-    net.nodes.push_back(p);
-    net.anchored.push_back(std::find(trusted.begin(), trusted.end(), id) != trusted.end());
-  }
+  const std::map<int, int> node = add_nodes(net, last, trusted);
   for (std::size_t r = 1; r < m.rounds.size(); ++r) {
     if (m.rounds[r].emitters.size() < 2) continue;
     add_round(net, node, m.rounds[r].emitters, m.rounds[r - 1].positions, last, snapshots);
@@ -128,24 +127,19 @@ MissionBound mission_bound(const MissionResult& m, positioning::MeasurementModel
   }
   const auto bound = positioning::network_crlb(net);
   if (!bound) return out;
-  for (std::size_t i = 0; i < ids.size(); ++i) {
+  for (const auto& [id, i] : node) {
     if (net.anchored[i] || !bound->determined[i]) continue;
     const double rmse = std::sqrt(bound->covariance[i].trace());
-    out.rmse_m[ids[i]] = rmse;
+    out.rmse_m[id] = rmse;
     out.max_m = std::max(out.max_m, rmse);
   }
   return out;
 }
 
 MissionBound mission_bound(const scenario::Scenario& s, const MissionResult& mission, const MissionOverrides& overrides) {
-  std::vector<int> trusted;
-  for (int id : s.trusted_reference()) trusted.push_back(id);
-  if (trusted.empty()) {
-    trusted.push_back(mission.formation.origin_id());
-    trusted.push_back(mission.formation.axis_id());
-  }
   const SensorModel sensing = sensor_model(s, overrides);
-  return mission_bound(mission, sensing.model, sensing.sigma_rad, trusted, sensing.snapshots, s.noise().drift_m());
+  return mission_bound(mission, sensing.model, sensing.sigma_rad, control::trusted_references(s, mission.formation), sensing.snapshots,
+                       s.noise().drift_m());
 }
 
 }  // namespace swarm::sim

@@ -98,8 +98,7 @@ std::map<int, Eigen::Vector2d> initial_positions(const scenario::Scenario& s, co
   }
   const double dev = s.initial().random_deviation_fraction() * f.spacing_m();
   if (dev > 0.0) {
-    std::vector<int> trusted(s.trusted_reference().begin(), s.trusted_reference().end());
-    if (trusted.empty()) trusted = {f.origin_id(), f.axis_id()};
+    const std::vector<int> trusted = control::trusted_references(s, f);
     std::mt19937_64 rng(seed ^ 0x5eed0001ULL);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     for (auto& [id, p] : out) {
@@ -170,14 +169,11 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
   std::map<int, Eigen::Vector2d> measured_at;  // the geometry of the round being measured
   // Round period `round` (from the second on) moved every untrusted drone by its drift, unobserved.
   const double drift_m = s.noise().drift_m();
+  const std::vector<int> references = control::trusted_references(s, formation);
   auto drift = [&](int round) {
     if (!(drift_m > 0.0) || round < 2) return;
-    for (auto& [id, b] : bodies) {
-      const auto& refs = config.trusted;
-      const bool reference = refs.empty() ? (id == formation.origin_id() || id == formation.axis_id())
-                                          : std::find(refs.begin(), refs.end(), id) != refs.end();
-      if (!reference) b.position.head<2>() += drift_step(drift_m, seed, id, round);
-    }
+    for (auto& [id, b] : bodies)
+      if (std::find(references.begin(), references.end(), id) == references.end()) b.position.head<2>() += drift_step(drift_m, seed, id, round);
   };
   auto on_report = [&](const control::RoundReport& report) {
     for (const auto& [id, displacement] : report.commands) {

@@ -60,9 +60,8 @@ SimulatedDrone::SimulatedDrone(const scenario::Scenario& s, int id, std::uint64_
   const control::Formation formation = control::formation_from_spec(s.formation());
   leader_ = id == formation.origin_id();
   // The references define the frame: drift is relative to them (as in the offline mission).
-  const std::vector<int> refs(s.trusted_reference().begin(), s.trusted_reference().end());
-  const bool reference = refs.empty() ? (id == formation.origin_id() || id == formation.axis_id()) : std::find(refs.begin(), refs.end(), id) != refs.end();
-  if (!reference) drift_m_ = s.noise().drift_m();
+  const std::vector<int> refs = control::trusted_references(s, formation);
+  if (std::find(refs.begin(), refs.end(), id) == refs.end()) drift_m_ = s.noise().drift_m();
   const bool flying = s.has_flight_plan();
   if (flying) {
     legs_ = control::leg_spans(s.flight_plan());
@@ -144,8 +143,8 @@ positioning::Vec2 SimulatedDrone::move_by(int round, const positioning::Vec2& d)
 
 void SimulatedDrone::period_began(int round) {
   if (round <= drifted_to_) return;
-  for (int period = drifted_to_ + 1; period <= round; ++period)
-    if (drift_m_ > 0.0) body_.position.head<2>() += sim::drift_step(drift_m_, seed_, id_, period);
+  if (drift_m_ > 0.0)
+    for (int period = drifted_to_ + 1; period <= round; ++period) body_.position.head<2>() += sim::drift_step(drift_m_, seed_, id_, period);
   drifted_to_ = round;
 }
 
