@@ -3,6 +3,7 @@
 #include "swarm/positioning/geometry.hpp"
 
 #include <Eigen/Geometry>
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include <cmath>
@@ -22,61 +23,144 @@ Vec2 frame_velocity(const FlightState& s, const Vec2& p) {
 }  // namespace
 
 FlightController::FlightController(Formation formation, FlightGains gains) : formation_(std::move(formation)), gains_(gains) {
+  int n = 0;
   for (const Slot& s : formation_.slots())
-    if (s.id != formation_.origin_id())
-      followers_.emplace(s.id, Follower{std::nullopt, Eigen::Matrix2d::Zero(), false, DiscretePid(gains.speed), DiscretePid(gains.heading)});
+    if (s.id != formation_.origin_id()) followers_.emplace(s.id, Follower{n++, false, false, DiscretePid(gains.speed), DiscretePid(gains.heading)});
+  x_ = Eigen::VectorXd::Zero(2 * n);
+  p_ = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  for (const auto& [id, f] : followers_) {
+    x_.segment<2>(2 * f.index) = *formation_.slot(id);
+    const double sigma = gains_.start_on_slot.count(id) ? 0.0 : gains_.slot_prior_m;
+    p_.block<2, 2>(2 * f.index, 2 * f.index) = Eigen::Matrix2d::Identity() * sigma * sigma;
+  }
 }
 
 void FlightController::propagate(int id, const FlightState& s, double dt_s) {
   const auto it = followers_.find(id);
-  if (it == followers_.end() || !it->second.position) return;
-  Follower& f = it->second;
-  *f.position += dt_s * frame_velocity(s, *f.position);
+  if (it == followers_.end()) return;
+  const int i = 2 * it->second.index;
+  const Vec2 p = x_.segment<2>(i);
+  x_.segment<2>(i) = p + dt_s * frame_velocity(s, p);
+  // The frame's rotation carries the position's error with it: ∂(p + dt v(p))/∂p = I + dt ω [[0,1],[-1,0]].
+  Eigen::Matrix2d f = Eigen::Matrix2d::Identity();
+  f(0, 1) = dt_s * s.leader_turn_rate_rad_s;
+  f(1, 0) = -dt_s * s.leader_turn_rate_rad_s;
+  p_.middleRows<2>(i) = f * p_.middleRows<2>(i);
+  p_.middleCols<2>(i) = p_.middleCols<2>(i) * f.transpose();
   const double q = gains_.dead_reckoning_noise_m;
-  f.covariance += Eigen::Matrix2d::Identity() * q * q * dt_s;
+  p_.block<2, 2>(i, i) += Eigen::Matrix2d::Identity() * q * q * dt_s;
 }
 
-bool FlightController::on_fix(int id, const Vec2& position, const Eigen::Matrix2d& covariance, std::optional<double> fix_heading_rad,
-                              std::optional<double> heading_to_track_rad) {
-  const auto it = followers_.find(id);
-  if (it == followers_.end()) return false;
-  Follower& f = it->second;
-  Vec2 z = position;
-  Eigen::Matrix2d r = covariance;
-  if (fix_heading_rad && heading_to_track_rad) {
-    const Eigen::Rotation2Dd back(-positioning::wrap_angle(*fix_heading_rad - *heading_to_track_rad));
-    z = back * z;  // about the leader, the frame's origin
-    r = back.toRotationMatrix() * r * back.toRotationMatrix().transpose();
+namespace {
+
+// One bearing fix linearised (BEARINGS: β_e = atan2(e - x) - ψ, per emitter e; pair angles are the
+// same equations with ψ eliminated). u = (x, ψ) solves them for the believed emitters ê, so
+// u - u_true = B (e - ê) + C Jᵤᵀ n, with Jᵤ = ∂β/∂u, Jₑ = ∂β/∂e, C = (JᵤᵀJᵤ)⁻¹ and B = C JᵤᵀJₑ.
+struct Linearised {
+  Eigen::Matrix3d c;       // (JᵤᵀJᵤ)⁻¹: the fix's covariance per unit bearing variance
+  Eigen::MatrixXd b;       // 3 × 2E
+};
+
+std::optional<Linearised> linearise(const Vec2& x, const std::vector<std::pair<int, Vec2>>& emitters) {
+  const auto e = static_cast<Eigen::Index>(emitters.size());
+  if (e < 3) return std::nullopt;
+  Eigen::MatrixXd ju(e, 3), je = Eigen::MatrixXd::Zero(e, 2 * e);
+  for (Eigen::Index k = 0; k < e; ++k) {
+    const Vec2 d = emitters[static_cast<std::size_t>(k)].second - x;
+    const double d2 = d.squaredNorm();
+    if (!(d2 > 1e-6)) return std::nullopt;
+    ju.row(k) << d.y() / d2, -d.x() / d2, -1.0;
+    je.block<1, 2>(k, 2 * k) << -d.y() / d2, d.x() / d2;
   }
+  const Eigen::Matrix3d info = ju.transpose() * ju;
+  const Eigen::FullPivLU<Eigen::Matrix3d> lu(info);
+  if (!lu.isInvertible() || lu.rcond() < 1e-12) return std::nullopt;
+  Linearised l;
+  l.c = lu.inverse();
+  l.b = l.c * ju.transpose() * je;
+  return l;
+}
+
+}  // namespace
+
+int FlightController::on_round(const std::vector<Fix>& fixes) {
+  // Rows: two per fix (its position), one more per fix with a heading to compare with the IMU's.
+  struct Rows {
+    const Fix* fix;
+    std::optional<Linearised> lin;
+    bool heading;
+  };
+  std::vector<Rows> rows;
+  Eigen::Index m = 0;
+  for (const Fix& f : fixes) {
+    if (!followers_.count(f.drone)) continue;
+    followers_.at(f.drone).fixed = true;
+    Rows r{&f, linearise(f.position, f.emitters), false};
+    r.heading = r.lin && f.fix_heading_rad && f.heading_to_track_rad;
+    m += r.heading ? 3 : 2;
+    rows.push_back(std::move(r));
+  }
+  if (rows.empty()) return 0;
+  const Eigen::Index n = x_.size();
+  Eigen::VectorXd y(m);
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(m, n), noise = Eigen::MatrixXd::Zero(m, m);
   const double floor = gains_.fix_noise_floor_m;
-  r += Eigen::Matrix2d::Identity() * floor * floor;
-  if (!f.position) {
-    f.position = z;
-    f.covariance = r;
-    return true;
+  Eigen::Index row = 0;
+  for (const Rows& r : rows) {
+    const Fix& f = *r.fix;
+    const int i = 2 * followers_.at(f.drone).index;
+    const Eigen::Index size = r.heading ? 3 : 2;
+    Eigen::VectorXd predicted(size);
+    predicted.head<2>() = x_.segment<2>(i);
+    if (r.heading) predicted(2) = 0.0;
+    h.block<2, 2>(row, i) = Eigen::Matrix2d::Identity();
+    Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(size, size);
+    cov.topLeftCorner<2, 2>() = f.covariance;
+    if (r.lin) {
+      // The emitters' part: each follower emitter's error (state minus what it was believed at).
+      for (std::size_t k = 0; k < f.emitters.size(); ++k) {
+        const auto e = followers_.find(f.emitters[k].first);
+        if (e == followers_.end()) continue;  // the leader: exact
+        const int j = 2 * e->second.index;
+        const Eigen::MatrixXd bk = r.lin->b.block(0, static_cast<Eigen::Index>(2 * k), size, 2);
+        h.block(row, j, size, 2) += bk;
+        predicted += bk * (x_.segment<2>(j) - f.emitters[k].second);
+      }
+      // The bearing noise, scaled so the position block is what positioning reported.
+      const double scale = f.covariance.trace() / r.lin->c.topLeftCorner<2, 2>().trace();
+      cov = scale * r.lin->c.topLeftCorner(size, size);
+    }
+    cov.topLeftCorner<2, 2>() += Eigen::Matrix2d::Identity() * floor * floor;
+    y.segment<2>(row) = f.position - predicted.head<2>();
+    if (r.heading) {
+      y(row + 2) = positioning::wrap_angle(*f.fix_heading_rad - *f.heading_to_track_rad) - predicted(2);
+      cov(2, 2) += gains_.imu_heading_noise_rad * gains_.imu_heading_noise_rad;
+    }
+    noise.block(row, row, size, size) = cov;
+    row += size;
   }
-  // Kalman update: the fix weighed against the dead-reckoned estimate by their covariances. (Both
-  // exact, as with a zero noise floor and no drift, the sum is singular: take the fix.)
-  const Eigen::Matrix2d s = f.covariance + r;
-  if (!(std::abs(s.determinant()) > 1e-24)) {
-    f.position = z;
-    f.covariance = r;
-    return true;
-  }
-  const Eigen::Matrix2d k = f.covariance * s.inverse();
-  *f.position += k * (z - *f.position);
-  f.covariance = (Eigen::Matrix2d::Identity() - k) * f.covariance;
-  return true;
+  const Eigen::MatrixXd ph = p_ * h.transpose();
+  const Eigen::MatrixXd innovation = h * ph + noise;
+  const Eigen::LDLT<Eigen::MatrixXd> solve(innovation);
+  if (solve.info() != Eigen::Success) return 0;
+  const Eigen::MatrixXd k = solve.solve(ph.transpose()).transpose();
+  x_ += k * y;
+  // Joseph form: stays symmetric and positive semi-definite however small the fix noise.
+  const Eigen::MatrixXd a = Eigen::MatrixXd::Identity(n, n) - k * h;
+  p_ = a * p_ * a.transpose() + k * noise * k.transpose();
+  p_ = 0.5 * (p_ + p_.transpose());
+  return static_cast<int>(rows.size());
 }
 
 FlightCommand FlightController::step(int id, const FlightState& s) {
   Follower& f = followers_.at(id);
-  if (f.position) {
-    const double sigma = std::sqrt(f.covariance.trace());
-    if (sigma <= gains_.correct_below_m) f.acquired = true;
-    else if (sigma > 3.0 * gains_.correct_below_m) f.acquired = false;
-  }
-  if (!gains_.correction || !f.position || !f.acquired) return {s.leader_speed_mps, s.leader_turn_rate_rad_s};
+  const double sigma = std::sqrt(p_.block<2, 2>(2 * f.index, 2 * f.index).trace());
+  // A follower known only from the prior (a reference on its slot) copies the leader until its first
+  // fix: steering on the IMU's heading noise alone would only walk it off the slot.
+  if (f.fixed && sigma <= gains_.correct_below_m) f.acquired = true;
+  else if (sigma > 3.0 * gains_.correct_below_m) f.acquired = false;
+  if (!gains_.correction || !f.acquired) return {s.leader_speed_mps, s.leader_turn_rate_rad_s};
+  const Vec2 estimate = position(f);
   const double omega = s.leader_turn_rate_rad_s;
   const Vec2 slot = *formation_.slot(id);
   // The slot's own motion while the formation turns as a rigid body about the leader: ground velocity
@@ -86,25 +170,29 @@ FlightCommand FlightController::step(int id, const FlightState& s) {
   const double speed_ff = v_slot.norm();
   const double heading_ff = std::atan2(v_slot.y(), v_slot.x());  // relative to the track
   const double psi = positioning::wrap_angle(s.own_heading_rad - s.leader_heading_rad);
-  const Vec2 v_frame = frame_velocity(s, *f.position);
-  const Vec2 error = slot - *f.position;
+  const Vec2 v_frame = frame_velocity(s, estimate);
+  const Vec2 error = slot - estimate;
   // Seed eqs. (22)-(23): speed on the along-track error and the relative speed (zero on the slot).
   const double e = weighted_error(gains_.speed_error, error.x(), -v_frame.x());
   // Seed eqs. (24)-(26): heading on the cross-track error and Δρ, the heading difference to what the
   // slot needs (the leader's heading on a straight leg).
   const double e_heading = weighted_error(gains_.heading_error, error.y(), positioning::wrap_angle(heading_ff - psi));
-  return {speed_ff + f.speed.update(e), omega + f.heading.update(e_heading)};
+  // Turning off the slot's course to close a cross-track error costs along-track speed (cos of the
+  // angle between them): flying that much faster keeps the along-track progress the PID asked for,
+  // so a sideways correction does not open an along-track gap first.
+  const double along = std::max(0.5, std::cos(positioning::wrap_angle(psi - heading_ff)));
+  return {(speed_ff + f.speed.update(e)) / along, omega + f.heading.update(e_heading)};
 }
 
 std::optional<Vec2> FlightController::estimate(int id) const {
   const auto it = followers_.find(id);
-  return it == followers_.end() ? std::nullopt : it->second.position;
+  return it == followers_.end() ? std::nullopt : std::optional<Vec2>(position(it->second));
 }
 
 std::optional<Eigen::Matrix2d> FlightController::covariance(int id) const {
   const auto it = followers_.find(id);
-  if (it == followers_.end() || !it->second.position) return std::nullopt;
-  return it->second.covariance;
+  if (it == followers_.end()) return std::nullopt;
+  return p_.block<2, 2>(2 * it->second.index, 2 * it->second.index);
 }
 
 }  // namespace swarm::control

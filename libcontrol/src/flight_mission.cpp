@@ -67,7 +67,12 @@ RoundPlan FlightMission::plan(int step) {
     p.participants[id] = b;
   }
   emissions_total_ += static_cast<int>(p.emitters.size());
+  auto& emitters = round_emitters_[p.round];
+  emitters.clear();
+  for (int id : p.emitters)
+    if (const auto b = p.participants.find(id); b != p.participants.end()) emitters.emplace_back(id, b->second.position);
   round_heading_.erase(round_heading_.begin(), round_heading_.lower_bound(p.round - 4));
+  round_emitters_.erase(round_emitters_.begin(), round_emitters_.lower_bound(p.round - 4));
   return p;
 }
 
@@ -117,15 +122,16 @@ int FlightMission::estimates(int round, const std::vector<EstimateReport>& repor
   propagate_to(step);
   const auto headings = round_heading_.find(round);
   const std::optional<double> track = track_ ? std::optional<double>(track_at(step).heading_rad) : std::nullopt;
-  int taken = 0;
+  std::vector<FlightController::Fix> fixes;
   for (const EstimateReport& r : reports) {
     if (r.kind != EstimateReport::Kind::fix || !present_.count(r.drone)) continue;
-    std::optional<double> heading_to_track;
+    FlightController::Fix f{r.drone, r.fix.estimate.position, r.fix.estimate.covariance, r.fix.heading_rad, std::nullopt, {}};
+    if (const auto e = round_emitters_.find(round); e != round_emitters_.end()) f.emitters = e->second;
     if (headings != round_heading_.end() && track)
-      if (const auto h = headings->second.find(r.drone); h != headings->second.end()) heading_to_track = h->second - *track;
-    taken += controller_.on_fix(r.drone, r.fix.estimate.position, r.fix.estimate.covariance, r.fix.heading_rad, heading_to_track) ? 1 : 0;
+      if (const auto h = headings->second.find(r.drone); h != headings->second.end()) f.heading_to_track_rad = h->second - *track;
+    fixes.push_back(f);
   }
-  return taken;
+  return controller_.on_round(fixes);
 }
 
 std::vector<VelocityCommand> FlightMission::step(int step) {

@@ -63,6 +63,9 @@ FlightGains flight_gains(const scenario::Scenario& s) {
   g.dead_reckoning_noise_m = s.controller().dead_reckoning_noise_m();
   g.fix_noise_floor_m = s.controller().fix_noise_floor_m();
   g.correct_below_m = s.controller().correct_below_m();
+  g.slot_prior_m = s.controller().slot_prior_m();
+  g.imu_heading_noise_rad = s.controller().imu_heading_noise_deg() * std::numbers::pi / 180.0;
+  for (int id : trusted_references(s, formation_from_spec(s.formation()))) g.start_on_slot.insert(id);
   return g;
 }
 

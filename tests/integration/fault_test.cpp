@@ -416,6 +416,11 @@ TEST(Fault, DroneWhoseOdometryStartsAgainIsLocatedWhereItIsNotWhereItsOldOdometr
             << " m\n";
   EXPECT_GE(checked, 2) << "drone 5 located in at least two of the six rounds after its restart";
   EXPECT_LT(worst, 1.0) << "metres off its true position after the restart (its old odometry was " << odometry << " m)";
+  // Once seen in CI (12 rounds 2 s apart, one receiver missing from every round, drone 5 never heard
+  // after its restart): the logs that say which drone was missing and why.
+  if (::testing::Test::HasFailure())
+    std::cout << "formation:\n" << h.read("swarm-formation") << "\ndrone 5:\n" << h.read("swarm-drone-5") << "\ndrone 5 restarted:\n"
+              << h.read("swarm-drone-5-2");
 }
 
 }  // namespace

@@ -149,10 +149,12 @@ namespace {
 
 // Flying scenarios over 50 seeds (1..50) with their noise and attitude jitter: the PID must beat no
 // correction on every leg after the first (the first starts from the initial deviation, see
-// flight_report.cpp), keep the flight's RMS error low and settle after every manoeuvre within 10 s.
+// flight_report.cpp), not rise above that deviation on the first but by a transient of millimetres,
+// keep the flight's RMS error low and settle after every manoeuvre within 10 s.
 struct FlightStats {
   double rms_mean = 0;
   int later_legs_beaten = 0, later_legs = 0, settle_misses = 0, first_leg_not_above = 0;
+  double first_leg_excess_m = 0;  // the most the first leg's peak rose above no correction's
 };
 
 FlightStats fly_seeds(const std::string& name) {
@@ -165,29 +167,39 @@ FlightStats fly_seeds(const std::string& name) {
     const FlightResult pid = run_flight_mission(s, o, true), none = run_flight_mission(s, o, false);
     st.rms_mean += pid.rms_error_m / 50;
     st.first_leg_not_above += pid.legs[0].peak_rms_error_m <= none.legs[0].peak_rms_error_m + 1e-9 ? 1 : 0;
+    st.first_leg_excess_m = std::max(st.first_leg_excess_m, pid.legs[0].peak_rms_error_m - none.legs[0].peak_rms_error_m);
     for (std::size_t l = 1; l < pid.legs.size(); ++l) {
       ++st.later_legs;
       st.later_legs_beaten += pid.legs[l].peak_rms_error_m < none.legs[l].peak_rms_error_m ? 1 : 0;
       st.settle_misses += pid.legs[l].settling_s.value_or(1e9) > 10.0 ? 1 : 0;
     }
   }
-  std::printf("%s: RMS mean %.3f m; later legs beaten %d/%d; manoeuvres settling after 10 s: %d; first leg not above no correction: %d/50\n",
-              name.c_str(), st.rms_mean, st.later_legs_beaten, st.later_legs, st.settle_misses, st.first_leg_not_above);
+  std::printf("%s: RMS mean %.3f m; later legs beaten %d/%d; manoeuvres settling after 10 s: %d; first leg not above no correction: %d/50 "
+              "(at most %.4f m above)\n",
+              name.c_str(), st.rms_mean, st.later_legs_beaten, st.later_legs, st.settle_misses, st.first_leg_not_above, st.first_leg_excess_m);
   return st;
 }
 
+// The followers' filter carries each fix's dependence on its emitters (flight_controller.hpp): before
+// it, the first fixes against emitters believed on their slots were off by up to 2 m, the RMS was
+// 0.793 m (flight-pid) and 1.280 m (flight-circle), and the first leg rose above no correction in 17
+// and 12 of 50 runs, by up to 0.155 m.
 TEST(NoisyFlight, FlightPidOverFiftySeeds) {
   const FlightStats st = fly_seeds("flight-pid");
-  EXPECT_LT(st.rms_mean, 1.0);  // measured 0.793 m (the target: 1.5 m)
+  EXPECT_LT(st.rms_mean, 0.55);  // measured 0.457 m (the target: 1.5 m)
   EXPECT_EQ(st.later_legs_beaten, st.later_legs);
   EXPECT_EQ(st.settle_misses, 0);
+  EXPECT_GE(st.first_leg_not_above, 38);    // measured 40
+  EXPECT_LT(st.first_leg_excess_m, 0.01);   // measured 0.0024 m, the second after the first fixes
 }
 
 TEST(NoisyFlight, FlightCircleWithTheSameGainsOverFiftySeeds) {
   const FlightStats st = fly_seeds("flight-circle");
-  EXPECT_LT(st.rms_mean, 1.5);  // measured 1.280 m
+  EXPECT_LT(st.rms_mean, 1.0);  // measured 0.881 m
   EXPECT_EQ(st.later_legs_beaten, st.later_legs);
-  EXPECT_LE(st.settle_misses, 1);  // measured 1 of 250 (a seed whose speed-up leg stays above 3.06 m)
+  EXPECT_EQ(st.settle_misses, 0);
+  EXPECT_GE(st.first_leg_not_above, 45);    // measured 47
+  EXPECT_LT(st.first_leg_excess_m, 0.01);   // measured 0.0025 m
 }
 
 }  // namespace

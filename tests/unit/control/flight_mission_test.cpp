@@ -1,6 +1,7 @@
 // control::FlightMission and FlightController: the flying mission's coordinator and its filter, as
 // swarm-formation and the offline flight both run them.
 #include "swarm/control/flight_mission.hpp"
+#include "swarm/positioning/locate.hpp"
 #include "swarm/scenario/scenario_file.hpp"
 #include "swarm/sim/airframe.hpp"
 #include "swarm/sim/body.hpp"
@@ -77,40 +78,89 @@ TEST(FlightMission, ALostFollowerIsNeitherScheduledNorCommanded) {
   EXPECT_EQ(m.step(0).size(), 5u);  // the other five followers; the leader flies its plan
 }
 
-TEST(FlightController, AFixIsTurnedBackByTheFramesRotation) {
+// A fix of `id` alone, not located against emitters the filter knows (its error is its own).
+int one_fix(FlightController& c, int id, const positioning::Vec2& at, const Eigen::Matrix2d& covariance) {
+  return c.on_round({FlightController::Fix{id, at, covariance, std::nullopt, std::nullopt, {}}});
+}
+
+// Noise-free bearings from the true positions, located against the emitters at their slots: FY02
+// is 1 m off its slot, so every receiver's fix is off too. The filter knows each fix's dependence on
+// its emitters and moves FY02, not the receivers (which are on their slots).
+TEST(FlightController, AFixLocatedAgainstAMisplacedEmitterMovesTheEmitterNotTheReceiver) {
   FlightGains g;
-  g.fix_noise_floor_m = 0.0;
-  FlightController c(Formation::hexagon(50), g);
-  // The fix says heading 0.1 rad in the emitters' frame, the IMU says 0 relative to the track: that
-  // frame is rotated by 0.1 rad about the leader, and the fix is turned back by it.
-  ASSERT_TRUE(c.on_fix(1, {50.0, 0.0}, Eigen::Matrix2d::Identity() * 1e-6, 0.1, 0.0));
-  EXPECT_NEAR(c.estimate(1)->x(), 50.0 * std::cos(0.1), 1e-9);
-  EXPECT_NEAR(c.estimate(1)->y(), -50.0 * std::sin(0.1), 1e-9);
-  EXPECT_FALSE(c.on_fix(0, {0, 0}, Eigen::Matrix2d::Identity(), 0.0, 0.0)) << "the leader is not a follower";
+  g.fix_noise_floor_m = 0.01;
+  g.slot_prior_m = 1.0;
+  g.imu_heading_noise_rad = 1e-4;
+  const Formation f = Formation::hexagon(50);
+  FlightController c(f, g);
+  std::map<int, positioning::Vec2> truth;
+  for (const Slot& s : f.slots()) truth[s.id] = s.position;
+  truth[2] += positioning::Vec2(1.0, 0.0);
+  const std::vector<int> emitters = {0, 2, 3};
+  std::vector<FlightController::Fix> fixes;
+  double naive = 0;  // how far the plain fixes are off
+  for (int receiver : {1, 4, 5, 6}) {
+    positioning::LocateRequest q;
+    for (int e : emitters) {
+      q.emitters.push_back({e, *f.slot(e)});
+      const positioning::Vec2 d = truth.at(e) - truth.at(receiver);
+      q.bearings.push_back({e, std::atan2(d.y(), d.x())});  // heading 0: along the track
+    }
+    q.prior = positioning::Prior{*f.slot(receiver), 20.0};
+    q.sigma_rad = 1e-3;
+    const auto fix = positioning::locate(q);
+    ASSERT_TRUE(fix.ok()) << "receiver " << receiver;
+    naive = std::max(naive, (fix->position - truth.at(receiver)).norm());
+    FlightController::Fix x{receiver, fix->position, fix->covariance, fix->heading_rad, 0.0, {}};
+    for (int e : emitters) x.emitters.emplace_back(e, *f.slot(e));
+    fixes.push_back(x);
+  }
+  ASSERT_GT(naive, 0.3) << "the plain fixes must be off for the test to say anything";
+  EXPECT_EQ(c.on_round(fixes), 4);
+  EXPECT_EQ(c.on_round({FlightController::Fix{0, {0, 0}, Eigen::Matrix2d::Identity(), std::nullopt, std::nullopt, {}}}), 0)
+      << "the leader is not a follower";
+  EXPECT_LT((*c.estimate(2) - truth.at(2)).norm(), 0.25) << "FY02 at (" << c.estimate(2)->transpose() << ")";
+  for (int receiver : {1, 4, 5, 6})
+    EXPECT_LT((*c.estimate(receiver) - truth.at(receiver)).norm(), 0.15) << "FY0" << receiver << " at (" << c.estimate(receiver)->transpose() << ")";
 }
 
 TEST(FlightController, FixesAreWeighedByTheirCovariance) {
   FlightGains g;
   g.fix_noise_floor_m = 0.0;
+  g.slot_prior_m = 1e4;  // the prior says nothing
   FlightController c(Formation::hexagon(50), g);
-  c.on_fix(2, {10.0, 0.0}, Eigen::Matrix2d::Identity(), std::nullopt, std::nullopt);
-  c.on_fix(2, {12.0, 0.0}, Eigen::Matrix2d::Identity(), std::nullopt, std::nullopt);  // as good: halfway
-  EXPECT_NEAR(c.estimate(2)->x(), 11.0, 1e-12);
-  EXPECT_NEAR(c.covariance(2)->trace(), 1.0, 1e-12);  // two unit-variance fixes: 1/2 each axis
-  c.on_fix(2, {20.0, 0.0}, Eigen::Matrix2d::Identity() * 1e6, std::nullopt, std::nullopt);  // a poor fix barely moves it
+  one_fix(c, 2, {10.0, 0.0}, Eigen::Matrix2d::Identity());
+  one_fix(c, 2, {12.0, 0.0}, Eigen::Matrix2d::Identity());  // as good: halfway
+  EXPECT_NEAR(c.estimate(2)->x(), 11.0, 1e-6);
+  EXPECT_NEAR(c.covariance(2)->trace(), 1.0, 1e-6);  // two unit-variance fixes: 1/2 each axis
+  one_fix(c, 2, {20.0, 0.0}, Eigen::Matrix2d::Identity() * 1e6);  // a poor fix barely moves it
   EXPECT_NEAR(c.estimate(2)->x(), 11.0, 1e-4);
+}
+
+TEST(FlightController, TheFilterStartsFromTheSlotsAndTheReferencesExactlyOnTheirs) {
+  FlightGains g;
+  g.slot_prior_m = 2.0;
+  g.start_on_slot = {1};
+  g.speed = {1.0, 0.0, 0.0, 1e9, 1e9};
+  FlightController c(Formation::hexagon(50), g);
+  EXPECT_EQ(*c.estimate(3), *Formation::hexagon(50).slot(3));
+  EXPECT_NEAR(c.covariance(3)->trace(), 8.0, 1e-12);
+  EXPECT_EQ(c.covariance(1)->trace(), 0.0);
+  // Known exactly but never fixed: it copies the leader (steering on IMU noise would walk it away).
+  const FlightState s{9.0, 0.0, 10.0, 0.0, 0.0};
+  EXPECT_EQ(c.step(1, s).speed_mps, 10.0);
 }
 
 TEST(FlightController, DeadReckoningFollowsWhatWasFlown) {
   FlightGains g;
   FlightController c(Formation::hexagon(50), g);
-  c.on_fix(1, {50.0, 0.0}, Eigen::Matrix2d::Identity() * 0.01, std::nullopt, std::nullopt);
   // Flying 1 m/s faster than the leader on a straight track for one second: +1 m along the track.
   FlightState s{11.0, 0.0, 10.0, 0.0, 0.0};
+  const double before = c.covariance(1)->trace();
   for (int k = 0; k < 10; ++k) c.propagate(1, s, 0.1);
   EXPECT_NEAR(c.estimate(1)->x(), 51.0, 1e-12);
   EXPECT_NEAR(c.estimate(1)->y(), 0.0, 1e-12);
-  EXPECT_GT(c.covariance(1)->trace(), 0.02) << "dead reckoning adds uncertainty";
+  EXPECT_NEAR(c.covariance(1)->trace() - before, 2 * g.dead_reckoning_noise_m * g.dead_reckoning_noise_m, 1e-12) << "dead reckoning adds uncertainty";
 }
 
 TEST(FlightController, NoCorrectionUntilTheFilterIsSure) {
@@ -118,11 +168,12 @@ TEST(FlightController, NoCorrectionUntilTheFilterIsSure) {
   g.speed = {1.0, 0.0, 0.0, 1e9, 1e9};
   g.correct_below_m = 0.5;
   g.fix_noise_floor_m = 0.0;
+  g.slot_prior_m = 1e3;
   FlightController c(Formation::hexagon(50), g);
-  c.on_fix(1, {45.0, 0.0}, Eigen::Matrix2d::Identity() * 1.0, std::nullopt, std::nullopt);  // 5 m behind, but ±1.4 m
+  one_fix(c, 1, {45.0, 0.0}, Eigen::Matrix2d::Identity() * 1.0);  // 5 m behind, but ±1.4 m
   const FlightState s{10.0, 0.0, 10.0, 0.0, 0.0};
   EXPECT_EQ(c.step(1, s).speed_mps, 10.0) << "copies the leader";
-  for (int k = 0; k < 8; ++k) c.on_fix(1, {45.0, 0.0}, Eigen::Matrix2d::Identity() * 1.0, std::nullopt, std::nullopt);
+  for (int k = 0; k < 8; ++k) one_fix(c, 1, {45.0, 0.0}, Eigen::Matrix2d::Identity() * 1.0);
   EXPECT_GT(c.step(1, s).speed_mps, 10.0) << "sure now: speeds up towards its slot";
 }
 

@@ -11,6 +11,8 @@
 #include <Eigen/Core>
 
 #include <map>
+#include <set>
+#include <vector>
 #include <optional>
 
 namespace swarm::control {
@@ -32,6 +34,15 @@ struct FlightGains {
   // corrected until its uncertainty grows past three times this (fixes lost for long), so the filter's
   // breathing between fixes never switches the correction on and off.
   double correct_below_m = 1.0;
+  // Where the filter starts: every follower on its slot within this (1-σ per axis, m), the drones in
+  // `start_on_slot` (the trusted references) exactly on theirs. Bearing fixes carry the formation's
+  // shape but not its scale (angles are the same for a formation twice as large), so the scale is
+  // what this prior, the references and the dead-reckoned motion say, never what a round's solve
+  // happened to converge to.
+  double slot_prior_m = 1.0;
+  // 1-σ of the IMU heading a fix's heading is compared with (rad).
+  double imu_heading_noise_rad = 0.005;
+  std::set<int> start_on_slot;
 };
 
 // What a follower knows about itself and the leader at a control step: its own speed and heading
@@ -57,14 +68,26 @@ class FlightController {
   // speed and heading), so the estimate follows what was flown, not what was commanded.
   void propagate(int id, const FlightState& state, double dt_s);
 
-  // A follower's fix of this round in the formation frame its emitters define, with its covariance.
-  // Angles cannot see the formation's rotation about the leader, so with bearings the fix's heading
-  // (in that frame) is compared with what the follower knows of its heading relative to the leader's
-  // track (own IMU minus the announced track): the difference is that frame's rotation, and the fix is
-  // turned back by it. Returns false for a drone that is not a follower.
-  bool on_fix(int id, const positioning::Vec2& position, const Eigen::Matrix2d& covariance, std::optional<double> fix_heading_rad,
-              std::optional<double> heading_to_track_rad);
-
+  // One follower's fix of a round, located alone against the round's emitters at the positions it
+  // was given for them (`emitters`, the leader among them), with its covariance; with bearings, the
+  // fix's heading in that frame (`fix_heading_rad`) and what the follower knows of its heading
+  // relative to the leader's track (own IMU minus the announced track).
+  struct Fix {
+    int drone = 0;
+    positioning::Vec2 position = positioning::Vec2::Zero();
+    Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();
+    std::optional<double> fix_heading_rad;
+    std::optional<double> heading_to_track_rad;
+    std::vector<std::pair<int, positioning::Vec2>> emitters;
+  };
+  // A round's fixes, taken together: one joint Kalman update of every follower. A fix located
+  // against emitters that are not where they were believed is off by ∂fix/∂emitters times their
+  // error (the implicit function of the bearing equations, linearised at the fix): the update has
+  // that dependence in its measurement matrix, so a fix moves its emitters' estimates as well as its
+  // own, and the emitters' uncertainty widens the fix instead of being mistaken for the receiver's
+  // position. With bearings, the fix's heading against the IMU's says how the emitters' frame is
+  // turned (a row of its own), which is what pins the formation's rotation. Returns the fixes taken.
+  int on_round(const std::vector<Fix>& fixes);
   // The command of follower `id` for the step starting now.
   FlightCommand step(int id, const FlightState& state);
 
@@ -73,15 +96,20 @@ class FlightController {
 
  private:
   struct Follower {
-    std::optional<positioning::Vec2> position;  // track frame, filtered
-    Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+    int index = 0;          // its block in the joint state
+    bool fixed = false;     // located at least once
     bool acquired = false;  // known well enough once: corrected from then on (see step())
     DiscretePid speed;
     DiscretePid heading;
   };
+  [[nodiscard]] positioning::Vec2 position(const Follower& f) const { return x_.segment<2>(2 * f.index); }
   Formation formation_;
   FlightGains gains_;
   std::map<int, Follower> followers_;
+  // Every follower's position in the track frame and their joint covariance (the fixes of a round
+  // are correlated through the emitters they share and the frame they are solved in).
+  Eigen::VectorXd x_;
+  Eigen::MatrixXd p_;
 };
 
 }  // namespace swarm::control

@@ -107,6 +107,7 @@ class FlightMission {
   std::set<int> present_;
   std::map<int, ImuState> imu_;           // the latest IMU reading of each follower
   std::map<int, std::map<int, double>> round_heading_;  // round → follower → IMU heading at its measurement
+  std::map<int, std::vector<std::pair<int, positioning::Vec2>>> round_emitters_;  // round → emitters at the positions planned with
   std::optional<LeaderTrack> track_;
   int propagated_ = 0;  // dead reckoning is done up to the start of this step
   int emissions_total_ = 0;
