@@ -167,7 +167,8 @@ std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
                                     {kin.round_duration_s(), "round_duration_s"}, {kin.max_turn_rate_deg_s(), "max_turn_rate_deg_s"}})
     if (!finite_positive(value) || value > 1e4) return at.error(s, {{"kinematics"}, {name}}, "must be positive, at most 1e4");
   for (const auto& [value, name] : {std::pair{s.controller().dead_reckoning_noise_m(), "dead_reckoning_noise_m"}, {s.controller().fix_noise_floor_m(), "fix_noise_floor_m"},
-                                    {s.controller().correct_below_m(), "correct_below_m"}})
+                                    {s.controller().correct_below_m(), "correct_below_m"}, {s.controller().slot_prior_m(), "slot_prior_m"},
+                                    {s.controller().imu_heading_noise_deg(), "imu_heading_noise_deg"}})
     if (!(value >= 0.0 && std::isfinite(value))) return at.error(s, {{"controller"}, {name}}, "must be a finite number >= 0");
   if (s.has_flight_plan()) {
     const FlightPlan& plan = s.flight_plan();

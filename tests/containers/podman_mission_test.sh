@@ -231,7 +231,11 @@ secure_s=$(since "$t0")
 podman logs "$formation" > "$WORK/compose-secure-formation.log" 2>&1
 [[ $rc == 0 ]] || { tail -20 "$WORK/compose-secure-formation.log"; fail "secure compose: swarm-formation exited $rc"; }
 secure_rounds=$(grep -c 'event=round ' "$WORK/compose-secure-formation.log")
-[[ $secure_rounds == "$sim_rounds" ]] || fail "secure compose: $secure_rounds rounds, simulate needs $sim_rounds"
+# (Seen once in CI: 6 rounds. What the formation heard and when says which drone or link was late.)
+[[ $secure_rounds == "$sim_rounds" ]] ||
+  { grep -E "event=(drone_joined|drone_added|positioning_joined|muster|round |round_late|drone_lost|authentication)|muster_timeout" \
+      "$WORK/compose-secure-formation.log" | head -40
+    fail "secure compose: $secure_rounds rounds, simulate needs $sim_rounds"; }
 ! grep -q "authentication_failed" "$WORK/compose-secure-formation.log" || fail "secure compose: a handshake failed"
 say "secure compose: $secure_rounds rounds, converged; up to converged ${secure_s} s"
 (cd "$SRC" && SWARM_PKI="$WORK/pki" podman-compose -p "$S" -f deploy/compose.secure.yaml down -v -t 2 >/dev/null 2>&1)
