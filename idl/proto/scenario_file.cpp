@@ -170,6 +170,8 @@ std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
                                     {s.controller().correct_below_m(), "correct_below_m"}, {s.controller().slot_prior_m(), "slot_prior_m"},
                                     {s.controller().imu_heading_noise_deg(), "imu_heading_noise_deg"}})
     if (!(value >= 0.0 && std::isfinite(value))) return at.error(s, {{"controller"}, {name}}, "must be a finite number >= 0");
+  if (!(s.controller().heading_smoothing() > 0.0 && s.controller().heading_smoothing() <= 1.0))
+    return at.error(s, {{"controller"}, {"heading_smoothing"}}, "must be in (0, 1]: the weight of each heading reading");
   if (s.has_flight_plan()) {
     const FlightPlan& plan = s.flight_plan();
     if (plan.leg_size() == 0) return at.error(s, {{"flight_plan"}}, "a flight plan needs at least one leg");

@@ -177,11 +177,7 @@ FlightCommand FlightController::step(int id, const FlightState& s) {
   // Seed eqs. (24)-(26): heading on the cross-track error and Δρ, the heading difference to what the
   // slot needs (the leader's heading on a straight leg).
   const double e_heading = weighted_error(gains_.heading_error, error.y(), positioning::wrap_angle(heading_ff - psi));
-  // Turning off the slot's course to close a cross-track error costs along-track speed (cos of the
-  // angle between them): flying that much faster keeps the along-track progress the PID asked for,
-  // so a sideways correction does not open an along-track gap first.
-  const double along = std::max(0.5, std::cos(positioning::wrap_angle(psi - heading_ff)));
-  return {(speed_ff + f.speed.update(e)) / along, omega + f.heading.update(e_heading)};
+  return {speed_ff + f.speed.update(e), omega + f.heading.update(e_heading)};
 }
 
 std::optional<Vec2> FlightController::estimate(int id) const {

@@ -47,7 +47,17 @@ void FlightMission::drone_joined(int drone) {
 }
 
 void FlightMission::imu(int drone, int step, const ImuState& state) {
-  imu_[drone] = state;
+  // The heading the controller steers on: the IMU's, blended with the heading the last command turned
+  // it to (a complementary filter; heading_smoothing = 1 takes the IMU as it is). The heading loop's
+  // Δρ term (seed eq. (26)) turns heading noise into yaw commands: a follower on its slot was steered
+  // off it by the IMU's jitter alone.
+  ImuState smoothed = state;
+  if (const auto last = imu_.find(drone); last != imu_.end() && gains_.heading_smoothing < 1.0) {
+    const auto yaw = yaw_commanded_.find(drone);
+    const double predicted = last->second.heading_rad + (yaw == yaw_commanded_.end() ? 0.0 : yaw->second) * dt_;
+    smoothed.heading_rad = positioning::wrap_angle(predicted + gains_.heading_smoothing * positioning::wrap_angle(state.heading_rad - predicted));
+  }
+  imu_[drone] = smoothed;
   if (emission_step(step)) round_heading_[round_of(step)][drone] = state.heading_rad;
 }
 
@@ -76,7 +86,16 @@ RoundPlan FlightMission::plan(int step) {
   return p;
 }
 
-void FlightMission::leader_track(const LeaderTrack& track) { track_ = track; }
+void FlightMission::leader_track(const LeaderTrack& track) {
+  // The announced heading is the leader's IMU: blended with where the previous announcement, flown
+  // on, puts it (the same complementary filter as the followers' own headings, see imu()).
+  LeaderTrack t = track;
+  if (track_ && gains_.heading_smoothing < 1.0 && track.step >= track_->step) {
+    const double predicted = track_at(track.step).heading_rad;
+    t.heading_rad = positioning::wrap_angle(predicted + gains_.heading_smoothing * positioning::wrap_angle(track.heading_rad - predicted));
+  }
+  track_ = t;
+}
 
 LeaderTrack FlightMission::track_at(int step) const {
   if (!track_) return LeaderTrack{step, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
@@ -141,6 +160,7 @@ std::vector<VelocityCommand> FlightMission::step(int step) {
   for (int id : present_) {
     if (id == leader_) continue;
     const FlightCommand c = controller_.step(id, state_at(id, l));
+    yaw_commanded_[id] = c.yaw_rate_rad_s;
     out.push_back({id, c.speed_mps, c.yaw_rate_rad_s});
   }
   return out;

@@ -186,20 +186,20 @@ FlightStats fly_seeds(const std::string& name) {
 // and 12 of 50 runs, by up to 0.155 m.
 TEST(NoisyFlight, FlightPidOverFiftySeeds) {
   const FlightStats st = fly_seeds("flight-pid");
-  EXPECT_LT(st.rms_mean, 0.55);  // measured 0.457 m (the target: 1.5 m)
+  EXPECT_LT(st.rms_mean, 0.55);  // measured 0.454 m (the target: 1.5 m)
   EXPECT_EQ(st.later_legs_beaten, st.later_legs);
   EXPECT_EQ(st.settle_misses, 0);
-  EXPECT_GE(st.first_leg_not_above, 38);    // measured 40
-  EXPECT_LT(st.first_leg_excess_m, 0.01);   // measured 0.0024 m, the second after the first fixes
+  EXPECT_GE(st.first_leg_not_above, 44);    // measured 46
+  EXPECT_LT(st.first_leg_excess_m, 0.005);  // measured 0.0012 m, in the second after the first fixes
 }
 
 TEST(NoisyFlight, FlightCircleWithTheSameGainsOverFiftySeeds) {
   const FlightStats st = fly_seeds("flight-circle");
-  EXPECT_LT(st.rms_mean, 1.0);  // measured 0.881 m
+  EXPECT_LT(st.rms_mean, 1.0);  // measured 0.879 m
   EXPECT_EQ(st.later_legs_beaten, st.later_legs);
   EXPECT_EQ(st.settle_misses, 0);
-  EXPECT_GE(st.first_leg_not_above, 45);    // measured 47
-  EXPECT_LT(st.first_leg_excess_m, 0.01);   // measured 0.0025 m
+  EXPECT_GE(st.first_leg_not_above, 46);    // measured 48
+  EXPECT_LT(st.first_leg_excess_m, 0.005);  // measured 0.0009 m
 }
 
 }  // namespace

@@ -63,6 +63,30 @@ TEST(FlightMission, TheExtrapolatedTrackIsWhereTheLeaderFlies) {
   EXPECT_LT(worst_speed, 1e-12);
 }
 
+// heading_smoothing 0.5: each reading counts half, the other half is the last heading turned by the
+// yaw rate commanded since; 1 takes the reading as it is.
+TEST(FlightMission, TheSteeringHeadingBlendsTheImuWithTheTurnCommanded) {
+  const scenario::Scenario s = load("flight-pid");
+  FlightGains g;
+  g.correction = false;  // commands copy the leader's turn rate: 0 until it announces one
+  g.heading_smoothing = 0.5;
+  FlightMission m(Formation::hexagon(50), g, s.flight_plan(), s.emitter_policy().max_emitters());
+  m.imu(1, 0, {10.0, 0.0});
+  EXPECT_EQ(*m.steering_heading(1), 0.0) << "the first reading as it is";
+  m.step(0);
+  m.imu(1, 1, {10.0, 0.02});
+  EXPECT_NEAR(*m.steering_heading(1), 0.01, 1e-15);
+  m.step(1);
+  m.imu(1, 2, {10.0, -0.02});
+  EXPECT_NEAR(*m.steering_heading(1), -0.005, 1e-15);
+  g.heading_smoothing = 1.0;
+  FlightMission raw(Formation::hexagon(50), g, s.flight_plan(), s.emitter_policy().max_emitters());
+  raw.imu(1, 0, {10.0, 0.0});
+  raw.step(0);
+  raw.imu(1, 1, {10.0, 0.02});
+  EXPECT_EQ(*raw.steering_heading(1), 0.02);
+}
+
 TEST(FlightMission, ALostFollowerIsNeitherScheduledNorCommanded) {
   const scenario::Scenario s = load("flight-pid");
   FlightMission m = mission_of(s);

@@ -122,6 +122,8 @@ TEST(ScenarioFile, LimitsAreEnforcedBeforeAnyWork) {
                                     {"emitter_policy { quiet_below_m: 0.1 } stop { keep_station_rounds: 100001 }", "stop.keep_station_rounds"},
                                     {"controller { slot_prior_m: -1 }", "controller.slot_prior_m"},
                                     {"controller { imu_heading_noise_deg: nan }", "controller.imu_heading_noise_deg"},
+                                    {"controller { heading_smoothing: 0 }", "controller.heading_smoothing"},
+                                    {"controller { heading_smoothing: 1.5 }", "controller.heading_smoothing"},
                                     {"stop { keep_station_rounds: 10 }", "stop.keep_station_rounds"}}) {  // without quiet_below_m
     const auto e = parse_scenario(nine + text + "\n", "bad.textproto", s);
     ASSERT_TRUE(e.has_value()) << text;

@@ -42,6 +42,9 @@ struct FlightGains {
   double slot_prior_m = 1.0;
   // 1-σ of the IMU heading a fix's heading is compared with (rad).
   double imu_heading_noise_rad = 0.005;
+  // How much of each heading reading (a follower's IMU, the leader's announcement) the heading it is
+  // steered on takes; the rest is the previous one turned by the yaw rate flown since. 1: as read.
+  double heading_smoothing = 1.0;
   std::set<int> start_on_slot;
 };
 

@@ -85,6 +85,11 @@ class FlightMission {
   std::vector<VelocityCommand> step(int step);
 
   [[nodiscard]] std::optional<positioning::Vec2> estimate(int drone) const { return controller_.estimate(drone); }
+  // The heading follower `drone` is steered on (its IMU's, smoothed by heading_smoothing).
+  [[nodiscard]] std::optional<double> steering_heading(int drone) const {
+    const auto it = imu_.find(drone);
+    return it == imu_.end() ? std::nullopt : std::optional<double>(it->second.heading_rad);
+  }
   [[nodiscard]] int emissions_total() const { return emissions_total_; }
   // The leader's track extrapolated to the start of `step`, as its airframe flies it.
   [[nodiscard]] LeaderTrack track_at(int step) const;
@@ -105,7 +110,8 @@ class FlightMission {
   std::vector<LegSpan> legs_;
   int leader_;
   std::set<int> present_;
-  std::map<int, ImuState> imu_;           // the latest IMU reading of each follower
+  std::map<int, ImuState> imu_;           // the latest IMU reading of each follower (heading smoothed)
+  std::map<int, double> yaw_commanded_;   // the yaw rate each follower was last commanded
   std::map<int, std::map<int, double>> round_heading_;  // round → follower → IMU heading at its measurement
   std::map<int, std::vector<std::pair<int, positioning::Vec2>>> round_emitters_;  // round → emitters at the positions planned with
   std::optional<LeaderTrack> track_;
