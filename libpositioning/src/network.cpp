@@ -14,6 +14,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 
 namespace swarm::positioning {
 namespace {
@@ -23,20 +24,72 @@ using Eigen::VectorXd;
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
 struct Layout {
-  std::vector<int> node_col;  // first column of a free node, -1 for anchors
-  int heading_col = 0;        // first heading column (bearings)
+  std::vector<int> node_col;     // first column of a free node, -1 for anchors
+  std::vector<int> heading_col;  // per observation, its heading's column (bearings)
   int cols = 0;
 };
 
-Layout layout(const NetworkProblem& p) {
-  Layout l;
-  for (std::size_t i = 0; i < p.nodes.size(); ++i) {
-    const bool anchor = i < p.anchored.size() && p.anchored[i];
-    l.node_col.push_back(anchor ? -1 : l.cols);
-    if (!anchor) l.cols += 2;
+// The columns in a fill-reducing order, found on the graph of the unknowns (a node's two columns and
+// an observation's heading are one vertex each; two vertices are adjacent when one observation or
+// one information block involves both) instead of on the normal matrix's columns: the factor then
+// needs no permutation of its own (PreorderedLdlt). Ordering the matrix's columns was 4.9 ms of a
+// 1000-drone round with history, on a graph with four times the entries.
+std::vector<int> fill_reducing_order(const NetworkProblem& p, bool bearings) {
+  const int n = static_cast<int>(p.nodes.size());
+  const int v = n + (bearings ? static_cast<int>(p.observations.size()) : 0);
+  auto free_node = [&](int i) { return !(i < static_cast<int>(p.anchored.size()) && p.anchored[i]); };
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(static_cast<std::size_t>(v) + 8 * p.observations.size() + p.information.blocks.size());
+  for (int k = 0; k < v; ++k) t.emplace_back(k, k, 1.0);
+  std::set<std::vector<int>> emitter_sets;  // a round's receivers share their emitters: their cliques once
+  for (std::size_t o = 0; o < p.observations.size(); ++o) {
+    const NetworkObservation& ob = p.observations[o];
+    const int r = ob.receiver, h = n + static_cast<int>(o);
+    for (int e : ob.emitters) {
+      if (free_node(r) && free_node(e)) t.emplace_back(std::max(r, e), std::min(r, e), 1.0);
+      if (bearings && free_node(e)) t.emplace_back(h, e, 1.0);
+    }
+    if (bearings && free_node(r)) t.emplace_back(h, r, 1.0);
+    std::vector<int> set;
+    for (int e : ob.emitters)
+      if (free_node(e)) set.push_back(e);
+    std::sort(set.begin(), set.end());
+    if (set.size() > 1 && emitter_sets.insert(set).second)
+      for (std::size_t a = 0; a < set.size(); ++a)
+        for (std::size_t b = 0; b < a; ++b) t.emplace_back(set[a], set[b], 1.0);
   }
-  l.heading_col = l.cols;
-  if (p.model == MeasurementModel::bearings) l.cols += static_cast<int>(p.observations.size());
+  for (const InformationBlock& b : p.information.blocks)
+    if (b.row != b.col && free_node(b.row) && free_node(b.col)) t.emplace_back(std::max(b.row, b.col), std::min(b.row, b.col), 1.0);
+  SparseMatrix lower(v, v);
+  lower.setFromTriplets(t.begin(), t.end());
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm;
+  Eigen::AMDOrdering<int>()(lower.selfadjointView<Eigen::Lower>(), perm);
+  std::vector<int> order(perm.indices().data(), perm.indices().data() + perm.indices().size());
+  return order;  // position → vertex
+}
+
+// `ordered`: the columns in fill_reducing_order (for the solves that factorise), else node by node.
+Layout layout(const NetworkProblem& p, bool ordered = false) {
+  Layout l;
+  const bool bearings = p.model == MeasurementModel::bearings;
+  const int n = static_cast<int>(p.nodes.size());
+  l.node_col.assign(p.nodes.size(), -1);
+  l.heading_col.assign(bearings ? p.observations.size() : 0, -1);
+  auto place = [&](int vertex) {
+    if (vertex >= n) {
+      l.heading_col[vertex - n] = l.cols++;
+      return;
+    }
+    const bool anchor = vertex < static_cast<int>(p.anchored.size()) && p.anchored[vertex];
+    if (anchor) return;
+    l.node_col[vertex] = l.cols;
+    l.cols += 2;
+  };
+  if (ordered) {
+    for (int vertex : fill_reducing_order(p, bearings)) place(vertex);
+  } else {
+    for (int vertex = 0; vertex < n + static_cast<int>(l.heading_col.size()); ++vertex) place(vertex);
+  }
   return l;
 }
 
@@ -103,7 +156,7 @@ void local_system(const NetworkProblem& p, const Layout& l, const State& s, std:
   };
   add_node(ob.receiver);
   for (int e : ob.emitters) add_node(e);
-  if (bearings) out.cols.push_back(l.heading_col + static_cast<int>(o));
+  if (bearings) out.cols.push_back(l.heading_col[o]);
   const int n = static_cast<int>(out.cols.size());
   out.normal.setZero(n, n);
   out.rhs.setZero(n);
@@ -260,7 +313,7 @@ struct Pattern {
 // regularised (relative 1e-9), which makes their variance enormous; `determined` reports them.
 // `analysed`: an LDLT whose ordering was computed on `jtj`'s pattern (with every diagonal entry).
 void covariances(const NetworkProblem& p, const Layout& l, const SparseMatrix& jtj, NetworkSolution& out,
-                 Eigen::SimplicialLDLT<SparseMatrix>* analysed = nullptr) {
+                 PreorderedLdlt* analysed = nullptr) {
   const std::size_t nn = p.nodes.size();
   out.covariance.assign(nn, Eigen::Matrix2d::Zero());
   out.determined.assign(nn, false);
@@ -271,8 +324,8 @@ void covariances(const NetworkProblem& p, const Layout& l, const SparseMatrix& j
   // Regularise each column relative to its own curvature, so metres and radians mix.
   SparseMatrix reg = jtj;
   for (int k = 0; k < l.cols; ++k) reg.coeffRef(k, k) += 1e-10 * std::max(jtj.coeff(k, k), 1e-300);
-  Eigen::SimplicialLDLT<SparseMatrix> fresh;
-  Eigen::SimplicialLDLT<SparseMatrix>& ldlt = analysed ? *analysed : fresh;
+  PreorderedLdlt fresh;
+  PreorderedLdlt& ldlt = analysed ? *analysed : fresh;
   if (analysed) ldlt.factorize(reg);
   else ldlt.compute(reg);
   // Only each node's 2×2 block of the inverse is wanted: selected inversion of the factor.
@@ -377,7 +430,7 @@ State start_state(const NetworkProblem& p) {
 
 Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& options) {
   if (auto e = check(p)) return *e;
-  const Layout l = layout(p);
+  const Layout l = layout(p, true);
   State s = start_state(p);
   Normal normal;
   normal.structural = true;
@@ -392,7 +445,7 @@ Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& 
   // belief, a fix or a slot near the answer); 1e-3 spent the first iterations only undamping
   // (1000 drones with history: 83 → 64 ms a round, 100: 5.5 → 4.8 ms).
   detail::GainDamping damping(1e-6);
-  Eigen::SimplicialLDLT<SparseMatrix> ldlt;
+  PreorderedLdlt ldlt;
   SparseMatrix damped = pattern.matrix;
   if (l.cols > 0) ldlt.analyzePattern(damped);
   // Converged also when the residual is (numerically) orthogonal to every parameter's column: then no
@@ -439,7 +492,7 @@ Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& 
       scale_sq += s.nodes[i].squaredNorm();
     }
     if (p.model == MeasurementModel::bearings)
-      for (std::size_t o = 0; o < p.observations.size(); ++o) next.headings[o] += delta(l.heading_col + static_cast<int>(o));
+      for (std::size_t o = 0; o < p.observations.size(); ++o) next.headings[o] += delta(l.heading_col[o]);
     ++out.iterations;
     const double tol = options.step_tolerance * (std::sqrt(scale_sq) + options.step_tolerance);
     const bool small_step = std::sqrt(step_sq) <= tol;
@@ -548,7 +601,7 @@ std::vector<std::vector<double>> network_residuals(const NetworkProblem& p, cons
 
 Result<NetworkSolution> network_crlb(const NetworkProblem& p) {
   if (auto e = check(p)) return *e;
-  const Layout l = layout(p);
+  const Layout l = layout(p, true);
   const State s = start_state(p);
   Normal normal;
   accumulate(p, l, s, normal, /*with_rhs=*/false);

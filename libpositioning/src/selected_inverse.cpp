@@ -5,12 +5,17 @@
 namespace swarm::positioning {
 
 SelectedInverse::SelectedInverse(const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& factor) {
-  const Eigen::SparseMatrix<double>& l = factor.matrixL().nestedExpression();
-  const Eigen::VectorXd& d = factor.vectorD();
+  build(factor.matrixL().nestedExpression(), factor.vectorD(), factor.permutationP().indices());
+}
+
+SelectedInverse::SelectedInverse(const PreorderedLdlt& factor) {
+  build(factor.matrixL().nestedExpression(), factor.vectorD(), factor.permutationP().indices());
+}
+
+void SelectedInverse::build(const Eigen::SparseMatrix<double>& l, const Eigen::VectorXd& d, const Eigen::VectorXi& indices) {
   const auto n = static_cast<int>(d.size());
   perm_.resize(n);
-  const auto& indices = factor.permutationP().indices();
-  for (int k = 0; k < n; ++k) perm_[k] = indices(k);
+  for (int k = 0; k < n; ++k) perm_[k] = indices.size() == n ? indices(k) : k;
   // The strictly lower entries of each column of L, by row.
   std::vector<std::vector<std::pair<int, double>>> lower(n);
   for (int j = 0; j < n; ++j) {

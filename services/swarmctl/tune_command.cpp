@@ -46,6 +46,8 @@ std::vector<Parameter> parameters() {
        [](S& s, double v) { s.mutable_controller()->set_fix_noise_floor_m(v); }, 0.02, 5},
       {"correct_below_m", [](const S& s) { return s.controller().correct_below_m(); },
        [](S& s, double v) { s.mutable_controller()->set_correct_below_m(v); }, 0.05, 100},
+      {"heading_smoothing", [](const S& s) { return s.controller().heading_smoothing(); },
+       [](S& s, double v) { s.mutable_controller()->set_heading_smoothing(v); }, 0.05, 1},
   };
 }
 

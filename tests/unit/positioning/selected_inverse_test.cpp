@@ -35,10 +35,13 @@ Eigen::SparseMatrix<double> network_like(int receivers, int emitters, std::uint6
   return dense.sparseView();
 }
 
-TEST(SelectedInverse, EveryEntryOfTheMatrixsPatternMatchesTheDenseInverse) {
+// The factor with its own fill-reducing permutation, and the one of a matrix already in order (no
+// permutation: what the network solver factorises).
+template <class Factor>
+void every_entry_matches_the_dense_inverse() {
   for (const auto& [receivers, emitters] : {std::pair{5, 3}, std::pair{40, 6}, std::pair{150, 12}}) {
     const Eigen::SparseMatrix<double> a = network_like(receivers, emitters, static_cast<std::uint64_t>(receivers));
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> f(a);
+    Factor f(a);
     ASSERT_EQ(f.info(), Eigen::Success);
     const SelectedInverse inv(f);
     const Eigen::MatrixXd want = Eigen::MatrixXd(a).inverse();
@@ -61,6 +64,12 @@ TEST(SelectedInverse, EveryEntryOfTheMatrixsPatternMatchesTheDenseInverse) {
     }
   }
 }
+
+TEST(SelectedInverse, EveryEntryOfTheMatrixsPatternMatchesTheDenseInverse) {
+  every_entry_matches_the_dense_inverse<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>();
+}
+
+TEST(SelectedInverse, APreorderedFactorGivesTheSameEntries) { every_entry_matches_the_dense_inverse<PreorderedLdlt>(); }
 
 TEST(SelectedInverse, AnEntryOffTheFactorsPatternIsNotGuessed) {
   // Two independent 2×2 blocks: nothing ties column 0 to column 3.

@@ -17,10 +17,15 @@
 
 namespace swarm::positioning {
 
+// The factor of a matrix whose columns are already in a fill-reducing order (the network solver
+// orders them by node, see network.cpp): no permutation of its own.
+using PreorderedLdlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>;
+
 class SelectedInverse {
  public:
   // `factor` must have factorised successfully.
   explicit SelectedInverse(const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& factor);
+  explicit SelectedInverse(const PreorderedLdlt& factor);
 
   // (A⁻¹)_{ab} for a pair whose permuted positions share a column of L (or a = b); in particular any
   // two unknowns that appear in one observation. Other pairs are not on the pattern: nullopt (the
@@ -31,6 +36,8 @@ class SelectedInverse {
   [[nodiscard]] std::optional<Eigen::Matrix2d> block(int c) const;
 
  private:
+  // From P A Pᵀ = L D Lᵀ: L's columns, D, and P as original → permuted (empty: the identity).
+  void build(const Eigen::SparseMatrix<double>& l, const Eigen::VectorXd& d, const Eigen::VectorXi& perm);
   [[nodiscard]] std::optional<double> z(int i, int j) const;  // permuted indices, i ≥ j
   std::vector<int> perm_;                       // original → permuted
   std::vector<double> diag_;                    // Z_jj
