@@ -27,20 +27,22 @@ class Resolver {
     known_count_ = static_cast<int>(known.size());
   }
 
-  std::optional<Error> resolve(const SourceRef& ref, const std::string& where, int& out) {
+  // `where` names the measurement in an error message; formatted only for one.
+  template <class Where>
+  std::optional<Error> resolve(const SourceRef& ref, const Where& where, int& out) {
     if (const auto* id = std::get_if<EmitterId>(&ref)) {
       const auto it = index_.find(*id);
       if (it == index_.end())
         return make_error(ErrorCode::unknown_emitter,
-                          fmt::format("{} references FY{:02d}, which is not among the emitters", where, *id));
+                          fmt::format("{} references FY{:02d}, which is not among the emitters", where(), *id));
       out = it->second;
       return std::nullopt;
     }
     const std::string& name = std::get<std::string>(ref);
-    if (name.empty()) return make_error(ErrorCode::invalid_input, fmt::format("{} has an empty signal name", where));
+    if (name.empty()) return make_error(ErrorCode::invalid_input, fmt::format("{} has an empty signal name", where()));
     if (!have_candidates_)
       return make_error(ErrorCode::unknown_emitter,
-                        fmt::format("{} references anonymous signal '{}' but no candidate slots were given", where, name));
+                        fmt::format("{} references anonymous signal '{}' but no candidate slots were given", where(), name));
     const auto it = std::find(signals_.begin(), signals_.end(), name);
     out = known_count_ + static_cast<int>(it - signals_.begin());
     if (it == signals_.end()) signals_.push_back(name);
@@ -123,23 +125,24 @@ Result<CompiledRequest> compile_request(const LocateRequest& request) {
     problem.model = MeasurementModel::pair_angles;
     for (std::size_t i = 0; i < request.angles.size(); ++i) {
       const PairAngle& m = request.angles[i];
-      const std::string where = fmt::format("angle {} ({}, {})", i, describe(m.a), describe(m.b));
+      // Named only in an error (formatting it for every measurement was 6000 strings a 1000-drone round).
+      const auto where = [&] { return fmt::format("angle {} ({}, {})", i, describe(m.a), describe(m.b)); };
       if (!std::isfinite(m.rad) || m.rad <= 0.0 || m.rad >= std::numbers::pi)
-        return make_error(ErrorCode::invalid_angle, fmt::format("{} = {} rad is not in (0, π)", where, m.rad));
+        return make_error(ErrorCode::invalid_angle, fmt::format("{} = {} rad is not in (0, π)", where(), m.rad));
       IndexedAngle a{};
       a.rad = m.rad;
       if (auto e = resolver.resolve(m.a, where, a.a)) return *e;
       if (auto e = resolver.resolve(m.b, where, a.b)) return *e;
-      if (a.a == a.b) return make_error(ErrorCode::invalid_input, fmt::format("{} pairs an emitter with itself", where));
+      if (a.a == a.b) return make_error(ErrorCode::invalid_input, fmt::format("{} pairs an emitter with itself", where()));
       problem.angles.push_back(a);
     }
   } else {
     problem.model = MeasurementModel::bearings;
     for (std::size_t i = 0; i < request.bearings.size(); ++i) {
       const Bearing& m = request.bearings[i];
-      const std::string where = fmt::format("bearing {} ({})", i, describe(m.emitter));
+      const auto where = [&] { return fmt::format("bearing {} ({})", i, describe(m.emitter)); };
       if (!std::isfinite(m.rad) || std::abs(m.rad) > 2.0 * std::numbers::pi)
-        return make_error(ErrorCode::invalid_angle, fmt::format("{} = {} rad is not in [-2π, 2π]", where, m.rad));
+        return make_error(ErrorCode::invalid_angle, fmt::format("{} = {} rad is not in [-2π, 2π]", where(), m.rad));
       IndexedBearing b{};
       b.rad = m.rad;
       if (auto e = resolver.resolve(m.emitter, where, b.emitter)) return *e;
