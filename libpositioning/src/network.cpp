@@ -534,7 +534,13 @@ Result<InformationPrior> linearize_network(const NetworkProblem& p, const std::v
   const State s = start_state(q);  // headings at their best fit for these positions
   const bool bearings = q.model == MeasurementModel::bearings;
   // Per node pair, Σ over observations of the (heading-marginalised) local normal blocks.
-  std::map<std::pair<int, int>, Eigen::Matrix2d> blocks;
+  // Collected in observation order, then sorted (stably: each pair's sum keeps that order) and merged:
+  // a tree of ~25 k blocks was 1.3 ms of a 1000-drone round.
+  struct Contribution {
+    int row, col;
+    Eigen::Matrix2d value;
+  };
+  std::vector<Contribution> contributions;
   std::vector<Vec2> gradient(q.nodes.size(), Vec2::Zero());
   InformationPrior out;
   LocalSystem local;
@@ -563,18 +569,20 @@ Result<InformationPrior> linearize_network(const NetworkProblem& p, const std::v
       gradient[node_of(i)] += g.segment<2>(2 * i);
       for (int j = 0; j < n / 2; ++j) {
         if (local.cols[2 * j] < 0) continue;
-        auto [it, fresh] = blocks.try_emplace({node_of(i), node_of(j)}, Eigen::Matrix2d::Zero());
-        it->second += a.block<2, 2>(2 * i, 2 * j);
+        contributions.push_back({node_of(i), node_of(j), a.block<2, 2>(2 * i, 2 * j)});
       }
     }
   }
   // Cost of the linearised rounds at x: |r₀ − J(x − x₀)|² = xᵀΛx − 2(Λx₀ + g)ᵀx + r₀ᵀr₀ + 2gᵀx₀ + x₀ᵀΛx₀.
   out.eta.assign(q.nodes.size(), Vec2::Zero());
   std::vector<Vec2> lambda_x0(q.nodes.size(), Vec2::Zero());
-  for (const auto& [ij, value] : blocks) {
-    out.blocks.push_back({ij.first, ij.second, value});
-    lambda_x0[ij.first] += value * q.nodes[ij.second];
+  std::stable_sort(contributions.begin(), contributions.end(),
+                   [](const Contribution& x, const Contribution& y) { return x.row != y.row ? x.row < y.row : x.col < y.col; });
+  for (const Contribution& c : contributions) {
+    if (!out.blocks.empty() && out.blocks.back().row == c.row && out.blocks.back().col == c.col) out.blocks.back().value += c.value;
+    else out.blocks.push_back({c.row, c.col, c.value});
   }
+  for (const InformationBlock& b : out.blocks) lambda_x0[b.row] += b.value * q.nodes[b.col];
   for (std::size_t i = 0; i < q.nodes.size(); ++i) {
     out.eta[i] = lambda_x0[i] + gradient[i];
     out.constant += 2.0 * gradient[i].dot(q.nodes[i]) + q.nodes[i].dot(lambda_x0[i]);

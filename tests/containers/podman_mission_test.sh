@@ -235,7 +235,11 @@ secure_rounds=$(grep -c 'event=round ' "$WORK/compose-secure-formation.log")
 [[ $secure_rounds == "$sim_rounds" ]] ||
   { grep -E "event=(drone_joined|drone_added|positioning_joined|muster|round |round_late|drone_lost|authentication)|muster_timeout" \
       "$WORK/compose-secure-formation.log" | head -40
-    fail "secure compose: $secure_rounds rounds, simulate needs $sim_rounds"; }
+    keep=/tmp/swarm-podman-$T; mkdir -p "$keep"; cp "$WORK"/*.log "$keep"/
+    for c in $(podman ps -aq --filter "label=io.podman.compose.project=$S"); do
+      podman logs "$c" > "$keep/secure-$(podman inspect -f '{{index .Config.Labels "com.docker.compose.service"}}' "$c").log" 2>&1
+    done
+    fail "secure compose: $secure_rounds rounds, simulate needs $sim_rounds (logs kept in $keep)"; }
 ! grep -q "authentication_failed" "$WORK/compose-secure-formation.log" || fail "secure compose: a handshake failed"
 say "secure compose: $secure_rounds rounds, converged; up to converged ${secure_s} s"
 (cd "$SRC" && SWARM_PKI="$WORK/pki" podman-compose -p "$S" -f deploy/compose.secure.yaml down -v -t 2 >/dev/null 2>&1)
