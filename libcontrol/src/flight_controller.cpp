@@ -2,10 +2,10 @@
 
 #include "swarm/positioning/geometry.hpp"
 
-#include <Eigen/Geometry>
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <cmath>
 
 namespace swarm::control {
@@ -94,6 +94,10 @@ int FlightController::on_round(const std::vector<Fix>& fixes) {
   Eigen::Index m = 0;
   for (const Fix& f : fixes) {
     if (!followers_.count(f.drone)) continue;
+    // One non-finite number would poison every follower's estimate through the joint update.
+    const auto finite = [](const std::optional<double>& v) { return !v || std::isfinite(*v); };
+    if (!f.position.allFinite() || !f.covariance.allFinite() || !finite(f.fix_heading_rad) || !finite(f.heading_to_track_rad)) continue;
+    if (std::any_of(f.emitters.begin(), f.emitters.end(), [](const auto& e) { return !e.second.allFinite(); })) continue;
     followers_.at(f.drone).fixed = true;
     Rows r{&f, linearise(f.position, f.emitters), false};
     r.heading = r.lin && f.fix_heading_rad && f.heading_to_track_rad;

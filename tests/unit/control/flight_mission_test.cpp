@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace swarm::control {
@@ -146,6 +147,22 @@ TEST(FlightController, AFixLocatedAgainstAMisplacedEmitterMovesTheEmitterNotTheR
   EXPECT_LT((*c.estimate(2) - truth.at(2)).norm(), 0.25) << "FY02 at (" << c.estimate(2)->transpose() << ")";
   for (int receiver : {1, 4, 5, 6})
     EXPECT_LT((*c.estimate(receiver) - truth.at(receiver)).norm(), 0.15) << "FY0" << receiver << " at (" << c.estimate(receiver)->transpose() << ")";
+}
+
+TEST(FlightController, ANonFiniteFixIsNotTakenAndPoisonsNothing) {
+  FlightGains g;
+  FlightController c(Formation::hexagon(50), g);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(one_fix(c, 2, {nan, 0.0}, Eigen::Matrix2d::Identity()), 0);
+  EXPECT_EQ(one_fix(c, 2, {10.0, 0.0}, Eigen::Matrix2d::Identity() * nan), 0);
+  EXPECT_EQ(c.on_round({FlightController::Fix{2, {10.0, 0.0}, Eigen::Matrix2d::Identity(), nan, 0.0, {}}}), 0);
+  const Formation f = Formation::hexagon(50);
+  for (const Slot& s : f.slots())
+    if (s.id != 0) {
+      EXPECT_TRUE(c.estimate(s.id)->allFinite()) << "FY0" << s.id;
+      EXPECT_TRUE(c.covariance(s.id)->allFinite()) << "FY0" << s.id;
+    }
+  EXPECT_EQ(one_fix(c, 2, {26.0, 43.0}, Eigen::Matrix2d::Identity()), 1) << "a finite one still is";
 }
 
 TEST(FlightController, FixesAreWeighedByTheirCovariance) {
