@@ -1,8 +1,9 @@
 #pragma once
 // PID correction while flying (seed §2.3). The leader FY00 flies its plan and announces its track with
-// its emissions; every follower's position in the leader's track frame is tracked by a Kalman filter
-// (dead reckoning from its own IMU and the leader's track between fixes, each round's bearing fix
-// weighed by its covariance), and its speed (seed eqs. (22)-(23)) and heading (eqs. (24)-(26)) are
+// its emissions; the followers' positions in the leader's track frame are tracked by one joint Kalman
+// filter (dead reckoning from each follower's IMU and the leader's track between fixes; each round's
+// bearing fixes in one update that knows how every fix depends on the emitters it was located
+// against), and each follower's speed (seed eqs. (22)-(23)) and heading (eqs. (24)-(26)) are
 // corrected around the slot's rigid-motion feedforward.
 
 #include "swarm/control/formation.hpp"
@@ -24,15 +25,15 @@ struct FlightGains {
   ErrorWeights heading_error;  // I_y, I_ρ, H_i
   bool correction = true;      // false: copy the leader's speed and turn rate (the uncorrected baseline)
   // The position filter: how fast dead reckoning drifts (1-σ, m per √s: IMU heading jitter, the
-  // leader's extrapolated track), and the least 1-σ error of a fix (its emitters' own errors, the frame
-  // rotation from the IMU heading), added to the covariance positioning reports.
+  // leader's extrapolated track), and the least 1-σ error of a fix beyond what its emitters' errors
+  // explain (those the filter carries itself: linearisation, roll and pitch jitter), added to the
+  // covariance positioning reports.
   double dead_reckoning_noise_m = 0.1;
   double fix_noise_floor_m = 0.5;
-  // Correct only once the filter knows the follower this well (1-σ, m); until then copy the leader.
-  // The first fixes are located against emitters believed on their slots, which they are not: acting
-  // on them at once makes the formation worse before it makes it better. Once acquired, a follower is
-  // corrected until its uncertainty grows past three times this (fixes lost for long), so the filter's
-  // breathing between fixes never switches the correction on and off.
+  // Correct only once the follower has been fixed and the filter knows it this well (1-σ, m); until
+  // then copy the leader. Once acquired, a follower is corrected until its uncertainty grows past three
+  // times this (fixes lost for long), so the filter's breathing between fixes never switches the
+  // correction on and off.
   double correct_below_m = 1.0;
   // Where the filter starts: every follower on its slot within this (1-σ per axis, m), the drones in
   // `start_on_slot` (the trusted references) exactly on theirs. Bearing fixes carry the formation's
