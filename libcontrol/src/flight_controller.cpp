@@ -87,19 +87,21 @@ int FlightController::on_round(const std::vector<Fix>& fixes) {
   // Rows: two per fix (its position), one more per fix with a heading to compare with the IMU's.
   struct Rows {
     const Fix* fix;
+    int col;  // the receiver's first column in the state
     std::optional<Linearised> lin;
     bool heading;
   };
   std::vector<Rows> rows;
   Eigen::Index m = 0;
   for (const Fix& f : fixes) {
-    if (!followers_.count(f.drone)) continue;
+    const auto follower = followers_.find(f.drone);
+    if (follower == followers_.end()) continue;
     // One non-finite number would poison every follower's estimate through the joint update.
     const auto finite = [](const std::optional<double>& v) { return !v || std::isfinite(*v); };
     if (!f.position.allFinite() || !f.covariance.allFinite() || !finite(f.fix_heading_rad) || !finite(f.heading_to_track_rad)) continue;
     if (std::any_of(f.emitters.begin(), f.emitters.end(), [](const auto& e) { return !e.second.allFinite(); })) continue;
-    followers_.at(f.drone).fixed = true;
-    Rows r{&f, linearise(f.position, f.emitters), false};
+    follower->second.fixed = true;
+    Rows r{&f, 2 * follower->second.index, linearise(f.position, f.emitters), false};
     r.heading = r.lin && f.fix_heading_rad && f.heading_to_track_rad;
     m += r.heading ? 3 : 2;
     rows.push_back(std::move(r));
@@ -112,7 +114,7 @@ int FlightController::on_round(const std::vector<Fix>& fixes) {
   Eigen::Index row = 0;
   for (const Rows& r : rows) {
     const Fix& f = *r.fix;
-    const int i = 2 * followers_.at(f.drone).index;
+    const int i = r.col;
     const Eigen::Index size = r.heading ? 3 : 2;
     Eigen::VectorXd predicted(size);
     predicted.head<2>() = x_.segment<2>(i);

@@ -11,6 +11,12 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
+// The complementary filter on a heading: `weight` of the reading, the rest where the last heading,
+// flown on, predicts it.
+double blend_heading(double predicted, double reading, double weight) {
+  return positioning::wrap_angle(predicted + weight * positioning::wrap_angle(reading - predicted));
+}
+
 }  // namespace
 
 std::vector<LegSpan> leg_spans(const scenario::FlightPlan& plan) {
@@ -55,7 +61,7 @@ void FlightMission::imu(int drone, int step, const ImuState& state) {
   if (const auto last = imu_.find(drone); last != imu_.end() && gains_.heading_smoothing < 1.0) {
     const auto yaw = yaw_commanded_.find(drone);
     const double predicted = last->second.heading_rad + (yaw == yaw_commanded_.end() ? 0.0 : yaw->second) * dt_;
-    smoothed.heading_rad = positioning::wrap_angle(predicted + gains_.heading_smoothing * positioning::wrap_angle(state.heading_rad - predicted));
+    smoothed.heading_rad = blend_heading(predicted, state.heading_rad, gains_.heading_smoothing);
   }
   imu_[drone] = smoothed;
   if (emission_step(step)) round_heading_[round_of(step)][drone] = state.heading_rad;
@@ -91,8 +97,7 @@ void FlightMission::leader_track(const LeaderTrack& track) {
   // on, puts it (the same complementary filter as the followers' own headings, see imu()).
   LeaderTrack t = track;
   if (track_ && gains_.heading_smoothing < 1.0 && track.step >= track_->step) {
-    const double predicted = track_at(track.step).heading_rad;
-    t.heading_rad = positioning::wrap_angle(predicted + gains_.heading_smoothing * positioning::wrap_angle(track.heading_rad - predicted));
+    t.heading_rad = blend_heading(track_at(track.step).heading_rad, track.heading_rad, gains_.heading_smoothing);
   }
   track_ = t;
 }

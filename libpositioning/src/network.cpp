@@ -29,6 +29,8 @@ struct Layout {
   int cols = 0;
 };
 
+bool anchored(const NetworkProblem& p, int node) { return node < static_cast<int>(p.anchored.size()) && p.anchored[node]; }
+
 // The columns in a fill-reducing order, found on the graph of the unknowns (a node's two columns and
 // an observation's heading are one vertex each; two vertices are adjacent when one observation or
 // one information block involves both) instead of on the normal matrix's columns: the factor then
@@ -37,7 +39,7 @@ struct Layout {
 std::vector<int> fill_reducing_order(const NetworkProblem& p, bool bearings) {
   const int n = static_cast<int>(p.nodes.size());
   const int v = n + (bearings ? static_cast<int>(p.observations.size()) : 0);
-  auto free_node = [&](int i) { return !(i < static_cast<int>(p.anchored.size()) && p.anchored[i]); };
+  auto free_node = [&](int i) { return !anchored(p, i); };
   std::vector<Eigen::Triplet<double>> t;
   t.reserve(static_cast<std::size_t>(v) + 8 * p.observations.size() + p.information.blocks.size());
   for (int k = 0; k < v; ++k) t.emplace_back(k, k, 1.0);
@@ -64,8 +66,7 @@ std::vector<int> fill_reducing_order(const NetworkProblem& p, bool bearings) {
   lower.setFromTriplets(t.begin(), t.end());
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm;
   Eigen::AMDOrdering<int>()(lower.selfadjointView<Eigen::Lower>(), perm);
-  std::vector<int> order(perm.indices().data(), perm.indices().data() + perm.indices().size());
-  return order;  // position → vertex
+  return {perm.indices().data(), perm.indices().data() + perm.indices().size()};  // position → vertex
 }
 
 // `ordered`: the columns in fill_reducing_order (for the solves that factorise), else node by node.
@@ -80,8 +81,7 @@ Layout layout(const NetworkProblem& p, bool ordered = false) {
       l.heading_col[vertex - n] = l.cols++;
       return;
     }
-    const bool anchor = vertex < static_cast<int>(p.anchored.size()) && p.anchored[vertex];
-    if (anchor) return;
+    if (anchored(p, vertex)) return;
     l.node_col[vertex] = l.cols;
     l.cols += 2;
   };
