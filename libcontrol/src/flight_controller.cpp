@@ -13,9 +13,9 @@ namespace {
 
 using positioning::Vec2;
 
-// The follower's velocity relative to the rotating track frame, at position p.
-Vec2 frame_velocity(const FlightState& s, const Vec2& p) {
-  const double psi = positioning::wrap_angle(s.own_heading_rad - s.leader_heading_rad);
+// The follower's velocity relative to the rotating track frame, at position p, flying at `psi` to
+// the track.
+Vec2 frame_velocity(const FlightState& s, double psi, const Vec2& p) {
   return s.own_speed_mps * Vec2(std::cos(psi), std::sin(psi)) - Vec2(s.leader_speed_mps, 0.0) +
          s.leader_turn_rate_rad_s * Vec2(p.y(), -p.x());
 }
@@ -25,14 +25,30 @@ Vec2 frame_velocity(const FlightState& s, const Vec2& p) {
 FlightController::FlightController(Formation formation, FlightGains gains) : formation_(std::move(formation)), gains_(gains) {
   int n = 0;
   for (const Slot& s : formation_.slots())
-    if (s.id != formation_.origin_id()) followers_.emplace(s.id, Follower{n++, false, false, DiscretePid(gains.speed), DiscretePid(gains.heading)});
-  x_ = Eigen::VectorXd::Zero(2 * n);
-  p_ = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+    if (s.id != formation_.origin_id()) followers_.emplace(s.id, Follower{n++, false, false, true, DiscretePid(gains.speed), DiscretePid(gains.heading)});
+  track_ = 2 * n;
+  x_ = Eigen::VectorXd::Zero(2 * n + 1);
+  p_ = Eigen::MatrixXd::Zero(2 * n + 1, 2 * n + 1);
   for (const auto& [id, f] : followers_) {
     x_.segment<2>(2 * f.index) = *formation_.slot(id);
     const double sigma = gains_.start_on_slot.count(id) ? 0.0 : gains_.slot_prior_m;
     p_.block<2, 2>(2 * f.index, 2 * f.index) = Eigen::Matrix2d::Identity() * sigma * sigma;
   }
+  p_(track_, track_) = gains_.imu_heading_noise_rad * gains_.imu_heading_noise_rad;
+}
+
+void FlightController::on_announcement(double weight) {
+  // The heading in use is (1 - w) of the old one, flown on (its error carried), and w of the leader's
+  // IMU reading (an error of its own).
+  const double keep = 1.0 - weight, sigma = gains_.imu_heading_noise_rad;
+  x_(track_) *= keep;
+  p_.row(track_) *= keep;
+  p_.col(track_) *= keep;
+  p_(track_, track_) += weight * weight * sigma * sigma;
+}
+
+double FlightController::heading_to_track(const FlightState& s) const {
+  return positioning::wrap_angle(s.own_heading_rad - s.leader_heading_rad + x_(track_));
 }
 
 void FlightController::propagate(int id, const FlightState& s, double dt_s) {
@@ -40,13 +56,16 @@ void FlightController::propagate(int id, const FlightState& s, double dt_s) {
   if (it == followers_.end()) return;
   const int i = 2 * it->second.index;
   const Vec2 p = x_.segment<2>(i);
-  x_.segment<2>(i) = p + dt_s * frame_velocity(s, p);
-  // The frame's rotation carries the position's error with it: ∂(p + dt v(p))/∂p = I + dt ω [[0,1],[-1,0]].
+  const double psi = heading_to_track(s);
+  x_.segment<2>(i) = p + dt_s * frame_velocity(s, psi, p);
+  // The frame's rotation carries the position's error with it: ∂(p + dt v(p))/∂p = I + dt ω [[0,1],[-1,0]];
+  // the track heading's error turns the velocity flown: ∂/∂b = dt v (-sin ψ, cos ψ).
   Eigen::Matrix2d f = Eigen::Matrix2d::Identity();
   f(0, 1) = dt_s * s.leader_turn_rate_rad_s;
   f(1, 0) = -dt_s * s.leader_turn_rate_rad_s;
-  p_.middleRows<2>(i) = f * p_.middleRows<2>(i);
-  p_.middleCols<2>(i) = p_.middleCols<2>(i) * f.transpose();
+  const Vec2 g = dt_s * s.own_speed_mps * Vec2(-std::sin(psi), std::cos(psi));
+  p_.middleRows<2>(i) = (f * p_.middleRows<2>(i) + g * p_.row(track_)).eval();
+  p_.middleCols<2>(i) = (p_.middleCols<2>(i) * f.transpose() + p_.col(track_) * g.transpose()).eval();
   const double q = gains_.dead_reckoning_noise_m;
   p_.block<2, 2>(i, i) += Eigen::Matrix2d::Identity() * q * q * dt_s;
 }
@@ -118,8 +137,12 @@ int FlightController::on_round(const std::vector<Fix>& fixes) {
     const Eigen::Index size = r.heading ? 3 : 2;
     Eigen::VectorXd predicted(size);
     predicted.head<2>() = x_.segment<2>(i);
-    if (r.heading) predicted(2) = 0.0;
     h.block<2, 2>(row, i) = Eigen::Matrix2d::Identity();
+    if (r.heading) {
+      // The fix's heading is against the true track; the IMU's against the track in use, off by b.
+      predicted(2) = x_(track_);
+      h(row + 2, track_) = 1.0;
+    }
     Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(size, size);
     cov.topLeftCorner<2, 2>() = f.covariance;
     if (r.lin) {
@@ -149,6 +172,7 @@ int FlightController::on_round(const std::vector<Fix>& fixes) {
   const Eigen::MatrixXd innovation = h * ph + noise;
   const Eigen::LDLT<Eigen::MatrixXd> solve(innovation);
   if (solve.info() != Eigen::Success) return 0;
+  if (!together_ && std::any_of(followers_.begin(), followers_.end(), [&](const auto& kv) { return kv.second.fixed; })) ++rounds_apart_;
   const Eigen::MatrixXd k = solve.solve(ph.transpose()).transpose();
   x_ += k * y;
   // Joseph form: stays symmetric and positive semi-definite however small the fix noise.
@@ -160,12 +184,12 @@ int FlightController::on_round(const std::vector<Fix>& fixes) {
 
 FlightCommand FlightController::step(int id, const FlightState& s) {
   Follower& f = followers_.at(id);
-  const double sigma = std::sqrt(p_.block<2, 2>(2 * f.index, 2 * f.index).trace());
+  const double known = sigma(f);
   // A follower known only from the prior (a reference on its slot) copies the leader until its first
   // fix: steering on the IMU's heading noise alone would only walk it off the slot.
-  if (f.fixed && sigma <= gains_.correct_below_m) f.acquired = true;
-  else if (sigma > 3.0 * gains_.correct_below_m) f.acquired = false;
-  if (!gains_.correction || !f.acquired) return {s.leader_speed_mps, s.leader_turn_rate_rad_s};
+  if (f.fixed && known <= gains_.correct_below_m) f.acquired = true;
+  else if (known > 3.0 * gains_.correct_below_m) f.acquired = false;
+  if (!gains_.correction || !f.acquired || !formation_acquired()) return {s.leader_speed_mps, s.leader_turn_rate_rad_s};
   const Vec2 estimate = position(f);
   const double omega = s.leader_turn_rate_rad_s;
   const Vec2 slot = *formation_.slot(id);
@@ -175,8 +199,8 @@ FlightCommand FlightController::step(int id, const FlightState& s) {
   const Vec2 v_slot(s.leader_speed_mps - omega * slot.y(), omega * slot.x());
   const double speed_ff = v_slot.norm();
   const double heading_ff = std::atan2(v_slot.y(), v_slot.x());  // relative to the track
-  const double psi = positioning::wrap_angle(s.own_heading_rad - s.leader_heading_rad);
-  const Vec2 v_frame = frame_velocity(s, estimate);
+  const double psi = heading_to_track(s);
+  const Vec2 v_frame = frame_velocity(s, psi, estimate);
   const Vec2 error = slot - estimate;
   // Seed eqs. (22)-(23): speed on the along-track error and the relative speed (zero on the slot).
   const double e = weighted_error(gains_.speed_error, error.x(), -v_frame.x());
@@ -184,6 +208,27 @@ FlightCommand FlightController::step(int id, const FlightState& s) {
   // slot needs (the leader's heading on a straight leg).
   const double e_heading = weighted_error(gains_.heading_error, error.y(), positioning::wrap_angle(heading_ff - psi));
   return {speed_ff + f.speed.update(e), omega + f.heading.update(e_heading)};
+}
+
+double FlightController::sigma(const Follower& f) const {
+  return std::sqrt(p_.block<2, 2>(2 * f.index, 2 * f.index).trace());
+}
+
+bool FlightController::formation_acquired() {
+  if (together_) return true;
+  together_ = rounds_apart_ > kRoundsApart || std::all_of(followers_.begin(), followers_.end(), [&](const auto& kv) {
+                const Follower& f = kv.second;
+                return !f.present || (f.fixed && sigma(f) <= gains_.correct_below_m);
+              });
+  return together_;
+}
+
+void FlightController::drone_lost(int id) {
+  if (const auto it = followers_.find(id); it != followers_.end()) it->second.present = false;
+}
+
+void FlightController::drone_joined(int id) {
+  if (const auto it = followers_.find(id); it != followers_.end()) it->second.present = true;
 }
 
 std::optional<Vec2> FlightController::estimate(int id) const {

@@ -47,9 +47,14 @@ FlightMission::FlightMission(Formation formation, FlightGains gains, const scena
   for (int id : formation_.ids()) present_.insert(id);
 }
 
-void FlightMission::drone_lost(int drone) { present_.erase(drone); }
+void FlightMission::drone_lost(int drone) {
+  present_.erase(drone);
+  controller_.drone_lost(drone);
+}
 void FlightMission::drone_joined(int drone) {
-  if (formation_.slot(drone)) present_.insert(drone);
+  if (!formation_.slot(drone)) return;
+  present_.insert(drone);
+  controller_.drone_joined(drone);
 }
 
 void FlightMission::imu(int drone, int step, const ImuState& state) {
@@ -96,9 +101,10 @@ void FlightMission::leader_track(const LeaderTrack& track) {
   // The announced heading is the leader's IMU: blended with where the previous announcement, flown
   // on, puts it (the same complementary filter as the followers' own headings, see imu()).
   LeaderTrack t = track;
-  if (track_ && gains_.heading_smoothing < 1.0 && track.step >= track_->step) {
-    t.heading_rad = blend_heading(track_at(track.step).heading_rad, track.heading_rad, gains_.heading_smoothing);
-  }
+  const bool blended = track_ && gains_.heading_smoothing < 1.0 && track.step >= track_->step;
+  if (blended) t.heading_rad = blend_heading(track_at(track.step).heading_rad, track.heading_rad, gains_.heading_smoothing);
+  propagate_to(track.step);
+  controller_.on_announcement(blended ? gains_.heading_smoothing : 1.0);
   track_ = t;
 }
 

@@ -149,8 +149,8 @@ namespace {
 
 // Flying scenarios over 50 seeds (1..50) with their noise and attitude jitter: the PID must beat no
 // correction on every leg after the first (the first starts from the initial deviation, see
-// flight_report.cpp), not rise above that deviation on the first but by a transient of millimetres,
-// keep the flight's RMS error low and settle after every manoeuvre within 10 s.
+// flight_report.cpp), never rise above that deviation on the first, keep the flight's RMS error low
+// and settle after every manoeuvre within 10 s.
 struct FlightStats {
   double rms_mean = 0;
   int later_legs_beaten = 0, later_legs = 0, settle_misses = 0, first_leg_not_above = 0;
@@ -186,20 +186,20 @@ FlightStats fly_seeds(const std::string& name) {
 // and 12 of 50 runs, by up to 0.155 m.
 TEST(NoisyFlight, FlightPidOverFiftySeeds) {
   const FlightStats st = fly_seeds("flight-pid");
-  EXPECT_LT(st.rms_mean, 0.55);  // measured 0.454 m (the target: 1.5 m)
+  EXPECT_LT(st.rms_mean, 0.47);  // measured 0.423 m (the target: 1.5 m)
   EXPECT_EQ(st.later_legs_beaten, st.later_legs);
   EXPECT_EQ(st.settle_misses, 0);
-  EXPECT_GE(st.first_leg_not_above, 44);    // measured 46
-  EXPECT_LT(st.first_leg_excess_m, 0.005);  // measured 0.0012 m, in the second after the first fixes
+  // Before the formation was corrected as one: 46 of 50, up to 1.2 mm above, in the second after
+  // the first fixes.
+  EXPECT_EQ(st.first_leg_not_above, 50);
 }
 
 TEST(NoisyFlight, FlightCircleWithTheSameGainsOverFiftySeeds) {
   const FlightStats st = fly_seeds("flight-circle");
-  EXPECT_LT(st.rms_mean, 1.0);  // measured 0.879 m
+  EXPECT_LT(st.rms_mean, 0.95);  // measured 0.898 m
   EXPECT_EQ(st.later_legs_beaten, st.later_legs);
   EXPECT_EQ(st.settle_misses, 0);
-  EXPECT_GE(st.first_leg_not_above, 46);    // measured 48
-  EXPECT_LT(st.first_leg_excess_m, 0.005);  // measured 0.0009 m
+  EXPECT_EQ(st.first_leg_not_above, 50);  // before: 48, up to 0.9 mm above
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <set>
 
 namespace swarm::control {
 namespace {
@@ -201,7 +202,97 @@ TEST(FlightController, DeadReckoningFollowsWhatWasFlown) {
   for (int k = 0; k < 10; ++k) c.propagate(1, s, 0.1);
   EXPECT_NEAR(c.estimate(1)->x(), 51.0, 1e-12);
   EXPECT_NEAR(c.estimate(1)->y(), 0.0, 1e-12);
-  EXPECT_NEAR(c.covariance(1)->trace() - before, 2 * g.dead_reckoning_noise_m * g.dead_reckoning_noise_m, 1e-12) << "dead reckoning adds uncertainty";
+  // Dead reckoning adds its own drift, and the track heading's error turns the 11 m/s flown: 11 m
+  // across the track per radian after one second.
+  const double b = g.imu_heading_noise_rad;
+  EXPECT_NEAR(c.covariance(1)->trace() - before, 2 * g.dead_reckoning_noise_m * g.dead_reckoning_noise_m + 121.0 * b * b, 1e-12);
+}
+
+// Noise-free bearings from followers on their slots flying exactly along the track, while the
+// leader's announcement says its heading is 0.01 rad more than it is: every follower's IMU heading to
+// the track reads -0.01. The round's fix headings (against the emitters, so against the true track)
+// say 0; the filter takes the difference as the announcement's error, common to all, and flies on
+// the corrected heading: dead reckoning no longer drifts across the track.
+TEST(FlightController, TheAnnouncedTracksHeadingErrorIsMeasuredByTheFixesAndFlownOn) {
+  FlightGains g;
+  g.fix_noise_floor_m = 0.01;
+  g.slot_prior_m = 0.01;
+  g.dead_reckoning_noise_m = 0.0;
+  g.imu_heading_noise_rad = 0.005;
+  const Formation f = Formation::hexagon(50);
+  constexpr double kOff = 0.01;
+  const FlightState s{10.0, 0.0, 10.0, kOff, 0.0};  // own IMU 0, the announced track at +0.01
+  auto drift = [&](bool measured) {
+    FlightController c(f, g);
+    c.on_announcement(1.0);
+    if (measured) {
+      std::vector<FlightController::Fix> fixes;
+      for (int receiver : {1, 4, 5, 6}) {
+        positioning::LocateRequest q;
+        for (int e : {0, 2, 3}) {
+          q.emitters.push_back({e, *f.slot(e)});
+          const positioning::Vec2 d = *f.slot(e) - *f.slot(receiver);
+          q.bearings.push_back({e, std::atan2(d.y(), d.x())});
+        }
+        q.prior = positioning::Prior{*f.slot(receiver), 20.0};
+        q.sigma_rad = 1e-4;
+        const auto fix = positioning::locate(q);
+        EXPECT_TRUE(fix.ok());
+        FlightController::Fix x{receiver, fix->position, fix->covariance, fix->heading_rad, -kOff, {}};
+        for (int e : {0, 2, 3}) x.emitters.emplace_back(e, *f.slot(e));
+        fixes.push_back(x);
+      }
+      EXPECT_EQ(c.on_round(fixes), 4);
+    }
+    for (int k = 0; k < 10; ++k) c.propagate(1, s, 0.1);
+    return c.estimate(1)->y() - f.slot(1)->y();
+  };
+  const double unmeasured = drift(false);
+  EXPECT_NEAR(unmeasured, -10.0 * std::sin(kOff), 1e-9) << "unmeasured, the announcement's error is flown as a turn";
+  // Four fix headings, each as uncertain as the one reading the announcement's error came from: 4/5
+  // of it is measured, 1/5 is left.
+  EXPECT_NEAR(drift(true) / unmeasured, 0.2, 0.03) << "measured, it is taken out";
+}
+
+// A follower fixed early is not corrected while the others are unknown; the formation is, once every
+// present follower is known (a lost one does not count), or kRoundsApart rounds after the first fix.
+TEST(FlightController, TheFormationIsCorrectedAsOne) {
+  FlightGains g;
+  g.speed = {1.0, 0.0, 0.0, 1e9, 1e9};
+  g.correct_below_m = 0.5;
+  g.fix_noise_floor_m = 0.0;
+  g.slot_prior_m = 1.0;
+  const Formation f = Formation::hexagon(50);
+  const FlightState s{10.0, 0.0, 10.0, 0.0, 0.0};
+  auto behind = [&](int id) -> positioning::Vec2 { return *f.slot(id) - positioning::Vec2(2.0, 0.0); };  // 2 m behind its slot
+  auto fix_all_but = [&](FlightController& c, std::set<int> left_out) {
+    std::vector<FlightController::Fix> fixes;
+    for (int id = 1; id <= 6; ++id)
+      if (!left_out.count(id)) fixes.push_back({id, behind(id), Eigen::Matrix2d::Identity() * 0.01, std::nullopt, std::nullopt, {}});
+    c.on_round(fixes);
+  };
+  {
+    FlightController c(f, g);
+    fix_all_but(c, {6});
+    EXPECT_EQ(c.step(1, s).speed_mps, 10.0) << "known, but FY06 is not: copies the leader";
+    fix_all_but(c, {});
+    EXPECT_GT(c.step(1, s).speed_mps, 10.0) << "every follower known: corrected";
+  }
+  {
+    FlightController c(f, g);
+    c.drone_lost(6);
+    fix_all_but(c, {6});
+    EXPECT_GT(c.step(1, s).speed_mps, 10.0) << "a lost follower does not hold the others back";
+  }
+  {
+    FlightController c(f, g);
+    for (int r = 0; r < FlightController::kRoundsApart; ++r) {
+      fix_all_but(c, {6});
+      EXPECT_EQ(c.step(1, s).speed_mps, 10.0) << "round " << r + 1;
+    }
+    fix_all_but(c, {6});
+    EXPECT_GT(c.step(1, s).speed_mps, 10.0) << "FY06 is never fixed: the others do not wait for ever";
+  }
 }
 
 TEST(FlightController, NoCorrectionUntilTheFilterIsSure) {

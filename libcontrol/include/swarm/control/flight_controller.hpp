@@ -41,7 +41,8 @@ struct FlightGains {
   // what this prior, the references and the dead-reckoned motion say, never what a round's solve
   // happened to converge to.
   double slot_prior_m = 1.0;
-  // 1-σ of the IMU heading a fix's heading is compared with (rad).
+  // 1-σ of one IMU's heading reading (rad): a follower's own, which a fix's heading is compared with,
+  // and the leader's, which its announcement carries.
   double imu_heading_noise_rad = 0.005;
   // How much of each heading reading (a follower's IMU, the leader's announcement) the heading it is
   // steered on takes; the rest is the previous one turned by the yaw rate flown since. 1: as read.
@@ -84,6 +85,11 @@ class FlightController {
     std::optional<double> heading_to_track_rad;
     std::vector<std::pair<int, positioning::Vec2>> emitters;
   };
+  // The leader announced its track: the track heading in use now takes `weight` of the leader's
+  // reading (FlightGains::heading_smoothing; 1 for the first announcement). Its error, common to
+  // every follower's heading to the track until the next announcement, is a state of the filter:
+  // each round's fix headings measure it, and dead reckoning and steering fly on the corrected one.
+  void on_announcement(double weight);
   // A round's fixes, taken together: one joint Kalman update of every follower. A fix located
   // against emitters that are not where they were believed is off by ∂fix/∂emitters times their
   // error (the implicit function of the bearing equations, linearised at the fix): the update has
@@ -92,8 +98,16 @@ class FlightController {
   // position. With bearings, the fix's heading against the IMU's says how the emitters' frame is
   // turned (a row of its own), which is what pins the formation's rotation. Returns the fixes taken.
   int on_round(const std::vector<Fix>& fixes);
-  // The command of follower `id` for the step starting now.
+  // The command of follower `id` for the step starting now. The formation is corrected as one: no
+  // follower is corrected until every present follower has been fixed and is known to
+  // `correct_below_m` (or, should one never be, kRoundsApart rounds after the first fix). Corrected
+  // while the rest wait, the few known first, a reference on its slot among them, are steered on
+  // their estimates' errors alone, and the formation's error grows before it shrinks.
   FlightCommand step(int id, const FlightState& state);
+  static constexpr int kRoundsApart = 3;
+  // A lost follower does not hold the others back; one that joins is corrected once it is known.
+  void drone_lost(int id);
+  void drone_joined(int id);
 
   [[nodiscard]] std::optional<positioning::Vec2> estimate(int id) const;
   [[nodiscard]] std::optional<Eigen::Matrix2d> covariance(int id) const;
@@ -103,15 +117,25 @@ class FlightController {
     int index = 0;          // its block in the joint state
     bool fixed = false;     // located at least once
     bool acquired = false;  // known well enough once: corrected from then on (see step())
+    bool present = true;
     DiscretePid speed;
     DiscretePid heading;
   };
   [[nodiscard]] positioning::Vec2 position(const Follower& f) const { return x_.segment<2>(2 * f.index); }
+  [[nodiscard]] double sigma(const Follower& f) const;  // the radius of its position's 1-σ ellipse
+  bool formation_acquired();
+  // The follower's heading relative to the true track: its IMU's, less the track in use, less that
+  // track's estimated error.
+  [[nodiscard]] double heading_to_track(const FlightState& s) const;
   Formation formation_;
   FlightGains gains_;
   std::map<int, Follower> followers_;
-  // Every follower's position in the track frame and their joint covariance (the fixes of a round
-  // are correlated through the emitters they share and the frame they are solved in).
+  // Every follower's position in the track frame, then the error of the track heading in use (the
+  // leader's last announcement flown on), and their joint covariance (the fixes of a round are
+  // correlated through the emitters they share and the frame they are solved in).
+  int track_ = 0;  // the track heading error's index
+  bool together_ = false;  // every present follower known: the formation is corrected
+  int rounds_apart_ = 0;   // rounds with fixes while it was not
   Eigen::VectorXd x_;
   Eigen::MatrixXd p_;
 };
