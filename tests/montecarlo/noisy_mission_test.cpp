@@ -186,7 +186,7 @@ FlightStats fly_seeds(const std::string& name) {
 // and 12 of 50 runs, by up to 0.155 m.
 TEST(NoisyFlight, FlightPidOverFiftySeeds) {
   const FlightStats st = fly_seeds("flight-pid");
-  EXPECT_LT(st.rms_mean, 0.47);  // measured 0.423 m (the target: 1.5 m)
+  EXPECT_LT(st.rms_mean, 0.35);  // measured 0.314 m (the target: 1.5 m)
   EXPECT_EQ(st.later_legs_beaten, st.later_legs);
   EXPECT_EQ(st.settle_misses, 0);
   // Before the formation was corrected as one: 46 of 50, up to 1.2 mm above, in the second after
@@ -196,7 +196,7 @@ TEST(NoisyFlight, FlightPidOverFiftySeeds) {
 
 TEST(NoisyFlight, FlightCircleWithTheSameGainsOverFiftySeeds) {
   const FlightStats st = fly_seeds("flight-circle");
-  EXPECT_LT(st.rms_mean, 0.95);  // measured 0.898 m
+  EXPECT_LT(st.rms_mean, 0.76);  // measured 0.689 m
   EXPECT_EQ(st.later_legs_beaten, st.later_legs);
   EXPECT_EQ(st.settle_misses, 0);
   EXPECT_EQ(st.first_leg_not_above, 50);  // before: 48, up to 0.9 mm above
