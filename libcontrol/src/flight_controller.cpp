@@ -26,7 +26,7 @@ FlightController::FlightController(Formation formation, FlightGains gains) : for
   int n = 0;
   for (const Slot& s : formation_.slots())
     if (s.id != formation_.origin_id()) followers_.emplace(s.id, Follower{n++, false, false, true, DiscretePid(gains.speed), DiscretePid(gains.heading)});
-  track_ = 2 * n;
+  track_error_ = 2 * n;
   x_ = Eigen::VectorXd::Zero(2 * n + 1);
   p_ = Eigen::MatrixXd::Zero(2 * n + 1, 2 * n + 1);
   for (const auto& [id, f] : followers_) {
@@ -34,21 +34,21 @@ FlightController::FlightController(Formation formation, FlightGains gains) : for
     const double sigma = gains_.start_on_slot.count(id) ? 0.0 : gains_.slot_prior_m;
     p_.block<2, 2>(2 * f.index, 2 * f.index) = Eigen::Matrix2d::Identity() * sigma * sigma;
   }
-  p_(track_, track_) = gains_.imu_heading_noise_rad * gains_.imu_heading_noise_rad;
+  p_(track_error_, track_error_) = gains_.imu_heading_noise_rad * gains_.imu_heading_noise_rad;
 }
 
 void FlightController::on_announcement(double weight) {
   // The heading in use is (1 - w) of the old one, flown on (its error carried), and w of the leader's
   // IMU reading (an error of its own).
   const double keep = 1.0 - weight, sigma = gains_.imu_heading_noise_rad;
-  x_(track_) *= keep;
-  p_.row(track_) *= keep;
-  p_.col(track_) *= keep;
-  p_(track_, track_) += weight * weight * sigma * sigma;
+  x_(track_error_) *= keep;
+  p_.row(track_error_) *= keep;
+  p_.col(track_error_) *= keep;
+  p_(track_error_, track_error_) += weight * weight * sigma * sigma;
 }
 
-double FlightController::heading_to_track(const FlightState& s) const {
-  return positioning::wrap_angle(s.own_heading_rad - s.leader_heading_rad + x_(track_));
+double FlightController::heading_to_true_track(const FlightState& s) const {
+  return positioning::wrap_angle(s.own_heading_rad - s.leader_heading_rad + x_(track_error_));
 }
 
 void FlightController::propagate(int id, const FlightState& s, double dt_s) {
@@ -56,7 +56,7 @@ void FlightController::propagate(int id, const FlightState& s, double dt_s) {
   if (it == followers_.end()) return;
   const int i = 2 * it->second.index;
   const Vec2 p = x_.segment<2>(i);
-  const double psi = heading_to_track(s);
+  const double psi = heading_to_true_track(s);
   x_.segment<2>(i) = p + dt_s * frame_velocity(s, psi, p);
   // The frame's rotation carries the position's error with it: ∂(p + dt v(p))/∂p = I + dt ω [[0,1],[-1,0]];
   // the track heading's error turns the velocity flown: ∂/∂b = dt v (-sin ψ, cos ψ).
@@ -64,8 +64,8 @@ void FlightController::propagate(int id, const FlightState& s, double dt_s) {
   f(0, 1) = dt_s * s.leader_turn_rate_rad_s;
   f(1, 0) = -dt_s * s.leader_turn_rate_rad_s;
   const Vec2 g = dt_s * s.own_speed_mps * Vec2(-std::sin(psi), std::cos(psi));
-  p_.middleRows<2>(i) = (f * p_.middleRows<2>(i) + g * p_.row(track_)).eval();
-  p_.middleCols<2>(i) = (p_.middleCols<2>(i) * f.transpose() + p_.col(track_) * g.transpose()).eval();
+  p_.middleRows<2>(i) = (f * p_.middleRows<2>(i) + g * p_.row(track_error_)).eval();
+  p_.middleCols<2>(i) = (p_.middleCols<2>(i) * f.transpose() + p_.col(track_error_) * g.transpose()).eval();
   const double q = gains_.dead_reckoning_noise_m;
   p_.block<2, 2>(i, i) += Eigen::Matrix2d::Identity() * q * q * dt_s;
 }
@@ -140,8 +140,8 @@ int FlightController::on_round(const std::vector<Fix>& fixes) {
     h.block<2, 2>(row, i) = Eigen::Matrix2d::Identity();
     if (r.heading) {
       // The fix's heading is against the true track; the IMU's against the track in use, off by b.
-      predicted(2) = x_(track_);
-      h(row + 2, track_) = 1.0;
+      predicted(2) = x_(track_error_);
+      h(row + 2, track_error_) = 1.0;
     }
     Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(size, size);
     cov.topLeftCorner<2, 2>() = f.covariance;
@@ -199,7 +199,7 @@ FlightCommand FlightController::step(int id, const FlightState& s) {
   const Vec2 v_slot(s.leader_speed_mps - omega * slot.y(), omega * slot.x());
   const double speed_ff = v_slot.norm();
   const double heading_ff = std::atan2(v_slot.y(), v_slot.x());  // relative to the track
-  const double psi = heading_to_track(s);
+  const double psi = heading_to_true_track(s);
   const Vec2 v_frame = frame_velocity(s, psi, estimate);
   const Vec2 error = slot - estimate;
   // Seed eqs. (22)-(23): speed on the along-track error and the relative speed (zero on the slot).
@@ -228,7 +228,19 @@ void FlightController::drone_lost(int id) {
 }
 
 void FlightController::drone_joined(int id) {
-  if (const auto it = followers_.find(id); it != followers_.end()) it->second.present = true;
+  const auto it = followers_.find(id);
+  if (it == followers_.end() || it->second.present) return;
+  // Not propagated while away: what the filter held of it says nothing now.
+  Follower& f = it->second;
+  f.present = true;
+  f.fixed = f.acquired = false;
+  f.speed = DiscretePid(gains_.speed);
+  f.heading = DiscretePid(gains_.heading);
+  const int i = 2 * f.index;
+  x_.segment<2>(i) = *formation_.slot(id);
+  p_.middleRows<2>(i).setZero();
+  p_.middleCols<2>(i).setZero();
+  p_.block<2, 2>(i, i) = Eigen::Matrix2d::Identity() * gains_.slot_prior_m * gains_.slot_prior_m;
 }
 
 std::optional<Vec2> FlightController::estimate(int id) const {

@@ -2,6 +2,7 @@
 // flying control steps, positioning locating every round; scored by swarmctl run from the truth.
 #include "mission_harness.hpp"
 
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include <regex>
@@ -77,13 +78,17 @@ TEST(DdsFlight, AKilledFollowerIsLostAndTheOthersKeepFormationThroughTheTurn) {
   const auto legs = legs_of(lines);
   ASSERT_EQ(legs.size(), 5u);
   // The remaining five keep formation through both turns and both speed changes, and still beat no
-  // correction on every leg (which falls 63 m behind in the turns). Measured: RMS 1.37 m over the
-  // flight, peaks of 2.3-2.8 m per leg after the loss (with all six: 0.69 m, peaks about 1 m): one
-  // follower fewer means two receivers per round instead of three.
+  // correction on every leg (which falls 63 m behind in the turns). Measured: RMS 0.301 m over the
+  // flight, peaks of 0.22-0.52 m per leg after the loss (with all six: 0.318 m, peaks 0.28-0.62 m);
+  // before the joint filter 1.37 m and 2.3-2.8 m: one follower fewer means two receivers per round
+  // instead of three, and each one's fix then leaned on emitters it could not check.
+  std::printf("with FY03 lost: RMS %.3f m, leg peaks", summary["rms_pid_m"].get<double>());
+  for (const auto& leg : legs) std::printf(" %.3f", leg["pid_peak_rms_m"].get<double>());
+  std::printf(" m\n");
   EXPECT_TRUE(summary["pid_beats_none_every_leg"].get<bool>());
   for (std::size_t k = 1; k < legs.size(); ++k)
-    EXPECT_LT(legs[k]["pid_peak_rms_m"].get<double>(), 4.0) << "leg " << k + 1;
-  EXPECT_LT(summary["rms_pid_m"].get<double>(), 2.0);
+    EXPECT_LT(legs[k]["pid_peak_rms_m"].get<double>(), 1.0) << "leg " << k + 1;
+  EXPECT_LT(summary["rms_pid_m"].get<double>(), 0.6);
   // FY03 is not scheduled once it is lost.
   const std::string log = h.read("swarm-formation");
   const auto lost_at = log.find("event=drone_lost drone=3");

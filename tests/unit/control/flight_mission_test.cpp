@@ -208,11 +208,37 @@ TEST(FlightController, DeadReckoningFollowsWhatWasFlown) {
   EXPECT_NEAR(c.covariance(1)->trace() - before, 2 * g.dead_reckoning_noise_m * g.dead_reckoning_noise_m + 121.0 * b * b, 1e-12);
 }
 
-// Noise-free bearings from followers on their slots flying exactly along the track, while the
-// leader's announcement says its heading is 0.01 rad more than it is: every follower's IMU heading to
-// the track reads -0.01. The round's fix headings (against the emitters, so against the true track)
-// say 0; the filter takes the difference as the announcement's error, common to all, and flies on
-// the corrected heading: dead reckoning no longer drifts across the track.
+// Noise-free bearing fixes of the receivers `ids`, on their slots, against FY00, FY02 and FY03 on
+// theirs; each with the IMU's heading to the announced track `imu_to_track` (the fixes' own headings,
+// against the emitters, say 0: every drone flies along the true track).
+std::vector<FlightController::Fix> fixes_on_slots(const Formation& f, const std::vector<int>& ids, double imu_to_track) {
+  std::vector<FlightController::Fix> fixes;
+  for (int receiver : ids) {
+    positioning::LocateRequest q;
+    for (int e : {0, 2, 3}) {
+      q.emitters.push_back({e, *f.slot(e)});
+      const positioning::Vec2 d = *f.slot(e) - *f.slot(receiver);
+      q.bearings.push_back({e, std::atan2(d.y(), d.x())});
+    }
+    q.prior = positioning::Prior{*f.slot(receiver), 20.0};
+    q.sigma_rad = 1e-4;
+    const auto fix = positioning::locate(q);
+    if (!fix.ok()) {
+      ADD_FAILURE() << "FY0" << receiver << " not located";
+      continue;
+    }
+    FlightController::Fix x{receiver, fix->position, fix->covariance, fix->heading_rad, imu_to_track, {}};
+    for (int e : {0, 2, 3}) x.emitters.emplace_back(e, *f.slot(e));
+    fixes.push_back(x);
+  }
+  return fixes;
+}
+
+// Followers on their slots fly exactly along the track, while the leader's announcement says its
+// heading is 0.01 rad more than it is: every follower's IMU heading to the track reads -0.01. The
+// round's fix headings say 0; the filter takes the difference as the announcement's error, common to
+// all, and flies on the corrected heading: dead reckoning no longer drifts across the track. The
+// next announcement, blended in with weight w, keeps (1 - w) of what was measured.
 TEST(FlightController, TheAnnouncedTracksHeadingErrorIsMeasuredByTheFixesAndFlownOn) {
   FlightGains g;
   g.fix_noise_floor_m = 0.01;
@@ -222,36 +248,44 @@ TEST(FlightController, TheAnnouncedTracksHeadingErrorIsMeasuredByTheFixesAndFlow
   const Formation f = Formation::hexagon(50);
   constexpr double kOff = 0.01;
   const FlightState s{10.0, 0.0, 10.0, kOff, 0.0};  // own IMU 0, the announced track at +0.01
-  auto drift = [&](bool measured) {
+  auto drift = [&](bool measured, std::optional<double> next_announcement) {
     FlightController c(f, g);
     c.on_announcement(1.0);
     if (measured) {
-      std::vector<FlightController::Fix> fixes;
-      for (int receiver : {1, 4, 5, 6}) {
-        positioning::LocateRequest q;
-        for (int e : {0, 2, 3}) {
-          q.emitters.push_back({e, *f.slot(e)});
-          const positioning::Vec2 d = *f.slot(e) - *f.slot(receiver);
-          q.bearings.push_back({e, std::atan2(d.y(), d.x())});
-        }
-        q.prior = positioning::Prior{*f.slot(receiver), 20.0};
-        q.sigma_rad = 1e-4;
-        const auto fix = positioning::locate(q);
-        EXPECT_TRUE(fix.ok());
-        FlightController::Fix x{receiver, fix->position, fix->covariance, fix->heading_rad, -kOff, {}};
-        for (int e : {0, 2, 3}) x.emitters.emplace_back(e, *f.slot(e));
-        fixes.push_back(x);
-      }
-      EXPECT_EQ(c.on_round(fixes), 4);
+      EXPECT_EQ(c.on_round(fixes_on_slots(f, {1, 4, 5, 6}, -kOff)), 4);
     }
+    if (next_announcement) c.on_announcement(*next_announcement);
     for (int k = 0; k < 10; ++k) c.propagate(1, s, 0.1);
     return c.estimate(1)->y() - f.slot(1)->y();
   };
-  const double unmeasured = drift(false);
+  const double unmeasured = drift(false, std::nullopt);
   EXPECT_NEAR(unmeasured, -10.0 * std::sin(kOff), 1e-9) << "unmeasured, the announcement's error is flown as a turn";
   // Four fix headings, each as uncertain as the one reading the announcement's error came from: 4/5
   // of it is measured, 1/5 is left.
-  EXPECT_NEAR(drift(true) / unmeasured, 0.2, 0.03) << "measured, it is taken out";
+  EXPECT_NEAR(drift(true, std::nullopt) / unmeasured, 0.2, 0.03) << "measured, it is taken out";
+  // Blended with weight 0.25, the new reading's error is unknown again: 3/4 of the 4/5 stays known.
+  EXPECT_NEAR(drift(true, 0.25) / unmeasured, 1.0 - 0.75 * 0.8, 0.03);
+}
+
+// The track heading's error measured after dead reckoning on it moves what was reckoned: FY01 flew
+// on the announced track for a second, then the other receivers' fix headings say the track in use
+// was 0.01 rad left of the true one (b > 0), so FY01 really flew left of where it was reckoned.
+TEST(FlightController, AHeadingErrorMeasuredLaterMovesWhatWasReckonedOnIt) {
+  FlightGains g;
+  g.fix_noise_floor_m = 0.01;
+  g.slot_prior_m = 0.01;
+  g.dead_reckoning_noise_m = 0.0;
+  g.imu_heading_noise_rad = 0.005;
+  const Formation f = Formation::hexagon(50);
+  FlightController c(f, g);
+  c.on_announcement(1.0);
+  const FlightState s{10.0, 0.0, 10.0, 0.0, 0.0};
+  for (int k = 0; k < 10; ++k) c.propagate(1, s, 0.1);
+  const double before = c.estimate(1)->y();
+  constexpr double kOff = 0.01;
+  ASSERT_EQ(c.on_round(fixes_on_slots(f, {4, 5, 6}, -kOff)), 3);  // FY01 neither measured nor emitting
+  // Three headings against one reading's prior: 3/4 of 0.01 rad, at 10 m/s for 1 s.
+  EXPECT_NEAR(c.estimate(1)->y() - before, 0.75 * 10.0 * kOff, 0.015);
 }
 
 // A follower fixed early is not corrected while the others are unknown; the formation is, once every
@@ -293,20 +327,60 @@ TEST(FlightController, TheFormationIsCorrectedAsOne) {
     fix_all_but(c, {6});
     EXPECT_GT(c.step(1, s).speed_mps, 10.0) << "FY06 is never fixed: the others do not wait for ever";
   }
+  {
+    // Lost, fixed meanwhile by nobody, back: it starts over from its slot prior and is not corrected
+    // until it is fixed again.
+    FlightController c(f, g);
+    fix_all_but(c, {});
+    c.drone_lost(6);
+    c.drone_joined(6);
+    EXPECT_EQ(*c.estimate(6), *f.slot(6));
+    EXPECT_NEAR(c.covariance(6)->trace(), 2.0, 1e-12);
+    EXPECT_EQ(c.step(6, s).speed_mps, 10.0);
+    fix_all_but(c, {});
+    EXPECT_GT(c.step(6, s).speed_mps, 10.0);
+  }
 }
 
-TEST(FlightController, NoCorrectionUntilTheFilterIsSure) {
+// The mission tells its controller who is gone: a lost follower holds nobody's correction back.
+// Two rounds (the first round's emitters are fixed in the second), every receiver but FY06 located
+// on its slot, FY01 2 m behind it; FY06 never located.
+TEST(FlightMission, ALostFollowerDoesNotHoldTheOthersCorrectionBack) {
+  const scenario::Scenario s = load("flight-pid");
   FlightGains g;
   g.speed = {1.0, 0.0, 0.0, 1e9, 1e9};
   g.correct_below_m = 0.5;
   g.fix_noise_floor_m = 0.0;
-  g.slot_prior_m = 1e3;
-  FlightController c(Formation::hexagon(50), g);
-  one_fix(c, 1, {45.0, 0.0}, Eigen::Matrix2d::Identity() * 1.0);  // 5 m behind, but ±1.4 m
-  const FlightState s{10.0, 0.0, 10.0, 0.0, 0.0};
-  EXPECT_EQ(c.step(1, s).speed_mps, 10.0) << "copies the leader";
-  for (int k = 0; k < 8; ++k) one_fix(c, 1, {45.0, 0.0}, Eigen::Matrix2d::Identity() * 1.0);
-  EXPECT_GT(c.step(1, s).speed_mps, 10.0) << "sure now: speeds up towards its slot";
+  g.slot_prior_m = 0.05;
+  const Formation f = Formation::hexagon(50);
+  const double v = s.flight_plan().leg(0).speed_mps();
+  auto speed_of_fy01 = [&](bool lose_fy06) {
+    FlightMission m(f, g, s.flight_plan(), 2);  // the leader and two followers emit: round 2 fixes round 1's
+    if (lose_fy06) m.drone_lost(6);
+    double speed = std::numeric_limits<double>::quiet_NaN();
+    for (int round = 1; round <= 2; ++round) {
+      const int step = (round - 1) * m.steps_per_round();
+      const RoundPlan p = m.plan(step);
+      m.leader_track({step, v, v, 2.0, 0.0, 0.0, 0.0, 0.0});
+      std::vector<EstimateReport> reports;
+      for (const auto& [id, b] : p.participants) {
+        if (id == 0 || id == 6 || std::find(p.emitters.begin(), p.emitters.end(), id) != p.emitters.end()) continue;
+        EstimateReport r;
+        r.drone = id;
+        r.round = round;
+        r.kind = EstimateReport::Kind::fix;
+        r.fix.estimate.position = *f.slot(id) - (id == 1 ? positioning::Vec2(2.0, 0.0) : positioning::Vec2::Zero());
+        r.fix.estimate.covariance = Eigen::Matrix2d::Identity() * 1e-6;
+        reports.push_back(r);
+      }
+      m.estimates(round, reports);
+      for (const VelocityCommand& c : m.step(step))
+        if (c.drone == 1) speed = c.speed_mps;
+    }
+    return speed;
+  };
+  EXPECT_EQ(speed_of_fy01(false), v) << "FY06 present and never fixed: the formation waits";
+  EXPECT_GT(speed_of_fy01(true), v) << "FY06 lost: FY01 speeds up towards its slot";
 }
 
 }  // namespace

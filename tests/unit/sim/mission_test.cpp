@@ -94,8 +94,8 @@ TEST(Flight, PidBeatsNoCorrectionOnEveryManoeuvreAndSettles) {
   ASSERT_EQ(pid.legs.size(), 5u);
   ASSERT_EQ(pid.samples.size(), 1280u);
   EXPECT_EQ(pid.emissions_total, 128 * 4);
-  // Measured 0.68 m (no correction: 38.3 m, the turns leave it tens of metres behind).
-  EXPECT_LT(pid.rms_error_m, 1.0);
+  // Measured 0.318 m (no correction: 38.3 m, the turns leave it tens of metres behind).
+  EXPECT_LT(pid.rms_error_m, 0.4);
   EXPECT_GT(none.rms_error_m, 30.0);
   // The first leg starts from the initial deviation, which no correction can undo at the first
   // sample: the PID must not exceed it. Every later leg, the PID's peak is below no correction's,

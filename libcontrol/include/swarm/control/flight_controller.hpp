@@ -105,7 +105,8 @@ class FlightController {
   // their estimates' errors alone, and the formation's error grows before it shrinks.
   FlightCommand step(int id, const FlightState& state);
   static constexpr int kRoundsApart = 3;
-  // A lost follower does not hold the others back; one that joins is corrected once it is known.
+  // A lost follower does not hold the others back. One that joins again starts over: its estimate
+  // from its slot prior, uncorrelated with the others, corrected once it is fixed and known.
   void drone_lost(int id);
   void drone_joined(int id);
 
@@ -124,16 +125,17 @@ class FlightController {
   [[nodiscard]] positioning::Vec2 position(const Follower& f) const { return x_.segment<2>(2 * f.index); }
   [[nodiscard]] double sigma(const Follower& f) const;  // the radius of its position's 1-σ ellipse
   bool formation_acquired();
-  // The follower's heading relative to the true track: its IMU's, less the track in use, less that
-  // track's estimated error.
-  [[nodiscard]] double heading_to_track(const FlightState& s) const;
+  // The follower's heading relative to the true track: its IMU's less the track in use, plus that
+  // track's estimated error (the track in use minus the true one). Fix::heading_to_track_rad is
+  // the uncorrected one, against the track in use.
+  [[nodiscard]] double heading_to_true_track(const FlightState& s) const;
   Formation formation_;
   FlightGains gains_;
   std::map<int, Follower> followers_;
   // Every follower's position in the track frame, then the error of the track heading in use (the
   // leader's last announcement flown on), and their joint covariance (the fixes of a round are
   // correlated through the emitters they share and the frame they are solved in).
-  int track_ = 0;  // the track heading error's index
+  int track_error_ = 0;  // the track heading error's index in the state
   bool together_ = false;  // every present follower known: the formation is corrected
   int rounds_apart_ = 0;   // rounds with fixes while it was not
   Eigen::VectorXd x_;
