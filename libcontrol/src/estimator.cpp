@@ -205,7 +205,6 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
   // error: multipath, a wrong lock) and solve again. Then the window must fit within noise, or the
   // start fell into a local minimum (or a drone did not fly what its odometry says).
   std::optional<positioning::NetworkSolution> solution;
-  positioning::NetworkProblem solved;
   std::vector<std::pair<std::size_t, std::size_t>> gated;  // (observation, measurement) taken out, in `net`'s indices
   std::string failure = "network_inconsistent";
   std::vector<std::vector<std::size_t>> all(net.observations.size());  // measurement → index in net
@@ -216,13 +215,16 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
   }
   const double gate = gate_sigmas(measured) * net.sigma_rad;
   for (const auto& start : starts) {
-    positioning::NetworkProblem trial = net;
-    trial.nodes = start;
+    // The start is all that differs between attempts: the window is solved in place, and copied
+    // only once a gross error must leave it (at 1000 drones a copy per attempt, history included,
+    // was tens of thousands of allocations a round).
+    net.nodes = start;
+    std::optional<positioning::NetworkProblem> pruned;
     std::vector<std::pair<std::size_t, std::size_t>> removed;
     std::vector<std::vector<std::size_t>> alive = all;
-    auto attempt = positioning::solve_network(trial);
+    auto attempt = positioning::solve_network(net);
     while (attempt && removed.size() < kMaxGatedPerRound) {
-      const auto residuals = positioning::network_residuals(trial, *attempt);
+      const auto residuals = positioning::network_residuals(pruned ? *pruned : net, *attempt);
       std::size_t worst_o = 0, worst_k = 0;
       double worst = 0;
       for (std::size_t o = 0; o < residuals.size(); ++o)
@@ -234,6 +236,8 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
           }
       if (worst <= gate) break;
       removed.emplace_back(worst_o, alive[worst_o][worst_k]);
+      if (!pruned) pruned = net;
+      positioning::NetworkProblem& trial = *pruned;
       auto& ob = trial.observations[worst_o];
       if (!ob.angles.empty()) ob.angles.erase(ob.angles.begin() + static_cast<long>(worst_k));
       else ob.bearings.erase(ob.bearings.begin() + static_cast<long>(worst_k));
@@ -251,7 +255,7 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
     const double cost = attempt->sum_squared / (net.sigma_rad * net.sigma_rad);
     if (dof > 0 && cost > positioning::chi_square_quantile(0.999, dof)) continue;
     solution = std::move(attempt).value();
-    solved = std::move(trial);
+    if (pruned) net = std::move(*pruned);
     gated = std::move(removed);
     break;
   }
@@ -275,14 +279,16 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
       }
     }
   }
-  net = std::move(solved);
   out.cooperative = true;
   // A full window hands its oldest round to the history, linearised at this solution: the best
   // estimate that round will ever be solved at again.
   if (keep_history_ && static_cast<int>(window_.size()) >= window_rounds_) {
-    positioning::NetworkProblem oldest = net;
-    oldest.observations.clear();
-    oldest.information = {};
+    positioning::NetworkProblem oldest;  // the window's nodes, the oldest round's observations alone
+    oldest.model = net.model;
+    oldest.nodes = net.nodes;
+    oldest.anchored = net.anchored;
+    oldest.prior_covariance = net.prior_covariance;
+    oldest.sigma_rad = net.sigma_rad;
     for (std::size_t o = 0; o < net.observations.size(); ++o)
       if (sources[o].round == &window_.front()) oldest.observations.push_back(net.observations[o]);
     if (auto lin = positioning::linearize_network(oldest, solution->nodes)) {

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -136,11 +137,9 @@ struct LocalSystem {
   std::vector<double> residuals;  // per measurement, in the observation's order
 };
 
-// Scratch of local_system, reused across observations: the Jacobian row of one measurement (and its
-// non-zero entries), and each emitter's bearing and its gradient from the receiver.
+// Scratch of local_system, reused across observations: each emitter's bearing and its gradient
+// from the receiver.
 struct LocalScratch {
-  std::vector<double> row;
-  std::vector<int> nonzero;
   std::vector<double> bearing;
   std::vector<Vec2> gradient;
 };
@@ -163,8 +162,6 @@ void local_system(const NetworkProblem& p, const Layout& l, const State& s, std:
   out.sum_squared = 0.0;
   out.measurements = 0;
   out.residuals.clear();
-  std::vector<double>& row = scratch.row;
-  row.assign(n, 0.0);
   const Vec2 rp = s.nodes[ob.receiver] + ob.receiver_offset;
   // One atan2 per emitter, not two per pair angle (the solver's hottest line at 1000 drones).
   const std::size_t k = ob.emitters.size();
@@ -175,19 +172,25 @@ void local_system(const NetworkProblem& p, const Layout& l, const State& s, std:
     scratch.bearing[e] = bearing_to(rp, at);
     scratch.gradient[e] = bearing_gradient(rp, at);
   }
-  auto put = [&](int slot, const Vec2& v) {
-    row[slot] += v.x();
-    row[slot + 1] += v.y();
+  // A measurement's Jacobian row has at most six non-zero entries, at columns known from the
+  // measurement: added to the local normal equations as they are (scanning a dense row for them
+  // was a tenth of the solve at 1000 drones).
+  struct Entry {
+    int col;
+    double value;
+  };
+  std::array<Entry, 6> row{};
+  int count = 0;
+  auto put = [&](int col, const Vec2& v) {
+    row[count++] = {col, v.x()};
+    row[count++] = {col + 1, v.y()};
   };
   auto flush = [&](double r) {
-    scratch.nonzero.clear();
-    for (int a = 0; a < n; ++a)
-      if (row[a] != 0.0) scratch.nonzero.push_back(a);
-    for (int a : scratch.nonzero) {
-      out.rhs(a) += row[a] * r;
-      for (int b : scratch.nonzero) out.normal(a, b) += row[a] * row[b];
+    for (int a = 0; a < count; ++a) {
+      out.rhs(row[a].col) += row[a].value * r;
+      for (int b = 0; b < count; ++b) out.normal(row[a].col, row[b].col) += row[a].value * row[b].value;
     }
-    for (int a : scratch.nonzero) row[a] = 0.0;
+    count = 0;
     out.sum_squared += r * r;
     ++out.measurements;
     out.residuals.push_back(r);
@@ -197,7 +200,7 @@ void local_system(const NetworkProblem& p, const Layout& l, const State& s, std:
       const Vec2& g = scratch.gradient[m.emitter];
       put(0, g);                   // ∂θ/∂p = g
       put(2 + 2 * m.emitter, -g);  // ∂θ/∂e = -g
-      row[n - 1] = -1.0;           // β = θ - ψ
+      row[count++] = {n - 1, -1.0};  // β = θ - ψ
       flush(wrap_angle(m.rad - (scratch.bearing[m.emitter] - s.headings[o])));
     }
   } else {

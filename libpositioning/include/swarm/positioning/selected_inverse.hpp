@@ -19,7 +19,7 @@ namespace swarm::positioning {
 
 // The factor of a matrix whose columns are already in a fill-reducing order (the network solver
 // orders them by node, see network.cpp): no permutation of its own.
-using PreorderedLdlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>;
+using PreorderedLdlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>;
 
 class SelectedInverse {
  public:
