@@ -221,7 +221,7 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
     net.nodes = start;
     std::optional<positioning::NetworkProblem> pruned;
     std::vector<std::pair<std::size_t, std::size_t>> removed;
-    std::vector<std::vector<std::size_t>> alive = all;
+    std::vector<std::vector<std::size_t>> alive;  // per observation, what is left of `all` (once pruned)
     auto attempt = positioning::solve_network(net);
     while (attempt && removed.size() < kMaxGatedPerRound) {
       const auto residuals = positioning::network_residuals(pruned ? *pruned : net, *attempt);
@@ -235,8 +235,11 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
             worst_k = k;
           }
       if (worst <= gate) break;
+      if (!pruned) {
+        pruned = net;
+        alive = all;
+      }
       removed.emplace_back(worst_o, alive[worst_o][worst_k]);
-      if (!pruned) pruned = net;
       positioning::NetworkProblem& trial = *pruned;
       auto& ob = trial.observations[worst_o];
       if (!ob.angles.empty()) ob.angles.erase(ob.angles.begin() + static_cast<long>(worst_k));
