@@ -8,6 +8,9 @@
 #include <Eigen/Cholesky>
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
 #include <map>
 #include <limits>
 
@@ -248,17 +251,24 @@ std::vector<int> CrlbGreedyPolicy::choose(int round, const SwarmBelief& belief) 
   double subsets = 1.0;
   for (int i = 0; i < k; ++i) subsets = subsets * static_cast<double>(pool.size() - i) / (i + 1);
 
+  // The sets of one stage are scored together (in parallel), then compared in the order they were
+  // listed: the first of equally good sets wins, as one after the other.
   std::vector<int> best;
   double best_score = std::numeric_limits<double>::infinity();
-  auto consider = [&](const std::vector<int>& chosen) {
+  auto consider_all = [&](const std::vector<std::vector<int>>& sets) {
+    const std::vector<double> scores = score_all(sets, belief, round);
+    for (std::size_t i = 0; i < sets.size(); ++i)
+      if (scores[i] < best_score) {
+        best_score = scores[i];
+        best = sets[i];
+      }
+  };
+  auto with_origin = [&](const std::vector<int>& chosen) {
     std::vector<int> set{origin};
     set.insert(set.end(), chosen.begin(), chosen.end());
-    const double s = score(set, belief, round);
-    if (s < best_score) {
-      best_score = s;
-      best = set;
-    }
+    return set;
   };
+  std::vector<std::vector<int>> sets;
   if (subsets <= static_cast<double>(exhaustive_limit_)) {
     std::vector<bool> mask(pool.size(), false);
     std::fill(mask.begin(), mask.begin() + k, true);
@@ -266,30 +276,55 @@ std::vector<int> CrlbGreedyPolicy::choose(int round, const SwarmBelief& belief) 
       std::vector<int> chosen;
       for (std::size_t i = 0; i < pool.size(); ++i)
         if (mask[i]) chosen.push_back(pool[i]);
-      consider(chosen);
+      sets.push_back(with_origin(chosen));
     } while (std::prev_permutation(mask.begin(), mask.end()));
+    consider_all(sets);
     return best;
   }
   // Large swarms: the best pair, then add one emitter at a time while K allows.
   for (std::size_t i = 0; i < pool.size(); ++i)
-    for (std::size_t j = i + 1; j < pool.size(); ++j) consider({pool[i], pool[j]});
+    for (std::size_t j = i + 1; j < pool.size(); ++j) sets.push_back(with_origin({pool[i], pool[j]}));
+  consider_all(sets);
   while (static_cast<int>(best.size()) - 1 < k) {
     const std::vector<int> base = best;
-    double base_score = std::numeric_limits<double>::infinity();
-    std::vector<int> next;
+    sets.clear();
     for (int id : pool) {
       if (std::find(base.begin(), base.end(), id) != base.end()) continue;
       std::vector<int> set = base;
       set.push_back(id);
-      const double s = score(set, belief, round);
-      if (s < base_score) {
-        base_score = s;
-        next = set;
-      }
+      sets.push_back(std::move(set));
     }
-    best = next;
+    best_score = std::numeric_limits<double>::infinity();  // the stage's best, even if worse than the pair
+    best.clear();
+    consider_all(sets);
   }
   return best;
+}
+
+std::vector<double> CrlbGreedyPolicy::score_all(const std::vector<std::vector<int>>& sets, const SwarmBelief& belief, int round) const {
+  std::vector<double> out(sets.size());
+  // A thread only pays for itself over a few sets (a score takes tens of microseconds to a millisecond).
+  constexpr std::size_t kSetsPerThread = 8;
+  const unsigned cores = config_.threads > 0 ? config_.threads : std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t threads = std::clamp<std::size_t>(sets.size() / kSetsPerThread, 1, cores);
+  std::vector<std::exception_ptr> failed(threads);
+  std::atomic<std::size_t> next{0};  // handed out one by one: this VM's two cores differ in speed
+  auto work = [&](std::size_t t) {
+    try {
+      for (std::size_t i = next++; i < sets.size(); i = next++) out[i] = score(sets[i], belief, round);
+    } catch (...) {
+      failed[t] = std::current_exception();
+      next = sets.size();
+    }
+  };
+  {
+    std::vector<std::jthread> helpers;
+    for (std::size_t t = 1; t < threads; ++t) helpers.emplace_back(work, t);
+    work(0);
+  }  // joined
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
+  return out;
 }
 
 FixedSchedulePolicy::FixedSchedulePolicy(const Formation& formation, int max_emitters)

@@ -110,5 +110,29 @@ TEST(CrlbGreedy, LargeSwarmsUseTheGreedyPathAndStillEmitK) {
   EXPECT_EQ(set.front(), 0);
 }
 
+// Candidate sets are scored on several threads and compared in order: the schedule of every round
+// is the one a single thread chooses, exhaustive (9 drones) and greedy (99), with history.
+TEST(CrlbGreedy, TheScheduleIsTheSameOnOneThreadOrFour) {
+  for (int count : {9, 99}) {
+    const Formation f = Formation::circle(count == 9 ? 100 : 300, count);
+    SwarmBelief b = beliefs(f, {0, 1}, 2.0);
+    PolicyConfig c;
+    c.history = true;
+    c.sigma_rad = 1e-3;
+    PolicyConfig one = c, four = c;
+    one.threads = 1;
+    four.threads = 4;
+    CrlbGreedyPolicy serial(f, one), parallel(f, four);
+    std::set<std::vector<int>> distinct;
+    for (int round = 1; round <= 4; ++round) {
+      const auto expected = serial.select(round, b);
+      EXPECT_EQ(parallel.select(round, b), expected) << count << " drones, round " << round;
+      distinct.insert(expected);
+      for (int id : expected) ++b[id].emissions;
+    }
+    EXPECT_GT(distinct.size(), 1u) << "the history moves the schedule on (else the test compares little)";
+  }
+}
+
 }  // namespace
 }  // namespace swarm::control

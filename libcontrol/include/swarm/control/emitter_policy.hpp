@@ -39,6 +39,9 @@ struct PolicyConfig {
   double drift_m = 0.0;  // σ per axis of each drone's drift per round period (the history's process noise)
   std::size_t history_limit = 32;
   std::size_t history_dense_limit = 400;
+  // Threads the candidate sets are scored on (0: one per core). The sets are independent and the
+  // choice is the same on any number: scored in parallel, compared in order.
+  unsigned threads = 0;
 };
 
 // Picks the set whose believed geometry gives the receivers the smallest predicted error (sum of the
@@ -64,6 +67,8 @@ class CrlbGreedyPolicy final : public EmitterPolicy {
   // this round's sample.
   [[nodiscard]] double history_score(const positioning::NetworkProblem& net, const std::map<int, int>& node) const;
   [[nodiscard]] std::vector<int> choose(int round, const SwarmBelief& belief) const;
+  // score() of every set, on up to config_.threads threads.
+  [[nodiscard]] std::vector<double> score_all(const std::vector<std::vector<int>>& sets, const SwarmBelief& belief, int round) const;
   // The trusted drones plus an evenly spread, round-rotated sample of the others (the origin apart).
   [[nodiscard]] std::vector<int> candidates(int round, const SwarmBelief& belief) const;
   // The joint problem of one round of `emitters` heard by `listeners`, at the beliefs.
