@@ -76,11 +76,12 @@ void round_cost(benchmark::State& state, control::Estimation estimation) {
   state.counters["drones"] = n;
 }
 
-// A round once the estimator and the policy have a history: five rounds at σ = 0.1° flown untimed,
-// then the sixth's schedule (the policy against its history) or its estimation and commands (the
-// window of three rounds plus the information prior of the rest) timed alone.
+// A round once the estimator and the policy have a history: the rounds before `timed_round` (6
+// unless given) at σ = 0.1° flown untimed, then that round's schedule (the policy against its
+// history) or its estimation and commands (the window of three rounds plus the information prior of
+// the rest) timed alone.
 enum class Part { schedule, estimate };
-void round_cost_with_history(benchmark::State& state, Part part) {
+void round_cost_with_history(benchmark::State& state, Part part, int timed_round = 6) {
   const int n = static_cast<int>(state.range(0));
   const double sigma = 0.1 * std::numbers::pi / 180.0;
   const sim::BearingSensor sensor({positioning::MeasurementModel::pair_angles, sigma, Eigen::Vector3d::Zero(), 1});
@@ -91,19 +92,19 @@ void round_cost_with_history(benchmark::State& state, Part part) {
     Swarm& s = mission.swarm;
     control::AdjustmentController& controller = mission.controller;
     std::mt19937_64& rng = mission.rng;
-    for (int round = 1; round <= 5; ++round) {
+    for (int round = 1; round < timed_round; ++round) {
       const control::RoundMeasurements m = sim::measure_round(round, controller.schedule(round), s.bodies, sensor, rng);
       for (const control::MotionCommand& c : controller.update(m).commands) s.bodies.at(c.drone).position.head<2>() += c.displacement;
     }
     std::size_t before = bench::allocations();
     if (part == Part::schedule) state.ResumeTiming();
-    const std::vector<int> emitters = controller.schedule(6);
+    const std::vector<int> emitters = controller.schedule(timed_round);
     if (part == Part::schedule) {
       state.PauseTiming();
       allocations += bench::allocations() - before;
     }
     if (part == Part::estimate) {
-      const control::RoundMeasurements m = sim::measure_round(6, emitters, s.bodies, sensor, rng);
+      const control::RoundMeasurements m = sim::measure_round(timed_round, emitters, s.bodies, sensor, rng);
       before = bench::allocations();
       state.ResumeTiming();
       benchmark::DoNotOptimize(controller.update(m));
@@ -124,6 +125,10 @@ void BM_Estimate_WithHistory(benchmark::State& s) { round_cost_with_history(s, P
 void BM_Schedule_WithHistory(benchmark::State& s) { round_cost_with_history(s, Part::schedule); }
 BENCHMARK(BM_Estimate_WithHistory)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_Schedule_WithHistory)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(5);
+// The same estimate at round 40: the history couples every drone with every drone that emitted in
+// the rounds it kept, so a round costs more the longer the mission has run (README "Benchmarks").
+void BM_Estimate_LateInTheMission(benchmark::State& s) { round_cost_with_history(s, Part::estimate, 40); }
+BENCHMARK(BM_Estimate_LateInTheMission)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 
