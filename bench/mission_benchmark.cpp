@@ -124,7 +124,8 @@ BENCHMARK(BM_Round_Cooperative)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::k
 void BM_Estimate_WithHistory(benchmark::State& s) { round_cost_with_history(s, Part::estimate); }
 void BM_Schedule_WithHistory(benchmark::State& s) { round_cost_with_history(s, Part::schedule); }
 BENCHMARK(BM_Estimate_WithHistory)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(5);
-BENCHMARK(BM_Schedule_WithHistory)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(5);
+// Wall time: the policy scores on one thread per core (the CPU column would count the main one only).
+BENCHMARK(BM_Schedule_WithHistory)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
 // The same estimate at round 40: the history couples every drone with every drone that emitted in
 // the rounds it kept, so a round costs more the longer the mission has run (README "Benchmarks").
 void BM_Estimate_LateInTheMission(benchmark::State& s) { round_cost_with_history(s, Part::estimate, 40); }

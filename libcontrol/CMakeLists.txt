@@ -16,4 +16,5 @@ add_library(swarm_control
 )
 add_library(swarm::control ALIAS swarm_control)
 target_include_directories(swarm_control PUBLIC include)
-target_link_libraries(swarm_control PUBLIC swarm::positioning swarm::scenario PRIVATE fmt::fmt swarm_flags)
+find_package(Threads REQUIRED)  # the emitter policy scores candidate sets on several threads
+target_link_libraries(swarm_control PUBLIC swarm::positioning swarm::scenario PRIVATE fmt::fmt swarm_flags Threads::Threads)

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <system_error>
 #include <thread>
 #include <map>
 #include <limits>
@@ -319,7 +320,13 @@ std::vector<double> CrlbGreedyPolicy::score_all(const std::vector<std::vector<in
   };
   {
     std::vector<std::jthread> helpers;
-    for (std::size_t t = 1; t < threads; ++t) helpers.emplace_back(work, t);
+    for (std::size_t t = 1; t < threads; ++t) {
+      try {
+        helpers.emplace_back(work, t);
+      } catch (const std::system_error&) {
+        break;  // no thread to be had (a container's limit): this one scores what is left
+      }
+    }
     work(0);
   }  // joined
   for (const auto& e : failed)

@@ -286,15 +286,17 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
   // A full window hands its oldest round to the history, linearised at this solution: the best
   // estimate that round will ever be solved at again.
   if (keep_history_ && static_cast<int>(window_.size()) >= window_rounds_) {
-    positioning::NetworkProblem oldest;  // the window's nodes, the oldest round's observations alone
+    // The window's nodes at this solution and the oldest round's observations alone (every field of
+    // positioning::NetworkProblem but the observations and the information prior).
+    positioning::NetworkProblem oldest;
     oldest.model = net.model;
-    oldest.nodes = net.nodes;
+    oldest.nodes = solution->nodes;
     oldest.anchored = net.anchored;
     oldest.prior_covariance = net.prior_covariance;
     oldest.sigma_rad = net.sigma_rad;
     for (std::size_t o = 0; o < net.observations.size(); ++o)
       if (sources[o].round == &window_.front()) oldest.observations.push_back(net.observations[o]);
-    if (auto lin = positioning::linearize_network(oldest, solution->nodes)) {
+    if (auto lin = positioning::linearize_network(oldest)) {
       history_.add(*lin, ids, now);
       window_.pop_front();
     }

@@ -234,17 +234,24 @@ std::vector<FlightController::Fix> fixes_on_slots(const Formation& f, const std:
   return fixes;
 }
 
+// The heading-error tests' filter: drones known on their slots to 1 cm, no dead-reckoning drift, one
+// IMU reading good to 0.005 rad, so what moves an estimate is the track heading's error alone.
+FlightGains heading_error_gains() {
+  FlightGains g;
+  g.fix_noise_floor_m = 0.01;
+  g.slot_prior_m = 0.01;
+  g.dead_reckoning_noise_m = 0.0;
+  g.imu_heading_noise_rad = 0.005;
+  return g;
+}
+
 // Followers on their slots fly exactly along the track, while the leader's announcement says its
 // heading is 0.01 rad more than it is: every follower's IMU heading to the track reads -0.01. The
 // round's fix headings say 0; the filter takes the difference as the announcement's error, common to
 // all, and flies on the corrected heading: dead reckoning no longer drifts across the track. The
 // next announcement, blended in with weight w, keeps (1 - w) of what was measured.
 TEST(FlightController, TheAnnouncedTracksHeadingErrorIsMeasuredByTheFixesAndFlownOn) {
-  FlightGains g;
-  g.fix_noise_floor_m = 0.01;
-  g.slot_prior_m = 0.01;
-  g.dead_reckoning_noise_m = 0.0;
-  g.imu_heading_noise_rad = 0.005;
+  const FlightGains g = heading_error_gains();
   const Formation f = Formation::hexagon(50);
   constexpr double kOff = 0.01;
   const FlightState s{10.0, 0.0, 10.0, kOff, 0.0};  // own IMU 0, the announced track at +0.01
@@ -271,11 +278,7 @@ TEST(FlightController, TheAnnouncedTracksHeadingErrorIsMeasuredByTheFixesAndFlow
 // on the announced track for a second, then the other receivers' fix headings say the track in use
 // was 0.01 rad left of the true one (b > 0), so FY01 really flew left of where it was reckoned.
 TEST(FlightController, AHeadingErrorMeasuredLaterMovesWhatWasReckonedOnIt) {
-  FlightGains g;
-  g.fix_noise_floor_m = 0.01;
-  g.slot_prior_m = 0.01;
-  g.dead_reckoning_noise_m = 0.0;
-  g.imu_heading_noise_rad = 0.005;
+  const FlightGains g = heading_error_gains();
   const Formation f = Formation::hexagon(50);
   FlightController c(f, g);
   c.on_announcement(1.0);

@@ -18,7 +18,10 @@
 namespace swarm::positioning {
 
 // The factor of a matrix whose columns are already in a fill-reducing order (the network solver
-// orders them by node, see network.cpp): no permutation of its own.
+// orders them by node, see network.cpp): no permutation of its own. It reads the upper triangle, so
+// each factorize() takes the (whole, symmetric) matrix as it is instead of copying its lower
+// triangle over (analyzePattern() still copies once: Eigen 3.4 special-cases NaturalOrdering<Index>
+// only).
 using PreorderedLdlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>;
 
 class SelectedInverse {
