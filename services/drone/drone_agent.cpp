@@ -3,6 +3,7 @@
 #include "drone_state.hpp"
 #include "swarm/dds/convert.hpp"
 #include "swarm/dds/service_main.hpp"
+#include "swarm/state/state_file_io.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -257,7 +258,7 @@ void DroneAgent::on_command(const msg::MotionCommand& c) {
 // in between, that round or command is skipped, and the next round's estimate shows where the drone
 // is), and after a control step (at least once: killed in between, the step is flown again, 0.1 s).
 std::optional<DroneState> DroneAgent::load_state() {
-  if (options_.state_file.empty() || !std::filesystem::exists(options_.state_file)) return std::nullopt;
+  if (options_.state_file.empty() || !state::exists(options_.state_file)) return std::nullopt;
   try {
     return read_drone_state(options_.state_file, options_.ids);
   } catch (const std::exception& e) {

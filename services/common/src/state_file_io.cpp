@@ -17,10 +17,20 @@ namespace {
   throw std::runtime_error(fmt::format("state file {}: {}", path, std::strerror(err)));
 }
 
+bool present(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0;
+}
+
 }  // namespace
+
+bool exists(const std::string& path) { return present(path) || present(path + ".tmp"); }
 
 void write_atomically(const std::string& path, const std::string& text, bool durable) {
   const std::string tmp = path + ".tmp";
+  // The last save stopped after removing the old file: its complete new one is the state until this
+  // one is in place.
+  if (!durable && !present(path) && present(tmp) && ::rename(tmp.c_str(), path.c_str()) != 0) os_error(path, errno);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) os_error(tmp, errno);
   std::size_t written = 0;
@@ -37,10 +47,12 @@ void write_atomically(const std::string& path, const std::string& text, bool dur
   const int synced = !durable || ::fsync(fd) == 0 ? 0 : errno;
   const int closed = ::close(fd) == 0 ? 0 : errno;  // always closed, also when fsync failed
   if (synced || closed) os_error(tmp, synced ? synced : closed);
+  if (!durable && ::unlink(path.c_str()) != 0 && errno != ENOENT) os_error(path, errno);
   if (::rename(tmp.c_str(), path.c_str()) != 0) os_error(path, errno);
 }
 
-nlohmann::json read_object(const std::string& path) {
+nlohmann::json read_object(const std::string& named) {
+  const std::string path = !present(named) && present(named + ".tmp") ? named + ".tmp" : named;
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) os_error(path, errno);
   struct stat st {};

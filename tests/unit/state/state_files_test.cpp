@@ -37,6 +37,31 @@ class StateFiles : public ::testing::Test {
   fs::path dir_;
 };
 
+// A save that is not durable removes the old file and moves the new one to the free name (no rename
+// over a file, which ext4 writes out at once). Stopped between the two, the new file is complete at
+// PATH.tmp: it is what exists() and read_object() see, and the next save moves it into place first.
+TEST_F(StateFiles, ASaveStoppedBetweenRemovingTheOldFileAndMovingTheNewOneLosesNothing) {
+  const std::string p = path("s.json");
+  state::write_atomically(p, "{\"n\":1}\n", false);
+  state::write_atomically(p, "{\"n\":2}\n", false);
+  EXPECT_EQ(state::read_object(p)["n"], 2);
+  EXPECT_FALSE(fs::exists(p + ".tmp")) << "nothing left beside it";
+  // The moment between the unlink and the rename of save 3.
+  fs::remove(p);
+  write("s.json.tmp", "{\"n\":3}\n");
+  EXPECT_TRUE(state::exists(p));
+  EXPECT_EQ(state::read_object(p)["n"], 3);
+  state::write_atomically(p, "{\"n\":4}\n", false);
+  EXPECT_EQ(state::read_object(p)["n"], 4);
+  EXPECT_FALSE(fs::exists(p + ".tmp"));
+  fs::remove(p);
+  EXPECT_FALSE(state::exists(p));
+  // Durable saves rename over the old file after an fsync, as before.
+  state::write_atomically(p, "{\"n\":5}\n", true);
+  state::write_atomically(p, "{\"n\":6}\n", true);
+  EXPECT_EQ(state::read_object(p)["n"], 6);
+}
+
 TEST_F(StateFiles, DroneStateIsReadBackExactly) {
   drone::DroneState s;
   s[3] = {7, 6, 0, {{"x", 0.1 + 0.2}, {"y", -1e-300}, {"yaw", 3.141592653589793}, {"odometry_x", 12.5}}};
