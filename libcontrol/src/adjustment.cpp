@@ -22,6 +22,7 @@ AdjustmentController::AdjustmentController(Formation formation, AdjustmentConfig
   pc.emitters_are_estimated = config_.estimation == Estimation::cooperative;
   pc.history = filtered();
   pc.drift_m = config_.drift_m;
+  pc.rotate_candidates = config_.rotate_candidates;
   if (config_.policy == PolicyKind::fixed_schedule) policy_ = std::make_unique<FixedSchedulePolicy>(formation_, config_.max_emitters);
   else policy_ = std::make_unique<CrlbGreedyPolicy>(formation_, pc);
 }

@@ -183,8 +183,8 @@ std::vector<int> CrlbGreedyPolicy::candidates(int round, const SwarmBelief& beli
     if (id == formation_.origin_id()) continue;
     (b.trusted ? trusted : others).push_back(id);
   }
-  // Rotate the sample with the round so every drone gets its turn in large swarms.
-  if (others.size() > config_.candidate_limit)
+  // Rotated with the round, every drone of a large swarm gets its turn; fixed, the same beacons.
+  if (config_.rotate_candidates && others.size() > config_.candidate_limit)
     std::rotate(others.begin(), others.begin() + static_cast<long>((round * 7) % others.size()), others.end());
   pool = trusted;
   for (int id : spread_sample(others, config_.candidate_limit)) pool.push_back(id);

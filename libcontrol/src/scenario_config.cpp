@@ -33,6 +33,7 @@ AdjustmentConfig adjustment_config(const scenario::Scenario& s) {
   c.gain = s.controller().gain();
   c.tolerance_m = s.stop().tolerance_m();
   c.quiet_below_m = s.emitter_policy().quiet_below_m();
+  c.rotate_candidates = s.emitter_policy().rotate_candidates();
   c.drift_m = s.noise().drift_m();
   c.keep_station_rounds = s.stop().keep_station_rounds();
   c.trusted.assign(s.trusted_reference().begin(), s.trusted_reference().end());

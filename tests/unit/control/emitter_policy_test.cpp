@@ -110,6 +110,31 @@ TEST(CrlbGreedy, LargeSwarmsUseTheGreedyPathAndStillEmitK) {
   EXPECT_EQ(set.front(), 0);
 }
 
+// A large swarm's emitters are the same evenly spread beacons round after round (the estimator's
+// history then ties each drone to those alone); with rotate_candidates every drone gets its turn.
+TEST(CrlbGreedy, ALargeSwarmEmitsFromTheSameBeaconsUnlessTheCandidatesRotate) {
+  const Formation f = Formation::circle(300, 99);
+  auto emitters_over = [&](bool rotate) {
+    SwarmBelief b = beliefs(f, {0, 1}, 2.0);
+    PolicyConfig c;
+    c.history = true;
+    c.sigma_rad = 1e-3;
+    c.rotate_candidates = rotate;
+    CrlbGreedyPolicy p(f, c);
+    std::set<int> seen;
+    for (int round = 1; round <= 12; ++round) {
+      const auto set = p.select(round, b);
+      seen.insert(set.begin(), set.end());
+      for (int id : set) ++b[id].emissions;
+    }
+    return seen;
+  };
+  const std::set<int> fixed = emitters_over(false), rotating = emitters_over(true);
+  // The origin, the trusted FY01 and the 24 beacons at most.
+  EXPECT_LE(fixed.size(), 26u);
+  EXPECT_GT(rotating.size(), fixed.size() + 5) << "rotating, the duty spreads over more drones";
+}
+
 // Candidate sets are scored on several threads and compared in order: the schedule of every round
 // is the one a single thread chooses, exhaustive (9 drones) and greedy (99), with history.
 TEST(CrlbGreedy, TheScheduleIsTheSameOnOneThreadOrFour) {

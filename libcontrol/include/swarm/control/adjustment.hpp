@@ -33,6 +33,7 @@ struct AdjustmentConfig {
   double sigma_rad = 0.0;       // the sensor's noise; 0 = noise-free (full gain always)
   double gain = 1.0;            // fraction of the estimated error commanded while it is above noise
   double tolerance_m = 1e-6;    // converged when every estimated slot error is below
+  bool rotate_candidates = false;  // emitter_policy.rotate_candidates (scenario.proto)
   double quiet_below_m = 0.0;   // emission control: also converged once every fix's 1-σ radius is below (0: off)
   std::vector<int> trusted;     // references; empty = origin and axis drones
   double initial_uncertainty_m = 0.0;  // 1-σ belief of an untrusted drone before its first fix

@@ -31,6 +31,9 @@ struct PolicyConfig {
   // set is scored on an evenly spread sample of this many receivers.
   std::size_t candidate_limit = 24;
   std::size_t receiver_sample = 32;
+  // The candidate sample rotates with the round (every drone takes its turn), or stays the same
+  // beacons (the estimator's cost then stays bounded over a mission: scenario.proto).
+  bool rotate_candidates = false;
   // The estimator keeps every round (cooperative with history): score a set by what it adds to the
   // information the earlier schedules gave. Up to history_limit drones every drone is scored; above,
   // a sample (candidates plus receiver_sample others) with the history marginalised onto it; above
