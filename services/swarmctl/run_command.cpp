@@ -287,8 +287,10 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   auto drone_state_file = [&](int first) { return fmt::format("{}/swarm-drone-{}-state.json", log_dir, first); };
   if (!o.attach) {
     std::error_code ec;
-    fs::remove(state_file, ec);
-    for (int id : formation.ids()) fs::remove(drone_state_file(id), ec);
+    // A state file, or what a save killed half-way left (state_file_io.hpp), is an earlier mission's.
+    for (const std::string& f : {state_file, state_file + ".tmp"}) fs::remove(f, ec);
+    for (int id : formation.ids())
+      for (const std::string& f : {drone_state_file(id), drone_state_file(id) + ".tmp"}) fs::remove(f, ec);
   }
   if (!o.attach) try {
     supervisor.add({service({bin + "/swarm-positioning"}), env, log_dir + "/swarm-positioning.log"});

@@ -351,7 +351,8 @@ TEST(Fault, DroneKilledAndRestartedGoesOnFromItsStateFile) {
   ASSERT_GE(at_kill, 0);
   const std::vector<TruthTrail::Pose> before = trail.poses();
   ASSERT_FALSE(before.empty());
-  ASSERT_TRUE(std::filesystem::exists(state));
+  // Killed between a save's two steps, the state is the complete PATH.tmp (state_file_io.hpp).
+  ASSERT_TRUE(std::filesystem::exists(state) || std::filesystem::exists(state + ".tmp"));
   clean_shared_memory();
   h.start("swarm-drone-5-2", drone_args(5, state));
   // It takes part again in one of the two rounds after the one under way (it emits in most rounds

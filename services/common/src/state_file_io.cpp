@@ -17,9 +17,12 @@ namespace {
   throw std::runtime_error(fmt::format("state file {}: {}", path, std::strerror(err)));
 }
 
+// Only a missing file is absent: any other failure (no permission, a symlink loop) is an error.
 bool present(const std::string& path) {
   struct stat st {};
-  return ::stat(path.c_str(), &st) == 0;
+  if (::stat(path.c_str(), &st) == 0) return true;
+  if (errno == ENOENT || errno == ENOTDIR) return false;
+  os_error(path, errno);
 }
 
 }  // namespace

@@ -130,7 +130,8 @@ TEST(CrlbGreedy, ALargeSwarmEmitsFromTheSameBeaconsUnlessTheCandidatesRotate) {
     return seen;
   };
   const std::set<int> fixed = emitters_over(false), rotating = emitters_over(true);
-  // The origin, the trusted FY01 and the 24 beacons at most.
+  // The origin, the trusted FY01 and the 24 beacons at most (the beacons stay put while nobody joins
+  // or is lost).
   EXPECT_LE(fixed.size(), 26u);
   EXPECT_GT(rotating.size(), fixed.size() + 5) << "rotating, the duty spreads over more drones";
 }

@@ -32,6 +32,14 @@ Mission load(const char* name) {
   return m;
 }
 
+TEST(AdjustmentConfig, TheScenarioSaysWhetherTheCandidatesRotate) {
+  scenario::Scenario s;
+  ASSERT_FALSE(scenario::parse_scenario("formation { circle { radius_m: 100 count: 40 } }\n", "a.textproto", s).has_value());
+  EXPECT_FALSE(adjustment_config(s).rotate_candidates);
+  s.mutable_emitter_policy()->set_rotate_candidates(true);
+  EXPECT_TRUE(adjustment_config(s).rotate_candidates);
+}
+
 void fly(std::map<int, sim::Body>& bodies, const RoundOutcome& out) {
   for (const MotionCommand& c : out.commands) bodies.at(c.drone).position.head<2>() += c.displacement;
 }

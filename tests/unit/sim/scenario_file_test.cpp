@@ -39,6 +39,17 @@ TEST(ScenarioFile, TheServicesPartHasNoTruth) {
   EXPECT_EQ(m.measurement(), s.measurement());
 }
 
+// The large swarm's candidates rotate only when the scenario says so, and the services' part keeps it.
+TEST(ScenarioFile, RotatingCandidatesIsTheScenariosChoiceAndTheServicesSeeIt) {
+  Scenario s;
+  ASSERT_FALSE(parse_scenario("formation { circle { radius_m: 100 count: 40 } }\n", "a.textproto", s).has_value());
+  EXPECT_FALSE(s.emitter_policy().rotate_candidates());
+  ASSERT_FALSE(
+      parse_scenario("formation { circle { radius_m: 100 count: 40 } }\nemitter_policy { rotate_candidates: true }\n", "b.textproto", s).has_value());
+  EXPECT_TRUE(s.emitter_policy().rotate_candidates());
+  EXPECT_TRUE(mission_only(s).emitter_policy().rotate_candidates());
+}
+
 TEST(ScenarioFile, SyntaxErrorNamesFileLineAndColumn) {
   Scenario s;
   const auto e = parse_scenario("name: \"x\"\nformation { circle { radius_m: 100 }\nstop { tolerance_m: }\n", "bad.textproto", s);

@@ -54,7 +54,11 @@ TEST_F(StateFiles, ASaveStoppedBetweenRemovingTheOldFileAndMovingTheNewOneLosesN
   state::write_atomically(p, "{\"n\":4}\n", false);
   EXPECT_EQ(state::read_object(p)["n"], 4);
   EXPECT_FALSE(fs::exists(p + ".tmp"));
+  // Killed while writing the temporary: the old file stands, the part beside it is not read.
+  write("s.json.tmp", "{\"n\":");
+  EXPECT_EQ(state::read_object(p)["n"], 4);
   fs::remove(p);
+  fs::remove(p + ".tmp");
   EXPECT_FALSE(state::exists(p));
   // Durable saves rename over the old file after an fsync, as before.
   state::write_atomically(p, "{\"n\":5}\n", true);

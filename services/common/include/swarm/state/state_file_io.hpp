@@ -14,13 +14,14 @@ inline constexpr std::size_t kMaxStateFileBytes = 4 << 20;
 // The bound on a state file's counts (rounds, steps, emissions).
 inline constexpr long long kMaxCount = 1'000'000'000;
 
-// Readers see the old file or the new one, never a part: written beside it (PATH.tmp) and moved
-// into place. `durable` also fsyncs before renaming it over the old one (survives power loss, not
-// only a killed process). Not durable, the old file is removed first and the new one renamed to a
-// free name: ext4 writes a file renamed over another out to the disk at once (its replace-via-rename
-// heuristic, auto_da_alloc), which was a quarter of a drone process's CPU in a 10-drone `swarmctl
-// run` (a disk write per drone per round). A save stopped between the two leaves the new file,
-// complete, at PATH.tmp: exists() and read_object() take it, and the next save moves it in first.
+// A killed process leaves the old file or the new one, never a part: written beside it (PATH.tmp)
+// and moved into place. `durable` also fsyncs before renaming it over the old one (survives power
+// loss too). Not durable, the old file is removed first and the new one renamed to a free name:
+// ext4 writes a file renamed over another out to the disk at once (its replace-via-rename
+// heuristic, auto_da_alloc): perf on a drone of a 10-drone `swarmctl run`, the save was 27 % of its
+// CPU (rename 17 %), now about 10 %. A save stopped between the two leaves the new file, complete,
+// at PATH.tmp: exists() and read_object() take it, and the next save moves it in first. (After a
+// power loss a non-durable file may be empty or missing: the drone then starts afresh.)
 // Throws std::runtime_error naming the path and the OS error.
 void write_atomically(const std::string& path, const std::string& text, bool durable);
 
