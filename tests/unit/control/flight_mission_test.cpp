@@ -104,6 +104,17 @@ TEST(FlightMission, ALostFollowerIsNeitherScheduledNorCommanded) {
   EXPECT_EQ(m.step(0).size(), 5u);  // the other five followers; the leader flies its plan
 }
 
+// The correction gate's tests: the speed loop proportional to the along-track error (1 m/s per m),
+// corrected once known to 0.5 m, fixes taken as they are reported, the slots known to `slot_prior_m`.
+FlightGains gate_test_gains(double slot_prior_m) {
+  FlightGains g;
+  g.speed = {1.0, 0.0, 0.0, 1e9, 1e9};
+  g.correct_below_m = 0.5;
+  g.fix_noise_floor_m = 0.0;
+  g.slot_prior_m = slot_prior_m;
+  return g;
+}
+
 // A fix of `id` alone, not located against emitters the filter knows (its error is its own).
 int one_fix(FlightController& c, int id, const positioning::Vec2& at, const Eigen::Matrix2d& covariance) {
   return c.on_round({FlightController::Fix{id, at, covariance, std::nullopt, std::nullopt, {}}});
@@ -294,11 +305,7 @@ TEST(FlightController, AHeadingErrorMeasuredLaterMovesWhatWasReckonedOnIt) {
 // A follower fixed early is not corrected while the others are unknown; the formation is, once every
 // present follower is known (a lost one does not count), or kRoundsApart rounds after the first fix.
 TEST(FlightController, TheFormationIsCorrectedAsOne) {
-  FlightGains g;
-  g.speed = {1.0, 0.0, 0.0, 1e9, 1e9};
-  g.correct_below_m = 0.5;
-  g.fix_noise_floor_m = 0.0;
-  g.slot_prior_m = 1.0;
+  const FlightGains g = gate_test_gains(1.0);
   const Formation f = Formation::hexagon(50);
   const FlightState s{10.0, 0.0, 10.0, 0.0, 0.0};
   auto behind = [&](int id) -> positioning::Vec2 { return *f.slot(id) - positioning::Vec2(2.0, 0.0); };  // 2 m behind its slot
@@ -350,11 +357,7 @@ TEST(FlightController, TheFormationIsCorrectedAsOne) {
 // on its slot, FY01 2 m behind it; FY06 never located.
 TEST(FlightMission, ALostFollowerDoesNotHoldTheOthersCorrectionBack) {
   const scenario::Scenario s = load("flight-pid");
-  FlightGains g;
-  g.speed = {1.0, 0.0, 0.0, 1e9, 1e9};
-  g.correct_below_m = 0.5;
-  g.fix_noise_floor_m = 0.0;
-  g.slot_prior_m = 0.05;
+  const FlightGains g = gate_test_gains(0.05);
   const Formation f = Formation::hexagon(50);
   const double v = s.flight_plan().leg(0).speed_mps();
   auto speed_of_fy01 = [&](bool lose_fy06) {
