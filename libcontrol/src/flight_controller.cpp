@@ -29,12 +29,16 @@ FlightController::FlightController(Formation formation, FlightGains gains) : for
   track_error_ = 2 * n;
   x_ = Eigen::VectorXd::Zero(2 * n + 1);
   p_ = Eigen::MatrixXd::Zero(2 * n + 1, 2 * n + 1);
-  for (const auto& [id, f] : followers_) {
-    x_.segment<2>(2 * f.index) = *formation_.slot(id);
-    const double sigma = gains_.start_on_slot.count(id) ? 0.0 : gains_.slot_prior_m;
-    p_.block<2, 2>(2 * f.index, 2 * f.index) = Eigen::Matrix2d::Identity() * sigma * sigma;
-  }
+  for (const auto& [id, f] : followers_) place_on_slot(id, f, gains_.start_on_slot.count(id) ? 0.0 : gains_.slot_prior_m);
   p_(track_error_, track_error_) = gains_.imu_heading_noise_rad * gains_.imu_heading_noise_rad;
+}
+
+void FlightController::place_on_slot(int id, const Follower& f, double sigma_m) {
+  const int i = 2 * f.index;
+  x_.segment<2>(i) = *formation_.slot(id);
+  p_.middleRows<2>(i).setZero();
+  p_.middleCols<2>(i).setZero();
+  p_.block<2, 2>(i, i) = Eigen::Matrix2d::Identity() * sigma_m * sigma_m;
 }
 
 void FlightController::on_announcement(double weight) {
@@ -172,7 +176,7 @@ int FlightController::on_round(const std::vector<Fix>& fixes) {
   const Eigen::MatrixXd innovation = h * ph + noise;
   const Eigen::LDLT<Eigen::MatrixXd> solve(innovation);
   if (solve.info() != Eigen::Success) return 0;
-  if (!together_ && std::any_of(followers_.begin(), followers_.end(), [&](const auto& kv) { return kv.second.fixed; })) ++rounds_apart_;
+  if (!together_) ++rounds_apart_;  // a round with fixes (rows holds at least one)
   const Eigen::MatrixXd k = solve.solve(ph.transpose()).transpose();
   x_ += k * y;
   // Joseph form: stays symmetric and positive semi-definite however small the fix noise.
@@ -236,11 +240,7 @@ void FlightController::drone_joined(int id) {
   f.fixed = f.acquired = false;
   f.speed = DiscretePid(gains_.speed);
   f.heading = DiscretePid(gains_.heading);
-  const int i = 2 * f.index;
-  x_.segment<2>(i) = *formation_.slot(id);
-  p_.middleRows<2>(i).setZero();
-  p_.middleCols<2>(i).setZero();
-  p_.block<2, 2>(i, i) = Eigen::Matrix2d::Identity() * gains_.slot_prior_m * gains_.slot_prior_m;
+  place_on_slot(id, f, gains_.slot_prior_m);
 }
 
 std::optional<Vec2> FlightController::estimate(int id) const {

@@ -124,6 +124,8 @@ class FlightController {
   };
   [[nodiscard]] positioning::Vec2 position(const Follower& f) const { return x_.segment<2>(2 * f.index); }
   [[nodiscard]] double sigma(const Follower& f) const;  // the radius of its position's 1-σ ellipse
+  // Its estimate on its slot, known to sigma_m per axis and uncorrelated with the rest of the state.
+  void place_on_slot(int id, const Follower& f, double sigma_m);
   bool formation_acquired();
   // The follower's heading relative to the true track: its IMU's less the track in use, plus that
   // track's estimated error (the track in use minus the true one). Fix::heading_to_track_rad is
