@@ -16,6 +16,7 @@
 //     and a whole step, every drone's IMU state in → commands out, with 7 and 100 drones.
 // Usage: dds_round_latency [--pings N] [--quick] [--secure] [--flight] [--profile FILE]   (prints a table and one JSON line)
 #include "child_process.hpp"
+#include "round_floor.hpp"
 #include "swarm/dds/event_loop.hpp"
 #include "swarm/dds/participant.hpp"
 #include "swarm/dds/shutdown.hpp"
@@ -388,8 +389,9 @@ int run_flights(const std::vector<double>& one_way, int domain, const std::map<s
 
 int main(int argc, char** argv) {
   if (argc == 3 && std::string(argv[1]) == "--pong") return pong(std::stoi(argv[2]));
+  if (argc > 2 && std::string(argv[1]) == "--floor-role") return swarm::bench::floor_role(argc, argv);
   int pings = 2000;
-  bool quick = false, flying = false, secure = false;
+  bool quick = false, flying = false, secure = false, floor_only = false;
   std::string profile = kSource + "/deploy/fastdds/loopback.xml";
   for (int k = 1; k < argc; ++k) {
     if (std::string(argv[k]) == "--pings" && k + 1 < argc) pings = std::stoi(argv[++k]);
@@ -398,6 +400,7 @@ int main(int argc, char** argv) {
     if (std::string(argv[k]) == "--quick") quick = true;
     if (std::string(argv[k]) == "--flight") flying = true;
     if (std::string(argv[k]) == "--secure") secure = true;
+    if (std::string(argv[k]) == "--floor-only") floor_only = true;
   }
   ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
   const int domain = 10 + static_cast<int>(::getpid() % 200);
@@ -413,6 +416,19 @@ int main(int argc, char** argv) {
     return rc;
   }
   const DdsperfRtt floor = ddsperf_rtt(domain + 1, quick ? 5 : 20, dir);
+  // The DDS floor of the 10- and 100-drone rounds: the same processes and samples, nothing computed.
+  std::vector<swarm::bench::FloorNumbers> floors;
+  for (const auto& [drones, per, rounds] : {std::tuple{10, 1, 200}, std::tuple{100, 10, 60}})
+    floors.push_back(swarm::bench::round_floor(kBin + "/dds_round_latency", drones, per, 4, rounds, domain, env, dir));
+  if (floor_only) {
+    for (const swarm::bench::FloorNumbers& f : floors)
+      std::cout << fmt::format("floor {:>4} drones ({} per process): p50 {:.2f} ms, p99 {:.2f} ms, {:.1f} rounds/s, CPU/drone/round {:.3f} ms{}\n", f.drones,
+                               f.per_process, f.p50_ms, f.p99_ms, f.rounds_per_s, f.cpu_ms_per_drone_round, f.ok ? "" : " (did not finish)");
+    const bool all = std::all_of(floors.begin(), floors.end(), [](const auto& f) { return f.ok; });
+    if (all) std::filesystem::remove_all(dir);
+    else std::cout << "logs kept in " << dir << "\n";
+    return all ? 0 : 1;
+  }
   // Each mission without and with the recorder, interleaved so that both see the same machine.
   std::vector<MissionNumbers> runs;
   for (const auto& [scenario, drones, per] : {std::tuple{"latency-10.textproto", 10, 1}, std::tuple{"latency-100.textproto", 100, 10}})
@@ -454,6 +470,16 @@ int main(int argc, char** argv) {
                              n.per_process, n.recorded ? "yes" : "no", n.rounds, n.p50_ms, n.p99_ms, n.mean_ms, n.rounds_per_s, n.cpu_ms_per_drone_round,
                              n.rss_mb_per_drone, n.rss_mb_per_process, n.rss_mb_total, n.recorded ? fmt::format("{:.1f}, {:.2f}", static_cast<double>(n.recorded_bytes) / 1024.0, n.recorder_cpu_s) : "-", n.udp_drops,
                              n.secure ? "yes" : "no", n.start_ms);
+  const double hop_ms = percentile(one_way, 0.5) / 1000.0;
+  std::cout << "the DDS floor of a round (the same processes, topics, QoS and samples; nothing computed), against the missions above:\n";
+  std::cout << fmt::format("{:>7} {:>10} {:>7} {:>10} {:>10} {:>10} {:>9} {:>16} {:>18} {:>18}\n", "drones", "drones/pr", "rounds", "p50 (ms)", "p99 (ms)",
+                           "mean (ms)", "rounds/s", "CPU/drone/round", "p50 / one-way hop", "mission / floor");
+  for (const swarm::bench::FloorNumbers& f : floors) {
+    const auto m = std::find_if(runs.begin(), runs.end(), [&](const MissionNumbers& n) { return n.drones == f.drones && !n.recorded && !n.secure; });
+    std::cout << fmt::format("{:>7} {:>10} {:>7} {:>10.2f} {:>10.2f} {:>10.2f} {:>9.2f} {:>13.3f} ms {:>17.1f}x {:>17.2f}x{}\n", f.drones, f.per_process,
+                             f.rounds, f.p50_ms, f.p99_ms, f.mean_ms, f.rounds_per_s, f.cpu_ms_per_drone_round, f.p50_ms / hop_ms,
+                             m != runs.end() && f.p50_ms > 0 ? m->p50_ms / f.p50_ms : 0.0, f.ok ? "" : "  (did not finish: see floor-*.log)");
+  }
   nlohmann::ordered_json j;
   j["ping_one_way_us"] = {{"p50", percentile(one_way, 0.5)}, {"p99", percentile(one_way, 0.99)}, {"samples", one_way.size()}};
   j["ping_listener_one_way_us"] = {{"p50", percentile(one_way_listener, 0.5)}, {"p99", percentile(one_way_listener, 0.99)}, {"samples", one_way_listener.size()}};
@@ -468,6 +494,10 @@ int main(int argc, char** argv) {
         {"cpu_ms_per_drone_round", n.cpu_ms_per_drone_round}, {"rss_mb_per_drone", n.rss_mb_per_drone}, {"rss_mb_per_process", n.rss_mb_per_process},
         {"recording_bytes", n.recorded_bytes}, {"recorder_cpu_s", n.recorder_cpu_s}, {"rounds_per_s", n.rounds_per_s},
         {"rss_mb_total", n.rss_mb_total}, {"udp_drops", n.udp_drops}, {"start_ms", n.start_ms}};
+  for (const swarm::bench::FloorNumbers& f : floors)
+    j[fmt::format("floor_{}", f.drones)] = {{"drones_per_process", f.per_process}, {"rounds", f.rounds},      {"p50_ms", f.p50_ms},
+                                            {"p99_ms", f.p99_ms},                {"mean_ms", f.mean_ms},    {"rounds_per_s", f.rounds_per_s},
+                                            {"cpu_ms_per_drone_round", f.cpu_ms_per_drone_round}, {"finished", f.ok}};
   std::cout << j.dump() << "\n";
   std::filesystem::remove_all(dir);
   return 0;
