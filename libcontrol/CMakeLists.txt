@@ -12,6 +12,7 @@ add_library(swarm_control
   src/mission.cpp
   src/pid.cpp
   src/triangular_inverse.cpp
+  src/worker_pool.cpp
   src/scenario_config.cpp
 )
 add_library(swarm::control ALIAS swarm_control)

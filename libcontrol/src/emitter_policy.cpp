@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
-#include <system_error>
 #include <thread>
 #include <map>
 #include <limits>
@@ -304,10 +303,11 @@ std::vector<int> CrlbGreedyPolicy::choose(int round, const SwarmBelief& belief) 
 
 std::vector<double> CrlbGreedyPolicy::score_all(const std::vector<std::vector<int>>& sets, const SwarmBelief& belief, int round) const {
   std::vector<double> out(sets.size());
-  // A thread only pays for itself over a few sets (a score takes tens of microseconds to a millisecond).
+  // Another thread only pays for itself over a few sets (a score takes microseconds to a millisecond).
   constexpr std::size_t kSetsPerThread = 8;
   const unsigned cores = config_.threads > 0 ? config_.threads : std::max(1u, std::thread::hardware_concurrency());
   const std::size_t threads = std::clamp<std::size_t>(sets.size() / kSetsPerThread, 1, cores);
+  if (threads > 1 && !pool_.threads) pool_.threads = std::make_unique<WorkerPool>(cores - 1);
   std::vector<std::exception_ptr> failed(threads);
   std::atomic<std::size_t> next{0};  // handed out one by one: this VM's two cores differ in speed
   auto work = [&](std::size_t t) {
@@ -318,17 +318,8 @@ std::vector<double> CrlbGreedyPolicy::score_all(const std::vector<std::vector<in
       next = sets.size();
     }
   };
-  {
-    std::vector<std::jthread> helpers;
-    for (std::size_t t = 1; t < threads; ++t) {
-      try {
-        helpers.emplace_back(work, t);
-      } catch (const std::system_error&) {
-        break;  // no thread to be had (a container's limit): this one scores what is left
-      }
-    }
-    work(0);
-  }  // joined
+  if (threads > 1) pool_.threads->run(threads, work);
+  else work(0);
   for (const auto& e : failed)
     if (e) std::rethrow_exception(e);
   return out;

@@ -5,6 +5,7 @@
 #include "swarm/control/belief.hpp"
 #include "swarm/control/formation.hpp"
 #include "swarm/control/information.hpp"
+#include "swarm/control/worker_pool.hpp"
 #include "swarm/positioning/measurement.hpp"
 
 #include <map>
@@ -88,6 +89,15 @@ class CrlbGreedyPolicy final : public EmitterPolicy {
     positioning::InformationPrior prior;
   };
   std::optional<Sample> sample_;  // history mode: this round's scoring sample (every drone of a small swarm)
+  // The threads score_all() shares the work with, started on its first parallel stage and kept; a
+  // copy of the policy starts its own.
+  struct Pool {
+    Pool() = default;
+    Pool(const Pool&) {}
+    Pool& operator=(const Pool&) { return *this; }
+    std::unique_ptr<WorkerPool> threads;
+  };
+  mutable Pool pool_;
 };
 
 // A fixed rotation through the non-origin drones in id order, K at a time.
