@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <mutex>
 #include <iostream>
 #include <set>
 #include <sstream>
@@ -66,6 +67,19 @@ struct Node {
     if (lease) po.lease = dds::kLivelinessLease;
     return po;
   }
+  // A sample's work: posted to the logic thread as the services do, or (SWARM_FLOOR_IN_LISTENER=1)
+  // done at once on Fast DDS's thread, under a lock (a local write re-enters a listener).
+  void handle(std::function<void()> work) {
+    if (!in_listener) return loop.post(std::move(work));
+    {
+      std::lock_guard lock(mutex);
+      work();
+    }
+    if (wake) loop.post([] {});  // the hub's main thread re-checks what it waits for
+  }
+  bool wake = false;
+  bool in_listener = std::getenv("SWARM_FLOOR_IN_LISTENER") != nullptr;
+  std::recursive_mutex mutex;
   dds::EventLoop loop;
   dds::SignalWatcher watcher;
   dds::Participant participant;
@@ -73,6 +87,7 @@ struct Node {
 
 int hub(const Args& a) {
   Node node(a, "floor hub", false);
+  node.wake = true;
   auto schedules = node.participant.writer(dds::kEmitterSchedule);
   auto commands = node.participant.writer(dds::kMotionCommands);
   std::uint32_t round = 0;
@@ -115,8 +130,8 @@ int hub(const Args& a) {
     if (static_cast<int>(round) >= kWarmup + a.rounds) finished = true;
     else start_round();
   };
-  node.participant.reader(dds::kPositionEstimates, [&](const msg::PositionEstimates& e, const auto&) { node.loop.post([&, e] { on_estimates(e.round()); }); });
-  node.participant.reader(dds::kEmitterAnnouncement, [&](const msg::EmitterAnnouncement& m, const auto&) { node.loop.post([m] {}); });
+  node.participant.reader(dds::kPositionEstimates, [&](const msg::PositionEstimates& e, const auto&) { node.handle([&, e] { on_estimates(e.round()); }); });
+  node.participant.reader(dds::kEmitterAnnouncement, [&](const msg::EmitterAnnouncement& m, const auto&) { node.handle([m] {}); });
   msg::EmitterSchedule muster;
   muster.stamp_ns(now_ns());
   schedules.write(muster);
@@ -126,13 +141,20 @@ int hub(const Args& a) {
   // Acknowledged: every schedule reader matched us from its side too (discovery is two-sided; the
   // formation's muster waits for the same).
   auto ready = [&] {
+    std::lock_guard lock(node.mutex);
     return mustered && commands.matched() >= readers && schedules.matched() >= readers + 1 && schedules.wait_acknowledged(0ms);
   };
   node.loop.run_until(until, ready);
   if (ready()) {
     node.loop.run_until(Clock::now() + 200ms);
-    start_round();
-    node.loop.run_until(until, [&] { return finished; });
+    {
+      std::lock_guard lock(node.mutex);
+      start_round();
+    }
+    node.loop.run_until(until, [&] {
+      std::lock_guard lock(node.mutex);
+      return finished;
+    });
   }
   if (!finished) {
     std::cerr << fmt::format("floor hub: stopped in round {} (mustered {}, commands matched {}, schedules matched {} of {})\n", round, mustered,
@@ -183,10 +205,10 @@ int solver(const Args& a) {
     }
   };
   node.participant.reader(dds::kBearingMeasurement, [&](const msg::BearingMeasurement& m, const auto&) {
-    node.loop.post([&, m] { on_measurement(m.receiver(), m.round()); });
+    node.handle([&, m] { on_measurement(m.receiver(), m.round()); });
   });
-  node.participant.reader(dds::kEmitterSchedule, [&](const msg::EmitterSchedule& s, const auto&) { node.loop.post([s] {}); });
-  node.participant.reader(dds::kEmitterAnnouncement, [&](const msg::EmitterAnnouncement& m, const auto&) { node.loop.post([m] {}); });
+  node.participant.reader(dds::kEmitterSchedule, [&](const msg::EmitterSchedule& s, const auto&) { node.handle([s] {}); });
+  node.participant.reader(dds::kEmitterAnnouncement, [&](const msg::EmitterAnnouncement& m, const auto&) { node.handle([m] {}); });
   while (node.loop.run_until(Clock::now() + 100ms)) {
     if (!heard.empty()) std::cerr << fmt::format("floor solver: round {} has {} of {} listeners\n", heard.rbegin()->first, heard.rbegin()->second.size(), listeners);
     if (!answered && static_cast<int>(mustered.size()) >= processes(a) && estimates.matched() >= 1) on_measurement(*mustered.begin(), 0);
@@ -251,15 +273,15 @@ int drones(const Args& a) {
     }
     try_measure();
   };
-  node.participant.reader(dds::kEmitterSchedule, [&](const msg::EmitterSchedule& s, const auto&) { node.loop.post([&, s] { on_schedule(s); }); });
+  node.participant.reader(dds::kEmitterSchedule, [&](const msg::EmitterSchedule& s, const auto&) { node.handle([&, s] { on_schedule(s); }); });
   node.participant.reader(dds::kEmission, [&](const msg::GroundTruth& g, const auto&) {
-    node.loop.post([&, g] {
+    node.handle([&, g] {
       if (!g.emitting()) return;
       ++signals[g.round()];
       try_measure();
     });
   });
-  node.participant.reader(dds::kMotionCommands, [&](const msg::MotionCommands& c, const auto&) { node.loop.post([c] {}); });
+  node.participant.reader(dds::kMotionCommands, [&](const msg::MotionCommands& c, const auto&) { node.handle([c] {}); });
   const int peers = processes(a);
   // The muster: a round-0 measurement every 100 ms until round 1, once our writers see every reader.
   while (node.loop.run_until(Clock::now() + 100ms)) {
