@@ -23,6 +23,10 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -118,6 +122,49 @@ std::vector<double> ping(int domain, int count, const std::map<std::string, std:
     }
   }
   child.stop();
+  return us;
+}
+
+// The operating system's floor under both: a bare UDP ping-pong on 127.0.0.1 between two processes
+// (blocking recvfrom, no middleware). Round trips in microseconds.
+std::vector<double> udp_rtt(int count) {
+  auto bound_socket = [] {
+    const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) return std::pair{-1, a};
+    socklen_t len = sizeof a;
+    ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+    timeval tv{1, 0};  // a lost datagram ends the run instead of hanging it
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    return std::pair{fd, a};
+  };
+  const auto [ping_fd, ping_addr] = bound_socket();
+  const auto [pong_fd, pong_addr] = bound_socket();
+  std::vector<double> us;
+  if (ping_fd < 0 || pong_fd < 0) return us;
+  const int total = count + 50;  // 50 warm-up round trips
+  const pid_t child = ::fork();
+  if (child == 0) {
+    char b[64];
+    for (int k = 0; k < total; ++k) {
+      const ssize_t n = ::recv(pong_fd, b, sizeof b, 0);
+      if (n <= 0) break;
+      ::sendto(pong_fd, b, static_cast<std::size_t>(n), 0, reinterpret_cast<const sockaddr*>(&ping_addr), sizeof ping_addr);
+    }
+    ::_exit(0);
+  }
+  char b[64] = {};
+  for (int k = 0; k < total && child > 0; ++k) {
+    const auto t0 = Clock::now();
+    ::sendto(ping_fd, b, 48, 0, reinterpret_cast<const sockaddr*>(&pong_addr), sizeof pong_addr);
+    if (::recv(ping_fd, b, sizeof b, 0) <= 0) break;
+    if (k >= 50) us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+  }
+  if (child > 0) ::waitpid(child, nullptr, 0);
+  ::close(ping_fd);
+  ::close(pong_fd);
   return us;
 }
 
@@ -416,11 +463,14 @@ int main(int argc, char** argv) {
     return rc;
   }
   const DdsperfRtt floor = ddsperf_rtt(domain + 1, quick ? 5 : 20, dir);
+  const std::vector<double> udp = udp_rtt(quick ? 500 : 5000);
   // The DDS floor of the 10- and 100-drone rounds: the same processes and samples, nothing computed.
   std::vector<swarm::bench::FloorNumbers> floors;
   for (const auto& [drones, per, rounds] : {std::tuple{10, 1, 200}, std::tuple{100, 10, 60}})
     floors.push_back(swarm::bench::round_floor(kBin + "/dds_round_latency", drones, per, 4, rounds, domain, env, dir));
   if (floor_only) {
+    std::cout << fmt::format("round trip p50: ours {:.1f} us (from the listener {:.1f} us), ddsperf's {:.1f} us, bare UDP {:.1f} us\n",
+                             2.0 * percentile(one_way, 0.5), 2.0 * percentile(one_way_listener, 0.5), floor.p50_us, percentile(udp, 0.5));
     for (const swarm::bench::FloorNumbers& f : floors)
       std::cout << fmt::format("floor {:>4} drones ({} per process): p50 {:.2f} ms, p99 {:.2f} ms, {:.1f} rounds/s, CPU/drone/round {:.3f} ms{}\n", f.drones,
                                f.per_process, f.p50_ms, f.p99_ms, f.rounds_per_s, f.cpu_ms_per_drone_round, f.ok ? "" : " (did not finish)");
@@ -458,6 +508,10 @@ int main(int argc, char** argv) {
                              floor.p50_us, floor.p99_us, floor.roundtrips, rtt_p50_us, rtt_p50_us / floor.p50_us);
   else
     std::cout << "ddsperf not found (Debian cyclonedds-tools): no floor measured\n";
+  std::cout << fmt::format("bare UDP ping-pong on 127.0.0.1 (2 processes, no middleware): round trip p50 {:.1f} us, p99 {:.1f} us ({} round trips); "
+                           "ours {:.2f}x, ddsperf's {:.2f}x\n",
+                           percentile(udp, 0.5), percentile(udp, 0.99), udp.size(), rtt_p50_us / percentile(udp, 0.5),
+                           floor.ran ? floor.p50_us / percentile(udp, 0.5) : 0.0);
   const double listener_rtt_p50_us = 2.0 * percentile(one_way_listener, 0.5);
   std::cout << fmt::format("the same, each ping written from the pong's listener (no thread hand-off): one-way p50 {:.1f} us, p99 {:.1f} us{}\n",
                            percentile(one_way_listener, 0.5), percentile(one_way_listener, 0.99),
@@ -483,6 +537,7 @@ int main(int argc, char** argv) {
   nlohmann::ordered_json j;
   j["ping_one_way_us"] = {{"p50", percentile(one_way, 0.5)}, {"p99", percentile(one_way, 0.99)}, {"samples", one_way.size()}};
   j["ping_listener_one_way_us"] = {{"p50", percentile(one_way_listener, 0.5)}, {"p99", percentile(one_way_listener, 0.99)}, {"samples", one_way_listener.size()}};
+  j["udp_rtt_us"] = {{"p50", percentile(udp, 0.5)}, {"p99", percentile(udp, 0.99)}, {"roundtrips", udp.size()}};
   if (floor.ran) {
     j["ddsperf_rtt_us"] = {{"p50", floor.p50_us}, {"p99", floor.p99_us}, {"roundtrips", floor.roundtrips}};
     j["hop_rtt_ratio"] = rtt_p50_us / floor.p50_us;
