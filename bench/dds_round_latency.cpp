@@ -7,6 +7,9 @@
 //   * the same missions with `swarmctl record` subscribed to every topic (the recording overhead:
 //     one more reliable reader per topic, one write(2) per sample), next to the runs without.
 //   * the floor: Cyclone DDS's `ddsperf` ping-pong round trip on the same machine (when installed),
+//     and a bare UDP ping-pong on 127.0.0.1 under both (no middleware),
+//   * the round's DDS floor: the 10- and 100-drone rounds as the same processes, topics, QoS and
+//     samples carry them with nothing computed (round_floor.hpp; --floor-only runs just the hops and these),
 //   * 1000 drones, 10 processes of 100: rounds per second and the mission's total peak RSS,
 //   * --secure: the 10- and 100-drone missions again with DDS Security (deploy/security/make-pki.sh:
 //     authenticated, access-controlled, encrypted), and each mission's start to its first schedule
@@ -14,7 +17,7 @@
 //   * --flight: the flying missions instead (bench/scenarios/flight-*.textproto, real time, 10 Hz):
 //     the control loop's latency, the round's last estimate in → the step's velocity commands out,
 //     and a whole step, every drone's IMU state in → commands out, with 7 and 100 drones.
-// Usage: dds_round_latency [--pings N] [--quick] [--secure] [--flight] [--profile FILE]   (prints a table and one JSON line)
+// Usage: dds_round_latency [--pings N] [--quick] [--secure] [--flight] [--floor-only] [--profile FILE]   (prints a table and one JSON line)
 #include "child_process.hpp"
 #include "round_floor.hpp"
 #include "swarm/dds/event_loop.hpp"
