@@ -245,6 +245,9 @@ struct MissionNumbers {
   long recorded_bytes = 0;
   double recorder_cpu_s = 0;
   double p50_ms = 0, p99_ms = 0, mean_ms = 0;
+  // The emitter policy's part of each round (before its schedule is written), and the rest: the
+  // schedule written → the last estimate in, the round as the floor measures it.
+  double plan_p50_ms = 0, from_schedule_p50_ms = 0, from_schedule_p99_ms = 0;
   double cpu_ms_per_drone_round = 0, rss_mb_per_drone = 0, rss_mb_per_process = 0;
   double rounds_per_s = 0;   // rounds over the time from the first round's end to the last's
   double rss_mb_total = 0;   // every process of the mission: drones, positioning, formation
@@ -327,14 +330,16 @@ MissionNumbers mission(const std::string& scenario, int drones, int per_process,
   }
   n.secure = env.count("SWARM_SECURITY_DIR") > 0;
   std::ifstream log(dir + "/formation.log");
-  std::vector<double> ms, ends;
+  std::vector<double> ms, ends, plan, from_schedule;
   std::optional<double> started;
-  const std::regex re(" latency_ms=([0-9.]+)");
+  const std::regex re(" latency_ms=([0-9.]+) plan_ms=([0-9.]+)");
   for (std::string line; std::getline(log, line);) {
     std::smatch m;
     if (!started && line.find("event=start ") != std::string::npos) started = log_time_s(line);
     if (!std::regex_search(line, m, re)) continue;
     ms.push_back(std::stod(m[1]));
+    plan.push_back(std::stod(m[2]));
+    from_schedule.push_back(ms.back() - plan.back());
     if (const auto t = log_time_s(line)) {
       // The first round's line comes when it ends: its schedule went out its latency earlier.
       if (ends.empty() && started) n.start_ms = 1000.0 * (*t - *started) - ms.back();
@@ -346,6 +351,9 @@ MissionNumbers mission(const std::string& scenario, int drones, int per_process,
   n.p50_ms = percentile(ms, 0.5);
   n.p99_ms = percentile(ms, 0.99);
   for (double v : ms) n.mean_ms += v / static_cast<double>(ms.size());
+  n.plan_p50_ms = percentile(plan, 0.5);
+  n.from_schedule_p50_ms = percentile(from_schedule, 0.5);
+  n.from_schedule_p99_ms = percentile(from_schedule, 0.99);
   n.cpu_ms_per_drone_round = n.rounds ? 1000.0 * cpu / drones / n.rounds : 0.0;
   n.rss_mb_per_process = hwm / static_cast<double>(agents.size());
   n.rss_mb_per_drone = hwm / drones;
@@ -519,23 +527,24 @@ int main(int argc, char** argv) {
   std::cout << fmt::format("the same, each ping written from the pong's listener (no thread hand-off): one-way p50 {:.1f} us, p99 {:.1f} us{}\n",
                            percentile(one_way_listener, 0.5), percentile(one_way_listener, 0.99),
                            floor.ran ? fmt::format("; round trip {:.2f}x ddsperf's", listener_rtt_p50_us / floor.p50_us) : "");
-  std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10} {:>10} {:>10} {:>9} {:>16} {:>14} {:>15} {:>15} {:>22} {:>10} {:>7} {:>10}\n", "drones", "drones/pr", "recorder",
+  std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10} {:>10} {:>10} {:>9} {:>16} {:>14} {:>15} {:>15} {:>22} {:>10} {:>7} {:>10} {:>9} {:>19}\n", "drones", "drones/pr", "recorder",
                            "rounds", "p50 (ms)", "p99 (ms)", "mean (ms)", "rounds/s", "CPU/drone/round", "RSS/drone (MB)", "RSS/process (MB)",
-                           "RSS total (MB)", "recording (kB, CPU s)", "UDP drops", "secure", "start (ms)");
+                           "RSS total (MB)", "recording (kB, CPU s)", "UDP drops", "secure", "start (ms)", "plan p50", "after plan p50/p99");
   for (const MissionNumbers& n : runs)
-    std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10.2f} {:>10.2f} {:>10.2f} {:>9.2f} {:>13.3f} ms {:>14.1f} {:>15.1f} {:>15.1f} {:>22} {:>10} {:>7} {:>10.0f}\n", n.drones,
+    std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10.2f} {:>10.2f} {:>10.2f} {:>9.2f} {:>13.3f} ms {:>14.1f} {:>15.1f} {:>15.1f} {:>22} {:>10} {:>7} {:>10.0f} {:>9.2f} {:>9.2f} / {:>7.2f}\n", n.drones,
                              n.per_process, n.recorded ? "yes" : "no", n.rounds, n.p50_ms, n.p99_ms, n.mean_ms, n.rounds_per_s, n.cpu_ms_per_drone_round,
                              n.rss_mb_per_drone, n.rss_mb_per_process, n.rss_mb_total, n.recorded ? fmt::format("{:.1f}, {:.2f}", static_cast<double>(n.recorded_bytes) / 1024.0, n.recorder_cpu_s) : "-", n.udp_drops,
-                             n.secure ? "yes" : "no", n.start_ms);
+                             n.secure ? "yes" : "no", n.start_ms, n.plan_p50_ms, n.from_schedule_p50_ms, n.from_schedule_p99_ms);
   const double hop_ms = percentile(one_way, 0.5) / 1000.0;
   std::cout << "the DDS floor of a round (the same processes, topics, QoS and samples; nothing computed), against the missions above:\n";
   std::cout << fmt::format("{:>7} {:>10} {:>7} {:>10} {:>10} {:>10} {:>9} {:>16} {:>18} {:>18}\n", "drones", "drones/pr", "rounds", "p50 (ms)", "p99 (ms)",
-                           "mean (ms)", "rounds/s", "CPU/drone/round", "p50 / one-way hop", "mission / floor");
+                           "mean (ms)", "rounds/s", "CPU/drone/round", "p50 / one-way hop", "mission / floor", "after plan / floor");
   for (const swarm::bench::FloorNumbers& f : floors) {
     const auto m = std::find_if(runs.begin(), runs.end(), [&](const MissionNumbers& n) { return n.drones == f.drones && !n.recorded && !n.secure; });
-    std::cout << fmt::format("{:>7} {:>10} {:>7} {:>10.2f} {:>10.2f} {:>10.2f} {:>9.2f} {:>13.3f} ms {:>17.1f}x {:>17.2f}x{}\n", f.drones, f.per_process,
+    std::cout << fmt::format("{:>7} {:>10} {:>7} {:>10.2f} {:>10.2f} {:>10.2f} {:>9.2f} {:>13.3f} ms {:>17.1f}x {:>17.2f}x {:>19.2f}x{}\n", f.drones, f.per_process,
                              f.rounds, f.p50_ms, f.p99_ms, f.mean_ms, f.rounds_per_s, f.cpu_ms_per_drone_round, f.p50_ms / hop_ms,
-                             m != runs.end() && f.p50_ms > 0 ? m->p50_ms / f.p50_ms : 0.0, f.ok ? "" : "  (did not finish: see floor-*.log)");
+                             m != runs.end() && f.p50_ms > 0 ? m->p50_ms / f.p50_ms : 0.0,
+                             m != runs.end() && f.p50_ms > 0 ? m->from_schedule_p50_ms / f.p50_ms : 0.0, f.ok ? "" : "  (did not finish: see floor-*.log)");
   }
   nlohmann::ordered_json j;
   j["ping_one_way_us"] = {{"p50", percentile(one_way, 0.5)}, {"p99", percentile(one_way, 0.99)}, {"samples", one_way.size()}};
@@ -551,7 +560,8 @@ int main(int argc, char** argv) {
         {"drones_per_process", n.per_process}, {"rounds", n.rounds}, {"p50_ms", n.p50_ms}, {"p99_ms", n.p99_ms}, {"mean_ms", n.mean_ms},
         {"cpu_ms_per_drone_round", n.cpu_ms_per_drone_round}, {"rss_mb_per_drone", n.rss_mb_per_drone}, {"rss_mb_per_process", n.rss_mb_per_process},
         {"recording_bytes", n.recorded_bytes}, {"recorder_cpu_s", n.recorder_cpu_s}, {"rounds_per_s", n.rounds_per_s},
-        {"rss_mb_total", n.rss_mb_total}, {"udp_drops", n.udp_drops}, {"start_ms", n.start_ms}};
+        {"rss_mb_total", n.rss_mb_total}, {"udp_drops", n.udp_drops}, {"start_ms", n.start_ms}, {"plan_p50_ms", n.plan_p50_ms},
+        {"from_schedule_p50_ms", n.from_schedule_p50_ms}, {"from_schedule_p99_ms", n.from_schedule_p99_ms}};
   for (const swarm::bench::FloorNumbers& f : floors)
     j[fmt::format("floor_{}", f.drones)] = {{"drones_per_process", f.per_process}, {"rounds", f.rounds},      {"p50_ms", f.p50_ms},
                                             {"p99_ms", f.p99_ms},                {"mean_ms", f.mean_ms},    {"rounds_per_s", f.rounds_per_s},

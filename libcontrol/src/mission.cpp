@@ -209,6 +209,7 @@ RoundReport Mission::finish_round(MissionTime now) {
   report.estimates_received = static_cast<int>(estimates_.size());
   report.participants = static_cast<int>(participants_.size());
   report.latency_ms = std::chrono::duration<double, std::milli>(now - scheduled_at_).count();
+  report.plan_ms = plan_ms_;
 
   apply_membership();  // lost drones leave the plan, late ones join it, from the next round on
   // A drone that joined during the round is not converged, whatever the round said.
@@ -293,7 +294,10 @@ Mission::Action Mission::next(MissionTime now) {
       ++round_;
       if (round_ > 1) controller_.drift(1);  // the round period since the last one
       round_start_ = now;
+      // Timed on the real clock whatever `now` is: a figure for the logs, not an input to any decision.
+      const auto plan_start = std::chrono::steady_clock::now();
       emitters_ = controller_.schedule(round_);
+      plan_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - plan_start).count();
       participants_.clear();
       for (const auto& [id, b] : controller_.belief()) participants_.insert(id);
       estimates_.clear();

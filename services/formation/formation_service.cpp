@@ -304,9 +304,9 @@ void FormationService::publish_status(int round, msg::FormationPhase phase, cons
 void FormationService::publish_report(const control::RoundReport& r) {
   publish_commands(r.round, r.commands);
   publish_status(r.round, to_msg(r.phase), r.emitters, &r);
-  spdlog::info("event=round round={} emitters={} estimates={}/{} latency_ms={:.3f} max_estimated_error_m={:.3e} cooperative={} converged={} "
+  spdlog::info("event=round round={} emitters={} estimates={}/{} latency_ms={:.3f} plan_ms={:.3f} max_estimated_error_m={:.3e} cooperative={} converged={} "
                "lost={} absent={}",
-               r.round, fmt::join(r.emitters, ","), r.estimates_received, r.participants, r.latency_ms, r.outcome.max_estimated_error_m,
+               r.round, fmt::join(r.emitters, ","), r.estimates_received, r.participants, r.latency_ms, r.plan_ms, r.outcome.max_estimated_error_m,
                r.outcome.cooperative, r.outcome.converged, r.lost, r.absent);
 }
 

@@ -76,7 +76,8 @@ struct RoundReport {
   int emissions_total = 0;
   int lost = 0;
   int absent = 0;
-  double latency_ms = 0.0;                    // schedule → last estimate
+  double latency_ms = 0.0;                    // the round's start (before the emitter policy) → last estimate
+  double plan_ms = 0.0;                       // of it, the emitter policy's time (wall clock)
 };
 
 // What a restarted formation needs to continue a mission where it stopped (swarm-formation writes
@@ -174,6 +175,7 @@ class Mission {
   std::optional<int> station_until_;  // keeping station up to this round period (set at the first convergence)
   MissionTime round_start_{};
   MissionTime scheduled_at_{};
+  double plan_ms_ = 0.0;  // the current round's emitter policy, measured on the steady clock
   MissionTime last_estimate_at_{};
   bool changed_ = true;
   bool converged_ = false;  // after the last round, with the drones planned for the next
