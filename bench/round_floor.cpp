@@ -228,8 +228,11 @@ int drones(const Args& a) {
   std::map<std::uint32_t, std::size_t> signals;
   std::uint32_t measured = 0;
   auto is_emitter = [&](int id) { return std::find(emitters.begin(), emitters.end(), id) != emitters.end(); };
+  // SWARM_FLOOR_SIGNAL_OFF_PATH=1: listeners measure on the schedule, not waiting for the simulated
+  // signals (still written): the round of a real swarm, whose signals are radio, not DDS samples.
+  const bool wait_for_signals = std::getenv("SWARM_FLOOR_SIGNAL_OFF_PATH") == nullptr;
   auto try_measure = [&] {
-    if (scheduled == 0 || measured == scheduled || signals[scheduled] < emitters.size()) return;
+    if (scheduled == 0 || measured == scheduled || (wait_for_signals && signals[scheduled] < emitters.size())) return;
     measured = scheduled;
     for (int id = a.first; id <= last; ++id) {
       if (is_emitter(id)) continue;
