@@ -56,11 +56,7 @@ constexpr swarm::dds::Topic<swarm::msg::MotionCommand, swarm::msg::MotionCommand
 const std::string kBin = std::filesystem::read_symlink("/proc/self/exe").parent_path().string();
 const std::string kSource = SWARM_SOURCE_DIR;
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5)];
-}
+using swarm::bench::percentile;
 
 int pong(int domain) {
   swarm::dds::block_shutdown_signals();
@@ -72,7 +68,8 @@ int pong(int domain) {
   swarm::dds::Participant p(po);
   auto out = p.writer(kPong);
   p.reader(kPing, [&](const swarm::msg::MotionCommand& m, const auto&) { out.write(m); });
-  while (loop.run_until(Clock::now() + 100ms)) {
+  const pid_t parent = ::getppid();  // stops with the benchmark, even one killed
+  while (loop.run_until(Clock::now() + 100ms) && ::getppid() == parent) {
   }
   return 0;
 }
@@ -146,7 +143,11 @@ std::vector<double> udp_rtt(int count) {
   const auto [ping_fd, ping_addr] = bound_socket();
   const auto [pong_fd, pong_addr] = bound_socket();
   std::vector<double> us;
-  if (ping_fd < 0 || pong_fd < 0) return us;
+  if (ping_fd < 0 || pong_fd < 0) {
+    if (ping_fd >= 0) ::close(ping_fd);
+    if (pong_fd >= 0) ::close(pong_fd);
+    return us;
+  }
   const int total = count + 50;  // 50 warm-up round trips
   const pid_t child = ::fork();
   if (child == 0) {
@@ -193,7 +194,9 @@ DdsperfRtt ddsperf_rtt(int domain, int seconds, const std::string& dir) {
   const std::string exe = find_in_path("ddsperf");
   if (exe.empty()) return r;
   const std::map<std::string, std::string> env{{"CYCLONEDDS_URI", "file://" + kSource + "/deploy/cyclonedds/loopback.xml"}};
-  ChildProcess pong({exe, "-i", std::to_string(domain), "pong"}, env, dir + "/ddsperf-pong.log", dir + "/ddsperf-pong.out");
+  // Bounded too: a benchmark killed meanwhile would otherwise leave the pong running (its own group).
+  ChildProcess pong({exe, "-D", std::to_string(seconds + 15), "-i", std::to_string(domain), "pong"}, env, dir + "/ddsperf-pong.log",
+                    dir + "/ddsperf-pong.out");
   const std::string out = dir + "/ddsperf-ping.out";
   {
     ChildProcess ping({exe, "-D", std::to_string(seconds), "-i", std::to_string(domain), "ping", "100Hz"}, env, dir + "/ddsperf-ping.log", out);
@@ -473,7 +476,7 @@ int main(int argc, char** argv) {
     std::filesystem::remove_all(dir);
     return rc;
   }
-  const DdsperfRtt floor = ddsperf_rtt(domain + 1, quick ? 5 : 20, dir);
+  const DdsperfRtt ddsperf = ddsperf_rtt(domain + 1, quick ? 5 : 20, dir);
   const std::vector<double> udp = udp_rtt(quick ? 500 : 5000);
   // The DDS floor of the 10- and 100-drone rounds: the same processes and samples, nothing computed.
   std::vector<swarm::bench::FloorNumbers> floors;
@@ -481,7 +484,7 @@ int main(int argc, char** argv) {
     floors.push_back(swarm::bench::round_floor(kBin + "/dds_round_latency", drones, per, 4, rounds, domain, env, dir));
   if (floor_only) {
     std::cout << fmt::format("round trip p50: ours {:.1f} us (from the listener {:.1f} us), ddsperf's {:.1f} us, bare UDP {:.1f} us\n",
-                             2.0 * percentile(one_way, 0.5), 2.0 * percentile(one_way_listener, 0.5), floor.p50_us, percentile(udp, 0.5));
+                             2.0 * percentile(one_way, 0.5), 2.0 * percentile(one_way_listener, 0.5), ddsperf.p50_us, percentile(udp, 0.5));
     for (const swarm::bench::FloorNumbers& f : floors)
       std::cout << fmt::format("floor {:>4} drones ({} per process): p50 {:.2f} ms, p99 {:.2f} ms, {:.1f} rounds/s, CPU/drone/round {:.3f} ms{}\n", f.drones,
                                f.per_process, f.p50_ms, f.p99_ms, f.rounds_per_s, f.cpu_ms_per_drone_round, f.ok ? "" : " (did not finish)");
@@ -514,19 +517,22 @@ int main(int argc, char** argv) {
   std::cout << fmt::format("bare Fast DDS ping-pong (2 processes, reliable, loopback profile): one-way p50 {:.1f} us, p99 {:.1f} us ({} samples)\n",
                            percentile(one_way, 0.5), percentile(one_way, 0.99), one_way.size());
   const double rtt_p50_us = 2.0 * percentile(one_way, 0.5);  // ours, against ddsperf's round trip
-  if (floor.ran)
+  if (ddsperf.ran)
     std::cout << fmt::format("ddsperf ping-pong (Cyclone DDS, loopback): round trip p50 {:.1f} us, p99 {:.1f} us ({} round trips); ours {:.1f} us: {:.2f}x\n",
-                             floor.p50_us, floor.p99_us, floor.roundtrips, rtt_p50_us, rtt_p50_us / floor.p50_us);
+                             ddsperf.p50_us, ddsperf.p99_us, ddsperf.roundtrips, rtt_p50_us, rtt_p50_us / ddsperf.p50_us);
   else
     std::cout << "ddsperf not found (Debian cyclonedds-tools): no floor measured\n";
-  std::cout << fmt::format("bare UDP ping-pong on 127.0.0.1 (2 processes, no middleware): round trip p50 {:.1f} us, p99 {:.1f} us ({} round trips); "
-                           "ours {:.2f}x, ddsperf's {:.2f}x\n",
-                           percentile(udp, 0.5), percentile(udp, 0.99), udp.size(), rtt_p50_us / percentile(udp, 0.5),
-                           floor.ran ? floor.p50_us / percentile(udp, 0.5) : 0.0);
+  if (udp.empty())
+    std::cout << "bare UDP ping-pong on 127.0.0.1: did not run (a socket, bind or fork failed, or a datagram was lost)\n";
+  else
+    std::cout << fmt::format("bare UDP ping-pong on 127.0.0.1 (2 processes, no middleware): round trip p50 {:.1f} us, p99 {:.1f} us ({} round trips); "
+                             "ours {:.2f}x, ddsperf's {:.2f}x\n",
+                             percentile(udp, 0.5), percentile(udp, 0.99), udp.size(), rtt_p50_us / percentile(udp, 0.5),
+                             ddsperf.ran ? ddsperf.p50_us / percentile(udp, 0.5) : 0.0);
   const double listener_rtt_p50_us = 2.0 * percentile(one_way_listener, 0.5);
   std::cout << fmt::format("the same, each ping written from the pong's listener (no thread hand-off): one-way p50 {:.1f} us, p99 {:.1f} us{}\n",
                            percentile(one_way_listener, 0.5), percentile(one_way_listener, 0.99),
-                           floor.ran ? fmt::format("; round trip {:.2f}x ddsperf's", listener_rtt_p50_us / floor.p50_us) : "");
+                           ddsperf.ran ? fmt::format("; round trip {:.2f}x ddsperf's", listener_rtt_p50_us / ddsperf.p50_us) : "");
   std::cout << fmt::format("{:>7} {:>10} {:>9} {:>7} {:>10} {:>10} {:>10} {:>9} {:>16} {:>14} {:>15} {:>15} {:>22} {:>10} {:>7} {:>10} {:>9} {:>19}\n", "drones", "drones/pr", "recorder",
                            "rounds", "p50 (ms)", "p99 (ms)", "mean (ms)", "rounds/s", "CPU/drone/round", "RSS/drone (MB)", "RSS/process (MB)",
                            "RSS total (MB)", "recording (kB, CPU s)", "UDP drops", "secure", "start (ms)", "plan p50", "after plan p50/p99");
@@ -537,7 +543,7 @@ int main(int argc, char** argv) {
                              n.secure ? "yes" : "no", n.start_ms, n.plan_p50_ms, n.from_schedule_p50_ms, n.from_schedule_p99_ms);
   const double hop_ms = percentile(one_way, 0.5) / 1000.0;
   std::cout << "the DDS floor of a round (the same processes, topics, QoS and samples; nothing computed), against the missions above:\n";
-  std::cout << fmt::format("{:>7} {:>10} {:>7} {:>10} {:>10} {:>10} {:>9} {:>16} {:>18} {:>18}\n", "drones", "drones/pr", "rounds", "p50 (ms)", "p99 (ms)",
+  std::cout << fmt::format("{:>7} {:>10} {:>7} {:>10} {:>10} {:>10} {:>9} {:>16} {:>18} {:>18} {:>20}\n", "drones", "drones/pr", "rounds", "p50 (ms)", "p99 (ms)",
                            "mean (ms)", "rounds/s", "CPU/drone/round", "p50 / one-way hop", "mission / floor", "after plan / floor");
   for (const swarm::bench::FloorNumbers& f : floors) {
     const auto m = std::find_if(runs.begin(), runs.end(), [&](const MissionNumbers& n) { return n.drones == f.drones && !n.recorded && !n.secure; });
@@ -550,10 +556,10 @@ int main(int argc, char** argv) {
   j["ping_one_way_us"] = {{"p50", percentile(one_way, 0.5)}, {"p99", percentile(one_way, 0.99)}, {"samples", one_way.size()}};
   j["ping_listener_one_way_us"] = {{"p50", percentile(one_way_listener, 0.5)}, {"p99", percentile(one_way_listener, 0.99)}, {"samples", one_way_listener.size()}};
   j["udp_rtt_us"] = {{"p50", percentile(udp, 0.5)}, {"p99", percentile(udp, 0.99)}, {"roundtrips", udp.size()}};
-  if (floor.ran) {
-    j["ddsperf_rtt_us"] = {{"p50", floor.p50_us}, {"p99", floor.p99_us}, {"roundtrips", floor.roundtrips}};
-    j["hop_rtt_ratio"] = rtt_p50_us / floor.p50_us;
-    j["hop_rtt_ratio_listener"] = listener_rtt_p50_us / floor.p50_us;
+  if (ddsperf.ran) {
+    j["ddsperf_rtt_us"] = {{"p50", ddsperf.p50_us}, {"p99", ddsperf.p99_us}, {"roundtrips", ddsperf.roundtrips}};
+    j["hop_rtt_ratio"] = rtt_p50_us / ddsperf.p50_us;
+    j["hop_rtt_ratio_listener"] = listener_rtt_p50_us / ddsperf.p50_us;
   }
   for (const MissionNumbers& n : runs)
     j[fmt::format("mission_{}{}{}", n.drones, n.recorded ? "_recorded" : "", n.secure ? "_secure" : "")] = {
@@ -567,6 +573,10 @@ int main(int argc, char** argv) {
                                             {"p99_ms", f.p99_ms},                {"mean_ms", f.mean_ms},    {"rounds_per_s", f.rounds_per_s},
                                             {"cpu_ms_per_drone_round", f.cpu_ms_per_drone_round}, {"finished", f.ok}};
   std::cout << j.dump() << "\n";
+  if (std::any_of(floors.begin(), floors.end(), [](const auto& f) { return !f.ok; })) {
+    std::cout << "a floor did not finish: logs kept in " << dir << "\n";
+    return 1;
+  }
   std::filesystem::remove_all(dir);
   return 0;
 }

@@ -1,5 +1,7 @@
 #include "round_floor.hpp"
 
+#include "child_process.hpp"
+
 #include "swarm/dds/event_loop.hpp"
 #include "swarm/dds/participant.hpp"
 #include "swarm/dds/shutdown.hpp"
@@ -53,6 +55,17 @@ std::vector<std::int32_t> emitters_of(const Args& a, std::uint32_t round) {
   return out;
 }
 
+// An entry per drone of a round's sample (its commands, its estimates), as the services write them.
+template <class Entry>
+std::vector<Entry> per_drone(int drones, std::uint32_t round) {
+  std::vector<Entry> out(static_cast<std::size_t>(drones));
+  for (int id = 0; id < drones; ++id) {
+    out[static_cast<std::size_t>(id)].drone(id);
+    out[static_cast<std::size_t>(id)].round(round);
+  }
+  return out;
+}
+
 std::int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
@@ -73,11 +86,22 @@ struct Node {
     if (!in_listener) return loop.post(std::move(work));
     {
       std::lock_guard lock(mutex);
+      if (closing) return;  // the role's state is going away (it was declared after this node)
       work();
     }
     if (wake) loop.post([] {});  // the hub's main thread re-checks what it waits for
   }
+  // Before a role returns: no sample's work runs any more (listener mode runs it on Fast DDS's threads).
+  void close() {
+    std::lock_guard lock(mutex);
+    closing = true;
+  }
+  // A role started by the benchmark stops with it (the launcher puts each child in a group of its
+  // own, so a killed benchmark would otherwise leave them running).
+  [[nodiscard]] bool orphaned() const { return ::getppid() != parent; }
   bool wake = false;
+  bool closing = false;
+  pid_t parent = ::getppid();
   bool in_listener = std::getenv("SWARM_FLOOR_IN_LISTENER") != nullptr;
   std::recursive_mutex mutex;
   dds::EventLoop loop;
@@ -119,12 +143,7 @@ int hub(const Args& a) {
     }
     msg::MotionCommands c;
     c.round(round);
-    for (int id = 0; id < a.drones; ++id) {
-      msg::MotionCommand m;
-      m.drone(id);
-      m.round(round);
-      c.commands().push_back(m);
-    }
+    c.commands(per_drone<msg::MotionCommand>(a.drones, round));
     c.stamp_ns(now_ns());
     commands.write(c);
     if (static_cast<int>(round) >= kWarmup + a.rounds) finished = true;
@@ -137,6 +156,10 @@ int hub(const Args& a) {
   schedules.write(muster);
   const auto until = Clock::now() + 120s;
   const int readers = processes(a);
+  // In slices: the matches and the acknowledgement post nothing that would wake the loop.
+  auto wait_for = [&](const std::function<bool()>& done) {
+    while (!done() && Clock::now() < until && !node.loop.stopped()) node.loop.run_until(std::min(until, Clock::now() + 20ms), done);
+  };
   // Round 1 once the solver answered every process's muster and every reader of ours is matched.
   // Acknowledged: every schedule reader matched us from its side too (discovery is two-sided; the
   // formation's muster waits for the same).
@@ -144,18 +167,19 @@ int hub(const Args& a) {
     std::lock_guard lock(node.mutex);
     return mustered && commands.matched() >= readers && schedules.matched() >= readers + 1 && schedules.wait_acknowledged(0ms);
   };
-  node.loop.run_until(until, ready);
+  wait_for(ready);
   if (ready()) {
     node.loop.run_until(Clock::now() + 200ms);
     {
       std::lock_guard lock(node.mutex);
       start_round();
     }
-    node.loop.run_until(until, [&] {
+    wait_for([&] {
       std::lock_guard lock(node.mutex);
       return finished;
     });
   }
+  node.close();
   if (!finished) {
     std::cerr << fmt::format("floor hub: stopped in round {} (mustered {}, commands matched {}, schedules matched {} of {})\n", round, mustered,
                              commands.matched(), schedules.matched(), readers + 1);
@@ -178,13 +202,7 @@ int solver(const Args& a) {
   auto write = [&](std::uint32_t round) {
     msg::PositionEstimates e;
     e.round(round);
-    if (round > 0)
-      for (int id = 0; id < a.drones; ++id) {
-        msg::PositionEstimate p;
-        p.drone(id);
-        p.round(round);
-        e.estimates().push_back(p);
-      }
+    if (round > 0) e.estimates(per_drone<msg::PositionEstimate>(a.drones, round));
     e.stamp_ns(now_ns());
     estimates.write(e);
   };
@@ -209,10 +227,15 @@ int solver(const Args& a) {
   });
   node.participant.reader(dds::kEmitterSchedule, [&](const msg::EmitterSchedule& s, const auto&) { node.handle([s] {}); });
   node.participant.reader(dds::kEmitterAnnouncement, [&](const msg::EmitterAnnouncement& m, const auto&) { node.handle([m] {}); });
-  while (node.loop.run_until(Clock::now() + 100ms)) {
-    if (!heard.empty()) std::cerr << fmt::format("floor solver: round {} has {} of {} listeners\n", heard.rbegin()->first, heard.rbegin()->second.size(), listeners);
+  std::pair<std::uint32_t, Clock::time_point> incomplete{0, Clock::now()};  // the newest round waited for, since when
+  while (node.loop.run_until(Clock::now() + 100ms) && !node.orphaned()) {
+    std::lock_guard lock(node.mutex);
+    if (!heard.empty() && heard.rbegin()->first != incomplete.first) incomplete = {heard.rbegin()->first, Clock::now()};
+    if (!heard.empty() && Clock::now() - incomplete.second > 1s)
+      std::cerr << fmt::format("floor solver: round {} has {} of {} listeners\n", heard.rbegin()->first, heard.rbegin()->second.size(), listeners);
     if (!answered && static_cast<int>(mustered.size()) >= processes(a) && estimates.matched() >= 1) on_measurement(*mustered.begin(), 0);
   }
+  node.close();
   return 0;
 }
 
@@ -287,19 +310,15 @@ int drones(const Args& a) {
   node.participant.reader(dds::kMotionCommands, [&](const msg::MotionCommands& c, const auto&) { node.handle([c] {}); });
   const int peers = processes(a);
   // The muster: a round-0 measurement every 100 ms until round 1, once our writers see every reader.
-  while (node.loop.run_until(Clock::now() + 100ms)) {
+  while (node.loop.run_until(Clock::now() + 100ms) && !node.orphaned()) {
+    std::lock_guard lock(node.mutex);
     if (scheduled != 0 || !muster_heard || emissions.matched() < peers || announcements.matched() < 2 || measurements.matched() < 1) continue;
     msg::BearingMeasurement m;
     m.receiver(a.first);
     measurements.write(m);
   }
+  node.close();
   return 0;
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5)];
 }
 
 double cpu_seconds(pid_t pid) {
@@ -312,6 +331,12 @@ double cpu_seconds(pid_t pid) {
 }
 
 }  // namespace
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5)];
+}
 
 int floor_role(int argc, char** argv) {
   dds::block_shutdown_signals();

@@ -10,10 +10,9 @@
 // sample on Fast DDS's listener thread instead of a logic thread, SWARM_FLOOR_SIGNAL_OFF_PATH=1 has
 // the listeners measure without waiting for the simulated signals (designs measured, README).
 
-#include "child_process.hpp"
-
 #include <map>
 #include <string>
+#include <vector>
 
 namespace swarm::bench {
 
@@ -33,5 +32,8 @@ FloorNumbers round_floor(const std::string& self, int drones, int per_process, i
 
 // The child processes' entry: `--floor-role hub|solver|drones ...` (argv as main got it).
 int floor_role(int argc, char** argv);
+
+// The p-quantile (nearest rank) of v; 0 when empty.
+double percentile(std::vector<double> v, double p);
 
 }  // namespace swarm::bench

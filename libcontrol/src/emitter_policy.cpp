@@ -307,7 +307,7 @@ std::vector<double> CrlbGreedyPolicy::score_all(const std::vector<std::vector<in
   constexpr std::size_t kSetsPerThread = 8;
   const unsigned cores = config_.threads > 0 ? config_.threads : std::max(1u, std::thread::hardware_concurrency());
   const std::size_t threads = std::clamp<std::size_t>(sets.size() / kSetsPerThread, 1, cores);
-  if (threads > 1 && !pool_.threads) pool_.threads = std::make_unique<WorkerPool>(cores - 1);
+  if (threads > 1 && !scoring_threads_) scoring_threads_ = std::make_unique<WorkerPool>(cores - 1);
   std::vector<std::exception_ptr> failed(threads);
   std::atomic<std::size_t> next{0};  // handed out one by one: this VM's two cores differ in speed
   auto work = [&](std::size_t t) {
@@ -318,7 +318,7 @@ std::vector<double> CrlbGreedyPolicy::score_all(const std::vector<std::vector<in
       next = sets.size();
     }
   };
-  if (threads > 1) pool_.threads->run(threads, work);
+  if (threads > 1) scoring_threads_->run(threads, work);
   else work(0);
   for (const auto& e : failed)
     if (e) std::rethrow_exception(e);

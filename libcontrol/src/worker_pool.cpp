@@ -1,10 +1,12 @@
 #include "swarm/control/worker_pool.hpp"
 
+#include <exception>
 #include <system_error>
 
 namespace swarm::control {
 
 WorkerPool::WorkerPool(std::size_t helpers) {
+  threads_.reserve(helpers);  // no reallocation that could fail with threads already running
   for (std::size_t i = 1; i <= helpers; ++i) {
     try {
       threads_.emplace_back([this, i] { serve(i); });
@@ -35,11 +37,19 @@ void WorkerPool::run(std::size_t n, const std::function<void(std::size_t)>& work
     }
     start_.notify_all();
   }
-  work(0);
-  if (helpers == 0) return;
-  std::unique_lock lock(mutex_);
-  finished_.wait(lock, [&] { return running_ == 0; });
-  work_ = nullptr;
+  // The helpers are waited for even if the caller's share throws: they use `work`.
+  std::exception_ptr failed;
+  try {
+    work(0);
+  } catch (...) {
+    failed = std::current_exception();
+  }
+  if (helpers > 0) {
+    std::unique_lock lock(mutex_);
+    finished_.wait(lock, [&] { return running_ == 0; });
+    work_ = nullptr;
+  }
+  if (failed) std::rethrow_exception(failed);
 }
 
 void WorkerPool::serve(std::size_t index) {

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <stdexcept>
 #include <set>
 #include <thread>
 #include <vector>
@@ -12,7 +14,7 @@ namespace {
 
 TEST(WorkerPool, EachIndexRunsOnceOnItsOwnThreadAndRunReturnsAfterAll) {
   WorkerPool pool(3);
-  ASSERT_EQ(pool.helpers(), 3u);
+  if (pool.helpers() < 3) GTEST_SKIP() << "only " << pool.helpers() << " threads could be started here";
   for (int run = 0; run < 200; ++run) {  // kept threads: every run reaches them again
     std::vector<std::atomic<int>> calls(4);
     std::vector<std::thread::id> ids(4);
@@ -40,6 +42,32 @@ TEST(WorkerPool, FewerWantedThanKeptLeavesTheOthersIdle) {
     });
   EXPECT_EQ(calls.load(), 100);
   EXPECT_EQ(highest.load(), 1u);
+}
+
+TEST(WorkerPool, RunsOfDifferentSizesTakeTheHelpersThatSatOutBefore) {
+  WorkerPool pool(3);
+  for (int run = 0; run < 100; ++run) {
+    const std::size_t n = 1 + static_cast<std::size_t>(run % 4);  // 1, 2, 3, 4, 1, …: a helper sits out, then joins
+    std::vector<std::atomic<int>> calls(4);
+    pool.run(n, [&](std::size_t i) { ++calls[i]; });
+    for (std::size_t i = 0; i < 4; ++i) ASSERT_EQ(calls[i].load(), i < std::min(n, pool.helpers() + 1) ? 1 : 0) << "run " << run << " index " << i;
+  }
+}
+
+TEST(WorkerPool, TheCallersExceptionComesAfterTheHelpersFinished) {
+  WorkerPool pool(2);
+  std::atomic<int> finished{0};
+  EXPECT_THROW(pool.run(3,
+                        [&](std::size_t i) {
+                          if (i == 0) throw std::runtime_error("caller's share");
+                          std::this_thread::sleep_for(std::chrono::milliseconds(5));
+                          ++finished;
+                        }),
+               std::runtime_error);
+  EXPECT_EQ(finished.load(), static_cast<int>(pool.helpers()));
+  std::atomic<int> calls{0};
+  pool.run(3, [&](std::size_t) { ++calls; });  // still usable
+  EXPECT_EQ(calls.load(), static_cast<int>(pool.helpers()) + 1);
 }
 
 TEST(WorkerPool, MoreWantedThanKeptRunsOnlyWhatItHas) {

@@ -89,15 +89,9 @@ class CrlbGreedyPolicy final : public EmitterPolicy {
     positioning::InformationPrior prior;
   };
   std::optional<Sample> sample_;  // history mode: this round's scoring sample (every drone of a small swarm)
-  // The threads score_all() shares the work with, started on its first parallel stage and kept; a
-  // copy of the policy starts its own.
-  struct Pool {
-    Pool() = default;
-    Pool(const Pool&) {}
-    Pool& operator=(const Pool&) { return *this; }
-    std::unique_ptr<WorkerPool> threads;
-  };
-  mutable Pool pool_;
+  // The threads score_all() shares the work with, started on its first parallel stage and kept.
+  // Mutable: score_all() is const but runs only inside select(), so never twice at once.
+  mutable std::unique_ptr<WorkerPool> scoring_threads_;
 };
 
 // A fixed rotation through the non-origin drones in id order, K at a time.

@@ -23,7 +23,8 @@ class WorkerPool {
   WorkerPool& operator=(const WorkerPool&) = delete;
 
   // Runs work(0) on the calling thread and work(1) … work(n − 1) on kept threads, n at most
-  // helpers() + 1, and returns when every one has returned. `work` must not throw. One run at a time.
+  // helpers() + 1, and returns when every one has returned. Only the caller's share may throw (it is
+  // rethrown after the others finished); the helpers' must not. One run at a time.
   void run(std::size_t n, const std::function<void(std::size_t)>& work);
   [[nodiscard]] std::size_t helpers() const { return threads_.size(); }
 
