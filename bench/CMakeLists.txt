@@ -10,7 +10,7 @@ foreach(source IN LISTS SWARM_BENCHMARKS)
 endforeach()
 
 # The DDS round-latency benchmark (multi-process, not a Google Benchmark): see dds_round_latency.cpp.
-add_executable(dds_round_latency dds_round_latency.cpp round_floor.cpp)
+add_executable(dds_round_latency dds_round_latency.cpp round_floor.cpp process_stats.cpp)
 target_link_libraries(dds_round_latency PRIVATE swarmctl_dds nlohmann_json::nlohmann_json fmt::fmt swarm_flags)
 target_compile_definitions(dds_round_latency PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(dds_round_latency swarm-drone swarm-positioning swarm-formation swarmctl)

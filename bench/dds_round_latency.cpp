@@ -19,6 +19,7 @@
 //     and a whole step, every drone's IMU state in → commands out, with 7 and 100 drones.
 // Usage: dds_round_latency [--pings N] [--quick] [--secure] [--flight] [--floor-only] [--profile FILE]   (prints a table and one JSON line)
 #include "child_process.hpp"
+#include "process_stats.hpp"
 #include "round_floor.hpp"
 #include "swarm/dds/event_loop.hpp"
 #include "swarm/dds/participant.hpp"
@@ -57,6 +58,8 @@ const std::string kBin = std::filesystem::read_symlink("/proc/self/exe").parent_
 const std::string kSource = SWARM_SOURCE_DIR;
 
 using swarm::bench::percentile;
+using swarm::bench::ProcessUsage;
+using swarm::bench::usage;
 
 int pong(int domain) {
   swarm::dds::block_shutdown_signals();
@@ -220,25 +223,6 @@ DdsperfRtt ddsperf_rtt(int domain, int seconds, const std::string& dir) {
   r.p50_us = percentile(p50, 0.5);
   r.p99_us = percentile(p99, 0.5);
   return r;
-}
-
-struct ProcessUsage {
-  double cpu_s = 0.0;
-  double hwm_mb = 0.0;
-};
-
-ProcessUsage usage(pid_t pid) {
-  ProcessUsage u;
-  std::ifstream stat(fmt::format("/proc/{}/stat", pid));
-  std::string s((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
-  if (s.rfind(')') == std::string::npos) return u;  // gone (reaped)
-  std::istringstream rest(s.substr(s.rfind(')') + 2));
-  std::vector<std::string> f{std::istream_iterator<std::string>(rest), std::istream_iterator<std::string>()};
-  if (f.size() > 13) u.cpu_s = (std::stod(f[11]) + std::stod(f[12])) / static_cast<double>(::sysconf(_SC_CLK_TCK));
-  std::ifstream status(fmt::format("/proc/{}/status", pid));
-  for (std::string line; std::getline(status, line);)
-    if (line.rfind("VmHWM:", 0) == 0) u.hwm_mb = std::stod(line.substr(6)) / 1024.0;
-  return u;
 }
 
 struct MissionNumbers {
@@ -482,16 +466,22 @@ int main(int argc, char** argv) {
   std::vector<swarm::bench::FloorNumbers> floors;
   for (const auto& [drones, per, rounds] : {std::tuple{10, 1, 200}, std::tuple{100, 10, 60}})
     floors.push_back(swarm::bench::round_floor(kBin + "/dds_round_latency", drones, per, 4, rounds, domain, env, dir));
+  // A floor that did not finish fails the run and keeps its logs (floor-*.log).
+  auto finish = [&] {
+    if (std::any_of(floors.begin(), floors.end(), [](const auto& f) { return !f.ok; })) {
+      std::cout << "a floor did not finish: logs kept in " << dir << "\n";
+      return 1;
+    }
+    std::filesystem::remove_all(dir);
+    return 0;
+  };
   if (floor_only) {
     std::cout << fmt::format("round trip p50: ours {:.1f} us (from the listener {:.1f} us), ddsperf's {:.1f} us, bare UDP {:.1f} us\n",
                              2.0 * percentile(one_way, 0.5), 2.0 * percentile(one_way_listener, 0.5), ddsperf.p50_us, percentile(udp, 0.5));
     for (const swarm::bench::FloorNumbers& f : floors)
       std::cout << fmt::format("floor {:>4} drones ({} per process): p50 {:.2f} ms, p99 {:.2f} ms, {:.1f} rounds/s, CPU/drone/round {:.3f} ms{}\n", f.drones,
                                f.per_process, f.p50_ms, f.p99_ms, f.rounds_per_s, f.cpu_ms_per_drone_round, f.ok ? "" : " (did not finish)");
-    const bool all = std::all_of(floors.begin(), floors.end(), [](const auto& f) { return f.ok; });
-    if (all) std::filesystem::remove_all(dir);
-    else std::cout << "logs kept in " << dir << "\n";
-    return all ? 0 : 1;
+    return finish();
   }
   // Each mission without and with the recorder, interleaved so that both see the same machine.
   std::vector<MissionNumbers> runs;
@@ -573,10 +563,5 @@ int main(int argc, char** argv) {
                                             {"p99_ms", f.p99_ms},                {"mean_ms", f.mean_ms},    {"rounds_per_s", f.rounds_per_s},
                                             {"cpu_ms_per_drone_round", f.cpu_ms_per_drone_round}, {"finished", f.ok}};
   std::cout << j.dump() << "\n";
-  if (std::any_of(floors.begin(), floors.end(), [](const auto& f) { return !f.ok; })) {
-    std::cout << "a floor did not finish: logs kept in " << dir << "\n";
-    return 1;
-  }
-  std::filesystem::remove_all(dir);
-  return 0;
+  return finish();
 }

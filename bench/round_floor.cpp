@@ -1,6 +1,7 @@
 #include "round_floor.hpp"
 
 #include "child_process.hpp"
+#include "process_stats.hpp"
 
 #include "swarm/dds/event_loop.hpp"
 #include "swarm/dds/participant.hpp"
@@ -16,7 +17,6 @@
 #include <mutex>
 #include <iostream>
 #include <set>
-#include <sstream>
 #include <thread>
 
 namespace swarm::bench {
@@ -65,6 +65,9 @@ std::vector<Entry> per_drone(int drones, std::uint32_t round) {
   }
   return out;
 }
+
+// The signal an emitter's announcement and simulated emission carry (the services draw theirs).
+std::uint32_t signal_of(int drone) { return static_cast<std::uint32_t>(drone + 1); }
 
 std::int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -206,13 +209,16 @@ int solver(const Args& a) {
     e.stamp_ns(now_ns());
     estimates.write(e);
   };
+  // The muster's answer, once every drone process mustered and the hub's reader is matched.
+  auto answer_muster = [&] {
+    if (answered || static_cast<int>(mustered.size()) < processes(a) || estimates.matched() < 1) return;
+    answered = true;
+    write(0);
+  };
   auto on_measurement = [&](int receiver, std::uint32_t round) {
     if (round == 0) {
       mustered.insert(receiver);
-      if (!answered && static_cast<int>(mustered.size()) >= processes(a) && estimates.matched() >= 1) {
-        answered = true;
-        write(0);
-      }
+      answer_muster();
       return;
     }
     auto& h = heard[round];
@@ -233,7 +239,7 @@ int solver(const Args& a) {
     if (!heard.empty() && heard.rbegin()->first != incomplete.first) incomplete = {heard.rbegin()->first, Clock::now()};
     if (!heard.empty() && Clock::now() - incomplete.second > 1s)
       std::cerr << fmt::format("floor solver: round {} has {} of {} listeners\n", heard.rbegin()->first, heard.rbegin()->second.size(), listeners);
-    if (!answered && static_cast<int>(mustered.size()) >= processes(a) && estimates.matched() >= 1) on_measurement(*mustered.begin(), 0);
+    answer_muster();  // the match may come after the last muster
   }
   node.close();
   return 0;
@@ -265,8 +271,8 @@ int drones(const Args& a) {
       for (std::size_t i = 0; i < emitters.size(); ++i)
         for (std::size_t j = i + 1; j < emitters.size(); ++j) {
           msg::SignalPairAngle p;
-          p.signal_a(static_cast<std::uint32_t>(emitters[i] + 1));
-          p.signal_b(static_cast<std::uint32_t>(emitters[j] + 1));
+          p.signal_a(signal_of(emitters[i]));
+          p.signal_b(signal_of(emitters[j]));
           p.rad(1.0);
           m.angles().push_back(p);
         }
@@ -285,7 +291,7 @@ int drones(const Args& a) {
       if (!is_emitter(id)) continue;
       msg::EmitterAnnouncement n;
       n.round(scheduled);
-      n.signal(static_cast<std::uint32_t>(id + 1));
+      n.signal(signal_of(id));
       n.emitter(id);
       n.stamp_ns(now_ns());
       announcements.write(n);
@@ -293,7 +299,7 @@ int drones(const Args& a) {
       g.drone(id);
       g.round(scheduled);
       g.emitting(true);
-      g.signal(static_cast<std::uint32_t>(id + 1));
+      g.signal(signal_of(id));
       g.stamp_ns(now_ns());
       emissions.write(g);
     }
@@ -321,22 +327,7 @@ int drones(const Args& a) {
   return 0;
 }
 
-double cpu_seconds(pid_t pid) {
-  std::ifstream stat(fmt::format("/proc/{}/stat", pid));
-  const std::string s((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
-  if (s.rfind(')') == std::string::npos) return 0.0;
-  std::istringstream rest(s.substr(s.rfind(')') + 2));
-  std::vector<std::string> f{std::istream_iterator<std::string>(rest), std::istream_iterator<std::string>()};
-  return f.size() > 13 ? (std::stod(f[11]) + std::stod(f[12])) / static_cast<double>(::sysconf(_SC_CLK_TCK)) : 0.0;
-}
-
 }  // namespace
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5)];
-}
 
 int floor_role(int argc, char** argv) {
   dds::block_shutdown_signals();
@@ -373,7 +364,7 @@ FloorNumbers round_floor(const std::string& self, int drones, int per_process, i
   std::optional<int> rc;
   while (!(rc = hub.poll()) && Clock::now() < until) std::this_thread::sleep_for(20ms);
   double cpu = 0;
-  for (cli::ChildProcess* p : agents) cpu += cpu_seconds(p->pid());
+  for (cli::ChildProcess* p : agents) cpu += usage(p->pid()).cpu_s;
   for (auto it = ps.rbegin(); it != ps.rend(); ++it) (*it)->stop();
   if (!rc || *rc != 0) return n;
   std::ifstream in(out);

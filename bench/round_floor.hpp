@@ -12,7 +12,6 @@
 
 #include <map>
 #include <string>
-#include <vector>
 
 namespace swarm::bench {
 
@@ -32,8 +31,5 @@ FloorNumbers round_floor(const std::string& self, int drones, int per_process, i
 
 // The child processes' entry: `--floor-role hub|solver|drones ...` (argv as main got it).
 int floor_role(int argc, char** argv);
-
-// The p-quantile (nearest rank) of v; 0 when empty.
-double percentile(std::vector<double> v, double p);
 
 }  // namespace swarm::bench

@@ -33,7 +33,7 @@ add_library(swarmctl_dds
   recording_mission.cpp
   replay_command.cpp
 )
-target_link_libraries(swarmctl_dds PUBLIC swarmctl_core swarm::dds swarm::recording PRIVATE fmt::fmt spdlog::spdlog swarm_flags)
+target_link_libraries(swarmctl_dds PUBLIC swarmctl_core swarm::dds swarm::recording PRIVATE swarm_state_io fmt::fmt spdlog::spdlog swarm_flags)
 target_compile_definitions(swarmctl_dds PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(swarmctl main.cpp)

@@ -14,6 +14,7 @@
 #include "swarm/dds/participant.hpp"
 #include "swarm/dds/shutdown.hpp"
 #include "swarm/scenario/scenario_file.hpp"
+#include "swarm/state/state_file_io.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -286,11 +287,8 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   const std::string state_file = log_dir + "/formation-state.json";
   auto drone_state_file = [&](int first) { return fmt::format("{}/swarm-drone-{}-state.json", log_dir, first); };
   if (!o.attach) {
-    std::error_code ec;
-    // A state file, or what a save killed half-way left (state_file_io.hpp), is an earlier mission's.
-    for (const std::string& f : {state_file, state_file + ".tmp"}) fs::remove(f, ec);
-    for (int id : formation.ids())
-      for (const std::string& f : {drone_state_file(id), drone_state_file(id) + ".tmp"}) fs::remove(f, ec);
+    state::remove(state_file);
+    for (int id : formation.ids()) state::remove(drone_state_file(id));
   }
   if (!o.attach) try {
     supervisor.add({service({bin + "/swarm-positioning"}), env, log_dir + "/swarm-positioning.log"});

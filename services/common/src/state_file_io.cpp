@@ -29,6 +29,11 @@ bool present(const std::string& path) {
 
 bool exists(const std::string& path) { return present(path) || present(path + ".tmp"); }
 
+void remove(const std::string& path) noexcept {
+  ::unlink(path.c_str());
+  ::unlink((path + ".tmp").c_str());
+}
+
 void write_atomically(const std::string& path, const std::string& text, bool durable) {
   const std::string tmp = path + ".tmp";
   // The last save stopped after removing the old file: its complete new one is the state until this

@@ -28,6 +28,10 @@ void write_atomically(const std::string& path, const std::string& text, bool dur
 // Whether there is a state file at `path` to resume from (at PATH.tmp too, see write_atomically).
 bool exists(const std::string& path);
 
+// Removes the state file at `path` and what a stopped save left beside it, so that nothing resumes
+// from them; missing files and failures are ignored (a launcher clearing an earlier run's).
+void remove(const std::string& path) noexcept;
+
 // The file's JSON object (PATH.tmp's when PATH is missing). Throws std::runtime_error "state file
 // PATH: ..." (unreadable, too large, not JSON, not an object).
 nlohmann::json read_object(const std::string& path);

@@ -1,0 +1,21 @@
+#pragma once
+// What the multi-process benchmarks read of their children and their samples.
+
+#include <sys/types.h>
+
+#include <vector>
+
+namespace swarm::bench {
+
+struct ProcessUsage {
+  double cpu_s = 0.0;   // user + system time so far (/proc/PID/stat)
+  double hwm_mb = 0.0;  // peak resident set (VmHWM)
+};
+
+// Zeros once the process is gone (reaped).
+ProcessUsage usage(pid_t pid);
+
+// The p-quantile (nearest rank) of v; 0 when empty.
+double percentile(std::vector<double> v, double p);
+
+}  // namespace swarm::bench
