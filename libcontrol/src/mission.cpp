@@ -263,7 +263,8 @@ Mission::Action Mission::next(MissionTime now) {
       if (!(acknowledged_ && all_heard) && now < deadline_) return wait_until(std::min(deadline_, now + kPoll));
       Action a = wait_until(now + timing_.muster_settle);
       if (!acknowledged_) a.reason = "muster_timeout: some readers did not acknowledge the round-0 schedule; starting anyway";
-      std::set_difference(present_.begin(), present_.end(), heard_.begin(), heard_.end(), std::back_inserter(a.unheard));
+      // Resumed, nobody was expected to answer: naming every drone unheard would be a false alarm.
+      if (!resuming_) std::set_difference(present_.begin(), present_.end(), heard_.begin(), heard_.end(), std::back_inserter(a.unheard));
       stage_ = Stage::settling;
       deadline_ = a.until;
       return a;

@@ -11,9 +11,11 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <iterator>
 #include <optional>
+#include <regex>
 #include <map>
 #include <mutex>
 #include <set>
@@ -257,8 +259,30 @@ std::string fourteen_rounds(const Harness& h) {
   return path;
 }
 
+// The rounds a formation log reports, each with its "estimates=received/participants".
+std::map<int, std::string> reported_rounds(const std::string& log) {
+  std::map<int, std::string> rounds;
+  const std::regex line(R"(event=round round=(\d+) .*?estimates=(\d+/\d+) )");
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), line); it != std::sregex_iterator(); ++it)
+    rounds[std::stoi((*it)[1])] = (*it)[2];
+  return rounds;
+}
+
+// Waits (bounded) until `done` holds for the rounds in the formation log swarmctl run writes.
+bool until_rounds(const Harness& h, const std::function<bool(const std::map<int, std::string>&)>& done, std::chrono::seconds limit) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < until) {
+    if (done(reported_rounds(h.read("swarm-formation")))) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
 // swarmctl run's supervisor: a service killed mid-mission is restarted, the mission goes on to its
-// end, the restart is counted (it ended 3 s later with an undocumented 137).
+// end, the restart is counted (it ended 3 s later with an undocumented 137). The kills follow the
+// rounds, not the clock: killed by a timer, the formation once died in round 13 of 14, and the
+// round it had scheduled is skipped on resume by design (no round number is used twice), which
+// left too few rounds after the restart to assert on (CI).
 TEST(Fault, SwarmctlRunRestartsAKilledServiceAndTheMissionGoesOn) {
   Harness h;
   const std::string sc = fourteen_rounds(h), out = h.log("run-stdout");
@@ -267,11 +291,16 @@ TEST(Fault, SwarmctlRunRestartsAKilledServiceAndTheMissionGoesOn) {
                                        "--log-dir", logs}, out);
   const auto positioning = find_process({"swarm-positioning", "--domain " + std::to_string(h.domain())}, 20s);
   ASSERT_TRUE(positioning);
-  std::this_thread::sleep_for(3s);  // a few rounds in
+  ASSERT_TRUE(until_rounds(h, [](const auto& r) { return r.count(3) > 0; }, 30s)) << h.read("swarm-formation");
   h.sigkill(*positioning);
+  const int at_positioning_kill = reported_rounds(h.read("swarm-formation")).rbegin()->first;
+  // The restarted positioning has located every drone in a round before the formation is killed.
+  ASSERT_TRUE(until_rounds(h, [&](const auto& r) { return r.rbegin()->first > at_positioning_kill && r.rbegin()->second == "10/10"; }, 30s))
+      << h.read("swarm-formation") << h.read("swarmctl-run");
+  const int at_formation_kill = reported_rounds(h.read("swarm-formation")).rbegin()->first;
+  ASSERT_LE(at_formation_kill, 9) << "too few rounds would be left after the formation's restart";
   const auto formation = find_process({"swarm-formation", "--domain " + std::to_string(h.domain())}, 5s);
   ASSERT_TRUE(formation);
-  std::this_thread::sleep_for(2s);
   h.sigkill(*formation);
   ASSERT_EQ(Harness::wait_exit(run, 90s), std::optional<int>(1)) << "14 rounds, not converged: exit 1\n" << h.read("swarmctl-run");
   const std::string err = h.read("swarmctl-run");
@@ -283,13 +312,19 @@ TEST(Fault, SwarmctlRunRestartsAKilledServiceAndTheMissionGoesOn) {
   // from the restarted formation after round 4 — a known defect, see README Faults.)
   const std::string formation_log = h.read("swarm-formation");
   EXPECT_NE(formation_log.find("event=resumed source=state_file"), std::string::npos) << formation_log;
-  EXPECT_NE(formation_log.find("event=round round=14 "), std::string::npos) << formation_log;
-  int located_late = 0;
-  for (int round = 12; round <= 14; ++round) {
-    const auto at = formation_log.find(fmt::format("event=round round={} ", round));
-    if (at != std::string::npos && formation_log.compare(formation_log.find("estimates=", at), 16, "estimates=10/10 ") == 0) ++located_late;
+  const std::map<int, std::string> rounds = reported_rounds(formation_log);
+  EXPECT_EQ(rounds.count(14), 1u) << formation_log;
+  // At most the round scheduled when the formation died is skipped; none is reported twice.
+  EXPECT_GE(rounds.size(), 13u) << formation_log;
+  for (int round = 12; round <= 14; ++round)
+    EXPECT_EQ(rounds.count(round) ? rounds.at(round) : "missing", "10/10")
+        << "round " << round << ": the last rounds get every estimate again after the restarts (formation killed after round "
+        << at_formation_kill << ")\n" << formation_log;
+  const auto resumed = formation_log.find("event=resumed source=state_file");
+  if (resumed != std::string::npos) {
+    EXPECT_EQ(formation_log.find("event=muster_timeout unheard=", resumed), std::string::npos)
+        << "resumed drones do not muster again: the resumed muster names nobody unheard\n" << formation_log;
   }
-  EXPECT_EQ(located_late, 3) << "the last rounds get every estimate again after the restarts";
   std::ifstream in(out);
   std::string line, summary;
   while (std::getline(in, line))

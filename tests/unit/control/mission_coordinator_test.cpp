@@ -467,6 +467,10 @@ TEST(Mission, ResumedMissionContinuesAtTheNextRoundWithTheSavedBeliefs) {
   ASSERT_EQ(again.until_action().what, Do::muster);
   EXPECT_EQ(again.mission.next(again.now).what, Do::wait) << "not before the acknowledgement";
   again.mission.muster_acknowledged(true);  // no drone answers the muster
+  const Mission::Action settle = again.mission.next(again.now);
+  ASSERT_EQ(settle.what, Do::wait);
+  EXPECT_TRUE(settle.unheard.empty()) << "resumed drones do not muster again: none is unheard";
+  EXPECT_TRUE(settle.reason.empty()) << settle.reason;
   const auto next = again.until_action();
   ASSERT_EQ(next.what, Do::schedule);
   EXPECT_EQ(next.plan.round, 3) << "the round after the saved one, never 1";
