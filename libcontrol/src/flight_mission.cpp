@@ -49,15 +49,21 @@ FlightMission::FlightMission(Formation formation, FlightGains gains, const scena
 
 void FlightMission::drone_lost(int drone) {
   present_.erase(drone);
+  catching_up_.erase(drone);
   controller_.drone_lost(drone);
 }
 void FlightMission::drone_joined(int drone) {
-  if (!formation_.slot(drone)) return;
+  if (!formation_.slot(drone) || present_.count(drone)) return;
   present_.insert(drone);
+  // Its last IMU reading is from before it was lost: steered on the leader's track until a new one.
+  imu_.erase(drone);
+  yaw_commanded_.erase(drone);
+  if (drone != leader_) catching_up_.insert(drone);
   controller_.drone_joined(drone);
 }
 
 void FlightMission::imu(int drone, int step, const ImuState& state) {
+  catching_up_.erase(drone);  // the service passes the states of the step under way only
   // The heading the controller steers on: the IMU's, blended with the heading the last command turned
   // it to (a complementary filter; heading_smoothing = 1 takes the IMU as it is). The heading loop's
   // Δρ term (seed eq. (26)) turns heading noise into yaw commands: a follower on its slot was steered
@@ -76,9 +82,10 @@ RoundPlan FlightMission::plan(int step) {
   RoundPlan p;
   p.round = round_of(step);
   SwarmBelief planned;
-  for (int id : present_) planned[id];
+  for (int id : present_)
+    if (!catching_up_.count(id)) planned[id];
   p.emitters = policy_.select(p.round, planned);
-  for (int id : present_) {
+  for (const auto& [id, unused] : planned) {
     DroneBelief b;
     // Every drone where the filter has it: an emitter's position for the receivers, a receiver's own
     // prior. (With emitters at their slots, the groups the schedule alternates between are located

@@ -195,7 +195,10 @@ void DroneAgent::fly_step(Hosted& h, const msg::MotionCommand& c) {
   }
   const int step = static_cast<int>(c.step());
   if (step < h.next_step) return;  // a repeat, or the topic's history
-  constexpr int kMaxCatchUp = 50;  // 5 s at 10 Hz: beyond that the command is not for this flight
+  // A drone whose link was down is taken back by the formation with the step the mission is at:
+  // a minute at 10 Hz covers an outage of tens of seconds at any time scale (the formation races
+  // through the steps it stalled for). Beyond that the command is not for this flight.
+  constexpr int kMaxCatchUp = 600;
   if (step - h.next_step > kMaxCatchUp) {
     spdlog::warn("event=command_rejected drone={} step={} next_step={} detail=\"too far ahead\"", h.hw.id, step, h.next_step);
     return;
@@ -203,7 +206,8 @@ void DroneAgent::fly_step(Hosted& h, const msg::MotionCommand& c) {
   // A schedule still pending for a round measured at or before this step: act on it now, from here.
   if (h.pending && static_cast<int>(h.pending->step()) <= step) advance(h, true);
   if (step > h.next_step) spdlog::warn("event=steps_missed drone={} from={} to={}", h.hw.id, h.next_step, step - 1);
-  // Missed steps (a lost command) are flown with this one: the airframe keeps flying meanwhile.
+  // Missed steps (a lost command, or a link outage) are flown with this one: the airframe keeps
+  // flying meanwhile (the formation schedules a drone taken back only once it has caught up).
   for (; h.next_step <= step; ++h.next_step) {
     if (c.kind() == msg::COMMAND_FLIGHT_PLAN) h.hw.airframe->fly_plan(h.next_step);
     else h.hw.airframe->fly(h.next_step, c.speed_mps(), c.yaw_rate_rad_s());

@@ -114,8 +114,16 @@ void FlightService::on_peer(const dds::PeerEvent& e) {
   if (ids.empty()) return;
   if (joined) {
     drones_by_peer_[e.guid] = ids;
-    for (int id : ids)
-      if (mission_.formation().slot(id) && !lost_.count(id)) present_.insert(id);
+    for (int id : ids) {
+      if (!mission_.formation().slot(id) || present_.count(id)) continue;
+      present_.insert(id);
+      if (!lost_.erase(id)) continue;
+      // Its link is back (or, absent at the start, it came late): taken back into the loop.
+      mission_.drone_joined(id);
+      if (!flying_) continue;
+      rejoined_.insert(id);
+      spdlog::info("event=drone_rejoined drone={} round={} step={}", id, round_, step_);
+    }
     return;
   }
   const auto it = drones_by_peer_.find(e.guid);
@@ -127,6 +135,13 @@ void FlightService::on_peer(const dds::PeerEvent& e) {
       spdlog::warn("event=drone_lost drone={} round={}", id, round_);
     }
   drones_by_peer_.erase(it);
+}
+
+bool FlightService::awaited(int id) const { return mission_.present().count(id) && !mission_.catching_up(id); }
+
+bool FlightService::states_in(int step) {
+  const auto& in = imu_[step];
+  return std::all_of(present_.begin(), present_.end(), [&](int id) { return !awaited(id) || in.count(id) > 0; });
 }
 
 bool FlightService::wait(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
@@ -153,11 +168,12 @@ bool FlightService::start() {
   }
   for (int id : mission_.formation().ids())
     if (!present_.count(id)) {
-      // Flown without from the start: a drone that appears later is not waited for.
+      // Flown without from the start; a drone that appears later is taken in as a lost one back.
       lost_.insert(id);
       mission_.drone_lost(id);
       spdlog::warn("event=absent_at_start drone={} detail=\"flying without it\"", id);
     }
+  flying_ = true;
   // The muster (see swarm.idl), as the adjusting mission has it.
   msg::EmitterSchedule muster;
   muster.stamp_ns(dds::now_ns());
@@ -191,6 +207,7 @@ void FlightService::publish_status(int round, msg::FormationPhase phase, const s
     } else if (present_.count(id) && round > 0) {
       d.state(msg::DRONE_UNLOCATED);
     }
+    if (mission_.catching_up(id)) d.state(msg::DRONE_UNLOCATED);  // back, not yet on the mission clock
     st.drones().push_back(d);
   }
   st.max_estimated_error_m(worst);
@@ -243,15 +260,12 @@ int FlightService::run() {
     const auto due = t0 + std::chrono::duration_cast<Clock::duration>(step_wall * k);
     if (!loop_.run_until(due)) return 3;
     // Every present drone's state at the start of step k.
-    auto states_in = [&] {
-      return std::all_of(present_.begin(), present_.end(), [&](int id) { return !mission_.present().count(id) || imu_[k].count(id) > 0; });
-    };
-    if (!wait(states_in, options_.step_timeout)) {
+    if (!wait([&] { return states_in(k); }, options_.step_timeout)) {
       if (loop_.stopped()) return 3;
       ++late_steps_;
       std::vector<int> late;
       for (int id : present_)
-        if (!imu_[k].count(id)) late.push_back(id);
+        if (awaited(id) && !imu_[k].count(id)) late.push_back(id);
       spdlog::warn("event=imu_late step={} drones={}", k, fmt::join(late, ","));
     }
     const auto states_at = Clock::now();
@@ -299,16 +313,16 @@ int FlightService::run() {
   }
   // The last step flown by everyone (their final poses are then out for scoring).
   const int end = mission_.steps();
-  wait([&] { return std::all_of(present_.begin(), present_.end(), [&](int id) { return imu_[end].count(id) > 0; }); }, options_.step_timeout);
+  wait([&] { return states_in(end); }, options_.step_timeout);
   publish_status(round_, msg::PHASE_COMPLETED, emitters);
   auto pct = [](std::vector<double> v, double p) {
     if (v.empty()) return 0.0;
     std::sort(v.begin(), v.end());
     return v[static_cast<std::size_t>(std::floor(p * static_cast<double>(v.size() - 1)))];
   };
-  spdlog::info("event=completed steps={} rounds={} emissions={} lost={} late_steps={} control_ms_p50={:.3f} control_ms_p99={:.3f} step_ms_p50={:.3f} "
-               "step_ms_p99={:.3f} wall_s={:.2f}",
-               end, round_, mission_.emissions_total(), fmt::join(lost_, ","), late_steps_, pct(times_.estimate_to_command_ms, 0.5),
+  spdlog::info("event=completed steps={} rounds={} emissions={} lost={} rejoined={} late_steps={} control_ms_p50={:.3f} control_ms_p99={:.3f} "
+               "step_ms_p50={:.3f} step_ms_p99={:.3f} wall_s={:.2f}",
+               end, round_, mission_.emissions_total(), fmt::join(lost_, ","), fmt::join(rejoined_, ","), late_steps_, pct(times_.estimate_to_command_ms, 0.5),
                pct(times_.estimate_to_command_ms, 0.99), pct(times_.step_ms, 0.5), pct(times_.step_ms, 0.99),
                std::chrono::duration<double>(Clock::now() - t0).count());
   return 0;

@@ -8,7 +8,9 @@
 //       (its track) and positioning's PositionEstimates → FlightMission::estimates → FormationStatus
 //     FlightMission::step → a MotionCommand per drone: COMMAND_VELOCITY (followers), COMMAND_FLIGHT_PLAN
 //       (the leader): the drones fly step k on it
-//   a drone whose participant lease lapses is marked lost and no longer waited for.
+//   a drone whose participant lease lapses is marked lost and no longer waited for; discovered
+//   again (its link back), it is taken back: commanded from its slot prior until its next fix
+//   (FlightController::drone_joined), scheduled and waited for once it reports a step under way.
 // Never links libsim, never reads sim/ topics.
 
 #include "swarm/control/flight_mission.hpp"
@@ -53,6 +55,10 @@ class FlightService {
   void on_peer(const dds::PeerEvent& e);
   bool start();
   bool wait(const std::function<bool()>& done, std::chrono::milliseconds timeout);
+  // Whether a step waits for drone `id`'s state: flown by the mission and on its clock.
+  [[nodiscard]] bool awaited(int id) const;
+  // Every awaited drone's state at the start of `step` is in.
+  bool states_in(int step);
   void publish_status(int round, msg::FormationPhase phase, const std::vector<int>& emitters);
   void publish_commands(int step, const std::vector<control::VelocityCommand>& commands);
 
@@ -61,6 +67,8 @@ class FlightService {
   int leader_;
   std::map<std::string, std::vector<int>> drones_by_peer_;
   std::set<int> present_, lost_, heard_;
+  std::set<int> rejoined_;  // every drone taken back during the flight (the completion line)
+  bool flying_ = false;     // start() is over: a drone discovered now is taken back, not awaited
   bool positioning_ = false;
   int step_ = 0;  // the step being flown
   std::map<int, std::map<int, control::ImuState>> imu_;  // step → drone → state

@@ -2,6 +2,9 @@
 
 #include "swarm/control/scenario_config.hpp"
 
+#include <algorithm>
+#include <iterator>
+
 namespace swarm::cli {
 
 FlightObserver::FlightObserver(const scenario::Scenario& s) : scenario_(s), formation_(control::formation_from_spec(s.formation())) {}
@@ -15,15 +18,23 @@ void FlightObserver::on_status(const msg::FormationStatus& st) {
   phase_ = st.phase();
   rounds_ = static_cast<int>(st.round());
   emissions_ = static_cast<int>(st.emissions_total());
+  lost_.clear();
   for (const auto& d : st.drones())
     if (d.state() == msg::DRONE_LOST) lost_.insert(d.drone());
+  ever_lost_.insert(lost_.begin(), lost_.end());
+}
+
+std::set<int> FlightObserver::rejoined() const {
+  std::set<int> out;
+  std::set_difference(ever_lost_.begin(), ever_lost_.end(), lost_.begin(), lost_.end(), std::inserter(out, out.end()));
+  return out;
 }
 
 int FlightObserver::poses_missing() const {
   int missing = 0;
   for (const auto& [step, drones] : poses_)
     for (int id : formation_.ids())
-      if (!lost_.count(id) && !drones.count(id)) ++missing;
+      if (!ever_lost_.count(id) && !drones.count(id)) ++missing;
   return missing;
 }
 

@@ -20,7 +20,9 @@ class FlightObserver {
   [[nodiscard]] msg::FormationPhase last_phase() const { return phase_; }
   [[nodiscard]] int rounds() const { return rounds_; }
   [[nodiscard]] int steps_seen() const { return poses_.empty() ? 0 : poses_.rbegin()->first; }
+  // Lost in the latest status, and lost at some time but flown again since (its link came back).
   [[nodiscard]] const std::set<int>& lost() const { return lost_; }
+  [[nodiscard]] std::set<int> rejoined() const;
   // Poses of drones never lost that did not reach this scorer: a step missing one is scored over
   // the others, so a figure with any missing is not the flight's (a lossy or saturated host).
   [[nodiscard]] int poses_missing() const;
@@ -38,7 +40,7 @@ class FlightObserver {
   msg::FormationPhase phase_ = msg::PHASE_WAITING_FOR_DRONES;
   int rounds_ = 0;
   int emissions_ = 0;
-  std::set<int> lost_;
+  std::set<int> lost_, ever_lost_;
 };
 
 }  // namespace swarm::cli

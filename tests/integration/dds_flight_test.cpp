@@ -103,5 +103,74 @@ TEST(DdsFlight, AKilledFollowerIsLostAndTheOthersKeepFormationThroughTheTurn) {
   EXPECT_GT(after, 90) << "rounds flown after the loss";
 }
 
+TEST(DdsFlight, AFollowerWhoseAgentIsRestartedIsTakenBackToItsSlot) {
+  // FY03's drone agent is killed (SIGKILL) in the first leg and, once the formation has marked it
+  // lost (its 1.5 s lease), started again with its state file, as a supervisor would: a new
+  // participant with the airframe where it was. It is taken back, flies the steps it missed with its
+  // first command, is scheduled once it reports a step under way and is corrected back to its slot
+  // before the first turn (30 s).
+  Harness h;
+  const std::string sc = "flight-pid.textproto";
+  const std::string run_out = h.log("attached-stdout"), state = h.log("drone-3-state");
+  auto& scorer = h.start("swarmctl-run", {"swarmctl", "run", kScenarios + sc, "--attach", "--json", "--domain", std::to_string(h.domain())}, run_out);
+  h.positioning(sc);
+  auto& formation = h.formation(sc, {"--time-scale", "10"});
+  auto drone_3 = [&](const std::string& log) {
+    return &h.start(log, {"swarm-drone", "--scenario", kScenarios + sc, "--id", "3", "--state-file", state});
+  };
+  cli::ChildProcess* three = nullptr;
+  for (int id = 0; id <= 6; ++id) {
+    if (id == 3) three = drone_3("swarm-drone-3");
+    else h.drone(sc, id);
+  }
+  Watcher w(h.domain(), control::Formation::hexagon(50));
+  ASSERT_TRUE(w.pump_until([&] { return w.last_status() && w.last_status()->round() >= 3; }, 60s)) << h.read("swarm-formation");
+  ASSERT_LT(w.last_status()->round(), 8u) << "the outage must end well before the turn at 30 s";
+  h.sigkill(three->pid());
+  ASSERT_TRUE(w.pump_until([&] { return h.read("swarm-formation").find("event=drone_lost drone=3 ") != std::string::npos; }, 10s))
+      << h.read("swarm-formation");
+  drone_3("swarm-drone-3-2");
+  ASSERT_EQ(Harness::wait_exit(formation, 90s), std::optional<int>(0)) << h.read("swarm-formation");
+  ASSERT_EQ(Harness::wait_exit(scorer, 20s), std::optional<int>(0)) << h.read("swarmctl-run");
+  const std::string log = h.read("swarm-formation"), second = h.read("swarm-drone-3-2");
+  EXPECT_NE(second.find("event=resumed source=state_file"), std::string::npos) << second;
+  const auto back_at = log.find("event=drone_rejoined drone=3 ");
+  ASSERT_NE(back_at, std::string::npos) << log;
+  EXPECT_NE(log.find("rejoined=3 "), std::string::npos) << "the completion line names it\n" << log;
+  // Back in the rounds before the turn, and from then on every drone is located in every round;
+  // FY03 emits every other round of the fixed schedule again. (Until its agent has flown the steps
+  // it missed, the formation races through the steps it stalled for: about 15 rounds in 0.5 s.)
+  const std::regex round_line(R"(event=round round=(\d+) step=\d+ emitters=([0-9,]+) estimates=(\d+)/(\d+) )");
+  int first_full = 0, emitted = 0, short_after = 0, rounds_after = 0;
+  for (auto it = std::sregex_iterator(log.begin() + static_cast<long>(back_at), log.end(), round_line); it != std::sregex_iterator(); ++it) {
+    const bool full = (*it)[3] == "7" && (*it)[4] == "7";
+    if (!first_full && full) first_full = std::stoi((*it)[1]);
+    if (!first_full) continue;
+    ++rounds_after;
+    if (!full) ++short_after;
+    if (("," + (*it)[2].str() + ",").find(",3,") != std::string::npos) ++emitted;
+  }
+  ASSERT_GT(first_full, 0) << "FY03 never scheduled again\n" << log;
+  EXPECT_LT(first_full, 30) << "back in the schedule before the turn\n" << log;
+  EXPECT_EQ(short_after, 0) << "every drone's estimate in every round since round " << first_full << "\n" << log;
+  EXPECT_GE(emitted, rounds_after / 2 - 1) << "FY03 emits every other round again\n" << log;
+  const auto lines = json_lines(run_out);
+  ASSERT_FALSE(lines.empty());
+  const auto& summary = lines.back()["summary"];
+  EXPECT_TRUE(summary["lost"].empty()) << summary.dump();
+  EXPECT_EQ(summary["rejoined"], nlohmann::json::array({3})) << summary.dump();
+  const auto legs = legs_of(lines);
+  ASSERT_EQ(legs.size(), 5u);
+  std::printf("FY03 restarted and back: RMS %.3f m, leg peaks", summary["rms_pid_m"].get<double>());
+  for (const auto& leg : legs) std::printf(" %.3f", leg["pid_peak_rms_m"].get<double>());
+  std::printf(" m\n");
+  // With all six flown again the legs after the first are as without the outage (measured over four
+  // runs: RMS 0.297-0.321 m, peaks of legs 2-5 0.28-0.66 m; unhurt: 0.318 m, 0.28-0.62 m): FY03 is on
+  // its slot again, where one follower 2.5 m off would make a leg's RMS 1 m.
+  for (std::size_t k = 1; k < legs.size(); ++k)
+    EXPECT_LT(legs[k]["pid_peak_rms_m"].get<double>(), 1.0) << "leg " << k + 1;
+  EXPECT_TRUE(summary["pid_beats_none_every_leg"].get<bool>());
+}
+
 }  // namespace
 }  // namespace swarm::test

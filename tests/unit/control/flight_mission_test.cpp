@@ -104,6 +104,34 @@ TEST(FlightMission, ALostFollowerIsNeitherScheduledNorCommanded) {
   EXPECT_EQ(m.step(0).size(), 5u);  // the other five followers; the leader flies its plan
 }
 
+// A follower back after an outage (its link returned): commanded at once, from its slot prior (its
+// agent flies the steps it missed with that command), but scheduled only once its IMU reports a
+// step under way: until then its pose is not that of the step, and a round would wait for it.
+TEST(FlightMission, AFollowerBackIsCommandedAtOnceAndScheduledOnceOnTheClock) {
+  const scenario::Scenario s = load("flight-pid");
+  FlightMission m = mission_of(s);
+  const int per_round = m.steps_per_round();
+  m.drone_lost(2);
+  EXPECT_FALSE(m.catching_up(2));
+  m.drone_joined(2);
+  EXPECT_TRUE(m.catching_up(2));
+  EXPECT_EQ(m.present().count(2), 1u);
+  const RoundPlan waiting = m.plan(3 * per_round);
+  EXPECT_EQ(waiting.participants.count(2), 0u) << "not scheduled while catching up";
+  EXPECT_EQ(std::count(waiting.emitters.begin(), waiting.emitters.end(), 2), 0);
+  const std::vector<VelocityCommand> commands = m.step(3 * per_round);
+  EXPECT_EQ(std::count_if(commands.begin(), commands.end(), [](const VelocityCommand& c) { return c.drone == 2; }), 1) << "commanded";
+  EXPECT_TRUE(m.estimate(2)->isApprox(*m.formation().slot(2))) << "from its slot prior";
+  m.imu(2, 4 * per_round, {10.0, 0.0});
+  EXPECT_FALSE(m.catching_up(2));
+  EXPECT_EQ(m.plan(4 * per_round).participants.count(2), 1u) << "on the clock: scheduled again";
+  m.drone_joined(2);
+  EXPECT_FALSE(m.catching_up(2)) << "a drone present already is not taken back again";
+  m.drone_lost(0);
+  m.drone_joined(0);
+  EXPECT_FALSE(m.catching_up(0)) << "the leader flies its own plan, on no command";
+}
+
 // The correction gate's tests: the speed loop proportional to the along-track error (1 m/s per m),
 // corrected once known to 0.5 m, fixes taken as they are reported, the slots known to `slot_prior_m`.
 FlightGains gate_test_gains(double slot_prior_m) {

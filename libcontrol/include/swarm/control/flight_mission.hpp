@@ -12,7 +12,9 @@
 //   estimates()      the round's fixes, turned into the leader's track frame by the IMU heading
 //   step(k)          a velocity command (speed, yaw rate) for every follower: PID of seed
 //                    eqs. (22)-(26) around the slot's rigid-motion feedforward, dead reckoning between fixes
-// A lost follower is no longer scheduled or commanded. Sees measurements and reports only.
+// A lost follower is no longer scheduled or commanded. One that joins again (its link back) is
+// commanded from its slot prior at once and scheduled once its IMU reports a step under way (its
+// agent flies the steps it missed with its first command). Sees measurements and reports only.
 
 #include "swarm/control/flight_controller.hpp"
 #include "swarm/control/mission.hpp"
@@ -74,6 +76,8 @@ class FlightMission {
   void drone_lost(int drone);
   void drone_joined(int drone);
   [[nodiscard]] const std::set<int>& present() const { return present_; }
+  // Joined again and not yet heard at a step under way: commanded, not scheduled, not waited for.
+  [[nodiscard]] bool catching_up(int drone) const { return catching_up_.count(drone) > 0; }
 
   void imu(int drone, int step, const ImuState& state);
   // The emission round of `step` (an emission step): emitters and the participants' beliefs.
@@ -110,6 +114,7 @@ class FlightMission {
   std::vector<LegSpan> legs_;
   int leader_;
   std::set<int> present_;
+  std::set<int> catching_up_;
   std::map<int, ImuState> imu_;           // the latest IMU reading of each follower (heading smoothed)
   std::map<int, double> yaw_commanded_;   // the yaw rate each follower was last commanded
   std::map<int, std::map<int, double>> round_heading_;  // round → follower → IMU heading at its measurement
