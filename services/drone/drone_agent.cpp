@@ -21,9 +21,10 @@ constexpr auto kMusterPeriod = std::chrono::milliseconds(250);
 
 }  // namespace
 
-DroneAgent::DroneAgent(DroneAgentOptions options, const HardwareFactory& make_hardware)
+DroneAgent::DroneAgent(DroneAgentOptions options, const HardwareFactory& make_hardware, std::optional<DroneState> handed_over)
     : options_(std::move(options)), ids_text_(dds::format_id_list(options_.ids)) {
-  const std::optional<DroneState> saved = load_state();  // before anyone hears of this drone
+  const char* source = handed_over ? "new_participant" : "state_file";
+  const std::optional<DroneState> saved = handed_over ? std::move(handed_over) : load_state();  // before anyone hears of this drone
   dds::ParticipantOptions po;
   po.domain = options_.domain;
   po.name = "swarm-drone " + ids_text_;
@@ -40,7 +41,7 @@ DroneAgent::DroneAgent(DroneAgentOptions options, const HardwareFactory& make_ha
     h.hw = d;
     hosted_.emplace(d.id, h);
   }
-  if (saved) resume(*saved);
+  if (saved) resume(*saved, source);
   hardware_->start();
   announcements_.emplace(participant_->writer(dds::kEmitterAnnouncement));
   measurements_.emplace(participant_->writer(dds::kBearingMeasurement));
@@ -78,6 +79,7 @@ std::uint32_t DroneAgent::signal_of(int drone, int round) const {
 
 void DroneAgent::on_schedule(const msg::EmitterSchedule& s) {
   const int round = static_cast<int>(s.round());
+  scheduled_ = true;
   if (round >= 1) started_ = true;
   for (auto& [id, h] : hosted_) {
     if (round <= h.last_participated || !dds::find_participant(s, id)) continue;
@@ -272,7 +274,7 @@ std::optional<DroneState> DroneAgent::load_state() {
   }
 }
 
-void DroneAgent::resume(const DroneState& state) {
+void DroneAgent::resume(const DroneState& state, const char* source) {
   int round = 0;
   for (auto& [id, h] : hosted_) {
     const HostedState& saved = state.at(id);
@@ -283,7 +285,7 @@ void DroneAgent::resume(const DroneState& state) {
     round = std::max(round, saved.last_participated);
   }
   started_ = round >= 1;
-  spdlog::info("event=resumed source=state_file drones={} last_round={} next_step={}", ids_text_, round,
+  spdlog::info("event=resumed source={} drones={} last_round={} next_step={}", source, ids_text_, round,
                hosted_.begin()->second.next_step);
 }
 
@@ -311,12 +313,16 @@ void DroneAgent::flush() {
   }
 }
 
-void DroneAgent::save() {
-  if (options_.state_file.empty()) return;
+DroneState DroneAgent::snapshot() const {
   DroneState state;
   for (const auto& [id, h] : hosted_) state[id] = {h.last_participated, h.last_commanded, h.next_step, h.hw.airframe->remember()};
+  return state;
+}
+
+void DroneAgent::save() {
+  if (options_.state_file.empty()) return;
   try {
-    write_drone_state(options_.state_file, state);
+    write_drone_state(options_.state_file, snapshot());
   } catch (const std::exception& e) {
     // The mission goes on; only a restart would lose what could not be written.
     ++state_write_failures_;
@@ -338,6 +344,19 @@ void DroneAgent::muster() {
   }
 }
 
+// Scheduled, a drone's measurements have a reader: positioning's (the formation starts only once it
+// is up; a dead positioning stays matched until its lease, 20 s, and a restarted one matches anew).
+// None for unmatched_timeout is a pair that will not match by itself.
+bool DroneAgent::link_stuck() {
+  if (options_.unmatched_timeout.count() <= 0 || !scheduled_ || measurements_->matched() > 0) {
+    unmatched_since_.reset();
+    return false;
+  }
+  const auto now = Clock::now();
+  if (!unmatched_since_) unmatched_since_ = now;
+  return now - *unmatched_since_ >= options_.unmatched_timeout;
+}
+
 int DroneAgent::run() {
   if (options_.flying)
     for (auto& [id, h] : hosted_) {  // the state before the first step
@@ -353,6 +372,13 @@ int DroneAgent::run() {
     }
     advance_all();
     flush();
+    if (link_stuck()) {
+      flush();
+      spdlog::warn("event=link_stuck drones={} detail=\"scheduled, and no reader matched this process's measurements for {} ms\" "
+                   "action=new_participant",
+                   ids_text_, options_.unmatched_timeout.count());
+      return kNewParticipant;
+    }
   }
   flush();
   spdlog::info("event=stop measurements={} emissions={} commands={} steps={} state_write_failures={}", measurements_sent_, emissions_,

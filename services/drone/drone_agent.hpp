@@ -33,18 +33,29 @@ struct DroneAgentOptions {
   std::chrono::milliseconds listen_timeout{1000};   // wait this long for a round's signals
   std::chrono::milliseconds command_timeout{2000};  // ... and for the previous round's command
   std::string state_file;     // resume from it when it exists, write it after every change ("": none)
+  // The link watchdog: scheduled by a formation (so positioning is up) while no reader has matched
+  // this process's measurements for this long, the agent ends with kNewParticipant and swarm-drone
+  // starts it again on a new participant, which every peer discovers and authenticates anew. It
+  // mends the stuck pair of Fast DDS 2.9.1's SecurityManager race (README "Security"); 0 turns it off.
+  std::chrono::milliseconds unmatched_timeout{4000};
 };
 
 class DroneAgent {
  public:
   // `make_hardware` gets the agent's participant and a callback for "a signal reached a sensor".
   using HardwareFactory = std::function<std::unique_ptr<DroneHardware>(dds::Participant&, std::function<void()> signal_arrived)>;
-  DroneAgent(DroneAgentOptions options, const HardwareFactory& make_hardware);
+  // `handed_over`: the state of the agent this one replaces in the same process (run() returned
+  // kNewParticipant); without it, the state file's.
+  DroneAgent(DroneAgentOptions options, const HardwareFactory& make_hardware, std::optional<DroneState> handed_over = std::nullopt);
   ~DroneAgent();
   // A signal reached a hosted sensor: a listener waiting for it may measure now (any thread).
   void signal_arrived() { loop_.post([this] { advance_all(); }); }
-  // Serves until stop(); returns the process exit code.
+  // What run() returns when the link watchdog fired: start again on a new participant.
+  static constexpr int kNewParticipant = 75;
+  // Serves until stop(); returns the process exit code, or kNewParticipant.
   int run();
+  // Every hosted drone's state, as the state file has it (what a replacing agent resumes from).
+  [[nodiscard]] DroneState snapshot() const;
   void stop() { loop_.stop(); }
 
  private:
@@ -68,8 +79,9 @@ class DroneAgent {
   void fly_step(Hosted& h, const msg::MotionCommand& c);
   void publish_imu(const Hosted& h);
   void muster();  // until round 1: tell positioning this drone can be heard
+  bool link_stuck();  // the link watchdog (DroneAgentOptions::unmatched_timeout)
   std::optional<DroneState> load_state();    // the state file, when there is one and it is sound
-  void resume(const DroneState& state);
+  void resume(const DroneState& state, const char* source);  // source: what the log says it came from
   // Runs `action` once the state that says it happened is in the state file. Adjusting, the saves
   // of a burst of samples (a round's commands for a hundred hosted drones) become one: actions wait
   // in order until the loop is idle, then one save, the actions, and one save of what they changed
@@ -91,6 +103,9 @@ class DroneAgent {
   std::optional<dds::Participant::Writer<msg::ImuState>> imu_;
   long measurements_sent_ = 0, emissions_ = 0, commands_flown_ = 0, steps_flown_ = 0, state_write_failures_ = 0;
   bool started_ = false;  // a schedule of round 1 or later has arrived: the muster is over
+  bool scheduled_ = false;  // a schedule (the muster's too) has arrived: a formation runs a mission
+  // Since when no reader has matched the measurements while scheduled (the link watchdog).
+  std::optional<dds::EventLoop::Clock::time_point> unmatched_since_;
   bool state_changed_ = false;                  // not saved since
   std::vector<std::function<void()>> actions_;  // waiting for the save (adjusting)
 };

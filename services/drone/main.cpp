@@ -64,6 +64,11 @@ int main(int argc, char** argv) {
   app.add_flag("--anonymous", anonymous, "announce emissions without the emitter number");
   std::string state_file;
   app.add_option("--state-file", state_file, "resume from this file when it exists, and keep it current (README \"Faults\")");
+  int unmatched_timeout_ms = 4000;
+  app.add_option("--unmatched-timeout-ms", unmatched_timeout_ms,
+                 "scheduled, but no reader of its measurements for this long: start again on a new participant (0: never)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 3600000));
   app.add_option("--sensor", sensor, "sim (the simulator's drone), or replay:FILE (recorded bearings as JSON lines; flies nothing)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -91,6 +96,7 @@ int main(int argc, char** argv) {
     o.keeps_station = s.stop().keep_station_rounds() > 0;
     o.type_information = common.type_information;
     o.state_file = state_file;
+    o.unmatched_timeout = std::chrono::milliseconds(unmatched_timeout_ms);
     swarm::drone::DroneAgent::HardwareFactory make;
     if (replay) {
       auto source = swarm::drone::ReplayBearingSource::load(sensor.substr(7));  // throws with the file's line on bad input
@@ -101,10 +107,22 @@ int main(int argc, char** argv) {
         return std::make_unique<SimulatedHardware>(s, o.ids, o.seed, p, std::move(signal_arrived));
       };
     }
-    swarm::drone::DroneAgent agent(o, make);
-    stop.set([&agent] { agent.stop(); });
-    const int rc = agent.run();
-    stop.clear();
-    return rc;
+    // The link watchdog's answer (drone_agent.hpp): the same drones again on a new participant, from
+    // where the last one left them, a few times at most (a pair that never matches is not mended
+    // by more of them: the process then fails, for a supervisor to see).
+    constexpr int kMaxNewParticipants = 3;
+    std::optional<swarm::drone::DroneState> handed_over;
+    for (int renewals = 0;; ++renewals) {
+      swarm::drone::DroneAgent agent(o, make, std::move(handed_over));
+      stop.set([&agent] { agent.stop(); });
+      const int rc = agent.run();
+      stop.clear();
+      if (rc != swarm::drone::DroneAgent::kNewParticipant) return rc;
+      if (renewals == kMaxNewParticipants) {
+        spdlog::error("event=link_stuck_gave_up renewals={} detail=\"no reader of the measurements on {} participants\"", renewals, renewals + 1);
+        return 1;
+      }
+      handed_over = agent.snapshot();
+    }
   });
 }

@@ -2,6 +2,7 @@
 // The real binaries over the loopback-only profile, one domain per test (mission_harness.hpp).
 #include "mission_harness.hpp"
 #include "swarm/control/scenario_config.hpp"
+#include "swarm/dds/convert.hpp"
 #include "swarm/scenario/scenario_file.hpp"
 
 #include <Eigen/Core>
@@ -174,6 +175,9 @@ TEST(Fault, PositioningKilledAndRestartedRejoinsWithinTwoRounds) {
   // Replayed history is recognised, not rejected (it was: future_round for ever).
   EXPECT_EQ(h.field("swarm-positioning-2", "stop", "rejected"), 0) << second;
   EXPECT_GT(h.field("swarm-positioning-2", "stop", "history_samples"), 0) << second;
+  // A positioning restarted is no stuck link: no drone made a new participant for it.
+  for (int id = 0; id <= 9; ++id)
+    EXPECT_EQ(h.read("swarm-drone-" + std::to_string(id)).find("event=link_stuck"), std::string::npos) << "drone " << id;
 }
 
 // Killed, then started again with the same --state-file: it continues at the next round (it
@@ -350,6 +354,40 @@ std::vector<std::string> drone_args(int id, const std::string& state_file) {
   std::vector<std::string> a{"swarm-drone", "--scenario", kScenarios + kEndless, "--id", std::to_string(id)};
   if (!state_file.empty()) a.insert(a.end(), {"--state-file", state_file});
   return a;
+}
+
+// A drone scheduled by a formation while no reader matches its measurements (the stuck pair of Fast
+// DDS 2.9.1's SecurityManager race, README "Security"; here simply no positioning) starts again on
+// a new participant, from where the last one left it, three times at most; then it fails (exit 1)
+// for a supervisor to see instead of serving a mission nobody hears.
+TEST(Fault, ADroneWhoseMeasurementsNoReaderMatchesStartsAgainOnANewParticipant) {
+  Harness h;
+  std::mutex mutex;
+  std::set<std::string> participants;  // drone 5's, as a peer discovers them
+  dds::ParticipantOptions po;
+  po.domain = h.domain();
+  po.name = "test formation";
+  dds::Participant formation(po, [&](const dds::PeerEvent& e) {
+    std::lock_guard lock(mutex);
+    if (e.kind == dds::PeerEvent::joined && e.user_data == "swarm-drone ids=5") participants.insert(e.guid);
+  });
+  auto schedules = formation.writer(dds::kEmitterSchedule);
+  msg::EmitterSchedule muster;  // round 0: the muster (TRANSIENT_LOCAL: a reader that comes later gets it)
+  muster.stamp_ns(dds::now_ns());
+  schedules.write(muster);
+  auto& drone = h.start("swarm-drone-5", {"swarm-drone", "--scenario", kScenarios + kEndless, "--id", "5", "--unmatched-timeout-ms", "500"});
+  EXPECT_EQ(Harness::wait_exit(drone, 30s), std::optional<int>(1)) << h.read("swarm-drone-5");
+  const std::string log = h.read("swarm-drone-5");
+  auto count = [&](const std::string& what) {
+    int n = 0;
+    for (auto at = log.find(what); at != std::string::npos; at = log.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("event=link_stuck drones=5 "), 4) << log;
+  EXPECT_EQ(count("event=resumed source=new_participant drones=5 "), 3) << log;
+  EXPECT_EQ(count("event=link_stuck_gave_up renewals=3 "), 1) << log;
+  std::lock_guard lock(mutex);
+  EXPECT_EQ(participants.size(), 4u) << "each start is a participant of its own, discovered anew";
 }
 
 // The endless mission with ten drones, drone 5 keeping `state`; drone 5 killed (SIGKILL) once round
