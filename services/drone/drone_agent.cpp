@@ -33,7 +33,15 @@ DroneAgent::DroneAgent(DroneAgentOptions options, const HardwareFactory& make_ha
   po.lease = dds::kLivelinessLease;  // a dead drone's participant is dropped after this
   po.identity = "drone-" + ids_text_;  // make-pki.sh's name for a process of these drones
   for (int id : options_.ids) po.partitions.push_back(dds::drone_partition(id));
-  participant_ = std::make_unique<dds::Participant>(po);
+  // Positioning's participants, for the link watchdog (Fast DDS reports a peer as discovered before
+  // any authentication, so a pair stuck in it is a peer discovered and never matched).
+  participant_ = std::make_unique<dds::Participant>(po, [this](const dds::PeerEvent& e) {
+    if (e.user_data != "swarm-positioning") return;
+    loop_.post([this, e] {
+      if (e.kind == dds::PeerEvent::joined) positioning_peers_.insert(e.guid);
+      else positioning_peers_.erase(e.guid);
+    });
+  });
   loop_.on_idle([this] { flush(); });
   hardware_ = make_hardware(*participant_, [this] { signal_arrived(); });
   for (const HostedDrone& d : hardware_->drones()) {
@@ -197,19 +205,19 @@ void DroneAgent::fly_step(Hosted& h, const msg::MotionCommand& c) {
   }
   const int step = static_cast<int>(c.step());
   if (step < h.next_step) return;  // a repeat, or the topic's history
-  // A drone whose link was down is taken back by the formation with the step the mission is at:
-  // a minute at 10 Hz covers an outage of tens of seconds at any time scale (the formation races
-  // through the steps it stalled for). Beyond that the command is not for this flight.
-  constexpr int kMaxCatchUp = 600;
-  if (step - h.next_step > kMaxCatchUp) {
-    spdlog::warn("event=command_rejected drone={} step={} next_step={} detail=\"too far ahead\"", h.hw.id, step, h.next_step);
+  // A drone taken back after an outage (or restarted) is commanded at the step the mission is at,
+  // however far ahead, in steps, the outage put it at the mission's time scale; only a step beyond
+  // the plan is not for this flight.
+  if (step >= options_.flight_steps) {
+    spdlog::warn("event=command_rejected drone={} step={} next_step={} detail=\"beyond the flight plan's {} steps\"", h.hw.id, step, h.next_step,
+                 options_.flight_steps);
     return;
   }
   // A schedule still pending for a round measured at or before this step: act on it now, from here.
   if (h.pending && static_cast<int>(h.pending->step()) <= step) advance(h, true);
   if (step > h.next_step) spdlog::warn("event=steps_missed drone={} from={} to={}", h.hw.id, h.next_step, step - 1);
-  // Missed steps (a lost command, or a link outage) are flown with this one: the airframe keeps
-  // flying meanwhile (the formation schedules a drone taken back only once it has caught up).
+  // Missed steps (a lost command, or an outage) are flown with this one: the airframe keeps flying
+  // meanwhile (the formation schedules a drone taken back only once it has caught up).
   for (; h.next_step <= step; ++h.next_step) {
     if (c.kind() == msg::COMMAND_FLIGHT_PLAN) h.hw.airframe->fly_plan(h.next_step);
     else h.hw.airframe->fly(h.next_step, c.speed_mps(), c.yaw_rate_rad_s());
@@ -344,11 +352,12 @@ void DroneAgent::muster() {
   }
 }
 
-// Scheduled, a drone's measurements have a reader: positioning's (the formation starts only once it
-// is up; a dead positioning stays matched until its lease, 20 s, and a restarted one matches anew).
-// None for unmatched_timeout is a pair that will not match by itself.
+// Scheduled, with positioning discovered, a drone's measurements have a reader: positioning's. None
+// for unmatched_timeout is a pair that will not match by itself. (A positioning that stopped has
+// left; a killed one stays discovered and matched until its lease, 20 s; a restarted one matches
+// anew; an unreachable one is matched until its lease, then has left.)
 bool DroneAgent::link_stuck() {
-  if (options_.unmatched_timeout.count() <= 0 || !scheduled_ || measurements_->matched() > 0) {
+  if (options_.unmatched_timeout.count() <= 0 || !scheduled_ || positioning_peers_.empty() || measurements_->matched() > 0) {
     unmatched_since_.reset();
     return false;
   }
@@ -373,9 +382,8 @@ int DroneAgent::run() {
     advance_all();
     flush();
     if (link_stuck()) {
-      flush();
-      spdlog::warn("event=link_stuck drones={} detail=\"scheduled, and no reader matched this process's measurements for {} ms\" "
-                   "action=new_participant",
+      spdlog::warn("event=link_stuck drones={} detail=\"scheduled, positioning discovered, and no reader matched this process's measurements "
+                   "for {} ms\" action=new_participant",
                    ids_text_, options_.unmatched_timeout.count());
       return kNewParticipant;
     }

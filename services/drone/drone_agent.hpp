@@ -17,6 +17,7 @@
 #include <memory>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -29,14 +30,16 @@ struct DroneAgentOptions {
   std::uint64_t seed = 0;     // of the signal ids
   bool anonymous = false;     // announce signals without the emitter number
   bool flying = false;        // the mission has a flight plan: steps, velocity commands, IMU
+  int flight_steps = 0;       // flying: the plan's control steps (a command beyond them is not for this flight)
   bool keeps_station = false;  // the mission keeps station (stop.keep_station_rounds): silent periods' holds
   std::chrono::milliseconds listen_timeout{1000};   // wait this long for a round's signals
   std::chrono::milliseconds command_timeout{2000};  // ... and for the previous round's command
   std::string state_file;     // resume from it when it exists, write it after every change ("": none)
-  // The link watchdog: scheduled by a formation (so positioning is up) while no reader has matched
-  // this process's measurements for this long, the agent ends with kNewParticipant and swarm-drone
-  // starts it again on a new participant, which every peer discovers and authenticates anew. It
-  // mends the stuck pair of Fast DDS 2.9.1's SecurityManager race (README "Security"); 0 turns it off.
+  // The link watchdog: scheduled by a formation, with a positioning participant discovered, while
+  // no reader has matched this process's measurements for this long, the agent ends with
+  // kNewParticipant and swarm-drone starts it again on a new participant, which every peer
+  // discovers and authenticates anew. It mends the stuck pair of Fast DDS 2.9.1's SecurityManager
+  // race (README "Security"); 0 turns it off.
   std::chrono::milliseconds unmatched_timeout{4000};
 };
 
@@ -104,8 +107,10 @@ class DroneAgent {
   long measurements_sent_ = 0, emissions_ = 0, commands_flown_ = 0, steps_flown_ = 0, state_write_failures_ = 0;
   bool started_ = false;  // a schedule of round 1 or later has arrived: the muster is over
   bool scheduled_ = false;  // a schedule (the muster's too) has arrived: a formation runs a mission
-  // Since when no reader has matched the measurements while scheduled (the link watchdog).
+  // Since when no reader has matched the measurements while scheduled (the link watchdog), and the
+  // positioning participants discovered (by GUID).
   std::optional<dds::EventLoop::Clock::time_point> unmatched_since_;
+  std::set<std::string> positioning_peers_;
   bool state_changed_ = false;                  // not saved since
   std::vector<std::function<void()>> actions_;  // waiting for the save (adjusting)
 };

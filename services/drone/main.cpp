@@ -2,11 +2,13 @@
 #include "drone_agent.hpp"
 #include "replay_sensor.hpp"
 #include "simulated_drone.hpp"
+#include "swarm/control/flight_mission.hpp"
 #include "swarm/dds/participant.hpp"
 #include "swarm/dds/service_main.hpp"
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <algorithm>
 #include <iostream>
 
 namespace {
@@ -93,6 +95,8 @@ int main(int argc, char** argv) {
     o.seed = seed.value_or(s.seed());
     o.anonymous = anonymous;
     o.flying = s.has_flight_plan();
+    if (o.flying)
+      for (const auto& leg : swarm::control::leg_spans(s.flight_plan())) o.flight_steps = leg.first_step + leg.steps;
     o.keeps_station = s.stop().keep_station_rounds() > 0;
     o.type_information = common.type_information;
     o.state_file = state_file;
@@ -108,21 +112,19 @@ int main(int argc, char** argv) {
       };
     }
     // The link watchdog's answer (drone_agent.hpp): the same drones again on a new participant, from
-    // where the last one left them, a few times at most (a pair that never matches is not mended
-    // by more of them: the process then fails, for a supervisor to see).
-    constexpr int kMaxNewParticipants = 3;
+    // where the last one left them, waiting twice as long before each further renewal (at most a
+    // minute): a pair that never matches is not mended by a storm of participants, and a drone never
+    // gives up its mission over it.
     std::optional<swarm::drone::DroneState> handed_over;
-    for (int renewals = 0;; ++renewals) {
+    constexpr std::chrono::milliseconds kLongestWait{60000};
+    while (true) {
       swarm::drone::DroneAgent agent(o, make, std::move(handed_over));
       stop.set([&agent] { agent.stop(); });
       const int rc = agent.run();
       stop.clear();
       if (rc != swarm::drone::DroneAgent::kNewParticipant) return rc;
-      if (renewals == kMaxNewParticipants) {
-        spdlog::error("event=link_stuck_gave_up renewals={} detail=\"no reader of the measurements on {} participants\"", renewals, renewals + 1);
-        return 1;
-      }
       handed_over = agent.snapshot();
+      if (o.unmatched_timeout < kLongestWait) o.unmatched_timeout = std::min(2 * o.unmatched_timeout, kLongestWait);
     }
   });
 }

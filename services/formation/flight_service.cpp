@@ -121,20 +121,31 @@ void FlightService::on_peer(const dds::PeerEvent& e) {
       // Its link is back (or, absent at the start, it came late): taken back into the loop.
       mission_.drone_joined(id);
       if (!flying_) continue;
-      rejoined_.insert(id);
-      spdlog::info("event=drone_rejoined drone={} round={} step={}", id, round_, step_);
+      back_.insert(id);
+      spdlog::info("event=drone_back drone={} round={} step={}", id, round_, step_);
     }
     return;
   }
   const auto it = drones_by_peer_.find(e.guid);
   if (it == drones_by_peer_.end()) return;
-  for (int id : it->second)
+  const std::vector<int> hosted = it->second;
+  drones_by_peer_.erase(it);
+  for (int id : hosted) {
+    // A drone agent restarted before its old participant's lease ran out is hosted by the new one
+    // already (discovered first): the old one leaving does not lose it (as formation_service.cpp).
+    const bool elsewhere = std::any_of(drones_by_peer_.begin(), drones_by_peer_.end(), [&](const auto& kv) {
+      return std::find(kv.second.begin(), kv.second.end(), id) != kv.second.end();
+    });
+    if (elsewhere) {
+      spdlog::info("event=drone_moved drone={} guid={} detail=\"its old participant left; a newer one hosts it\"", id, e.guid);
+      continue;
+    }
     if (present_.erase(id)) {
       lost_.insert(id);
       mission_.drone_lost(id);
       spdlog::warn("event=drone_lost drone={} round={}", id, round_);
     }
-  drones_by_peer_.erase(it);
+  }
 }
 
 bool FlightService::awaited(int id) const { return mission_.present().count(id) && !mission_.catching_up(id); }
@@ -320,9 +331,9 @@ int FlightService::run() {
     std::sort(v.begin(), v.end());
     return v[static_cast<std::size_t>(std::floor(p * static_cast<double>(v.size() - 1)))];
   };
-  spdlog::info("event=completed steps={} rounds={} emissions={} lost={} rejoined={} late_steps={} control_ms_p50={:.3f} control_ms_p99={:.3f} "
+  spdlog::info("event=completed steps={} rounds={} emissions={} lost={} back={} late_steps={} control_ms_p50={:.3f} control_ms_p99={:.3f} "
                "step_ms_p50={:.3f} step_ms_p99={:.3f} wall_s={:.2f}",
-               end, round_, mission_.emissions_total(), fmt::join(lost_, ","), fmt::join(rejoined_, ","), late_steps_, pct(times_.estimate_to_command_ms, 0.5),
+               end, round_, mission_.emissions_total(), fmt::join(lost_, ","), fmt::join(back_, ","), late_steps_, pct(times_.estimate_to_command_ms, 0.5),
                pct(times_.estimate_to_command_ms, 0.99), pct(times_.step_ms, 0.5), pct(times_.step_ms, 0.99),
                std::chrono::duration<double>(Clock::now() - t0).count());
   return 0;

@@ -67,8 +67,8 @@ class FlightService {
   int leader_;
   std::map<std::string, std::vector<int>> drones_by_peer_;
   std::set<int> present_, lost_, heard_;
-  std::set<int> rejoined_;  // every drone taken back during the flight (the completion line)
-  bool flying_ = false;     // start() is over: a drone discovered now is taken back, not awaited
+  std::set<int> back_;   // every drone taken back during the flight (the completion line)
+  bool flying_ = false;  // start() is over: a drone discovered now comes back from a loss
   bool positioning_ = false;
   int step_ = 0;  // the step being flown
   std::map<int, std::map<int, control::ImuState>> imu_;  // step → drone → state

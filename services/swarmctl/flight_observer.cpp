@@ -24,7 +24,7 @@ void FlightObserver::on_status(const msg::FormationStatus& st) {
   ever_lost_.insert(lost_.begin(), lost_.end());
 }
 
-std::set<int> FlightObserver::rejoined() const {
+std::set<int> FlightObserver::back() const {
   std::set<int> out;
   std::set_difference(ever_lost_.begin(), ever_lost_.end(), lost_.begin(), lost_.end(), std::inserter(out, out.end()));
   return out;

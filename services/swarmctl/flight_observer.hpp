@@ -20,9 +20,10 @@ class FlightObserver {
   [[nodiscard]] msg::FormationPhase last_phase() const { return phase_; }
   [[nodiscard]] int rounds() const { return rounds_; }
   [[nodiscard]] int steps_seen() const { return poses_.empty() ? 0 : poses_.rbegin()->first; }
-  // Lost in the latest status, and lost at some time but flown again since (its link came back).
+  // Lost in the latest status, and lost at some time but flown again since (back: its link came
+  // back, or its agent was restarted).
   [[nodiscard]] const std::set<int>& lost() const { return lost_; }
-  [[nodiscard]] std::set<int> rejoined() const;
+  [[nodiscard]] std::set<int> back() const;
   // Poses of drones never lost that did not reach this scorer: a step missing one is scored over
   // the others, so a figure with any missing is not the flight's (a lossy or saturated host).
   [[nodiscard]] int poses_missing() const;

@@ -130,8 +130,8 @@ int fly(const scenario::Scenario& s, const RunOptions& o, int domain, dds::Event
     summary["steps_scored"] = pid.samples.size();
     summary["poses_missing"] = missing;
     summary["lost"] = std::vector<int>(observer.lost().begin(), observer.lost().end());
-    const std::set<int> rejoined = observer.rejoined();
-    summary["rejoined"] = std::vector<int>(rejoined.begin(), rejoined.end());
+    const std::set<int> back = observer.back();
+    summary["back"] = std::vector<int>(back.begin(), back.end());
     summary["domain"] = domain;
     summary["restarts"] = supervisor.restarts();
     out << nlohmann::ordered_json{{"summary", summary}}.dump() << "\n";
@@ -142,7 +142,7 @@ int fly(const scenario::Scenario& s, const RunOptions& o, int domain, dds::Event
                                    observer.rounds()),
                        pid, none, out);
     if (!observer.lost().empty()) out << fmt::format("lost: {}\n", fmt::join(observer.lost(), " "));
-    if (const std::set<int> rejoined = observer.rejoined(); !rejoined.empty()) out << fmt::format("lost and back: {}\n", fmt::join(rejoined, " "));
+    if (const std::set<int> back = observer.back(); !back.empty()) out << fmt::format("lost and back: {}\n", fmt::join(back, " "));
   }
   return rc;
 }

@@ -114,7 +114,9 @@ TEST(DdsFlight, AFollowerWhoseAgentIsRestartedIsTakenBackToItsSlot) {
   const std::string run_out = h.log("attached-stdout"), state = h.log("drone-3-state");
   auto& scorer = h.start("swarmctl-run", {"swarmctl", "run", kScenarios + sc, "--attach", "--json", "--domain", std::to_string(h.domain())}, run_out);
   h.positioning(sc);
-  auto& formation = h.formation(sc, {"--time-scale", "10"});
+  // At 5 times real time: the formation races through the steps it stalled for (1.5 s of them)
+  // while the new agent is matched, so mission time runs on while it comes back.
+  auto& formation = h.formation(sc, {"--time-scale", "5"});
   auto drone_3 = [&](const std::string& log) {
     return &h.start(log, {"swarm-drone", "--scenario", kScenarios + sc, "--id", "3", "--state-file", state});
   };
@@ -130,16 +132,16 @@ TEST(DdsFlight, AFollowerWhoseAgentIsRestartedIsTakenBackToItsSlot) {
   ASSERT_TRUE(w.pump_until([&] { return h.read("swarm-formation").find("event=drone_lost drone=3 ") != std::string::npos; }, 10s))
       << h.read("swarm-formation");
   drone_3("swarm-drone-3-2");
-  ASSERT_EQ(Harness::wait_exit(formation, 90s), std::optional<int>(0)) << h.read("swarm-formation");
+  ASSERT_EQ(Harness::wait_exit(formation, 120s), std::optional<int>(0)) << h.read("swarm-formation");
   ASSERT_EQ(Harness::wait_exit(scorer, 20s), std::optional<int>(0)) << h.read("swarmctl-run");
   const std::string log = h.read("swarm-formation"), second = h.read("swarm-drone-3-2");
   EXPECT_NE(second.find("event=resumed source=state_file"), std::string::npos) << second;
-  const auto back_at = log.find("event=drone_rejoined drone=3 ");
+  const auto back_at = log.find("event=drone_back drone=3 ");
   ASSERT_NE(back_at, std::string::npos) << log;
-  EXPECT_NE(log.find("rejoined=3 "), std::string::npos) << "the completion line names it\n" << log;
+  EXPECT_NE(log.find(" back=3 "), std::string::npos) << "the completion line names it\n" << log;
   // Back in the rounds before the turn, and from then on every drone is located in every round;
   // FY03 emits every other round of the fixed schedule again. (Until its agent has flown the steps
-  // it missed, the formation races through the steps it stalled for: about 15 rounds in 0.5 s.)
+  // it missed, the formation races through the steps it stalled for.)
   const std::regex round_line(R"(event=round round=(\d+) step=\d+ emitters=([0-9,]+) estimates=(\d+)/(\d+) )");
   int first_full = 0, emitted = 0, short_after = 0, rounds_after = 0;
   for (auto it = std::sregex_iterator(log.begin() + static_cast<long>(back_at), log.end(), round_line); it != std::sregex_iterator(); ++it) {
@@ -158,15 +160,15 @@ TEST(DdsFlight, AFollowerWhoseAgentIsRestartedIsTakenBackToItsSlot) {
   ASSERT_FALSE(lines.empty());
   const auto& summary = lines.back()["summary"];
   EXPECT_TRUE(summary["lost"].empty()) << summary.dump();
-  EXPECT_EQ(summary["rejoined"], nlohmann::json::array({3})) << summary.dump();
+  EXPECT_EQ(summary["back"], nlohmann::json::array({3})) << summary.dump();
   const auto legs = legs_of(lines);
   ASSERT_EQ(legs.size(), 5u);
   std::printf("FY03 restarted and back: RMS %.3f m, leg peaks", summary["rms_pid_m"].get<double>());
   for (const auto& leg : legs) std::printf(" %.3f", leg["pid_peak_rms_m"].get<double>());
   std::printf(" m\n");
-  // With all six flown again the legs after the first are as without the outage (measured over four
-  // runs: RMS 0.297-0.321 m, peaks of legs 2-5 0.28-0.66 m; unhurt: 0.318 m, 0.28-0.62 m): FY03 is on
-  // its slot again, where one follower 2.5 m off would make a leg's RMS 1 m.
+  // With all six flown again the legs after the first are as without the outage (measured over three
+  // runs: back at round 12-13, RMS 0.304-0.306 m, peaks of legs 2-5 0.25-0.65 m; unhurt: 0.318 m,
+  // 0.28-0.62 m): FY03 is on its slot again, where one follower 2.5 m off would make a leg's RMS 1 m.
   for (std::size_t k = 1; k < legs.size(); ++k)
     EXPECT_LT(legs[k]["pid_peak_rms_m"].get<double>(), 1.0) << "leg " << k + 1;
   EXPECT_TRUE(summary["pid_beats_none_every_leg"].get<bool>());

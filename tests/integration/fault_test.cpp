@@ -320,6 +320,9 @@ TEST(Fault, SwarmctlRunRestartsAKilledServiceAndTheMissionGoesOn) {
   EXPECT_EQ(rounds.count(14), 1u) << formation_log;
   // At most the round scheduled when the formation died is skipped; none is reported twice.
   EXPECT_GE(rounds.size(), 13u) << formation_log;
+  std::size_t lines = 0;
+  for (auto at = formation_log.find("event=round round="); at != std::string::npos; at = formation_log.find("event=round round=", at + 1)) ++lines;
+  EXPECT_EQ(lines, rounds.size()) << "a round reported twice\n" << formation_log;
   for (int round = 12; round <= 14; ++round)
     EXPECT_EQ(rounds.count(round) ? rounds.at(round) : "missing", "10/10")
         << "round " << round << ": the last rounds get every estimate again after the restarts (formation killed after round "
@@ -356,36 +359,48 @@ std::vector<std::string> drone_args(int id, const std::string& state_file) {
   return a;
 }
 
-// A drone scheduled by a formation while no reader matches its measurements (the stuck pair of Fast
-// DDS 2.9.1's SecurityManager race, README "Security"; here simply no positioning) starts again on
-// a new participant, from where the last one left it, three times at most; then it fails (exit 1)
-// for a supervisor to see instead of serving a mission nobody hears.
-TEST(Fault, ADroneWhoseMeasurementsNoReaderMatchesStartsAgainOnANewParticipant) {
+// A drone scheduled by a formation, with positioning discovered, while no reader matches its
+// measurements (the stuck pair of Fast DDS 2.9.1's SecurityManager race, README "Security"; here a
+// participant that calls itself positioning and reads nothing) starts again on a new participant,
+// from where the last one left it, waiting twice as long each time; once a reader matches, it stays.
+TEST(Fault, ADroneWhoseMeasurementsPositioningNeverMatchesStartsAgainOnANewParticipant) {
   Harness h;
   std::mutex mutex;
   std::set<std::string> participants;  // drone 5's, as a peer discovers them
   dds::ParticipantOptions po;
   po.domain = h.domain();
-  po.name = "test formation";
-  dds::Participant formation(po, [&](const dds::PeerEvent& e) {
+  po.name = "test positioning";
+  po.user_data = "swarm-positioning";
+  dds::Participant positioning(po, [&](const dds::PeerEvent& e) {
     std::lock_guard lock(mutex);
     if (e.kind == dds::PeerEvent::joined && e.user_data == "swarm-drone ids=5") participants.insert(e.guid);
   });
-  auto schedules = formation.writer(dds::kEmitterSchedule);
+  auto schedules = positioning.writer(dds::kEmitterSchedule);
   msg::EmitterSchedule muster;  // round 0: the muster (TRANSIENT_LOCAL: a reader that comes later gets it)
   muster.stamp_ns(dds::now_ns());
   schedules.write(muster);
-  auto& drone = h.start("swarm-drone-5", {"swarm-drone", "--scenario", kScenarios + kEndless, "--id", "5", "--unmatched-timeout-ms", "500"});
-  EXPECT_EQ(Harness::wait_exit(drone, 30s), std::optional<int>(1)) << h.read("swarm-drone-5");
-  const std::string log = h.read("swarm-drone-5");
+  h.start("swarm-drone-5", {"swarm-drone", "--scenario", kScenarios + kEndless, "--id", "5", "--unmatched-timeout-ms", "500"});
   auto count = [&](const std::string& what) {
+    const std::string log = h.read("swarm-drone-5");
     int n = 0;
     for (auto at = log.find(what); at != std::string::npos; at = log.find(what, at + 1)) ++n;
     return n;
   };
-  EXPECT_EQ(count("event=link_stuck drones=5 "), 4) << log;
-  EXPECT_EQ(count("event=resumed source=new_participant drones=5 "), 3) << log;
-  EXPECT_EQ(count("event=link_stuck_gave_up renewals=3 "), 1) << log;
+  const auto since = std::chrono::steady_clock::now();
+  bool renewed = false;
+  for (int i = 0; i < 400 && !renewed; ++i) {  // 20 s at most
+    renewed = count("event=link_stuck drones=5 ") >= 3;
+    if (!renewed) std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_TRUE(renewed) << h.read("swarm-drone-5");
+  // After 0.5, 1 and 2 s: waiting twice as long each time, not a storm of participants.
+  EXPECT_GE(std::chrono::steady_clock::now() - since, 3500ms) << h.read("swarm-drone-5");
+  EXPECT_EQ(count("event=resumed source=new_participant drones=5 "), 3) << h.read("swarm-drone-5");
+  positioning.reader(dds::kBearingMeasurement, [](const msg::BearingMeasurement&, const auto&) {});
+  std::this_thread::sleep_for(5s);  // more than the 4 s the fourth participant would wait
+  EXPECT_EQ(count("event=link_stuck drones=5 "), 3) << "matched now: no more renewals\n" << h.read("swarm-drone-5");
+  h.stop_all();
+  EXPECT_EQ(count("event=stop "), 1) << "stopped cleanly, once\n" << h.read("swarm-drone-5");
   std::lock_guard lock(mutex);
   EXPECT_EQ(participants.size(), 4u) << "each start is a participant of its own, discovered anew";
 }

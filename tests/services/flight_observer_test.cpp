@@ -1,5 +1,5 @@
 // The flight scorer's account of lost drones: a drone lost and flown again since is reported as
-// back (`rejoined`), not as lost, and its poses from the outage are not counted as missing.
+// back (`back`), not as lost, and its poses from the outage are not counted as missing.
 #include "flight_observer.hpp"
 
 #include "swarm/scenario/scenario_file.hpp"
@@ -43,18 +43,18 @@ std::map<int, msg::DroneState> all_ok() {
   return m;
 }
 
-TEST(FlightObserver, ADroneLostAndBackIsRejoinedNotLost) {
+TEST(FlightObserver, ADroneLostAndBackIsBackNotLost) {
   FlightObserver o(flight_pid());
   auto states = all_ok();
   o.on_status(status(3, states));
   states[3] = msg::DRONE_LOST;
   o.on_status(status(4, states));
   EXPECT_EQ(o.lost(), (std::set<int>{3}));
-  EXPECT_TRUE(o.rejoined().empty());
+  EXPECT_TRUE(o.back().empty());
   states[3] = msg::DRONE_OK;
   o.on_status(status(6, states));
   EXPECT_TRUE(o.lost().empty());
-  EXPECT_EQ(o.rejoined(), (std::set<int>{3}));
+  EXPECT_EQ(o.back(), (std::set<int>{3}));
 }
 
 TEST(FlightObserver, ADroneStillLostAtTheEndIsLost) {
@@ -64,7 +64,7 @@ TEST(FlightObserver, ADroneStillLostAtTheEndIsLost) {
   o.on_status(status(4, states));
   o.on_status(status(9, states));
   EXPECT_EQ(o.lost(), (std::set<int>{5}));
-  EXPECT_TRUE(o.rejoined().empty());
+  EXPECT_TRUE(o.back().empty());
 }
 
 TEST(FlightObserver, ThePosesOfADroneThatWasLostAreNotCountedMissing) {
