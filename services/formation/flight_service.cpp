@@ -126,20 +126,7 @@ void FlightService::on_peer(const dds::PeerEvent& e) {
     }
     return;
   }
-  const auto it = drones_by_peer_.find(e.guid);
-  if (it == drones_by_peer_.end()) return;
-  const std::vector<int> hosted = it->second;
-  drones_by_peer_.erase(it);
-  for (int id : hosted) {
-    // A drone agent restarted before its old participant's lease ran out is hosted by the new one
-    // already (discovered first): the old one leaving does not lose it (as formation_service.cpp).
-    const bool elsewhere = std::any_of(drones_by_peer_.begin(), drones_by_peer_.end(), [&](const auto& kv) {
-      return std::find(kv.second.begin(), kv.second.end(), id) != kv.second.end();
-    });
-    if (elsewhere) {
-      spdlog::info("event=drone_moved drone={} guid={} detail=\"its old participant left; a newer one hosts it\"", id, e.guid);
-      continue;
-    }
+  for (int id : drones_lost_with(drones_by_peer_, e.guid)) {
     if (present_.erase(id)) {
       lost_.insert(id);
       mission_.drone_lost(id);

@@ -13,6 +13,7 @@
 //   (FlightController::drone_joined), scheduled and waited for once it reports a step under way.
 // Never links libsim, never reads sim/ topics.
 
+#include "drones_by_peer.hpp"
 #include "swarm/control/flight_mission.hpp"
 #include "swarm/dds/event_loop.hpp"
 #include "swarm/dds/participant.hpp"
@@ -65,7 +66,7 @@ class FlightService {
   control::FlightMission mission_;
   FlightOptions options_;
   int leader_;
-  std::map<std::string, std::vector<int>> drones_by_peer_;
+  DronesByPeer drones_by_peer_;
   std::set<int> present_, lost_, heard_;
   std::set<int> back_;   // every drone taken back during the flight (the completion line)
   bool flying_ = false;  // start() is over: a drone discovered now comes back from a loss

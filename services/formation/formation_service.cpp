@@ -22,12 +22,19 @@ namespace {
 
 using Clock = dds::EventLoop::Clock;
 
+// Secure, the muster waits long enough for a drone whose link to positioning is stuck (Fast DDS
+// 2.9.1's SecurityManager race, README "Security") to mend it: its watchdog makes a new participant
+// after 4 s (swarm-drone --unmatched-timeout-ms), which authenticates in about 2 s. The wait ends
+// as soon as every drone is heard, so only a mission with a drone unheard pays for it.
+constexpr std::chrono::milliseconds kSecureMusterTimeout{10000};
+
 control::MissionTiming timing(const FormationOptions& o) {
   control::MissionTiming t;
   t.start_timeout = o.start_timeout;
   t.join_timeout = o.join_timeout;
   t.round_timeout = o.round_timeout;
   t.round_period = o.round_period;
+  if (!dds::security_dir().empty()) t.muster_timeout = std::max(t.muster_timeout, kSecureMusterTimeout);
   return t;
 }
 
@@ -122,21 +129,7 @@ void FormationService::on_peer(const dds::PeerEvent& e) {
       spdlog::info("event=drone_joined drone={} guid={}", id, e.guid);
     }
   } else {
-    const auto it = drones_by_peer_.find(e.guid);
-    if (it == drones_by_peer_.end()) return;
-    const std::vector<int> hosted = it->second;
-    drones_by_peer_.erase(it);
-    // A drone restarted while its old participant's lease ran out is already hosted by the new one
-    // (discovered first): the old one leaving does not lose it. (Seen as a drone never back after a
-    // restart: Fault.DroneWhoseOdometryStartsAgain…, a flake of the group runs.)
-    for (int id : hosted) {
-      const bool elsewhere = std::any_of(drones_by_peer_.begin(), drones_by_peer_.end(), [&](const auto& kv) {
-        return std::find(kv.second.begin(), kv.second.end(), id) != kv.second.end();
-      });
-      if (elsewhere) {
-        spdlog::info("event=drone_moved drone={} guid={} detail=\"its old participant left; a newer one hosts it\"", id, e.guid);
-        continue;
-      }
+    for (int id : drones_lost_with(drones_by_peer_, e.guid)) {
       if (mission_.drone_lost(id)) spdlog::warn("event=drone_lost drone={} round={} guid={}", id, mission_.round(), e.guid);
     }
   }

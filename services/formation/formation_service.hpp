@@ -10,6 +10,7 @@
 //
 // Never links libsim, never reads sim/ topics.
 
+#include "drones_by_peer.hpp"
 #include "swarm/control/mission.hpp"
 #include "swarm/dds/event_loop.hpp"
 #include "swarm/dds/participant.hpp"
@@ -77,7 +78,7 @@ class FormationService {
   std::map<int, std::pair<int, control::DroneFix>> history_fixes_;  // drone → (round, newest fix)
 
   // Membership, from discovery: participant GUID → drones it hosts.
-  std::map<std::string, std::vector<int>> drones_by_peer_;
+  DronesByPeer drones_by_peer_;
 
   dds::EventLoop loop_;
   std::unique_ptr<dds::Participant> participant_;

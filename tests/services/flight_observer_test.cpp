@@ -1,6 +1,7 @@
 // The flight scorer's account of lost drones: a drone lost and flown again since is reported as
 // back (`back`), not as lost, and its poses from the outage are not counted as missing.
 #include "flight_observer.hpp"
+#include "formation_status.hpp"
 
 #include "swarm/scenario/scenario_file.hpp"
 
@@ -9,18 +10,7 @@
 namespace swarm::cli {
 namespace {
 
-msg::FormationStatus status(int round, const std::map<int, msg::DroneState>& states) {
-  msg::FormationStatus s;
-  s.round(static_cast<std::uint32_t>(round));
-  s.phase(msg::PHASE_FLYING);
-  for (const auto& [id, state] : states) {
-    msg::DroneStatus d;
-    d.drone(id);
-    d.state(state);
-    s.drones().push_back(d);
-  }
-  return s;
-}
+msg::FormationStatus status(int round, const std::map<int, msg::DroneState>& states) { return formation_status(round, msg::PHASE_FLYING, states); }
 
 msg::GroundTruth pose(int drone, int step) {
   msg::GroundTruth g;

@@ -1,6 +1,7 @@
 // The scorer of a DDS mission and the formation status topic's KEEP_LAST 1: a status that a later one
 // replaced before it was repaired never comes, and the scorer goes on past it instead of waiting for
 // it until the mission has ended (network_faults at 20 % loss: nothing scored).
+#include "formation_status.hpp"
 #include "mission_observer.hpp"
 
 #include <gtest/gtest.h>
@@ -9,16 +10,9 @@ namespace swarm::cli {
 namespace {
 
 msg::FormationStatus status(int round, msg::FormationPhase phase, const std::vector<int>& drones) {
-  msg::FormationStatus s;
-  s.round(static_cast<std::uint32_t>(round));
-  s.phase(phase);
-  for (int id : drones) {
-    msg::DroneStatus d;
-    d.drone(id);
-    d.state(msg::DRONE_OK);
-    s.drones().push_back(d);
-  }
-  return s;
+  std::map<int, msg::DroneState> states;
+  for (int id : drones) states[id] = msg::DRONE_OK;
+  return formation_status(round, phase, states);
 }
 
 msg::GroundTruth pose(int drone, int round) {
