@@ -1,7 +1,7 @@
 // The flight scorer's account of lost drones: a drone lost and flown again since is reported as
 // back (`back`), not as lost, and its poses from the outage are not counted as missing.
 #include "flight_observer.hpp"
-#include "formation_status.hpp"
+#include "scorer_samples.hpp"
 
 #include "swarm/scenario/scenario_file.hpp"
 
@@ -13,10 +13,8 @@ namespace {
 msg::FormationStatus status(int round, const std::map<int, msg::DroneState>& states) { return formation_status(round, msg::PHASE_FLYING, states); }
 
 msg::GroundTruth pose(int drone, int step) {
-  msg::GroundTruth g;
-  g.drone(drone);
+  msg::GroundTruth g = truth_pose(drone);
   g.step(static_cast<std::uint32_t>(step));
-  g.x(10.0 * drone);
   return g;
 }
 

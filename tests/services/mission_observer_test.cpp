@@ -1,8 +1,8 @@
 // The scorer of a DDS mission and the formation status topic's KEEP_LAST 1: a status that a later one
 // replaced before it was repaired never comes, and the scorer goes on past it instead of waiting for
 // it until the mission has ended (network_faults at 20 % loss: nothing scored).
-#include "formation_status.hpp"
 #include "mission_observer.hpp"
+#include "scorer_samples.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,10 +16,8 @@ msg::FormationStatus status(int round, msg::FormationPhase phase, const std::vec
 }
 
 msg::GroundTruth pose(int drone, int round) {
-  msg::GroundTruth g;
-  g.drone(drone);
+  msg::GroundTruth g = truth_pose(drone);
   g.round(static_cast<std::uint32_t>(round));
-  g.x(10.0 * drone);
   return g;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// A formation status as the formation writes it, for the scorers' tests.
+// Samples as the formation and the simulated drones write them, for the scorers' tests.
 #include "swarm/msg/swarm.h"
 
 #include <cstdint>
@@ -19,6 +19,14 @@ inline msg::FormationStatus formation_status(int round, msg::FormationPhase phas
     s.drones().push_back(d);
   }
   return s;
+}
+
+// Drone `drone`'s true pose, 10 m east per drone number (the caller sets its round or step).
+inline msg::GroundTruth truth_pose(int drone) {
+  msg::GroundTruth g;
+  g.drone(drone);
+  g.x(10.0 * drone);
+  return g;
 }
 
 }  // namespace swarm::cli
