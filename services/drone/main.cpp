@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
   app.add_option("--state-file", state_file, "resume from this file when it exists, and keep it current (README \"Faults\")");
   int unmatched_timeout_ms = 4000;
   app.add_option("--unmatched-timeout-ms", unmatched_timeout_ms,
-                 "scheduled, but no reader of its measurements for this long: start again on a new participant (0: never)")
+                 "scheduled, positioning discovered, and no reader of its measurements for this long: start again on a new "
+                 "participant, waiting twice as long each time (0: never)")
       ->capture_default_str()
       ->check(CLI::Range(0, 3600000));
   app.add_option("--sensor", sensor, "sim (the simulator's drone), or replay:FILE (recorded bearings as JSON lines; flies nothing)")

@@ -389,13 +389,14 @@ TEST(Fault, ADroneWhoseMeasurementsPositioningNeverMatchesStartsAgainOnANewParti
   const auto since = std::chrono::steady_clock::now();
   bool renewed = false;
   for (int i = 0; i < 400 && !renewed; ++i) {  // 20 s at most
-    renewed = count("event=link_stuck drones=5 ") >= 3;
+    // Each renewal is logged as stuck, then as resumed on the new participant (milliseconds later).
+    renewed = count("event=link_stuck drones=5 ") >= 3 && count("event=resumed source=new_participant drones=5 ") >= 3;
     if (!renewed) std::this_thread::sleep_for(50ms);
   }
   ASSERT_TRUE(renewed) << h.read("swarm-drone-5");
   // After 0.5, 1 and 2 s: waiting twice as long each time, not a storm of participants.
   EXPECT_GE(std::chrono::steady_clock::now() - since, 3500ms) << h.read("swarm-drone-5");
-  EXPECT_EQ(count("event=resumed source=new_participant drones=5 "), 3) << h.read("swarm-drone-5");
+  EXPECT_EQ(count("event=link_stuck drones=5 "), 3) << h.read("swarm-drone-5");
   positioning.reader(dds::kBearingMeasurement, [](const msg::BearingMeasurement&, const auto&) {});
   std::this_thread::sleep_for(5s);  // more than the 4 s the fourth participant would wait
   EXPECT_EQ(count("event=link_stuck drones=5 "), 3) << "matched now: no more renewals\n" << h.read("swarm-drone-5");
