@@ -57,6 +57,7 @@ constexpr swarm::dds::Topic<swarm::msg::MotionCommand, swarm::msg::MotionCommand
 const std::string kBin = std::filesystem::read_symlink("/proc/self/exe").parent_path().string();
 const std::string kSource = SWARM_SOURCE_DIR;
 
+using swarm::bench::mean;
 using swarm::bench::percentile;
 using swarm::bench::ProcessUsage;
 using swarm::bench::usage;
@@ -337,7 +338,7 @@ MissionNumbers mission(const std::string& scenario, int drones, int per_process,
   n.rounds = static_cast<int>(ms.size());
   n.p50_ms = percentile(ms, 0.5);
   n.p99_ms = percentile(ms, 0.99);
-  for (double v : ms) n.mean_ms += v / static_cast<double>(ms.size());
+  n.mean_ms = mean(ms);
   n.plan_p50_ms = percentile(plan, 0.5);
   n.from_schedule_p50_ms = percentile(from_schedule, 0.5);
   n.from_schedule_p99_ms = percentile(from_schedule, 0.99);
@@ -475,9 +476,12 @@ int main(int argc, char** argv) {
     std::filesystem::remove_all(dir);
     return 0;
   };
+  const double rtt_p50_us = 2.0 * percentile(one_way, 0.5);  // ours, against ddsperf's round trip
+  const double listener_rtt_p50_us = 2.0 * percentile(one_way_listener, 0.5);
+  const double udp_p50_us = percentile(udp, 0.5);
   if (floor_only) {
-    std::cout << fmt::format("round trip p50: ours {:.1f} us (from the listener {:.1f} us), ddsperf's {:.1f} us, bare UDP {:.1f} us\n",
-                             2.0 * percentile(one_way, 0.5), 2.0 * percentile(one_way_listener, 0.5), ddsperf.p50_us, percentile(udp, 0.5));
+    std::cout << fmt::format("round trip p50: ours {:.1f} us (from the listener {:.1f} us), ddsperf's {:.1f} us, bare UDP {:.1f} us\n", rtt_p50_us,
+                             listener_rtt_p50_us, ddsperf.p50_us, udp_p50_us);
     for (const swarm::bench::FloorNumbers& f : floors)
       std::cout << fmt::format("floor {:>4} drones ({} per process): p50 {:.2f} ms, p99 {:.2f} ms, {:.1f} rounds/s, CPU/drone/round {:.3f} ms{}\n", f.drones,
                                f.per_process, f.p50_ms, f.p99_ms, f.rounds_per_s, f.cpu_ms_per_drone_round, f.ok ? "" : " (did not finish)");
@@ -506,7 +510,6 @@ int main(int argc, char** argv) {
 
   std::cout << fmt::format("bare Fast DDS ping-pong (2 processes, reliable, loopback profile): one-way p50 {:.1f} us, p99 {:.1f} us ({} samples)\n",
                            percentile(one_way, 0.5), percentile(one_way, 0.99), one_way.size());
-  const double rtt_p50_us = 2.0 * percentile(one_way, 0.5);  // ours, against ddsperf's round trip
   if (ddsperf.ran)
     std::cout << fmt::format("ddsperf ping-pong (Cyclone DDS, loopback): round trip p50 {:.1f} us, p99 {:.1f} us ({} round trips); ours {:.1f} us: {:.2f}x\n",
                              ddsperf.p50_us, ddsperf.p99_us, ddsperf.roundtrips, rtt_p50_us, rtt_p50_us / ddsperf.p50_us);
@@ -517,9 +520,7 @@ int main(int argc, char** argv) {
   else
     std::cout << fmt::format("bare UDP ping-pong on 127.0.0.1 (2 processes, no middleware): round trip p50 {:.1f} us, p99 {:.1f} us ({} round trips); "
                              "ours {:.2f}x, ddsperf's {:.2f}x\n",
-                             percentile(udp, 0.5), percentile(udp, 0.99), udp.size(), rtt_p50_us / percentile(udp, 0.5),
-                             ddsperf.ran ? ddsperf.p50_us / percentile(udp, 0.5) : 0.0);
-  const double listener_rtt_p50_us = 2.0 * percentile(one_way_listener, 0.5);
+                             udp_p50_us, percentile(udp, 0.99), udp.size(), rtt_p50_us / udp_p50_us, ddsperf.ran ? ddsperf.p50_us / udp_p50_us : 0.0);
   std::cout << fmt::format("the same, each ping written from the pong's listener (no thread hand-off): one-way p50 {:.1f} us, p99 {:.1f} us{}\n",
                            percentile(one_way_listener, 0.5), percentile(one_way_listener, 0.99),
                            ddsperf.ran ? fmt::format("; round trip {:.2f}x ddsperf's", listener_rtt_p50_us / ddsperf.p50_us) : "");
@@ -545,7 +546,7 @@ int main(int argc, char** argv) {
   nlohmann::ordered_json j;
   j["ping_one_way_us"] = {{"p50", percentile(one_way, 0.5)}, {"p99", percentile(one_way, 0.99)}, {"samples", one_way.size()}};
   j["ping_listener_one_way_us"] = {{"p50", percentile(one_way_listener, 0.5)}, {"p99", percentile(one_way_listener, 0.99)}, {"samples", one_way_listener.size()}};
-  j["udp_rtt_us"] = {{"p50", percentile(udp, 0.5)}, {"p99", percentile(udp, 0.99)}, {"roundtrips", udp.size()}};
+  j["udp_rtt_us"] = {{"p50", udp_p50_us}, {"p99", percentile(udp, 0.99)}, {"roundtrips", udp.size()}};
   if (ddsperf.ran) {
     j["ddsperf_rtt_us"] = {{"p50", ddsperf.p50_us}, {"p99", ddsperf.p99_us}, {"roundtrips", ddsperf.roundtrips}};
     j["hop_rtt_ratio"] = rtt_p50_us / ddsperf.p50_us;

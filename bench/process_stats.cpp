@@ -31,4 +31,10 @@ double percentile(std::vector<double> v, double p) {
   return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5)];
 }
 
+double mean(const std::vector<double>& v) {
+  double m = 0.0;
+  for (double x : v) m += x / static_cast<double>(v.size());
+  return m;
+}
+
 }  // namespace swarm::bench

@@ -17,5 +17,7 @@ ProcessUsage usage(pid_t pid);
 
 // The p-quantile (nearest rank) of v; 0 when empty.
 double percentile(std::vector<double> v, double p);
+// The mean of v; 0 when empty.
+double mean(const std::vector<double>& v);
 
 }  // namespace swarm::bench

@@ -3,6 +3,7 @@
 #include "child_process.hpp"
 #include "process_stats.hpp"
 
+#include "swarm/dds/convert.hpp"
 #include "swarm/dds/event_loop.hpp"
 #include "swarm/dds/participant.hpp"
 #include "swarm/dds/shutdown.hpp"
@@ -69,10 +70,6 @@ std::vector<Entry> per_drone(int drones, std::uint32_t round) {
 // The signal an emitter's announcement and simulated emission carry (the services draw theirs).
 std::uint32_t signal_of(int drone) { return static_cast<std::uint32_t>(drone + 1); }
 
-std::int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
 // A participant as the services make one, its loop stopped by SIGINT/SIGTERM.
 struct Node {
   explicit Node(const Args& a, const std::string& name, bool lease) : watcher([this](int) { loop.stop(); }), participant(options(a, name, lease)) {}
@@ -131,7 +128,7 @@ int hub(const Args& a) {
       p.trusted(id == 0);
       s.participants().push_back(p);
     }
-    s.stamp_ns(now_ns());
+    s.stamp_ns(dds::now_ns());
     t0 = Clock::now();
     schedules.write(s);
   };
@@ -147,7 +144,7 @@ int hub(const Args& a) {
     msg::MotionCommands c;
     c.round(round);
     c.commands(per_drone<msg::MotionCommand>(a.drones, round));
-    c.stamp_ns(now_ns());
+    c.stamp_ns(dds::now_ns());
     commands.write(c);
     if (static_cast<int>(round) >= kWarmup + a.rounds) finished = true;
     else start_round();
@@ -155,7 +152,7 @@ int hub(const Args& a) {
   node.participant.reader(dds::kPositionEstimates, [&](const msg::PositionEstimates& e, const auto&) { node.handle([&, e] { on_estimates(e.round()); }); });
   node.participant.reader(dds::kEmitterAnnouncement, [&](const msg::EmitterAnnouncement& m, const auto&) { node.handle([m] {}); });
   msg::EmitterSchedule muster;
-  muster.stamp_ns(now_ns());
+  muster.stamp_ns(dds::now_ns());
   schedules.write(muster);
   const auto until = Clock::now() + 120s;
   const int readers = processes(a);
@@ -206,7 +203,7 @@ int solver(const Args& a) {
     msg::PositionEstimates e;
     e.round(round);
     if (round > 0) e.estimates(per_drone<msg::PositionEstimate>(a.drones, round));
-    e.stamp_ns(now_ns());
+    e.stamp_ns(dds::now_ns());
     estimates.write(e);
   };
   // The muster's answer, once every drone process mustered and the hub's reader is matched.
@@ -276,7 +273,7 @@ int drones(const Args& a) {
           p.rad(1.0);
           m.angles().push_back(p);
         }
-      m.stamp_ns(now_ns());
+      m.stamp_ns(dds::now_ns());
       measurements.write(m);
     }
     signals.erase(signals.begin(), signals.upper_bound(scheduled));
@@ -293,14 +290,14 @@ int drones(const Args& a) {
       n.round(scheduled);
       n.signal(signal_of(id));
       n.emitter(id);
-      n.stamp_ns(now_ns());
+      n.stamp_ns(dds::now_ns());
       announcements.write(n);
       msg::GroundTruth g;
       g.drone(id);
       g.round(scheduled);
       g.emitting(true);
       g.signal(signal_of(id));
-      g.stamp_ns(now_ns());
+      g.stamp_ns(dds::now_ns());
       emissions.write(g);
     }
     try_measure();
@@ -374,7 +371,7 @@ FloorNumbers round_floor(const std::string& self, int drones, int per_process, i
   n.rounds = static_cast<int>(ms.size());
   n.p50_ms = percentile(ms, 0.5);
   n.p99_ms = percentile(ms, 0.99);
-  for (double v : ms) n.mean_ms += v / static_cast<double>(ms.size());
+  n.mean_ms = mean(ms);
   const double seconds = j["seconds"].get<double>();
   if (seconds > 0 && ms.size() >= 2) n.rounds_per_s = static_cast<double>(ms.size() - 1) / seconds;
   n.cpu_ms_per_drone_round = 1000.0 * cpu / drones / (rounds + kWarmup);

@@ -30,6 +30,11 @@ std::vector<LegSpan> leg_spans(const scenario::FlightPlan& plan) {
   return out;
 }
 
+int plan_steps(const scenario::FlightPlan& plan) {
+  const std::vector<LegSpan> legs = leg_spans(plan);
+  return legs.empty() ? 0 : legs.back().first_step + legs.back().steps;
+}
+
 int steps_per_round(const scenario::FlightPlan& plan) {
   return std::max(1, static_cast<int>(std::lround(plan.round_period_s() / plan.time_step_s())));
 }
@@ -43,7 +48,7 @@ FlightMission::FlightMission(Formation formation, FlightGains gains, const scena
       steps_per_round_(control::steps_per_round(plan)),
       legs_(leg_spans(plan)),
       leader_(formation.origin_id()) {
-  steps_ = legs_.empty() ? 0 : legs_.back().first_step + legs_.back().steps;
+  steps_ = plan_steps(plan);
   for (int id : formation_.ids()) present_.insert(id);
 }
 

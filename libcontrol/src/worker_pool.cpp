@@ -1,5 +1,6 @@
 #include "swarm/control/worker_pool.hpp"
 
+#include <algorithm>
 #include <exception>
 #include <system_error>
 

@@ -96,8 +96,7 @@ int main(int argc, char** argv) {
     o.seed = seed.value_or(s.seed());
     o.anonymous = anonymous;
     o.flying = s.has_flight_plan();
-    if (o.flying)
-      for (const auto& leg : swarm::control::leg_spans(s.flight_plan())) o.flight_steps = leg.first_step + leg.steps;
+    if (o.flying) o.flight_steps = swarm::control::plan_steps(s.flight_plan());
     o.keeps_station = s.stop().keep_station_rounds() > 0;
     o.type_information = common.type_information;
     o.state_file = state_file;

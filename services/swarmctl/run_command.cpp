@@ -137,8 +137,7 @@ int fly(const scenario::Scenario& s, const RunOptions& o, int domain, dds::Event
     out << nlohmann::ordered_json{{"summary", summary}}.dump() << "\n";
   } else {
     print_flight_table(fmt::format("{} of {} steps flown and scored; {} rounds; no correction simulated offline (same seed)", pid.samples.size(),
-                                   control::leg_spans(s.flight_plan()).empty() ? 0 : control::leg_spans(s.flight_plan()).back().first_step +
-                                                                                          control::leg_spans(s.flight_plan()).back().steps,
+                                   control::plan_steps(s.flight_plan()),
                                    observer.rounds()),
                        pid, none, out);
     if (!observer.lost().empty()) out << fmt::format("lost: {}\n", fmt::join(observer.lost(), " "));

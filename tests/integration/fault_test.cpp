@@ -235,6 +235,23 @@ TEST(Fault, FormationRestartedWithoutStateFileContinuesFromTheEstimateHistory) {
   EXPECT_GE(std::stoi(second.substr(resumed + std::string("event=resumed source=estimate_history round=").size())), at_kill) << second;
 }
 
+// Polls `done` every 50 ms until it holds or `limit` has passed; returns whether it held.
+bool poll_until(const std::function<bool()>& done, std::chrono::milliseconds limit) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() >= until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return true;
+}
+
+// How many times `what` occurs in `text`.
+int count_of(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
 // The pid of the process whose command line holds every one of `words` (bounded wait).
 std::optional<pid_t> find_process(const std::vector<std::string>& words, std::chrono::seconds limit) {
   const auto until = std::chrono::steady_clock::now() + limit;
@@ -274,12 +291,7 @@ std::map<int, std::string> reported_rounds(const std::string& log) {
 
 // Waits (bounded) until `done` holds for the rounds in the formation log swarmctl run writes.
 bool until_rounds(const Harness& h, const std::function<bool(const std::map<int, std::string>&)>& done, std::chrono::seconds limit) {
-  const auto until = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < until) {
-    if (done(reported_rounds(h.read("swarm-formation")))) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  return false;
+  return poll_until([&] { return done(reported_rounds(h.read("swarm-formation"))); }, limit);
 }
 
 // swarmctl run's supervisor: a service killed mid-mission is restarted, the mission goes on to its
@@ -320,9 +332,7 @@ TEST(Fault, SwarmctlRunRestartsAKilledServiceAndTheMissionGoesOn) {
   EXPECT_EQ(rounds.count(14), 1u) << formation_log;
   // At most the round scheduled when the formation died is skipped; none is reported twice.
   EXPECT_GE(rounds.size(), 13u) << formation_log;
-  std::size_t lines = 0;
-  for (auto at = formation_log.find("event=round round="); at != std::string::npos; at = formation_log.find("event=round round=", at + 1)) ++lines;
-  EXPECT_EQ(lines, rounds.size()) << "a round reported twice\n" << formation_log;
+  EXPECT_EQ(static_cast<std::size_t>(count_of(formation_log, "event=round round=")), rounds.size()) << "a round reported twice\n" << formation_log;
   for (int round = 12; round <= 14; ++round)
     EXPECT_EQ(rounds.count(round) ? rounds.at(round) : "missing", "10/10")
         << "round " << round << ": the last rounds get every estimate again after the restarts (formation killed after round "
@@ -380,20 +390,11 @@ TEST(Fault, ADroneWhoseMeasurementsPositioningNeverMatchesStartsAgainOnANewParti
   muster.stamp_ns(dds::now_ns());
   schedules.write(muster);
   h.start("swarm-drone-5", {"swarm-drone", "--scenario", kScenarios + kEndless, "--id", "5", "--unmatched-timeout-ms", "500"});
-  auto count = [&](const std::string& what) {
-    const std::string log = h.read("swarm-drone-5");
-    int n = 0;
-    for (auto at = log.find(what); at != std::string::npos; at = log.find(what, at + 1)) ++n;
-    return n;
-  };
+  auto count = [&](const std::string& what) { return count_of(h.read("swarm-drone-5"), what); };
   const auto since = std::chrono::steady_clock::now();
-  bool renewed = false;
-  for (int i = 0; i < 400 && !renewed; ++i) {  // 20 s at most
-    // Each renewal is logged as stuck, then as resumed on the new participant (milliseconds later).
-    renewed = count("event=link_stuck drones=5 ") >= 3 && count("event=resumed source=new_participant drones=5 ") >= 3;
-    if (!renewed) std::this_thread::sleep_for(50ms);
-  }
-  ASSERT_TRUE(renewed) << h.read("swarm-drone-5");
+  // Each renewal is logged as stuck, then as resumed on the new participant (milliseconds later).
+  ASSERT_TRUE(poll_until([&] { return count("event=link_stuck drones=5 ") >= 3 && count("event=resumed source=new_participant drones=5 ") >= 3; }, 20s))
+      << h.read("swarm-drone-5");
   // After 0.5, 1 and 2 s: waiting twice as long each time, not a storm of participants.
   EXPECT_GE(std::chrono::steady_clock::now() - since, 3500ms) << h.read("swarm-drone-5");
   EXPECT_EQ(count("event=link_stuck drones=5 "), 3) << h.read("swarm-drone-5");

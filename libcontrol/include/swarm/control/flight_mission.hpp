@@ -59,6 +59,7 @@ struct LegSpan {
   double turn_rate_rad_s = 0.0;
 };
 std::vector<LegSpan> leg_spans(const scenario::FlightPlan& plan);
+int plan_steps(const scenario::FlightPlan& plan);  // the control steps of the whole plan
 int steps_per_round(const scenario::FlightPlan& plan);
 
 class FlightMission {
