@@ -4,9 +4,11 @@ add_library(swarm_positioning
   src/closed_form.cpp
   src/crlb.cpp
   src/hypotheses.cpp
+  src/integrity.cpp
   src/locate.cpp
   src/ml.cpp
   src/network.cpp
+  src/parity.cpp
   src/problem.cpp
   src/request.cpp
   src/selected_inverse.cpp

@@ -87,12 +87,37 @@ void AdjustmentController::command(int round, const DroneEstimate& e, RoundOutco
   const auto it = belief_.find(e.drone);
   if (it == belief_.end()) return;  // not (or no longer) planned with
   DroneBelief& b = it->second;
-  // A fix far outside what the drone's belief allows is an outlier (a mirror image, a local minimum),
-  // not a reason to fly across the formation: reject it and count it.
-  if (!b.trusted && (e.position - b.position).norm() > plausible_radius(formation_, b)) {
-    ++out.rejected["implausible_fix"];
+  out.assessed.push_back(e);
+  // Integrity first: an estimate whose protection level exceeds the alert limit, or whose fault was
+  // detected and not excluded, moves nobody.
+  if (e.integrity == positioning::IntegrityState::alert) {
+    ++out.alerts;
     return;
   }
+  if (e.integrity == positioning::IntegrityState::unavailable) {
+    ++out.unavailable;
+    return;
+  }
+  // A fix far outside what the drone's belief allows is an outlier (a mirror image, a local minimum),
+  // not a reason to fly across the formation: reject it and count it. Unless the belief is what is
+  // wrong (a drone moved on an undetected fault): a second fix in a row that contradicts it and
+  // agrees with the first (the two within their protection levels of each other; the drone was not
+  // moved in between) re-acquires the drone from the fixes instead of rejecting it for ever.
+  if (!b.trusted && (e.position - b.position).norm() > plausible_radius(formation_, b)) {
+    const bool agrees = b.contradicted > 0 && (e.position - b.contradicting).norm() <= b.contradicting_pl + e.protection_level_m;
+    if (!agrees) {
+      ++b.contradicted;
+      b.contradicting = e.position;
+      b.contradicting_pl = e.protection_level_m;
+      ++out.rejected["implausible_fix"];
+      return;
+    }
+    b.position = e.position;
+    b.covariance = e.covariance;
+    b.fine_rounds = 0;
+    out.reacquired.push_back(e.drone);
+  }
+  b.contradicted = 0;
   if (confirmed) {
     b.last_fix_round = round;
     b.last_error_m = e.slot_error_m;

@@ -2,7 +2,12 @@
 
 #include "swarm/control/adjustment.hpp"
 #include "swarm/positioning/chi_square.hpp"
+#include "swarm/positioning/geometry.hpp"
 #include "swarm/positioning/network.hpp"
+#include "swarm/positioning/parity.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
 
 #include <algorithm>
 #include <cmath>
@@ -98,6 +103,7 @@ std::variant<DroneFix, std::string> SwarmEstimator::locate_one(const ReceiverMea
   f.heading_rad = fix->heading_rad;
   f.residual_rad = fix->residual_rad;
   f.assignment = fix->assignment;
+  protect_own(f, m, beliefs);
   return f;
 }
 
@@ -115,11 +121,135 @@ SwarmEstimator::SwarmEstimator(Formation formation, const AdjustmentConfig& conf
       // goes to the history (where the drift is added) as soon as it is solved, a filter.
       window_rounds_(config.drift_m > 0 ? 1 : std::max(1, config.window_rounds)),
       keep_history_(config.keep_history),
-      drift_m_(config.drift_m) {}
+      drift_m_(config.drift_m),
+      integrity_(config.integrity) {}
 
 DroneEstimate SwarmEstimator::make_estimate(int drone, const Vec2& position, const Eigen::Matrix2d& covariance) const {
   const auto slot = formation_.slot(drone);
   return {drone, position, covariance, slot ? (*slot - position).norm() : 0.0};
+}
+
+void SwarmEstimator::protect(DroneEstimate& e, const positioning::FaultSensitivity& s) const {
+  e.protection_level_m = positioning::protection_level(s, integrity_);
+  e.integrity = positioning::state_for(e.protection_level_m, integrity_);
+}
+
+ReceiverMeasurement SwarmEstimator::screened(const ReceiverMeasurement& m, const SwarmBelief& beliefs, RoundEstimates& out) const {
+  if (model_ != positioning::MeasurementModel::pair_angles || m.angles.size() < 3) return m;
+  const auto receiver = beliefs.find(m.receiver);
+  if (receiver == beliefs.end()) return m;
+  // The known emitters' angles, by index; the directions guessed from the beliefs (the parity test
+  // itself does not depend on them, only where its fit starts).
+  std::vector<int> ids;
+  std::vector<positioning::IndexedAngle> indexed;
+  std::vector<std::size_t> entry;  // indexed angle → its place in m.angles
+  auto index_of = [&](int id) {
+    const auto it = std::find(ids.begin(), ids.end(), id);
+    if (it != ids.end()) return static_cast<int>(it - ids.begin());
+    ids.push_back(id);
+    return static_cast<int>(ids.size()) - 1;
+  };
+  for (std::size_t k = 0; k < m.angles.size(); ++k) {
+    const auto& a = m.angles[k];
+    if (!is_known(a.a) || !is_known(a.b)) continue;
+    const int ia = std::get<positioning::EmitterId>(a.a), ib = std::get<positioning::EmitterId>(a.b);
+    if (!beliefs.count(ia) || !beliefs.count(ib) || ia == ib || !std::isfinite(a.rad)) continue;
+    indexed.push_back({index_of(ia), index_of(ib), a.rad});
+    entry.push_back(k);
+  }
+  if (indexed.size() < 3) return m;
+  std::vector<double> directions;
+  for (int id : ids) directions.push_back(positioning::bearing_to(receiver->second.position, beliefs.at(id).position));
+  const positioning::ParityScreen screen = positioning::screen_pair_angles(indexed, directions, sigma_rad_, integrity_.false_alarm);
+  if (screen.consistent && screen.excluded.empty()) return m;
+  std::vector<std::size_t> drop;
+  if (screen.consistent) {
+    for (int i : screen.excluded) drop.push_back(entry[static_cast<std::size_t>(i)]);
+  } else {
+    drop = entry;  // a fault detected and not excluded: none of these angles can be trusted
+    out.alerts.insert(m.receiver);
+  }
+  out.outliers[m.receiver] += static_cast<int>(drop.size());
+  std::sort(drop.rbegin(), drop.rend());
+  ReceiverMeasurement r = m;
+  for (std::size_t k : drop) r.angles.erase(r.angles.begin() + static_cast<long>(k));
+  return r;
+}
+
+void SwarmEstimator::protect_own(DroneFix& fix, const ReceiverMeasurement& m, const SwarmBelief& beliefs) const {
+  const bool bearings = model_ == positioning::MeasurementModel::bearings;
+  const Vec2 x = fix.estimate.position;
+  // Unknowns: the receiver (x, y), its heading (bearings), then every emitter believed with an
+  // uncertainty (trusted ones are exact).
+  std::map<int, int> column;
+  const int own = bearings ? 3 : 2;
+  int cols = own;
+  auto emitter_id = [&](const positioning::SourceRef& ref) -> std::optional<int> {
+    if (const auto* id = std::get_if<positioning::EmitterId>(&ref)) return *id;
+    if (const auto it = fix.assignment.find(std::get<std::string>(ref)); it != fix.assignment.end()) return it->second;
+    return std::nullopt;
+  };
+  auto believed = [&](int id) -> const DroneBelief* {
+    const auto it = beliefs.find(id);
+    return it == beliefs.end() ? nullptr : &it->second;
+  };
+  auto col_of = [&](int id) {
+    const DroneBelief* b = believed(id);
+    if (!b || b->trusted || !(b->covariance.trace() > 0.0)) return -1;
+    const auto [it, fresh] = column.try_emplace(id, cols);
+    if (fresh) cols += 2;
+    return it->second;
+  };
+  struct Row {
+    Eigen::Vector3d own = Eigen::Vector3d::Zero();
+    std::vector<std::pair<int, Vec2>> emitters;
+  };
+  std::vector<Row> rows;
+  if (bearings) {
+    for (const auto& b : m.bearings) {
+      const auto id = emitter_id(b.emitter);
+      const DroneBelief* e = id ? believed(*id) : nullptr;
+      if (!e) continue;
+      const Vec2 g = positioning::bearing_gradient(x, e->position);
+      Row r;
+      r.own << g.x(), g.y(), -1.0;
+      if (const int c = col_of(*id); c >= 0) r.emitters.emplace_back(c, -g);
+      rows.push_back(std::move(r));
+    }
+  } else {
+    for (const auto& a : m.angles) {
+      const auto ia = emitter_id(a.a), ib = emitter_id(a.b);
+      const DroneBelief* ea = ia ? believed(*ia) : nullptr;
+      const DroneBelief* eb = ib ? believed(*ib) : nullptr;
+      if (!ea || !eb) continue;
+      const double d = positioning::wrap_angle(positioning::bearing_to(x, eb->position) - positioning::bearing_to(x, ea->position));
+      const double sign = d < 0 ? -1.0 : 1.0;
+      const Vec2 ga = positioning::bearing_gradient(x, ea->position), gb = positioning::bearing_gradient(x, eb->position);
+      Row r;
+      r.own.head<2>() = sign * (gb - ga);
+      if (const int c = col_of(*ib); c >= 0) r.emitters.emplace_back(c, -sign * gb);
+      if (const int c = col_of(*ia); c >= 0) r.emitters.emplace_back(c, sign * ga);
+      rows.push_back(std::move(r));
+    }
+  }
+  const auto n = static_cast<Eigen::Index>(rows.size() + 2 * column.size());
+  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(n, cols);
+  Eigen::Index k = 0;
+  for (const Row& r : rows) {
+    jac.row(k).head(own) = r.own.head(own).transpose();
+    for (const auto& [c, v] : r.emitters) jac.block<1, 2>(k, c) += v.transpose();
+    ++k;
+  }
+  // An emitter's belief as two prior rows, whitened to the angle noise: σ·L⁻¹ with LLᵀ its covariance.
+  for (const auto& [id, c] : column) {
+    const Eigen::LLT<Eigen::Matrix2d> llt(beliefs.at(id).covariance + 1e-12 * Eigen::Matrix2d::Identity());
+    const Eigen::Matrix2d whiten = sigma_rad_ * Eigen::Matrix2d(llt.matrixL()).inverse();
+    jac.block<2, 2>(k, c) = whiten;
+    k += 2;
+  }
+  positioning::FaultSensitivity s = positioning::dense_sensitivity(jac, sigma_rad_);
+  // The fix's own covariance already has the emitters' uncertainty left out; the model's includes it.
+  protect(fix.estimate, s);
 }
 
 bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, RoundEstimates& out) {
@@ -301,12 +431,18 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
       window_.pop_front();
     }
   }
+  // Every estimate's protection level from the window it was solved in.
+  std::vector<positioning::FaultSensitivity> sensitivity(ids.size());
+  if (auto s = positioning::network_sensitivities(net, *solution)) sensitivity = std::move(s).value();
+  else
+    for (auto& x : sensitivity) x.covariance = Eigen::Matrix2d::Constant(std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < ids.size(); ++i) {
     if (beliefs.at(ids[i]).trusted || !observed[i]) continue;
     DroneFix f;
     const auto own = fixes.find(ids[i]);
     if (own != fixes.end()) f = own->second;
-    const DroneEstimate joint = make_estimate(ids[i], solution->nodes[i], solution->covariance[i]);
+    DroneEstimate joint = make_estimate(ids[i], solution->nodes[i], solution->covariance[i]);
+    protect(joint, sensitivity[i]);
     f.cooperative = true;
     if (solution->determined[i]) {
       f.estimate = joint;
@@ -319,6 +455,8 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
       f.estimate = agrees ? own->second.estimate : joint;
       f.confirmed = agrees;
     }
+    // A receiver whose own angles failed their parity test with nothing to exclude: not acted on.
+    if (out.alerts.count(ids[i])) f.estimate.integrity = positioning::IntegrityState::alert;
     out.fixes.push_back(std::move(f));
   }
   return true;
@@ -347,8 +485,11 @@ RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const Sw
     for (const auto& [id, b] : beliefs)
       if (!emitting.count(id) && !listening.count(id)) candidates.push_back({id, b.position});
   }
+  // 0. Each receiver's angles screened for gross errors by their parity.
+  std::vector<ReceiverMeasurement> screened_receivers;
+  for (const ReceiverMeasurement& m : round.receivers) screened_receivers.push_back(screened(m, beliefs, out));
   std::map<int, DroneFix> fixes;
-  for (const ReceiverMeasurement& m : round.receivers) {
+  for (const ReceiverMeasurement& m : screened_receivers) {
     auto fix = locate_one(m, emitters, beliefs, candidates);
     if (auto* code = std::get_if<std::string>(&fix)) {
       ++out.rejected[*code];
@@ -369,7 +510,7 @@ RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const Sw
     emitters.push_back({id, beliefs.at(id).position});
   }
   std::vector<ReceiverMeasurement> receivers;
-  for (const ReceiverMeasurement& m : round.receivers) receivers.push_back(rename(m, resolved));
+  for (const ReceiverMeasurement& m : screened_receivers) receivers.push_back(rename(m, resolved));
   if (!resolved.empty())
     for (const ReceiverMeasurement& m : receivers) {
       if (fixes.count(m.receiver) || !beliefs.count(m.receiver) || anonymous(m)) continue;
@@ -407,7 +548,10 @@ RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const Sw
     }
   }
   if (!out.cooperative)
-    for (auto& [id, f] : fixes) out.fixes.push_back(std::move(f));
+    for (auto& [id, f] : fixes) {
+      if (out.alerts.count(id)) f.estimate.integrity = positioning::IntegrityState::alert;
+      out.fixes.push_back(std::move(f));
+    }
   return out;
 }
 

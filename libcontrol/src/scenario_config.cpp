@@ -37,10 +37,21 @@ AdjustmentConfig adjustment_config(const scenario::Scenario& s) {
   c.drift_m = s.noise().drift_m();
   c.keep_station_rounds = s.stop().keep_station_rounds();
   c.trusted.assign(s.trusted_reference().begin(), s.trusted_reference().end());
+  c.integrity = integrity_params(s);
   // Flying, every follower is located alone each round: the cooperative window offsets past rounds by
   // odometry in a frame that does not move, and a flying formation's frame does.
   if (s.has_flight_plan()) c.estimation = Estimation::individual;
   return c;
+}
+
+positioning::IntegrityParams integrity_params(const scenario::Scenario& s) {
+  const scenario::Integrity& i = s.integrity();
+  positioning::IntegrityParams p;
+  p.integrity_risk = i.integrity_risk();
+  p.alert_limit_m = i.alert_limit_m() > 0 ? i.alert_limit_m() : i.alert_limit_fraction() * formation_from_spec(s.formation()).spacing_m();
+  p.fault_probability = i.fault_probability();
+  p.false_alarm = i.false_alarm();
+  return p;
 }
 
 std::vector<int> trusted_references(const scenario::Scenario& s, const Formation& formation) {

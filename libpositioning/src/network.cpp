@@ -135,6 +135,9 @@ struct LocalSystem {
   double sum_squared = 0.0;
   int measurements = 0;
   std::vector<double> residuals;  // per measurement, in the observation's order
+  // With keep_rows: each measurement's Jacobian row as (local column, value) entries.
+  bool keep_rows = false;
+  std::vector<std::vector<std::pair<int, double>>> rows;
 };
 
 // Scratch of local_system, reused across observations: each emitter's bearing and its gradient
@@ -162,6 +165,7 @@ void local_system(const NetworkProblem& p, const Layout& l, const State& s, std:
   out.sum_squared = 0.0;
   out.measurements = 0;
   out.residuals.clear();
+  out.rows.clear();
   const Vec2 rp = s.nodes[ob.receiver] + ob.receiver_offset;
   // One atan2 per emitter, not two per pair angle (the solver's hottest line at 1000 drones).
   const std::size_t k = ob.emitters.size();
@@ -186,6 +190,10 @@ void local_system(const NetworkProblem& p, const Layout& l, const State& s, std:
     row[count++] = {col + 1, v.y()};
   };
   auto flush = [&](double r) {
+    if (out.keep_rows) {
+      out.rows.emplace_back();
+      for (int a = 0; a < count; ++a) out.rows.back().emplace_back(row[a].col, row[a].value);
+    }
     for (int a = 0; a < count; ++a) {
       out.rhs(row[a].col) += row[a].value * r;
       for (int b = 0; b < count; ++b) out.normal(row[a].col, row[b].col) += row[a].value * row[b].value;
@@ -606,6 +614,61 @@ std::vector<std::vector<double>> network_residuals(const NetworkProblem& p, cons
   for (std::size_t o = 0; o < p.observations.size(); ++o) {
     local_system(p, l, s, o, local, scratch);
     out.push_back(local.residuals);
+  }
+  return out;
+}
+
+Result<std::vector<FaultSensitivity>> network_sensitivities(const NetworkProblem& p, const NetworkSolution& solution) {
+  if (auto e = check(p)) return *e;
+  if (solution.nodes.size() != p.nodes.size()) return make_error(ErrorCode::invalid_input, "network: the solution is not of this problem");
+  const Layout l = layout(p, true);
+  State s;
+  s.nodes = solution.nodes;
+  s.headings = solution.headings;
+  s.headings.resize(p.observations.size(), 0.0);
+  std::vector<FaultSensitivity> out(p.nodes.size());
+  const int measured = [&] {
+    int m = 0;
+    for (const NetworkObservation& ob : p.observations) m += static_cast<int>(ob.angles.size() + ob.bearings.size());
+    return m;
+  }();
+  for (std::size_t i = 0; i < p.nodes.size(); ++i) {
+    out[i].covariance = i < solution.covariance.size() ? solution.covariance[i] : Eigen::Matrix2d::Zero();
+    out[i].measurements = measured;
+    out[i].dof = solution.measurements - solution.parameters;
+  }
+  if (l.cols == 0) return out;
+  Normal normal;
+  accumulate(p, l, s, normal, /*with_rhs=*/false);
+  SparseMatrix jtj = assemble(normal, l.cols);
+  for (int k = 0; k < l.cols; ++k) jtj.coeffRef(k, k) += 1e-10 * std::max(jtj.coeff(k, k), 1e-300);
+  PreorderedLdlt ldlt;
+  ldlt.compute(jtj);
+  if (ldlt.info() != Eigen::Success) return make_error(ErrorCode::degenerate_geometry, "network: normal equations not factorisable");
+  // One solve per measurement: u = (JᵀJ)⁻¹aⱼ is what a unit error on it moves every unknown by, and
+  // aⱼᵀu its leverage (1 − Sⱼⱼ).
+  LocalSystem local;
+  local.keep_rows = true;
+  LocalScratch scratch;
+  VectorXd a = VectorXd::Zero(l.cols);
+  for (std::size_t o = 0; o < p.observations.size(); ++o) {
+    local_system(p, l, s, o, local, scratch);
+    for (const auto& row : local.rows) {
+      a.setZero();
+      for (const auto& [c, v] : row)
+        if (local.cols[c] >= 0) a(local.cols[c]) += v;
+      const VectorXd u = ldlt.solve(a);
+      const double leverage = a.dot(u);
+      const double s_jj = 1.0 - leverage;
+      for (std::size_t i = 0; i < p.nodes.size(); ++i) {
+        const int c = l.node_col[i];
+        if (c < 0) continue;
+        const double h = u.segment<2>(c).norm();
+        if (h == 0.0) continue;
+        const double slope = s_jj > 1e-12 ? h * p.sigma_rad / std::sqrt(s_jj) : std::numeric_limits<double>::infinity();
+        out[i].max_slope_m = std::max(out[i].max_slope_m, slope);
+      }
+    }
   }
   return out;
 }

@@ -47,6 +47,10 @@ struct AdjustmentConfig {
   // Station keeping: once converged, this many more round periods, silent while every drone's
   // predicted error stays below quiet_below_m (Mission).
   int keep_station_rounds = 0;
+  // Integrity: the risk every estimate's protection level is computed at, the alert limit above which
+  // the formation does not move a drone on it, and the sensor's fault model (outlier rate per
+  // measurement). alert_limit_m 0: a fraction of the spacing (see AdjustmentController).
+  positioning::IntegrityParams integrity;
 };
 
 struct RoundOutcome {
@@ -55,6 +59,13 @@ struct RoundOutcome {
   std::map<std::string, int> rejected;  // error code → receivers that could not be located
   bool cooperative = false;             // the joint solve was used this round
   int outliers = 0;                     // measurements gated out as gross errors this round
+  // Integrity of the round's estimates: how many there were, how many were not acted on because their
+  // protection level exceeded the alert limit (unavailable) or a fault was detected and not excluded
+  // (alert), and the drones re-acquired (a belief contradicted by consistent fixes, re-initialised).
+  std::vector<DroneEstimate> assessed;  // every estimate of the round, acted on or not
+  int unavailable = 0;
+  int alerts = 0;
+  std::vector<int> reacquired;
   double max_estimated_error_m = 0.0;
   bool converged = false;
 };

@@ -19,6 +19,11 @@ struct DroneBelief {
   double last_error_m = 1e300;  // |slot - estimate| at its last fix
   int fine_rounds = 0;        // consecutive fixes within noise of the slot (averaging gain 1/(n+1))
   bool moved_since_fix = true;  // commanded to move after its last fix: its slot is not yet confirmed
+  // Integrity-ok fixes in a row that contradicted this belief (beyond its plausible radius), and the
+  // last of them: two that agree with each other re-acquire the drone (the belief was wrong).
+  int contradicted = 0;
+  positioning::Vec2 contradicting = positioning::Vec2::Zero();
+  double contradicting_pl = 0.0;  // its protection level
 };
 
 using SwarmBelief = std::map<int, DroneBelief>;

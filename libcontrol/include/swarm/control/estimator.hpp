@@ -16,11 +16,14 @@
 #include "swarm/control/formation.hpp"
 #include "swarm/control/information.hpp"
 #include "swarm/control/measurements.hpp"
+#include "swarm/positioning/integrity.hpp"
 #include "swarm/positioning/locate.hpp"
 
 #include <deque>
+#include <limits>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <variant>
 #include <vector>
@@ -34,6 +37,10 @@ struct DroneEstimate {
   positioning::Vec2 position = positioning::Vec2::Zero();
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
   double slot_error_m = 0.0;  // |slot - estimate|, the controller's own view
+  // Integrity (positioning/integrity.hpp): the horizontal protection level at the configured risk and
+  // what it means for acting on the estimate.
+  double protection_level_m = std::numeric_limits<double>::infinity();
+  positioning::IntegrityState integrity = positioning::IntegrityState::ok;
 };
 
 struct DroneFix {
@@ -53,6 +60,7 @@ struct RoundEstimates {
   std::map<int, std::string> unlocated;   // receiver → why its own fix failed
   std::map<std::string, int> rejected;    // error code → count (own fixes and the joint solve)
   std::map<int, int> outliers;            // receiver → its measurements gated out as gross errors this round
+  std::set<int> alerts;                   // receivers whose own measurements failed their parity test, not excluded
   bool cooperative = false;               // the joint solve was used
 };
 
@@ -93,6 +101,13 @@ class SwarmEstimator {
   std::variant<DroneFix, std::string> locate_one(const ReceiverMeasurement& m, const std::vector<positioning::Emitter>& emitters,
                                                  const SwarmBelief& beliefs, const std::vector<positioning::Emitter>& candidates) const;
   DroneEstimate make_estimate(int drone, const positioning::Vec2& position, const Eigen::Matrix2d& covariance) const;
+  // A receiver's own angles screened for gross errors by their parity (pair angles; positioning/
+  // parity.hpp), the excluded ones counted in `out`.
+  ReceiverMeasurement screened(const ReceiverMeasurement& m, const SwarmBelief& beliefs, RoundEstimates& out) const;
+  // A one-receiver fix's protection level: its measurements and its emitters' believed positions
+  // (their covariance as prior rows: a belief can be wrong too) as one linear model.
+  void protect_own(DroneFix& fix, const ReceiverMeasurement& m, const SwarmBelief& beliefs) const;
+  void protect(DroneEstimate& e, const positioning::FaultSensitivity& s) const;
   bool solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, RoundEstimates& out);
 
   Formation formation_;
@@ -103,6 +118,7 @@ class SwarmEstimator {
   int window_rounds_;
   bool keep_history_;
   double drift_m_;     // σ per axis per round period of each drone's unobserved drift
+  positioning::IntegrityParams integrity_;
   int last_round_ = 0;  // the last round estimated (the drift since grows the history)
   std::deque<WindowRound> window_;
   InformationHistory history_;  // the rounds that left the window

@@ -15,6 +15,8 @@ namespace swarm::control {
 Formation formation_from_spec(const scenario::Formation& spec);
 positioning::MeasurementModel measurement_model(const scenario::Scenario& s);
 AdjustmentConfig adjustment_config(const scenario::Scenario& s);
+// The scenario's integrity block, the alert limit resolved against the formation's spacing.
+positioning::IntegrityParams integrity_params(const scenario::Scenario& s);
 // The frame's references: the scenario's trusted_reference, or the formation's origin and axis drones.
 std::vector<int> trusted_references(const scenario::Scenario& s, const Formation& formation);
 // Flying scenarios: the PID gains and error weights of seed eqs. (22)-(26), and whether to correct.

@@ -16,6 +16,7 @@
 // observations, not with its square.
 
 #include "swarm/positioning/error.hpp"
+#include "swarm/positioning/integrity.hpp"
 #include "swarm/positioning/ml.hpp"
 #include "swarm/positioning/problem.hpp"
 
@@ -89,6 +90,12 @@ Result<InformationPrior> linearize_network(const NetworkProblem& problem, const 
 // Each measurement's residual (measured − predicted, rad) at a solution of the problem: per observation,
 // its angles (pair angles) or bearings in order. For gating gross errors.
 std::vector<std::vector<double>> network_residuals(const NetworkProblem& problem, const NetworkSolution& solution);
+
+// What each node's protection level needs from a solved window (integrity.hpp): its covariance, and
+// the largest horizontal slope over every measurement of the window (a fault on any of them moves
+// every node it is tied to). The information prior (marginalised rounds) and the priors count as
+// fault-free information: their measurements passed the window's test while they were in it.
+Result<std::vector<FaultSensitivity>> network_sensitivities(const NetworkProblem& problem, const NetworkSolution& solution);
 
 // The Cramér-Rao bound of the joint fix at the problem's own node positions (measured values unused):
 // what a schedule would achieve. `determined` flags nodes the geometry leaves free.
