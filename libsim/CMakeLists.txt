@@ -4,6 +4,7 @@ add_library(swarm_sim
   src/airframe.cpp
   src/bound.cpp
   src/flight.cpp
+  src/integrity_tally.cpp
   src/kinematics.cpp
   src/mission.cpp
   src/scoring.cpp

@@ -252,7 +252,8 @@ void SwarmEstimator::protect_own(DroneFix& fix, const ReceiverMeasurement& m, co
   protect(fix.estimate, s);
 }
 
-bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, RoundEstimates& out) {
+bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, RoundEstimates& out, std::size_t max_gated,
+                                  std::string& failure) {
   // Nodes: every drone believed in, in id order.
   std::vector<int> ids;
   std::map<int, int> node;
@@ -336,14 +337,14 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
   // start fell into a local minimum (or a drone did not fly what its odometry says).
   std::optional<positioning::NetworkSolution> solution;
   std::vector<std::pair<std::size_t, std::size_t>> gated;  // (observation, measurement) taken out, in `net`'s indices
-  std::string failure = "network_inconsistent";
+  failure = "network_inconsistent";
   std::vector<std::vector<std::size_t>> all(net.observations.size());  // measurement → index in net
   std::size_t measured = 0;
   for (std::size_t o = 0; o < all.size(); ++o) {
     for (std::size_t k = 0; k < sources[o].entries.size(); ++k) all[o].push_back(k);
     measured += sources[o].entries.size();
   }
-  const double gate = gate_sigmas(measured) * net.sigma_rad;
+  const double gate = gate_sigmas(measured);  // on normalised residuals
   for (const auto& start : starts) {
     // The start is all that differs between attempts: the window is solved in place, and copied
     // only once a gross error must leave it (at 1000 drones a copy per attempt, history included,
@@ -353,8 +354,9 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
     std::vector<std::pair<std::size_t, std::size_t>> removed;
     std::vector<std::vector<std::size_t>> alive;  // per observation, what is left of `all` (once pruned)
     auto attempt = positioning::solve_network(net);
-    while (attempt && removed.size() < kMaxGatedPerRound) {
-      const auto residuals = positioning::network_residuals(pruned ? *pruned : net, *attempt);
+    bool capped = false;
+    while (attempt) {
+      const auto residuals = positioning::network_normalized_residuals(pruned ? *pruned : net, *attempt);
       std::size_t worst_o = 0, worst_k = 0;
       double worst = 0;
       for (std::size_t o = 0; o < residuals.size(); ++o)
@@ -365,6 +367,10 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
             worst_k = k;
           }
       if (worst <= gate) break;
+      if (removed.size() >= max_gated) {
+        capped = true;
+        break;
+      }
       if (!pruned) {
         pruned = net;
         alive = all;
@@ -384,6 +390,7 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
       failure = "network_" + std::string(positioning::to_string(attempt.error().code));
       continue;
     }
+    if (capped) continue;  // more gross errors than this attempt may exclude
     const int dof = attempt->measurements - attempt->parameters;
     const double cost = attempt->sum_squared / (net.sigma_rad * net.sigma_rad);
     if (dof > 0 && cost > positioning::chi_square_quantile(0.999, dof)) continue;
@@ -392,10 +399,7 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
     gated = std::move(removed);
     break;
   }
-  if (!solution) {
-    ++out.rejected[failure];
-    return false;
-  }
+  if (!solution) return false;
   // Gross errors leave the window for good, counted against the receiver that measured them.
   {
     std::map<std::pair<WindowRound*, std::size_t>, std::vector<std::size_t>> drop;  // (round, receiver) → entries
@@ -540,12 +544,44 @@ RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const Sw
     // Every round period since the last round (more than one after silent ones) let the drones drift.
     if (drift_m_ > 0 && last_round_ > 0 && round.round > last_round_) history_.add_drift(drift_m_ * drift_m_ * (round.round - last_round_), sigma_rad_);
     last_round_ = round.round;
-    // An inconsistent window or history (a drone did not fly what it reported) falls back to this round.
-    if (!solve_window(beliefs, fixes, out) && (window_.size() > 1 || !history_.empty())) {
-      window_.erase(window_.begin(), window_.end() - 1);
+    // A round is solved with what the history and the window say, excluding a few gross errors. When
+    // it needs more than a few, the prior is the suspect (an undetected fault folded into the history
+    // or the window holds a drone where it is not, and every new measurement of it would be rejected
+    // against it: lock-in), so the prior is a fault mode of its own: the round is solved again without
+    // the history, then with this round alone, and only if neither is consistent with the prior
+    // kept and more exclusions allowed. A drone that did not fly what it reported falls back the same way.
+    std::string failure;
+    const std::size_t measured = [&] {
+      std::size_t n = 0;
+      for (const WindowRound& held : window_)
+        for (const ReceiverMeasurement& m : held.receivers) n += m.angles.size() + m.bearings.size();
+      return n;
+    }();
+    const std::size_t few = std::max<std::size_t>(2, measured / 50);
+    bool solved = solve_window(beliefs, fixes, out, few, failure);
+    if (!solved && (window_.size() > 1 || !history_.empty())) {
+      const std::deque<WindowRound> window = window_;
+      const InformationHistory history = history_;
       history_.clear();
-      solve_window(beliefs, fixes, out);
+      solved = solve_window(beliefs, fixes, out, few, failure);
+      if (!solved && window_.size() > 1) {
+        window_.erase(window_.begin(), window_.end() - 1);
+        solved = solve_window(beliefs, fixes, out, few, failure);
+      }
+      if (!solved) {
+        window_ = window;
+        history_ = history;
+        solved = solve_window(beliefs, fixes, out, kMaxGatedPerRound, failure);
+      }
+      if (!solved && (window_.size() > 1 || !history_.empty())) {
+        window_.erase(window_.begin(), window_.end() - 1);
+        history_.clear();
+        solved = solve_window(beliefs, fixes, out, kMaxGatedPerRound, failure);
+      }
+    } else if (!solved) {
+      solved = solve_window(beliefs, fixes, out, kMaxGatedPerRound, failure);
     }
+    if (!solved) ++out.rejected[failure];
   }
   if (!out.cooperative)
     for (auto& [id, f] : fixes) {

@@ -618,6 +618,51 @@ std::vector<std::vector<double>> network_residuals(const NetworkProblem& p, cons
   return out;
 }
 
+std::vector<std::vector<double>> network_normalized_residuals(const NetworkProblem& p, const NetworkSolution& solution) {
+  std::vector<std::vector<double>> out;
+  if (check(p) || solution.nodes.size() != p.nodes.size()) return out;
+  const Layout l = layout(p, true);
+  State s;
+  s.nodes = solution.nodes;
+  s.headings = solution.headings;
+  s.headings.resize(p.observations.size(), 0.0);
+  std::optional<SelectedInverse> inverse;
+  PreorderedLdlt ldlt;
+  if (l.cols > 0) {
+    Normal normal;
+    accumulate(p, l, s, normal, /*with_rhs=*/false);
+    SparseMatrix jtj = assemble(normal, l.cols);
+    for (int k = 0; k < l.cols; ++k) jtj.coeffRef(k, k) += 1e-10 * std::max(jtj.coeff(k, k), 1e-300);
+    ldlt.compute(jtj);
+    if (ldlt.info() == Eigen::Success) inverse.emplace(ldlt);
+  }
+  LocalSystem local;
+  local.keep_rows = true;
+  LocalScratch scratch;
+  for (std::size_t o = 0; o < p.observations.size(); ++o) {
+    local_system(p, l, s, o, local, scratch);
+    std::vector<double> w;
+    for (std::size_t k = 0; k < local.rows.size(); ++k) {
+      // Leverage aⱼᵀ(JᵀJ)⁻¹aⱼ from the selected inverse: every pair of a row's unknowns shares an
+      // observation, so it lies on the factor's pattern.
+      double h = 0.0;
+      bool known = inverse.has_value();
+      for (const auto& [ca, va] : local.rows[k])
+        for (const auto& [cb, vb] : local.rows[k]) {
+          const int ga = local.cols[ca], gb = local.cols[cb];
+          if (ga < 0 || gb < 0 || !known) continue;
+          const auto z = inverse->at(ga, gb);
+          if (!z) known = false;
+          else h += va * vb * *z;
+        }
+      const double s_jj = known ? 1.0 - h : 1.0;
+      w.push_back(s_jj > 1e-9 ? local.residuals[k] / (p.sigma_rad * std::sqrt(s_jj)) : 0.0);
+    }
+    out.push_back(std::move(w));
+  }
+  return out;
+}
+
 Result<std::vector<FaultSensitivity>> network_sensitivities(const NetworkProblem& p, const NetworkSolution& solution) {
   if (auto e = check(p)) return *e;
   if (solution.nodes.size() != p.nodes.size()) return make_error(ErrorCode::invalid_input, "network: the solution is not of this problem");

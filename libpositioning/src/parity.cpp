@@ -16,7 +16,12 @@ namespace {
 struct DirectionFit {
   double statistic = 0.0;
   int dof = 0;
+  double least_check = 0.0;  // min_j S_jj of the retained angles: 0 for one no relation checks
 };
+
+// A retained angle the parity relations barely involve (S_jj below this) could carry a fault unseen:
+// an exclusion that leaves one is not accepted.
+constexpr double kMinCheck = 0.05;
 
 // Fits the directions of the emitters the retained angles name (the first one fixed) and returns
 // Σ (r/σ)²; nullopt when they do not determine the directions (an emitter cut off by the exclusion).
@@ -39,7 +44,6 @@ std::optional<DirectionFit> fit_directions(const std::vector<IndexedAngle>& angl
     if (e != fixed) column[static_cast<std::size_t>(e)] = cols++;
   const int dof = m - cols;
   if (dof < 1) return std::nullopt;
-  std::vector<double> d = guess;
   auto cost = [&](const std::vector<double>& dir) {
     double s = 0.0;
     for (std::size_t i = 0; i < angles.size(); ++i)
@@ -49,6 +53,7 @@ std::optional<DirectionFit> fit_directions(const std::vector<IndexedAngle>& angl
       }
     return s;
   };
+  auto descend = [&](std::vector<double> d) {
   double current = cost(d);
   for (int it = 0; it < 30; ++it) {
     Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(cols, cols);
@@ -70,7 +75,7 @@ std::optional<DirectionFit> fit_directions(const std::vector<IndexedAngle>& angl
       }
     }
     const Eigen::LDLT<Eigen::MatrixXd> ldlt(jtj);
-    if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12)) return std::nullopt;
+    if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12)) return std::optional<std::pair<double, std::vector<double>>>();
     const Eigen::VectorXd step = ldlt.solve(jtr);
     // Halve a step that does not lower the cost (the |·| kink at 0 and π).
     double scale = 1.0;
@@ -90,7 +95,60 @@ std::optional<DirectionFit> fit_directions(const std::vector<IndexedAngle>& angl
     }
     if (!taken) break;
   }
-  return DirectionFit{current / (sigma_rad * sigma_rad), dof};
+  return std::optional<std::pair<double, std::vector<double>>>(std::make_pair(current, d));
+  };
+  // Starts: the guess, and the directions the angles themselves give from each emitter taken as the
+  // reference, every sign pattern (a start from the angles alone does not depend on the beliefs, and
+  // one of the references is free of any single fault).
+  std::vector<std::vector<double>> starts{guess};
+  const std::vector<int> emitters(named.begin(), named.end());
+  if (emitters.size() <= 6)
+    for (int ref : emitters) {
+      std::vector<double> theta(guess.size(), -1.0);
+      for (std::size_t i = 0; i < angles.size(); ++i) {
+        if (!keep[i]) continue;
+        if (angles[i].a == ref) theta[static_cast<std::size_t>(angles[i].b)] = angles[i].rad;
+        if (angles[i].b == ref) theta[static_cast<std::size_t>(angles[i].a)] = angles[i].rad;
+      }
+      std::vector<int> others;
+      for (int e : emitters)
+        if (e != ref && theta[static_cast<std::size_t>(e)] >= 0) others.push_back(e);
+      if (others.size() + 1 != emitters.size() || others.empty()) continue;
+      // The first other emitter's sign is the mirror image's: fixed.
+      for (unsigned mask = 0; mask < (1u << (others.size() - 1)); ++mask) {
+        std::vector<double> d = guess;
+        d[static_cast<std::size_t>(ref)] = 0.0;
+        for (std::size_t k = 0; k < others.size(); ++k) {
+          const double sign = k == 0 || !(mask & (1u << (k - 1))) ? 1.0 : -1.0;
+          d[static_cast<std::size_t>(others[k])] = sign * theta[static_cast<std::size_t>(others[k])];
+        }
+        starts.push_back(std::move(d));
+      }
+    }
+  std::optional<std::pair<double, std::vector<double>>> best;
+  for (const auto& start : starts) {
+    auto fit = descend(start);
+    if (!fit) continue;
+    if (!best || fit->first < best->first) best = std::move(fit);
+    if (best->first <= 1e-30) break;
+  }
+  if (!best) return std::nullopt;
+  const std::vector<double>& d = best->second;
+  // S_jj = 1 − a_jᵀ(JᵀJ)⁻¹a_j at the fit.
+  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(m, cols);
+  int row = 0;
+  for (std::size_t i = 0; i < angles.size(); ++i) {
+    if (!keep[i]) continue;
+    const double sign = wrap_angle(d[angles[i].b] - d[angles[i].a]) < 0 ? -1.0 : 1.0;
+    const int ca = column[static_cast<std::size_t>(angles[i].a)], cb = column[static_cast<std::size_t>(angles[i].b)];
+    if (cb >= 0) j(row, cb) = sign;
+    if (ca >= 0) j(row, ca) = -sign;
+    ++row;
+  }
+  const Eigen::MatrixXd h = j * (j.transpose() * j).ldlt().solve(j.transpose());
+  double least = 1.0;
+  for (int k = 0; k < m; ++k) least = std::min(least, 1.0 - h(k, k));
+  return DirectionFit{best->first / (sigma_rad * sigma_rad), dof, least};
 }
 
 }  // namespace
@@ -110,13 +168,15 @@ ParityScreen screen_pair_angles(const std::vector<IndexedAngle>& angles, const s
   if (n > 20) return out;  // C(n, 2) fits would be too many; the joint solve's gate is left
   for (int k = 1; k <= max_excluded; ++k) {
     std::optional<ParityScreen> best;
+    int passing = 0;
     std::vector<int> pick(static_cast<std::size_t>(k));
     auto visit = [&](auto&& self, int start, int depth) -> void {
       if (depth == k) {
         std::fill(keep.begin(), keep.end(), true);
         for (int i : pick) keep[static_cast<std::size_t>(i)] = false;
         const auto fit = fit_directions(angles, keep, directions, sigma_rad);
-        if (!fit || fit->statistic > chi_square_quantile(1.0 - p_fa, fit->dof)) return;
+        if (!fit || fit->least_check < kMinCheck || fit->statistic > chi_square_quantile(1.0 - p_fa, fit->dof)) return;
+        ++passing;
         if (!best || fit->statistic < best->statistic) best = ParityScreen{pick, true, fit->statistic, fit->dof};
         return;
       }
@@ -126,6 +186,9 @@ ParityScreen screen_pair_angles(const std::vector<IndexedAngle>& angles, const s
       }
     };
     visit(visit, 0, 0);
+    // Two different exclusions that both explain the angles (unsigned angles admit mirrored
+    // direction sets): which angles are faulty is not known, so none is trusted.
+    if (passing > 1) return out;
     if (best) return *best;
   }
   return out;

@@ -195,6 +195,10 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
     r.cooperative = report.outcome.cooperative;
     r.outliers = report.outcome.outliers;
     for (const control::DroneEstimate& e : report.outcome.estimates) r.fix_sigma_m[e.drone] = std::sqrt(e.covariance.trace());
+    for (const control::DroneEstimate& e : report.outcome.assessed)
+      if (const auto at = measured_at.find(e.drone); at != measured_at.end() && !report.emitters.empty())
+        r.integrity.push_back({e.drone, (e.position - at->second).norm(), e.protection_level_m, e.integrity});
+    r.reacquired = report.outcome.reacquired;
     result.rounds.push_back(r);
     result.rounds_used = report.round;
     result.emissions_total = report.emissions_total;

@@ -97,6 +97,9 @@ int main(int argc, char** argv) {
   std::string estimation, policy;
   auto* seed_opt = simulate->add_option("--seed", seed, "Random seed (default: the scenario's)");
   auto* sigma_opt = simulate->add_option("--sigma-deg", sigma_deg, "Override the bearing noise σ (degrees)")->check(finite_range(0.0, 10.0));
+  double outlier_fraction = 0, outlier_deg = 0;
+  auto* outlier_fraction_opt = simulate->add_option("--outlier-fraction", outlier_fraction, "Override the sensor's gross-error rate (noise.outlier_fraction)")->check(finite_range(0.0, 0.5));
+  auto* outlier_deg_opt = simulate->add_option("--outlier-deg", outlier_deg, "Override the gross errors' size, uniform in ± this (noise.outlier_deg)")->check(finite_range(0.0, 90.0));
   simulate->add_option("--estimation", estimation, "cooperative | individual")->check(CLI::IsMember({"cooperative", "individual"}));
   simulate->add_option("--policy", policy, "crlb-greedy | fixed-schedule")->check(CLI::IsMember({"crlb-greedy", "fixed-schedule"}));
 
@@ -300,6 +303,8 @@ int main(int argc, char** argv) {
   if (*simulate) {
     if (*seed_opt) sim.overrides.seed = seed;
     if (*sigma_opt) sim.overrides.sigma_deg = sigma_deg;
+    if (*outlier_fraction_opt) sim.overrides.outlier_fraction = outlier_fraction;
+    if (*outlier_deg_opt) sim.overrides.outlier_deg = outlier_deg;
     if (!estimation.empty()) sim.overrides.individual = estimation == "individual";
     if (!policy.empty()) sim.overrides.fixed_schedule = policy == "fixed-schedule";
     return swarm::cli::run_simulate(sim, std::cout, std::cerr);

@@ -32,6 +32,16 @@ nlohmann::ordered_json round_json(const sim::RoundRecord& r) {
   j["unlocated"] = r.rejected;
   if (!r.rejected_by_code.empty()) j["unlocated_by_code"] = r.rejected_by_code;
   j["outliers"] = r.outliers;
+  if (!r.emitters.empty()) {
+    int misleading = 0, alerts = 0, unavailable = 0;
+    for (const sim::IntegritySample& i : r.integrity) {
+      misleading += i.misleading() ? 1 : 0;
+      alerts += i.state == positioning::IntegrityState::alert ? 1 : 0;
+      unavailable += i.state == positioning::IntegrityState::unavailable ? 1 : 0;
+    }
+    j["integrity"] = {{"estimates", r.integrity.size()}, {"misleading", misleading}, {"alerts", alerts}, {"unavailable", unavailable}};
+    if (!r.reacquired.empty()) j["reacquired"] = r.reacquired;
+  }
   return j;
 }
 
@@ -50,6 +60,30 @@ std::string final_line(bool converged, int rounds, int emissions, const sim::For
   return fmt::format("{} after {} round(s), {} emissions: max slot error {:.3e} m (FY{:02d}), rms {:.3e} m\n",
                      converged ? "converged" : "NOT converged", rounds, emissions, last.max_slot_error_m, last.worst_drone,
                      last.rms_slot_error_m);
+}
+
+nlohmann::ordered_json integrity_json(const sim::IntegrityTally& t, const positioning::IntegrityParams& p) {
+  nlohmann::ordered_json j;
+  j["estimates"] = t.estimates;
+  j["ok"] = t.ok;
+  j["unavailable"] = t.unavailable;
+  j["alerts"] = t.alerts;
+  j["misleading"] = t.misleading;
+  j["hazardous"] = t.hazardous;
+  j["availability"] = t.availability();
+  j["misleading_rate_bound95"] = t.misleading_rate_bound();
+  j["integrity_risk"] = p.integrity_risk;
+  j["alert_limit_m"] = p.alert_limit_m;
+  j["worst_error_over_pl"] = t.worst_error_over_pl;
+  return j;
+}
+
+std::string integrity_line(const sim::IntegrityTally& t, const positioning::IntegrityParams& p) {
+  return fmt::format(
+      "integrity: {} estimates, availability {:.2f} % (alert limit {:.2f} m), {} unavailable, {} alerts, {} misleading ({} hazardous; "
+      "rate ≤ {:.2e} at 95 %, configured risk {:.0e}), worst error/PL {:.3f}\n",
+      t.estimates, 100.0 * t.availability(), p.alert_limit_m, t.unavailable, t.alerts, t.misleading, t.hazardous, t.misleading_rate_bound(),
+      p.integrity_risk, t.worst_error_over_pl);
 }
 
 void print_table(const sim::MissionResult& m, std::ostream& out) {

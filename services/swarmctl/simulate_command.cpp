@@ -104,6 +104,9 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
 
   if (options.runs <= 1) {
     const sim::MissionResult m = sim::run_adjustment_mission(s, options.overrides);
+    const positioning::IntegrityParams integrity = control::integrity_params(s);
+    sim::IntegrityTally tally;
+    for (const sim::RoundRecord& r : m.rounds) tally.add(r, integrity.alert_limit_m);
     if (options.json) {
       for (const sim::RoundRecord& r : m.rounds) out << round_json(r).dump() << "\n";
       nlohmann::ordered_json summary;
@@ -116,9 +119,11 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
       summary["estimation"] = m.estimation;
       if (m.snapshots_per_round > 1) summary["snapshots_per_round"] = m.snapshots_per_round;
       if (m.final_crlb_max_m > 0) summary["final_crlb_max_m"] = m.final_crlb_max_m;
+      summary["integrity"] = integrity_json(tally, integrity);
       out << nlohmann::ordered_json{{"summary", summary}}.dump() << "\n";
     } else {
       print_table(m, out);
+      out << integrity_line(tally, integrity);
     }
     if (!options.plot_path.empty()) {
       std::ofstream svg(options.plot_path);
@@ -137,6 +142,8 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
   std::vector<int> rounds;
   int converged = 0;
   DroneAccuracy accuracy;
+  const positioning::IntegrityParams integrity = control::integrity_params(s);
+  sim::IntegrityTally tally;
   for (int k = 0; k < options.runs; ++k) {
     sim::MissionOverrides o = options.overrides;
     o.seed = base_seed + static_cast<std::uint64_t>(k);
@@ -146,6 +153,7 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
     rounds.push_back(m.rounds_used);
     converged += m.converged ? 1 : 0;
     accuracy.add(m, sim::mission_bound(s, m, o));
+    for (const sim::RoundRecord& r : m.rounds) tally.add(r, integrity.alert_limit_m);
   }
   double mean = 0, crlb_mean = 0, rounds_mean = 0;
   for (int k = 0; k < options.runs; ++k) {
@@ -166,12 +174,14 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
       j["worst_bound_ratio"] = accuracy.worst_ratio();
       j["overall_bound_ratio"] = accuracy.overall_ratio();
     }
+    j["integrity"] = integrity_json(tally, integrity);
     out << nlohmann::ordered_json{{"monte_carlo", j}}.dump() << "\n";
   } else {
     out << fmt::format("scenario {}: {} runs (seeds {}..{}), {} converged, mean {:.2f} rounds\n", s.name(), options.runs, base_seed,
                        base_seed + static_cast<std::uint64_t>(options.runs) - 1, converged, rounds_mean);
     out << fmt::format("final max slot error: mean {:.4f} m, p95 {:.4f} m, worst {:.4f} m\n", mean, p95, worst);
     if (crlb_mean > 0) out << fmt::format("one-round CRLB of the final geometry (max over receivers): {:.4f} m\n", crlb_mean);
+    out << integrity_line(tally, integrity);
     if (!accuracy.empty()) accuracy.print(out);
   }
   return converged == options.runs ? 0 : 1;

@@ -108,7 +108,10 @@ class SwarmEstimator {
   // (their covariance as prior rows: a belief can be wrong too) as one linear model.
   void protect_own(DroneFix& fix, const ReceiverMeasurement& m, const SwarmBelief& beliefs) const;
   void protect(DroneEstimate& e, const positioning::FaultSensitivity& s) const;
-  bool solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, RoundEstimates& out);
+  // Solves the window, excluding up to `max_gated` gross errors; false (and why in `failure`) when no
+  // start gives a solution consistent within noise.
+  bool solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, RoundEstimates& out, std::size_t max_gated,
+                    std::string& failure);
 
   Formation formation_;
   positioning::MeasurementModel model_;

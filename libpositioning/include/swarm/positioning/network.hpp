@@ -91,6 +91,11 @@ Result<InformationPrior> linearize_network(const NetworkProblem& problem, const 
 // its angles (pair angles) or bearings in order. For gating gross errors.
 std::vector<std::vector<double>> network_residuals(const NetworkProblem& problem, const NetworkSolution& solution);
 
+// Each measurement's normalised residual r_j / (σ √S_jj) at a solution (Baarda's data snooping: the
+// largest one is the most likely single fault, whatever the measurements' leverages); 0 for one no
+// other measurement checks (S_jj ≈ 0).
+std::vector<std::vector<double>> network_normalized_residuals(const NetworkProblem& problem, const NetworkSolution& solution);
+
 // What each node's protection level needs from a solved window (integrity.hpp): its covariance, and
 // the largest horizontal slope over every measurement of the window (a fault on any of them moves
 // every node it is tied to). The information prior (marginalised rounds) and the priors count as

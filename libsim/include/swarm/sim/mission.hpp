@@ -8,6 +8,7 @@
 // (flight.hpp).
 
 #include "swarm/control/formation.hpp"
+#include "swarm/positioning/integrity.hpp"
 #include "swarm/scenario/scenario.pb.h"
 #include "swarm/sim/body.hpp"
 #include "swarm/sim/scoring.hpp"
@@ -34,6 +35,17 @@ struct MissionOverrides {
   std::optional<double> quiet_below_m;     // the scenario's emitter_policy.quiet_below_m
 };
 
+// One estimate of a round scored against the truth where its measurements were taken (here, outside
+// the firewall): the Stanford diagram's point (protection level, error) and what the estimate said
+// of itself.
+struct IntegritySample {
+  int drone = 0;
+  double error_m = 0.0;
+  double protection_level_m = 0.0;
+  positioning::IntegrityState state = positioning::IntegrityState::ok;
+  [[nodiscard]] bool misleading() const { return state == positioning::IntegrityState::ok && error_m > protection_level_m; }
+};
+
 struct RoundRecord {
   int round = 0;  // 0: the initial state
   std::vector<int> emitters;
@@ -47,6 +59,8 @@ struct RoundRecord {
   std::map<int, double> fix_sigma_m;         // per drone fixed this round: sqrt(trace) of its fix's covariance
   std::map<int, Eigen::Vector2d> positions;  // true, formation frame, after the round's moves
   std::map<int, Eigen::Vector2d> measured_at;  // true, when the round's bearings were taken (empty: a silent period)
+  std::vector<IntegritySample> integrity;      // every estimate of the round
+  std::vector<int> reacquired;
 };
 
 struct MissionResult {
