@@ -122,7 +122,8 @@ SwarmEstimator::SwarmEstimator(Formation formation, const AdjustmentConfig& conf
       window_rounds_(config.drift_m > 0 ? 1 : std::max(1, config.window_rounds)),
       keep_history_(config.keep_history),
       drift_m_(config.drift_m),
-      integrity_(config.integrity) {}
+      integrity_(config.integrity),
+      noise_free_(!(config.sigma_rad > 0)) {}
 
 DroneEstimate SwarmEstimator::make_estimate(int drone, const Vec2& position, const Eigen::Matrix2d& covariance) const {
   const auto slot = formation_.slot(drone);
@@ -131,7 +132,9 @@ DroneEstimate SwarmEstimator::make_estimate(int drone, const Vec2& position, con
 
 void SwarmEstimator::protect(DroneEstimate& e, const positioning::FaultSensitivity& s) const {
   e.protection_level_m = positioning::protection_level(s, integrity_);
-  e.integrity = positioning::state_for(e.protection_level_m, integrity_);
+  // A noise-free sensor (σ = 0) has no noise or fault model for the level to bound: it is reported
+  // (at the default weights' σ) but no estimate is held back on it.
+  e.integrity = noise_free_ ? positioning::IntegrityState::ok : positioning::state_for(e.protection_level_m, integrity_);
 }
 
 ReceiverMeasurement SwarmEstimator::screened(const ReceiverMeasurement& m, const SwarmBelief& beliefs, RoundEstimates& out) const {

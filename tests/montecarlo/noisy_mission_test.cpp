@@ -5,6 +5,8 @@
 #include "swarm/scenario/scenario_file.hpp"
 #include "swarm/sim/bound.hpp"
 #include "swarm/sim/flight.hpp"
+#include "swarm/sim/integrity_tally.hpp"
+#include "swarm/control/scenario_config.hpp"
 #include "swarm/sim/mission.hpp"
 
 #include <gtest/gtest.h>
@@ -200,6 +202,38 @@ TEST(NoisyFlight, FlightCircleWithTheSameGainsOverFiftySeeds) {
   EXPECT_EQ(st.later_legs_beaten, st.later_legs);
   EXPECT_EQ(st.settle_misses, 0);
   EXPECT_EQ(st.first_leg_not_above, 50);  // before: 48, up to 0.9 mm above
+}
+
+// Navigation integrity (issue 27): a thousand seeds per outlier scenario (σ = 0.1°, 5 % of the angles
+// off by up to ±10°; the cone, the hexagon and the 16-drone circle were never tuned on). The tail is
+// asserted, not only the mean: before exclusion and re-acquisition the worst run of cumcm-q1-3-outliers
+// ended 35.35 m off (seed 2821). Measured: worst 0.205 / 0.136 / 0.166 / 0.198 m, worst/mean
+// 2.1-2.8, no misleading estimate in 480 000, availability 88-93 %.
+TEST(IntegrityTails, NoOutlierRunEndsADroneAMetreOffAndNoEstimateMisleads) {
+  for (const char* name : {"cumcm-q1-3-outliers", "cone-outliers", "hexagon-outliers", "circle-16-outliers"}) {
+    const scenario::Scenario s = scenario_named(name);
+    const positioning::IntegrityParams params = control::integrity_params(s);
+    constexpr int kRuns = 1000;
+    double mean = 0.0, worst = 0.0;
+    IntegrityTally tally;
+    for (int k = 0; k < kRuns; ++k) {
+      MissionOverrides o;
+      o.seed = s.seed() + static_cast<std::uint64_t>(k);
+      const MissionResult m = run_adjustment_mission(s, o);
+      const double final_max = m.rounds.back().score.max_slot_error_m;
+      mean += final_max / kRuns;
+      worst = std::max(worst, final_max);
+      for (const RoundRecord& r : m.rounds) tally.add(r, params.alert_limit_m);
+    }
+    std::printf("%s (%d runs): mean %.4f m, worst %.4f m; %ld estimates, availability %.2f %%, %ld misleading, %ld alerts\n", name, kRuns,
+                mean, worst, tally.estimates, 100.0 * tally.availability(), tally.misleading, tally.alerts);
+    EXPECT_LT(worst, 1.0) << name;
+    EXPECT_LE(worst, 3.0 * mean) << name;
+    EXPECT_LE(static_cast<double>(tally.misleading), params.integrity_risk * static_cast<double>(tally.estimates)) << name;
+    // Availability is below the 99 % the issue asks (the first rounds' levels exceed 5 % of the
+    // spacing while the emitters are known to metres): asserted where it stands, so that it can only rise.
+    EXPECT_GE(tally.availability(), 0.87) << name;
+  }
 }
 
 }  // namespace

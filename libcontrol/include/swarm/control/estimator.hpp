@@ -122,6 +122,7 @@ class SwarmEstimator {
   bool keep_history_;
   double drift_m_;     // σ per axis per round period of each drone's unobserved drift
   positioning::IntegrityParams integrity_;
+  bool noise_free_;  // the sensor's σ is 0: protection levels are reported, not acted on
   int last_round_ = 0;  // the last round estimated (the drift since grows the history)
   std::deque<WindowRound> window_;
   InformationHistory history_;  // the rounds that left the window
