@@ -77,6 +77,10 @@ msg::PositionEstimate to_msg(int round, const control::DroneFix& f) {
   e.cov_xy(f.estimate.covariance(0, 1));
   e.cov_yy(f.estimate.covariance(1, 1));
   e.residual_rad(f.residual_rad);
+  e.protection_level_m(f.estimate.protection_level_m);
+  e.integrity(f.estimate.integrity == positioning::IntegrityState::alert         ? msg::INTEGRITY_ALERT
+              : f.estimate.integrity == positioning::IntegrityState::unavailable ? msg::INTEGRITY_UNAVAILABLE
+                                                                                 : msg::INTEGRITY_OK);
   for (const auto& [signal, emitter] : f.assignment) {
     msg::SignalAssignment a;
     a.signal(static_cast<std::uint32_t>(std::stoul(signal.substr(1))));
@@ -98,6 +102,10 @@ control::DroneFix from_msg(const msg::PositionEstimate& e, const control::Format
   f.cooperative = e.method() == msg::METHOD_COOPERATIVE;
   f.residual_rad = e.residual_rad();
   if (!std::isnan(e.heading_rad())) f.heading_rad = e.heading_rad();
+  f.estimate.protection_level_m = e.protection_level_m();
+  f.estimate.integrity = e.integrity() == msg::INTEGRITY_ALERT         ? positioning::IntegrityState::alert
+                         : e.integrity() == msg::INTEGRITY_UNAVAILABLE ? positioning::IntegrityState::unavailable
+                                                                       : positioning::IntegrityState::ok;
   return f;
 }
 
