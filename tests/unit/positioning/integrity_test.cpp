@@ -55,15 +55,18 @@ TEST(Parity, CleanAnglesPassWithThreeRelationsAndNothingExcluded) {
 TEST(Parity, OnePlantedFaultIsExcludedWhereverTheReceiverIs) {
   // Several receivers and every angle in turn: a 5° error on it is found and only it is excluded.
   int excluded_right = 0, cases = 0;
-  for (const Vec2 p : {Vec2(30, 70), Vec2(-60, 20), Vec2(40, -80), Vec2(120, 60)})
+  for (const Vec2& p : {Vec2(30, 70), Vec2(-60, 20), Vec2(40, -80), Vec2(120, 60)}) {
     for (int k = 0; k < 6; ++k) {
       const Screened s = measure(p, {{k, 5.0 * kDeg}}, 10 + static_cast<std::uint64_t>(k));
       const ParityScreen r = screen_pair_angles(s.angles, s.guess, kSigma);
       ++cases;
       if (r.consistent && r.excluded == std::vector<int>{k}) ++excluded_right;
       // Never a wrong exclusion that keeps the fault: either the right one, or an alert.
-      if (r.consistent) EXPECT_EQ(r.excluded, std::vector<int>{k}) << "receiver " << p.transpose() << " angle " << k;
+      if (r.consistent) {
+        EXPECT_EQ(r.excluded, std::vector<int>{k}) << "receiver " << p.transpose() << " angle " << k;
+      }
     }
+  }
   EXPECT_GE(excluded_right, cases - 2);
 }
 
