@@ -10,8 +10,10 @@
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <set>
+#include <tuple>
 
 namespace swarm::control {
 namespace {
@@ -561,28 +563,27 @@ RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const Sw
       return n;
     }();
     const std::size_t few = std::max<std::size_t>(2, measured / 50);
+    // What each attempt keeps of the prior, and how many exclusions it may make; in order, the first
+    // consistent one wins. A failed attempt leaves the window and the history as they were, so they are
+    // copied (for the attempts that leave part of them out) only once the first one has failed.
+    enum class Keep { all, window, newest };
+    const std::array<std::pair<Keep, std::size_t>, 5> attempts{
+        {{Keep::all, few}, {Keep::window, few}, {Keep::newest, few}, {Keep::all, kMaxGatedPerRound}, {Keep::newest, kMaxGatedPerRound}}};
     bool solved = solve_window(beliefs, fixes, out, few, failure);
-    if (!solved && (window_.size() > 1 || !history_.empty())) {
+    if (!solved) {
       const std::deque<WindowRound> window = window_;
       const InformationHistory history = history_;
-      history_.clear();
-      solved = solve_window(beliefs, fixes, out, few, failure);
-      if (!solved && window_.size() > 1) {
-        window_.erase(window_.begin(), window_.end() - 1);
-        solved = solve_window(beliefs, fixes, out, few, failure);
-      }
-      if (!solved) {
+      std::set<std::tuple<std::size_t, bool, std::size_t>> tried{{window.size(), !history.empty(), few}};
+      for (const auto& [keep, max_gated] : attempts) {
+        const std::size_t rounds = keep == Keep::newest ? 1 : window.size();
+        const bool with_history = keep == Keep::all && !history.empty();
+        if (!tried.insert({rounds, with_history, max_gated}).second) continue;  // the same problem again
         window_ = window;
         history_ = history;
-        solved = solve_window(beliefs, fixes, out, kMaxGatedPerRound, failure);
+        if (!with_history) history_.clear();
+        window_.erase(window_.begin(), window_.end() - static_cast<long>(rounds));
+        if ((solved = solve_window(beliefs, fixes, out, max_gated, failure))) break;
       }
-      if (!solved && (window_.size() > 1 || !history_.empty())) {
-        window_.erase(window_.begin(), window_.end() - 1);
-        history_.clear();
-        solved = solve_window(beliefs, fixes, out, kMaxGatedPerRound, failure);
-      }
-    } else if (!solved) {
-      solved = solve_window(beliefs, fixes, out, kMaxGatedPerRound, failure);
     }
     if (!solved) ++out.rejected[failure];
   }

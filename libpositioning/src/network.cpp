@@ -290,6 +290,31 @@ SparseMatrix assemble(const Normal& n, int cols) {
   return m;
 }
 
+// Each column regularised relative to its own curvature, so metres and radians mix; directions the
+// data leave free then have an enormous variance instead of none.
+SparseMatrix regularised(const SparseMatrix& jtj, int cols) {
+  SparseMatrix reg = jtj;
+  for (int k = 0; k < cols; ++k) reg.coeffRef(k, k) += 1e-10 * std::max(jtj.coeff(k, k), 1e-300);
+  return reg;
+}
+
+// The state a solution describes (a heading per observation, zero for pair angles).
+State state_of(const NetworkProblem& p, const NetworkSolution& solution) {
+  State s;
+  s.nodes = solution.nodes;
+  s.headings = solution.headings;
+  s.headings.resize(p.observations.size(), 0.0);
+  return s;
+}
+
+// JᵀJ at `s`, regularised, factorised into `ldlt` (columns in `l`'s order); false if it cannot be.
+bool factor_at(const NetworkProblem& p, const Layout& l, const State& s, PreorderedLdlt& ldlt) {
+  Normal normal;
+  accumulate(p, l, s, normal, /*with_rhs=*/false);
+  ldlt.compute(regularised(assemble(normal, l.cols), l.cols));
+  return ldlt.info() == Eigen::Success;
+}
+
 // The normal matrix's pattern is fixed by the problem (which nodes each observation and prior block
 // ties), not by the state: assembled once per solve, with every diagonal entry, then each
 // linearisation writes its values in place and the factorisation's ordering is computed once. (At
@@ -332,9 +357,7 @@ void covariances(const NetworkProblem& p, const Layout& l, const SparseMatrix& j
     for (std::size_t i = 0; i < nn; ++i) out.determined[i] = true;
     return;
   }
-  // Regularise each column relative to its own curvature, so metres and radians mix.
-  SparseMatrix reg = jtj;
-  for (int k = 0; k < l.cols; ++k) reg.coeffRef(k, k) += 1e-10 * std::max(jtj.coeff(k, k), 1e-300);
+  const SparseMatrix reg = regularised(jtj, l.cols);
   PreorderedLdlt fresh;
   PreorderedLdlt& ldlt = analysed ? *analysed : fresh;
   if (analysed) ldlt.factorize(reg);
@@ -605,10 +628,7 @@ std::vector<std::vector<double>> network_residuals(const NetworkProblem& p, cons
   std::vector<std::vector<double>> out;
   if (solution.nodes.size() != p.nodes.size()) return out;
   const Layout l = layout(p);
-  State s;
-  s.nodes = solution.nodes;
-  s.headings = solution.headings;
-  s.headings.resize(p.observations.size(), 0.0);
+  const State s = state_of(p, solution);
   LocalSystem local;
   LocalScratch scratch;
   for (std::size_t o = 0; o < p.observations.size(); ++o) {
@@ -622,20 +642,10 @@ std::vector<std::vector<double>> network_normalized_residuals(const NetworkProbl
   std::vector<std::vector<double>> out;
   if (check(p) || solution.nodes.size() != p.nodes.size()) return out;
   const Layout l = layout(p, true);
-  State s;
-  s.nodes = solution.nodes;
-  s.headings = solution.headings;
-  s.headings.resize(p.observations.size(), 0.0);
+  const State s = state_of(p, solution);
   std::optional<SelectedInverse> inverse;
   PreorderedLdlt ldlt;
-  if (l.cols > 0) {
-    Normal normal;
-    accumulate(p, l, s, normal, /*with_rhs=*/false);
-    SparseMatrix jtj = assemble(normal, l.cols);
-    for (int k = 0; k < l.cols; ++k) jtj.coeffRef(k, k) += 1e-10 * std::max(jtj.coeff(k, k), 1e-300);
-    ldlt.compute(jtj);
-    if (ldlt.info() == Eigen::Success) inverse.emplace(ldlt);
-  }
+  if (l.cols > 0 && factor_at(p, l, s, ldlt)) inverse.emplace(ldlt);
   LocalSystem local;
   local.keep_rows = true;
   LocalScratch scratch;
@@ -667,10 +677,7 @@ Result<std::vector<FaultSensitivity>> network_sensitivities(const NetworkProblem
   if (auto e = check(p)) return *e;
   if (solution.nodes.size() != p.nodes.size()) return make_error(ErrorCode::invalid_input, "network: the solution is not of this problem");
   const Layout l = layout(p, true);
-  State s;
-  s.nodes = solution.nodes;
-  s.headings = solution.headings;
-  s.headings.resize(p.observations.size(), 0.0);
+  const State s = state_of(p, solution);
   std::vector<FaultSensitivity> out(p.nodes.size());
   const int measured = [&] {
     int m = 0;
@@ -683,13 +690,8 @@ Result<std::vector<FaultSensitivity>> network_sensitivities(const NetworkProblem
     out[i].dof = solution.measurements - solution.parameters;
   }
   if (l.cols == 0) return out;
-  Normal normal;
-  accumulate(p, l, s, normal, /*with_rhs=*/false);
-  SparseMatrix jtj = assemble(normal, l.cols);
-  for (int k = 0; k < l.cols; ++k) jtj.coeffRef(k, k) += 1e-10 * std::max(jtj.coeff(k, k), 1e-300);
   PreorderedLdlt ldlt;
-  ldlt.compute(jtj);
-  if (ldlt.info() != Eigen::Success) return make_error(ErrorCode::degenerate_geometry, "network: normal equations not factorisable");
+  if (!factor_at(p, l, s, ldlt)) return make_error(ErrorCode::degenerate_geometry, "network: normal equations not factorisable");
   // One solve per measurement: u = (JᵀJ)⁻¹aⱼ is what a unit error on it moves every unknown by, and
   // aⱼᵀu its leverage (1 − Sⱼⱼ).
   LocalSystem local;

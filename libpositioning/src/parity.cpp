@@ -53,49 +53,50 @@ std::optional<DirectionFit> fit_directions(const std::vector<IndexedAngle>& angl
       }
     return s;
   };
-  auto descend = [&](std::vector<double> d) {
-  double current = cost(d);
-  for (int it = 0; it < 30; ++it) {
-    Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(cols, cols);
-    Eigen::VectorXd jtr = Eigen::VectorXd::Zero(cols);
-    for (std::size_t i = 0; i < angles.size(); ++i) {
-      if (!keep[i]) continue;
-      const double delta = wrap_angle(d[angles[i].b] - d[angles[i].a]);
-      const double sign = delta < 0 ? -1.0 : 1.0;
-      const double r = angles[i].rad - std::abs(delta);
-      const int ca = column[static_cast<std::size_t>(angles[i].a)], cb = column[static_cast<std::size_t>(angles[i].b)];
-      // ∂|δ|/∂d_b = sign, ∂|δ|/∂d_a = −sign.
-      if (cb >= 0) jtr(cb) += sign * r;
-      if (ca >= 0) jtr(ca) -= sign * r;
-      if (cb >= 0) jtj(cb, cb) += 1.0;
-      if (ca >= 0) jtj(ca, ca) += 1.0;
-      if (ca >= 0 && cb >= 0) {
-        jtj(ca, cb) -= 1.0;
-        jtj(cb, ca) -= 1.0;
+  // Gauss-Newton from one start: the cost and the directions it ends at (none: singular normals).
+  using Descent = std::optional<std::pair<double, std::vector<double>>>;
+  auto descend = [&](std::vector<double> d) -> Descent {
+    double current = cost(d);
+    for (int it = 0, done = 0; it < 30 && !done; ++it) {
+      Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(cols, cols);
+      Eigen::VectorXd jtr = Eigen::VectorXd::Zero(cols);
+      for (std::size_t i = 0; i < angles.size(); ++i) {
+        if (!keep[i]) continue;
+        const double delta = wrap_angle(d[angles[i].b] - d[angles[i].a]);
+        const double sign = delta < 0 ? -1.0 : 1.0;
+        const double r = angles[i].rad - std::abs(delta);
+        const int ca = column[static_cast<std::size_t>(angles[i].a)], cb = column[static_cast<std::size_t>(angles[i].b)];
+        // ∂|δ|/∂d_b = sign, ∂|δ|/∂d_a = −sign.
+        if (cb >= 0) jtr(cb) += sign * r;
+        if (ca >= 0) jtr(ca) -= sign * r;
+        if (cb >= 0) jtj(cb, cb) += 1.0;
+        if (ca >= 0) jtj(ca, ca) += 1.0;
+        if (ca >= 0 && cb >= 0) {
+          jtj(ca, cb) -= 1.0;
+          jtj(cb, ca) -= 1.0;
+        }
       }
-    }
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(jtj);
-    if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12)) return std::optional<std::pair<double, std::vector<double>>>();
-    const Eigen::VectorXd step = ldlt.solve(jtr);
-    // Halve a step that does not lower the cost (the |·| kink at 0 and π).
-    double scale = 1.0;
-    bool taken = false;
-    for (int h = 0; h < 6 && !taken; ++h, scale *= 0.5) {
-      std::vector<double> next = d;
-      for (std::size_t e = 0; e < d.size(); ++e)
-        if (column[e] >= 0) next[e] += scale * step(column[e]);
-      const double c = cost(next);
-      if (c <= current) {
-        taken = true;
-        const bool small = current - c <= 1e-14 * std::max(current, 1e-300) || step.norm() * scale < 1e-13;
-        d = std::move(next);
-        current = c;
-        if (small) it = 30;
+      const Eigen::LDLT<Eigen::MatrixXd> ldlt(jtj);
+      if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12)) return Descent();
+      const Eigen::VectorXd step = ldlt.solve(jtr);
+      // Halve a step that does not lower the cost (the |·| kink at 0 and π).
+      double scale = 1.0;
+      bool taken = false;
+      for (int h = 0; h < 6 && !taken; ++h, scale *= 0.5) {
+        std::vector<double> next = d;
+        for (std::size_t e = 0; e < d.size(); ++e)
+          if (column[e] >= 0) next[e] += scale * step(column[e]);
+        const double c = cost(next);
+        if (c <= current) {
+          taken = true;
+          done = current - c <= 1e-14 * std::max(current, 1e-300) || step.norm() * scale < 1e-13;  // at the minimum to rounding
+          d = std::move(next);
+          current = c;
+        }
       }
+      if (!taken) break;
     }
-    if (!taken) break;
-  }
-  return std::optional<std::pair<double, std::vector<double>>>(std::make_pair(current, d));
+    return Descent(std::make_pair(current, d));
   };
   // Starts: the guess, and the directions the angles themselves give from each emitter taken as the
   // reference, every sign pattern (a start from the angles alone does not depend on the beliefs, and
@@ -125,7 +126,7 @@ std::optional<DirectionFit> fit_directions(const std::vector<IndexedAngle>& angl
         starts.push_back(std::move(d));
       }
     }
-  std::optional<std::pair<double, std::vector<double>>> best;
+  Descent best;
   for (const auto& start : starts) {
     auto fit = descend(start);
     if (!fit) continue;

@@ -33,13 +33,9 @@ nlohmann::ordered_json round_json(const sim::RoundRecord& r) {
   if (!r.rejected_by_code.empty()) j["unlocated_by_code"] = r.rejected_by_code;
   j["outliers"] = r.outliers;
   if (!r.emitters.empty()) {
-    int misleading = 0, alerts = 0, unavailable = 0;
-    for (const sim::IntegritySample& i : r.integrity) {
-      misleading += i.misleading() ? 1 : 0;
-      alerts += i.state == positioning::IntegrityState::alert ? 1 : 0;
-      unavailable += i.state == positioning::IntegrityState::unavailable ? 1 : 0;
-    }
-    j["integrity"] = {{"estimates", r.integrity.size()}, {"misleading", misleading}, {"alerts", alerts}, {"unavailable", unavailable}};
+    sim::IntegrityTally t;
+    t.add(r, 0.0);  // (the alert limit only splits out the hazardous ones, not reported per round)
+    j["integrity"] = {{"estimates", t.estimates}, {"misleading", t.misleading}, {"alerts", t.alerts}, {"unavailable", t.unavailable}};
     if (!r.reacquired.empty()) j["reacquired"] = r.reacquired;
   }
   return j;

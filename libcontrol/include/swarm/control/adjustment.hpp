@@ -49,7 +49,8 @@ struct AdjustmentConfig {
   int keep_station_rounds = 0;
   // Integrity: the risk every estimate's protection level is computed at, the alert limit above which
   // the formation does not move a drone on it, and the sensor's fault model (outlier rate per
-  // measurement). alert_limit_m 0: a fraction of the spacing (see AdjustmentController).
+  // measurement). alert_limit_m 0: no limit (scenario files resolve theirs against the spacing,
+  // control::integrity_params).
   positioning::IntegrityParams integrity;
 };
 
