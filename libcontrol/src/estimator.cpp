@@ -207,6 +207,7 @@ void SwarmEstimator::protect_own(DroneFix& fix, const ReceiverMeasurement& m, co
   };
   struct Row {
     Eigen::Vector3d own = Eigen::Vector3d::Zero();
+    double residual = 0.0;  // measured − predicted at the fix, emitters at their beliefs (rad)
     std::vector<std::pair<int, Vec2>> emitters;
   };
   std::vector<Row> rows;
@@ -218,6 +219,7 @@ void SwarmEstimator::protect_own(DroneFix& fix, const ReceiverMeasurement& m, co
       const Vec2 g = positioning::bearing_gradient(x, e->position);
       Row r;
       r.own << g.x(), g.y(), -1.0;
+      r.residual = positioning::wrap_angle(b.rad - (positioning::bearing_to(x, e->position) - fix.heading_rad.value_or(0.0)));
       if (const int c = col_of(*id); c >= 0) r.emitters.emplace_back(c, -g);
       rows.push_back(std::move(r));
     }
@@ -232,6 +234,7 @@ void SwarmEstimator::protect_own(DroneFix& fix, const ReceiverMeasurement& m, co
       const Vec2 ga = positioning::bearing_gradient(x, ea->position), gb = positioning::bearing_gradient(x, eb->position);
       Row r;
       r.own.head<2>() = sign * (gb - ga);
+      r.residual = a.rad - std::abs(d);
       if (const int c = col_of(*ib); c >= 0) r.emitters.emplace_back(c, -sign * gb);
       if (const int c = col_of(*ia); c >= 0) r.emitters.emplace_back(c, sign * ga);
       rows.push_back(std::move(r));
@@ -255,6 +258,17 @@ void SwarmEstimator::protect_own(DroneFix& fix, const ReceiverMeasurement& m, co
   positioning::FaultSensitivity s = positioning::dense_sensitivity(jac, sigma_rad_);
   // The fix's own covariance already has the emitters' uncertainty left out; the model's includes it.
   protect(fix.estimate, s);
+  // The residual test of the same model: the measurements' residuals at the fix (the prior rows' are
+  // zero there), what the model cannot absorb of them, against χ²(n − p). Without uncertain emitters it
+  // is the fix's own χ²; with them, an emitter's believed error is not mistaken for a fault.
+  if (noise_free_ || s.dof < 1) return;
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(n);
+  for (std::size_t j = 0; j < rows.size(); ++j) r(static_cast<Eigen::Index>(j)) = rows[j].residual / sigma_rad_;
+  const Eigen::MatrixXd normal = jac.transpose() * jac;
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
+  if (ldlt.info() != Eigen::Success) return;
+  const Eigen::VectorXd unexplained = r - jac * ldlt.solve(jac.transpose() * r);
+  if (unexplained.squaredNorm() > positioning::test_threshold(s.dof, integrity_.false_alarm)) fix.estimate.integrity = positioning::IntegrityState::alert;
 }
 
 bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, RoundEstimates& out, std::size_t max_gated,

@@ -1,5 +1,6 @@
 #include "swarm/control/flight_controller.hpp"
 
+#include "swarm/positioning/chi_square.hpp"
 #include "swarm/positioning/geometry.hpp"
 
 #include <Eigen/Cholesky>
@@ -172,6 +173,61 @@ int FlightController::on_round(const std::vector<Fix>& fixes) {
     noise.block(row, row, size, size) = cov;
     row += size;
   }
+  // Each fix's innovation against the prediction (NIS, χ² of its rows fault-free): a fix off by more
+  // than its own and the filter's uncertainty explain is a fault the snapshot's test missed and is
+  // left out. Two refused in a row that agree with each other (their difference what the filter
+  // predicted the follower to fly in between) say the filter is what is wrong: the follower is
+  // re-acquired from the newer one instead of being refused for ever.
+  std::vector<Eigen::Index> keep;
+  int taken = 0;
+  {
+    Eigen::Index at = 0;
+    for (const Rows& r : rows) {
+      const Eigen::Index size = r.heading ? 3 : 2;
+      const Eigen::MatrixXd hb = h.middleRows(at, size);
+      const Eigen::MatrixXd sb = hb * p_ * hb.transpose() + noise.block(at, at, size, size);
+      const Eigen::VectorXd yb = y.segment(at, size);
+      const double nis = yb.dot(sb.ldlt().solve(yb));
+      Follower& f = followers_.at(r.fix->drone);
+      const Vec2 estimate = x_.segment<2>(r.col);
+      if (nis <= positioning::chi_square_quantile(1.0 - gains_.innovation_false_alarm, static_cast<int>(size))) {
+        f.refused = 0;
+        ++taken;
+        for (Eigen::Index k = 0; k < size; ++k) keep.push_back(at + k);
+      } else {
+        const Vec2 moved_fix = r.fix->position - f.refused_fix, moved_estimate = estimate - f.refused_estimate;
+        const double spread = std::sqrt(r.fix->covariance.trace() + f.refused_fix_variance) + gains_.fix_noise_floor_m;
+        if (f.refused > 0 && (moved_fix - moved_estimate).norm() <= 3.0 * spread) {
+          place_on_slot(r.fix->drone, f, 0.0);
+          x_.segment<2>(r.col) = r.fix->position;
+          p_.block<2, 2>(r.col, r.col) = r.fix->covariance + Eigen::Matrix2d::Identity() * gains_.fix_noise_floor_m * gains_.fix_noise_floor_m;
+          f.refused = 0;
+          ++reacquired_;
+        } else {
+          ++f.refused;
+          f.refused_fix = r.fix->position;
+          f.refused_estimate = estimate;
+          f.refused_fix_variance = r.fix->covariance.trace();
+        }
+        ++refused_;
+      }
+      at += size;
+    }
+  }
+  if (keep.empty()) return 0;
+  if (static_cast<Eigen::Index>(keep.size()) < m) {
+    const auto k = static_cast<Eigen::Index>(keep.size());
+    Eigen::VectorXd y2(k);
+    Eigen::MatrixXd h2(k, n), noise2(k, k);
+    for (Eigen::Index a = 0; a < k; ++a) {
+      y2(a) = y(keep[static_cast<std::size_t>(a)]);
+      h2.row(a) = h.row(keep[static_cast<std::size_t>(a)]);
+      for (Eigen::Index b = 0; b < k; ++b) noise2(a, b) = noise(keep[static_cast<std::size_t>(a)], keep[static_cast<std::size_t>(b)]);
+    }
+    y = std::move(y2);
+    h = std::move(h2);
+    noise = std::move(noise2);
+  }
   const Eigen::MatrixXd ph = p_ * h.transpose();
   const Eigen::MatrixXd innovation = h * ph + noise;
   const Eigen::LDLT<Eigen::MatrixXd> solve(innovation);
@@ -183,7 +239,7 @@ int FlightController::on_round(const std::vector<Fix>& fixes) {
   const Eigen::MatrixXd a = Eigen::MatrixXd::Identity(n, n) - k * h;
   p_ = a * p_ * a.transpose() + k * noise * k.transpose();
   p_ = 0.5 * (p_ + p_.transpose());
-  return static_cast<int>(rows.size());
+  return taken;
 }
 
 FlightCommand FlightController::step(int id, const FlightState& s) {

@@ -97,6 +97,9 @@ RoundPlan FlightMission::plan(int step) {
     // against each other's errors and chase them.)
     b.position = id == leader_ ? *formation_.slot(id) : controller_.estimate(id).value_or(*formation_.slot(id));
     b.trusted = id == leader_;
+    // And how well the filter knows it: a fix located against it carries that in its protection level
+    // (and is not judged by its own residual test alone, which would take the emitters as exact).
+    if (!b.trusted) b.covariance = controller_.covariance(id).value_or(Eigen::Matrix2d::Zero());
     p.participants[id] = b;
   }
   emissions_total_ += static_cast<int>(p.emitters.size());
@@ -167,6 +170,10 @@ int FlightMission::estimates(int round, const std::vector<EstimateReport>& repor
   std::vector<FlightController::Fix> fixes;
   for (const EstimateReport& r : reports) {
     if (r.kind != EstimateReport::Kind::fix || !present_.count(r.drone)) continue;
+    // A fix whose own residual test found a fault it could not exclude is not steered on. (Its protection
+    // level alone, one round of four bearings with one redundant, is above any useful alert limit; the
+    // filter's innovation test is what adds the redundancy of the rounds before.)
+    if (r.fix.estimate.integrity == positioning::IntegrityState::alert) continue;
     FlightController::Fix f{r.drone, r.fix.estimate.position, r.fix.estimate.covariance, r.fix.heading_rad, std::nullopt, {}};
     if (const auto e = round_emitters_.find(round); e != round_emitters_.end()) f.emitters = e->second;
     if (headings != round_heading_.end() && track)

@@ -79,6 +79,7 @@ FlightGains flight_gains(const scenario::Scenario& s) {
   g.imu_heading_noise_rad = s.controller().imu_heading_noise_deg() * std::numbers::pi / 180.0;
   g.heading_smoothing = s.controller().heading_smoothing();
   for (int id : trusted_references(s, formation_from_spec(s.formation()))) g.start_on_slot.insert(id);
+  g.innovation_false_alarm = s.integrity().false_alarm();
   return g;
 }
 

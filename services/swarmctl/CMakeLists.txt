@@ -6,6 +6,7 @@ add_library(swarmctl_core
   locate_command.cpp
   analyze_command.cpp
   bound_command.cpp
+  integrity_command.cpp
   emissions_command.cpp
   health_command.cpp
   plot_svg.cpp

@@ -1,6 +1,7 @@
 // swarmctl: the one command a SilentSwarm user types.
 #include "analyze_command.hpp"
 #include "bound_command.hpp"
+#include "integrity_command.hpp"
 #include "emissions_command.hpp"
 #include "health_command.hpp"
 #include "info_command.hpp"
@@ -132,6 +133,18 @@ int main(int argc, char** argv) {
   auto* bound_sigma_opt = bound_cmd->add_option("--sigma-deg", bound_sigma, "Override the bearing noise σ (degrees)")->check(finite_range(0.0, 10.0));
   auto* bound_rounds_opt = bound_cmd->add_option("--rounds", bound_rounds, "Rounds to fly (default: the scenario's max_rounds)")->check(CLI::Range(1, 10000));
   bound_cmd->add_flag("--json", bound.json, "One JSON object per drone, then a summary");
+
+  swarm::cli::IntegrityOptions integrity;
+  auto* integrity_cmd = analyze_cmd->add_subcommand("integrity", "Every estimate of seeded runs against the truth: the Stanford diagram, availability, misleading rate");
+  integrity_cmd->add_option("scenario", integrity.scenario_path, "Scenario file (Protobuf text format)")->required();
+  integrity_cmd->add_option("--runs", integrity.runs, "Seeded runs (seeds S, S+1, ...)")->capture_default_str()->check(CLI::Range(1, 100000));
+  std::uint64_t integrity_seed = 0;
+  double integrity_fraction = 0, integrity_deg = 0;
+  auto* integrity_seed_opt = integrity_cmd->add_option("--seed", integrity_seed, "First seed (default: the scenario's)");
+  auto* integrity_fraction_opt = integrity_cmd->add_option("--outlier-fraction", integrity_fraction, "Override noise.outlier_fraction")->check(finite_range(0.0, 0.5));
+  auto* integrity_deg_opt = integrity_cmd->add_option("--outlier-deg", integrity_deg, "Override noise.outlier_deg")->check(finite_range(0.0, 90.0));
+  integrity_cmd->add_option("--plot", integrity.plot_path, "Write the Stanford diagram as SVG");
+  integrity_cmd->add_flag("--json", integrity.json, "One JSON object");
 
   swarm::cli::EmissionsOptions emissions;
   auto* emissions_cmd = analyze_cmd->add_subcommand("emissions", "Accuracy against emissions: emission-control targets, seeded runs each");
@@ -292,6 +305,12 @@ int main(int argc, char** argv) {
     if (*emissions_sigma_opt) emissions.overrides.sigma_deg = emissions_sigma;
     if (*emissions_rounds_opt) emissions.overrides.max_rounds = emissions_rounds;
     return swarm::cli::run_analyze_emissions(emissions, std::cout, std::cerr);
+  }
+  if (*integrity_cmd) {
+    if (*integrity_seed_opt) integrity.overrides.seed = integrity_seed;
+    if (*integrity_fraction_opt) integrity.overrides.outlier_fraction = integrity_fraction;
+    if (*integrity_deg_opt) integrity.overrides.outlier_deg = integrity_deg;
+    return swarm::cli::run_analyze_integrity(integrity, std::cout, std::cerr);
   }
   if (*bound_cmd) {
     if (*bound_seed_opt) bound.overrides.seed = bound_seed;

@@ -159,12 +159,12 @@ struct FlightStats {
   double first_leg_excess_m = 0;  // the most the first leg's peak rose above no correction's
 };
 
-FlightStats fly_seeds(const std::string& name) {
+FlightStats fly_seeds(const std::string& name, const MissionOverrides& noise = {}) {
   scenario::Scenario s;
   EXPECT_FALSE(scenario::load_scenario(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".textproto", s).has_value());
   FlightStats st;
   for (int k = 1; k <= 50; ++k) {
-    MissionOverrides o;
+    MissionOverrides o = noise;
     o.seed = static_cast<std::uint64_t>(k);
     const FlightResult pid = run_flight_mission(s, o, true), none = run_flight_mission(s, o, false);
     st.rms_mean += pid.rms_error_m / 50;
@@ -194,6 +194,21 @@ TEST(NoisyFlight, FlightPidOverFiftySeeds) {
   // Before the formation was corrected as one: 46 of 50, up to 1.2 mm above, in the second after
   // the first fixes.
   EXPECT_EQ(st.first_leg_not_above, 50);
+}
+
+// Issue 27: 5 % of the bearings off by up to ±10°. Before the fixes' own residual test and the filter's
+// innovation test, flight-pid flew at 18.1 m RMS and beat no correction on every leg in 0/50 runs.
+// Measured: 0.375 m (1.19× clean), 0.733 m (1.06×), every leg beaten in 50/50 both.
+TEST(NoisyFlight, OutliersAreRefusedAndBothFlightsStillBeatNoCorrectionOnEveryLeg) {
+  MissionOverrides outliers;
+  outliers.outlier_fraction = 0.05;
+  outliers.outlier_deg = 10.0;
+  for (const auto& [name, clean_rms] : {std::pair<const char*, double>{"flight-pid", 0.315}, {"flight-circle", 0.690}}) {
+    const FlightStats st = fly_seeds(name, outliers);
+    EXPECT_LE(st.rms_mean, 1.5 * clean_rms) << name;
+    EXPECT_EQ(st.later_legs_beaten, st.later_legs) << name;
+    EXPECT_EQ(st.first_leg_not_above, 50) << name;
+  }
 }
 
 TEST(NoisyFlight, FlightCircleWithTheSameGainsOverFiftySeeds) {

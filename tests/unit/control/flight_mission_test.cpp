@@ -382,7 +382,8 @@ TEST(FlightController, TheFormationIsCorrectedAsOne) {
 
 // The mission tells its controller who is gone: a lost follower holds nobody's correction back.
 // Two rounds (the first round's emitters are fixed in the second), every receiver but FY06 located
-// on its slot, FY01 2 m behind it; FY06 never located.
+// on its slot, FY01 10 cm behind it (within what its 5 cm prior lets the innovation test take: 2 m
+// would be refused, see AFixFarOutsideThePredictionIsRefused...); FY06 never located.
 TEST(FlightMission, ALostFollowerDoesNotHoldTheOthersCorrectionBack) {
   const scenario::Scenario s = load("flight-pid");
   const FlightGains g = gate_test_gains(0.05);
@@ -403,7 +404,7 @@ TEST(FlightMission, ALostFollowerDoesNotHoldTheOthersCorrectionBack) {
         r.drone = id;
         r.round = round;
         r.kind = EstimateReport::Kind::fix;
-        r.fix.estimate.position = *f.slot(id) - (id == 1 ? positioning::Vec2(2.0, 0.0) : positioning::Vec2::Zero());
+        r.fix.estimate.position = *f.slot(id) - (id == 1 ? positioning::Vec2(0.1, 0.0) : positioning::Vec2::Zero());
         r.fix.estimate.covariance = Eigen::Matrix2d::Identity() * 1e-6;
         reports.push_back(r);
       }
@@ -415,6 +416,34 @@ TEST(FlightMission, ALostFollowerDoesNotHoldTheOthersCorrectionBack) {
   };
   EXPECT_EQ(speed_of_fy01(false), v) << "FY06 present and never fixed: the formation waits";
   EXPECT_GT(speed_of_fy01(true), v) << "FY06 lost: FY01 speeds up towards its slot";
+}
+
+// The innovation test: a fix far outside what the filter predicts is refused, not steered on; a
+// second one that agrees with it (the filter was wrong, not the fixes) re-acquires the follower.
+TEST(FlightController, AFixFarOutsideThePredictionIsRefusedAndTwoAgreeingOnesReacquire) {
+  const Formation f = Formation::hexagon(50);
+  FlightController c(f, gate_test_gains(0.05));
+  const positioning::Vec2 off = *f.slot(2) + positioning::Vec2(3.0, 0.0);
+  const Eigen::Matrix2d cov = Eigen::Matrix2d::Identity() * 1e-4;
+  EXPECT_EQ(one_fix(c, 2, off, cov), 0);
+  EXPECT_EQ(c.refused(), 1);
+  EXPECT_LT((*c.estimate(2) - *f.slot(2)).norm(), 1e-12) << "the refused fix moved nothing";
+  EXPECT_EQ(one_fix(c, 2, off + positioning::Vec2(0.005, 0.0), cov), 0);
+  EXPECT_EQ(c.reacquired(), 1);
+  EXPECT_LT((*c.estimate(2) - (off + positioning::Vec2(0.005, 0.0))).norm(), 1e-12) << "re-initialised from the newer fix";
+  // From there on the fixes agree with the filter again and are taken.
+  EXPECT_EQ(one_fix(c, 2, off + positioning::Vec2(0.01, 0.0), cov), 1);
+}
+
+TEST(FlightController, TwoRefusedFixesThatDisagreeReacquireNothing) {
+  const Formation f = Formation::hexagon(50);
+  FlightController c(f, gate_test_gains(0.05));
+  const Eigen::Matrix2d cov = Eigen::Matrix2d::Identity() * 1e-4;
+  one_fix(c, 2, *f.slot(2) + positioning::Vec2(3.0, 0.0), cov);
+  one_fix(c, 2, *f.slot(2) + positioning::Vec2(0.0, -3.0), cov);
+  EXPECT_EQ(c.refused(), 2);
+  EXPECT_EQ(c.reacquired(), 0);
+  EXPECT_LT((*c.estimate(2) - *f.slot(2)).norm(), 1e-12);
 }
 
 }  // namespace

@@ -105,7 +105,8 @@ class SwarmEstimator {
   // parity.hpp), the excluded ones counted in `out`.
   ReceiverMeasurement screened(const ReceiverMeasurement& m, const SwarmBelief& beliefs, RoundEstimates& out) const;
   // A one-receiver fix's protection level: its measurements and its emitters' believed positions
-  // (their covariance as prior rows: a belief can be wrong too) as one linear model.
+  // (their covariance as prior rows: a belief can be wrong too) as one linear model, and that model's
+  // residual test: failed, the fix is an alert (a fault detected that one fix cannot exclude).
   void protect_own(DroneFix& fix, const ReceiverMeasurement& m, const SwarmBelief& beliefs) const;
   void protect(DroneEstimate& e, const positioning::FaultSensitivity& s) const;
   // Solves the window, excluding up to `max_gated` gross errors; false (and why in `failure`) when no

@@ -48,6 +48,8 @@ struct FlightGains {
   // steered on takes; the rest is the previous one turned by the yaw rate flown since. 1: as read.
   double heading_smoothing = 1.0;
   std::set<int> start_on_slot;
+  // Each fix's innovation test (NIS against the filter's prediction): its false-alarm probability.
+  double innovation_false_alarm = 1e-3;
 };
 
 // What a follower knows about itself and the leader at a control step: its own speed and heading
@@ -111,6 +113,9 @@ class FlightController {
   void drone_joined(int id);
 
   [[nodiscard]] std::optional<positioning::Vec2> estimate(int id) const;
+  // Fixes refused by the innovation test, and followers re-acquired, since the start.
+  [[nodiscard]] int refused() const { return refused_; }
+  [[nodiscard]] int reacquired() const { return reacquired_; }
   [[nodiscard]] std::optional<Eigen::Matrix2d> covariance(int id) const;
 
  private:
@@ -121,6 +126,10 @@ class FlightController {
     bool present = true;
     DiscretePid speed;
     DiscretePid heading;
+    int refused = 0;  // its fixes refused by the innovation test in a row
+    positioning::Vec2 refused_fix = positioning::Vec2::Zero();       // the last refused fix
+    positioning::Vec2 refused_estimate = positioning::Vec2::Zero();  // and the filter's estimate then
+    double refused_fix_variance = 0.0;
   };
   [[nodiscard]] positioning::Vec2 position(const Follower& f) const { return x_.segment<2>(2 * f.index); }
   [[nodiscard]] double sigma(const Follower& f) const;  // the radius of its position's 1-σ ellipse
@@ -142,6 +151,8 @@ class FlightController {
   int rounds_apart_ = 0;   // rounds with fixes while it was not
   Eigen::VectorXd x_;
   Eigen::MatrixXd p_;
+  int refused_ = 0;
+  int reacquired_ = 0;
 };
 
 }  // namespace swarm::control
