@@ -105,7 +105,6 @@ std::variant<DroneFix, std::string> SwarmEstimator::locate_one(const ReceiverMea
   f.heading_rad = fix->heading_rad;
   f.residual_rad = fix->residual_rad;
   f.assignment = fix->assignment;
-  protect_own(f, m, beliefs);
   return f;
 }
 
@@ -271,8 +270,11 @@ void SwarmEstimator::protect_own(DroneFix& fix, const ReceiverMeasurement& m, co
   if (unexplained.squaredNorm() > positioning::test_threshold(s.dof, integrity_.false_alarm)) fix.estimate.integrity = positioning::IntegrityState::alert;
 }
 
-bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, RoundEstimates& out, std::size_t max_gated,
-                                  std::string& failure) {
+bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, const std::vector<ReceiverMeasurement>& receivers,
+                                  RoundEstimates& out, std::size_t max_gated, std::string& failure) {
+  auto own_measurement = [&](int id) {
+    return &*std::find_if(receivers.begin(), receivers.end(), [&](const ReceiverMeasurement& m) { return m.receiver == id; });
+  };
   // Nodes: every drone believed in, in id order.
   std::vector<int> ids;
   std::map<int, int> node;
@@ -475,7 +477,8 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
       // moving). Its joint estimate still fits every measurement, so it is the start the next window
       // needs; it counts as confirmed only where the drone's own fix from the emitters' beliefs agrees.
       const bool agrees = own != fixes.end() && (own->second.estimate.position - joint.position).norm() < tolerance_m_;
-      f.estimate = agrees ? own->second.estimate : joint;
+      if (agrees) protect_own(f, *own_measurement(ids[i]), beliefs);
+      f.estimate = agrees ? f.estimate : joint;
       f.confirmed = agrees;
     }
     // A receiver whose own angles failed their parity test with nothing to exclude: not acted on.
@@ -583,7 +586,7 @@ RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const Sw
     enum class Keep { all, window, newest };
     const std::array<std::pair<Keep, std::size_t>, 5> attempts{
         {{Keep::all, few}, {Keep::window, few}, {Keep::newest, few}, {Keep::all, kMaxGatedPerRound}, {Keep::newest, kMaxGatedPerRound}}};
-    bool solved = solve_window(beliefs, fixes, out, few, failure);
+    bool solved = solve_window(beliefs, fixes, receivers, out, few, failure);
     if (!solved) {
       const std::deque<WindowRound> window = window_;
       const InformationHistory history = history_;
@@ -596,13 +599,16 @@ RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const Sw
         history_ = history;
         if (!with_history) history_.clear();
         window_.erase(window_.begin(), window_.end() - static_cast<long>(rounds));
-        if ((solved = solve_window(beliefs, fixes, out, max_gated, failure))) break;
+        if ((solved = solve_window(beliefs, fixes, receivers, out, max_gated, failure))) break;
       }
     }
     if (!solved) ++out.rejected[failure];
   }
   if (!out.cooperative)
     for (auto& [id, f] : fixes) {
+      // Each fix's protection level and own test, now that its own estimate is what is reported.
+      protect_own(f, *std::find_if(receivers.begin(), receivers.end(), [&](const ReceiverMeasurement& m) { return m.receiver == id; }),
+                  beliefs);
       if (out.alerts.count(id)) f.estimate.integrity = positioning::IntegrityState::alert;
       out.fixes.push_back(std::move(f));
     }

@@ -307,14 +307,6 @@ State state_of(const NetworkProblem& p, const NetworkSolution& solution) {
   return s;
 }
 
-// JᵀJ at `s`, regularised, factorised into `ldlt` (columns in `l`'s order); false if it cannot be.
-bool factor_at(const NetworkProblem& p, const Layout& l, const State& s, PreorderedLdlt& ldlt) {
-  Normal normal;
-  accumulate(p, l, s, normal, /*with_rhs=*/false);
-  ldlt.compute(regularised(assemble(normal, l.cols), l.cols));
-  return ldlt.info() == Eigen::Success;
-}
-
 // The normal matrix's pattern is fixed by the problem (which nodes each observation and prior block
 // ties), not by the state: assembled once per solve, with every diagonal entry, then each
 // linearisation writes its values in place and the factorisation's ordering is computed once. (At
@@ -348,14 +340,15 @@ struct Pattern {
 // σ² blocks of the inverse normal matrix for the free nodes. Directions the data leave free are
 // regularised (relative 1e-9), which makes their variance enormous; `determined` reports them.
 // `analysed`: an LDLT whose ordering was computed on `jtj`'s pattern (with every diagonal entry).
-void covariances(const NetworkProblem& p, const Layout& l, const SparseMatrix& jtj, NetworkSolution& out,
-                 PreorderedLdlt* analysed = nullptr) {
+// Returns the selected inverse it used (nullopt: nothing free, or not factorisable).
+std::optional<SelectedInverse> covariances(const NetworkProblem& p, const Layout& l, const SparseMatrix& jtj, NetworkSolution& out,
+                                           PreorderedLdlt* analysed = nullptr) {
   const std::size_t nn = p.nodes.size();
   out.covariance.assign(nn, Eigen::Matrix2d::Zero());
   out.determined.assign(nn, false);
   if (l.cols == 0) {
     for (std::size_t i = 0; i < nn; ++i) out.determined[i] = true;
-    return;
+    return std::nullopt;
   }
   const SparseMatrix reg = regularised(jtj, l.cols);
   PreorderedLdlt fresh;
@@ -397,6 +390,31 @@ void covariances(const NetworkProblem& p, const Layout& l, const SparseMatrix& j
     const double own = var / std::max(std::min(jtj.coeff(c, c), jtj.coeff(c + 1, c + 1)), 1e-300);
     const bool has_prior = !prior_information(p, i).isZero(0.0);
     out.determined[i] = (touched[i] || has_prior) && ldlt.info() == Eigen::Success && out.covariance[i].trace() < 1e6 * own;
+  }
+  return inverse;
+}
+
+// Each measurement's leverage aⱼᵀ(JᵀJ)⁻¹aⱼ from the selected inverse: every pair of unknowns one
+// observation involves lies on its pattern.
+void leverages(const NetworkProblem& p, const Layout& l, const State& s, const SelectedInverse& inverse, NetworkSolution& out) {
+  out.leverage.assign(p.observations.size(), {});
+  LocalSystem local;
+  local.keep_rows = true;
+  LocalScratch scratch;
+  for (std::size_t o = 0; o < p.observations.size(); ++o) {
+    local_system(p, l, s, o, local, scratch);
+    for (const auto& row : local.rows) {
+      double h = 0.0;
+      bool known = true;
+      for (const auto& [ca, va] : row)
+        for (const auto& [cb, vb] : row) {
+          if (local.cols[ca] < 0 || local.cols[cb] < 0) continue;
+          const auto z = inverse.at(local.cols[ca], local.cols[cb]);
+          if (!z) known = false;
+          else h += va * vb * *z;
+        }
+      out.leverage[o].push_back(known ? h : 0.0);
+    }
   }
 }
 
@@ -548,7 +566,7 @@ Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& 
   out.measurements = normal.measurements;
   out.parameters = l.cols + p.information.parameters;
   pattern.take(normal);  // the accepted state's matrix, for its covariances
-  covariances(p, l, pattern.matrix, out, l.cols > 0 ? &ldlt : nullptr);
+  if (const auto inverse = covariances(p, l, pattern.matrix, out, l.cols > 0 ? &ldlt : nullptr)) leverages(p, l, s, *inverse, out);
   if (!out.converged)
     return make_error(ErrorCode::no_convergence, fmt::format("network: no convergence in {} iterations", out.iterations));
   return out;
@@ -639,37 +657,13 @@ std::vector<std::vector<double>> network_residuals(const NetworkProblem& p, cons
 }
 
 std::vector<std::vector<double>> network_normalized_residuals(const NetworkProblem& p, const NetworkSolution& solution) {
-  std::vector<std::vector<double>> out;
-  if (check(p) || solution.nodes.size() != p.nodes.size()) return out;
-  const Layout l = layout(p, true);
-  const State s = state_of(p, solution);
-  std::optional<SelectedInverse> inverse;
-  PreorderedLdlt ldlt;
-  if (l.cols > 0 && factor_at(p, l, s, ldlt)) inverse.emplace(ldlt);
-  LocalSystem local;
-  local.keep_rows = true;
-  LocalScratch scratch;
-  for (std::size_t o = 0; o < p.observations.size(); ++o) {
-    local_system(p, l, s, o, local, scratch);
-    std::vector<double> w;
-    for (std::size_t k = 0; k < local.rows.size(); ++k) {
-      // Leverage aⱼᵀ(JᵀJ)⁻¹aⱼ from the selected inverse: every pair of a row's unknowns shares an
-      // observation, so it lies on the factor's pattern.
-      double h = 0.0;
-      bool known = inverse.has_value();
-      for (const auto& [ca, va] : local.rows[k])
-        for (const auto& [cb, vb] : local.rows[k]) {
-          const int ga = local.cols[ca], gb = local.cols[cb];
-          if (ga < 0 || gb < 0 || !known) continue;
-          const auto z = inverse->at(ga, gb);
-          if (!z) known = false;
-          else h += va * vb * *z;
-        }
-      const double s_jj = known ? 1.0 - h : 1.0;
-      w.push_back(s_jj > 1e-9 ? local.residuals[k] / (p.sigma_rad * std::sqrt(s_jj)) : 0.0);
+  std::vector<std::vector<double>> out = network_residuals(p, solution);
+  for (std::size_t o = 0; o < out.size(); ++o)
+    for (std::size_t k = 0; k < out[o].size(); ++k) {
+      const double h = o < solution.leverage.size() && k < solution.leverage[o].size() ? solution.leverage[o][k] : 0.0;
+      const double s_jj = 1.0 - h;
+      out[o][k] = s_jj > 1e-9 ? out[o][k] / (p.sigma_rad * std::sqrt(s_jj)) : 0.0;
     }
-    out.push_back(std::move(w));
-  }
   return out;
 }
 
@@ -678,22 +672,23 @@ Result<std::vector<FaultSensitivity>> network_sensitivities(const NetworkProblem
   if (solution.nodes.size() != p.nodes.size()) return make_error(ErrorCode::invalid_input, "network: the solution is not of this problem");
   const Layout l = layout(p, true);
   const State s = state_of(p, solution);
+  int measured = 0;
+  for (const NetworkObservation& ob : p.observations) measured += static_cast<int>(ob.angles.size() + ob.bearings.size());
   std::vector<FaultSensitivity> out(p.nodes.size());
-  const int measured = [&] {
-    int m = 0;
-    for (const NetworkObservation& ob : p.observations) m += static_cast<int>(ob.angles.size() + ob.bearings.size());
-    return m;
-  }();
   for (std::size_t i = 0; i < p.nodes.size(); ++i) {
     out[i].covariance = i < solution.covariance.size() ? solution.covariance[i] : Eigen::Matrix2d::Zero();
     out[i].measurements = measured;
     out[i].dof = solution.measurements - solution.parameters;
   }
   if (l.cols == 0) return out;
+  Normal normal;
+  accumulate(p, l, s, normal, /*with_rhs=*/false);
   PreorderedLdlt ldlt;
-  if (!factor_at(p, l, s, ldlt)) return make_error(ErrorCode::degenerate_geometry, "network: normal equations not factorisable");
+  ldlt.compute(regularised(assemble(normal, l.cols), l.cols));
+  if (ldlt.info() != Eigen::Success) return make_error(ErrorCode::degenerate_geometry, "network: normal equations not factorisable");
   // One solve per measurement: u = (JᵀJ)⁻¹aⱼ is what a unit error on it moves every unknown by, and
-  // aⱼᵀu its leverage (1 − Sⱼⱼ).
+  // aⱼᵀu its leverage (1 − Sⱼⱼ). Every measurement of the window, not only those a node takes part
+  // in: a fault also moves a node through the emitters it shares, by too much to leave out.
   LocalSystem local;
   local.keep_rows = true;
   LocalScratch scratch;
@@ -705,8 +700,7 @@ Result<std::vector<FaultSensitivity>> network_sensitivities(const NetworkProblem
       for (const auto& [c, v] : row)
         if (local.cols[c] >= 0) a(local.cols[c]) += v;
       const VectorXd u = ldlt.solve(a);
-      const double leverage = a.dot(u);
-      const double s_jj = 1.0 - leverage;
+      const double s_jj = 1.0 - a.dot(u);
       for (std::size_t i = 0; i < p.nodes.size(); ++i) {
         const int c = l.node_col[i];
         if (c < 0) continue;

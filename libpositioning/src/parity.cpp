@@ -26,7 +26,7 @@ constexpr double kMinCheck = 0.05;
 // Fits the directions of the emitters the retained angles name (the first one fixed) and returns
 // Σ (r/σ)²; nullopt when they do not determine the directions (an emitter cut off by the exclusion).
 std::optional<DirectionFit> fit_directions(const std::vector<IndexedAngle>& angles, const std::vector<bool>& keep,
-                                           const std::vector<double>& guess, double sigma_rad) {
+                                           const std::vector<double>& guess, double sigma_rad, double p_fa) {
   std::set<int> named;
   int m = 0;
   for (std::size_t i = 0; i < angles.size(); ++i)
@@ -127,11 +127,13 @@ std::optional<DirectionFit> fit_directions(const std::vector<IndexedAngle>& angl
       }
     }
   Descent best;
+  const double pass = chi_square_quantile(1.0 - p_fa, dof) * sigma_rad * sigma_rad;
   for (const auto& start : starts) {
     auto fit = descend(start);
     if (!fit) continue;
     if (!best || fit->first < best->first) best = std::move(fit);
-    if (best->first <= 1e-30) break;
+    // A start that fits within noise needs no other (the guess's, nearly always when nothing is wrong).
+    if (best->first <= pass) break;
   }
   if (!best) return std::nullopt;
   const std::vector<double>& d = best->second;
@@ -159,7 +161,7 @@ ParityScreen screen_pair_angles(const std::vector<IndexedAngle>& angles, const s
   ParityScreen out;
   const std::size_t n = angles.size();
   std::vector<bool> keep(n, true);
-  const auto all = fit_directions(angles, keep, directions, sigma_rad);
+  const auto all = fit_directions(angles, keep, directions, sigma_rad, p_fa);
   if (!all) return out;  // no parity relation to test: nothing can be said
   out.statistic = all->statistic;
   out.dof = all->dof;
@@ -175,7 +177,7 @@ ParityScreen screen_pair_angles(const std::vector<IndexedAngle>& angles, const s
       if (depth == k) {
         std::fill(keep.begin(), keep.end(), true);
         for (int i : pick) keep[static_cast<std::size_t>(i)] = false;
-        const auto fit = fit_directions(angles, keep, directions, sigma_rad);
+        const auto fit = fit_directions(angles, keep, directions, sigma_rad, p_fa);
         if (!fit || fit->least_check < kMinCheck || fit->statistic > chi_square_quantile(1.0 - p_fa, fit->dof)) return;
         ++passing;
         if (!best || fit->statistic < best->statistic) best = ParityScreen{pick, true, fit->statistic, fit->dof};

@@ -246,5 +246,33 @@ TEST(Network, ResidualsNameTheGrossError) {
   EXPECT_GT(worst, 4.0 * deg(0.1));
 }
 
+// The protection level's slopes of a joint window against brute force: a small bias planted on each
+// measurement in turn, the window solved again, each node's displacement over the square root of the
+// test statistic the bias added; the largest over the measurements is the node's max slope.
+TEST(Network, SensitivitiesAreWhatAPlantedBiasDoesToEveryNodeAndToTheTest) {
+  NetworkProblem net = swarm_at_slots(MeasurementModel::pair_angles);
+  add_round(net, {0, 1, 4, 7}, table1());
+  add_round(net, {0, 2, 5, 8}, table1());
+  const auto sol = solve_network(net);
+  ASSERT_TRUE(sol.ok()) << sol.error().message;
+  const auto sens = network_sensitivities(net, *sol);
+  ASSERT_TRUE(sens.ok()) << sens.error().message;
+  std::vector<double> brute(net.nodes.size(), 0.0);
+  const double bias = 1e-5;
+  for (std::size_t o = 0; o < net.observations.size(); ++o)
+    for (std::size_t k = 0; k < net.observations[o].angles.size(); ++k) {
+      NetworkProblem planted = net;
+      planted.nodes = sol->nodes;
+      planted.observations[o].angles[k].rad += bias;
+      const auto moved = solve_network(planted);
+      ASSERT_TRUE(moved.ok());
+      const double statistic = moved->sum_squared / (net.sigma_rad * net.sigma_rad);
+      for (std::size_t i = 0; i < net.nodes.size(); ++i)
+        brute[i] = std::max(brute[i], (moved->nodes[i] - sol->nodes[i]).norm() / std::sqrt(statistic));
+    }
+  for (std::size_t i = 2; i < net.nodes.size(); ++i) EXPECT_NEAR((*sens)[i].max_slope_m, brute[i], 2e-3 * brute[i]) << "FY0" << i;
+  EXPECT_EQ((*sens)[5].measurements, 72);
+}
+
 }  // namespace
 }  // namespace swarm::positioning

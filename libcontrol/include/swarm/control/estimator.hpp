@@ -111,8 +111,8 @@ class SwarmEstimator {
   void protect(DroneEstimate& e, const positioning::FaultSensitivity& s) const;
   // Solves the window, excluding up to `max_gated` gross errors; false (and why in `failure`) when no
   // start gives a solution consistent within noise.
-  bool solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, RoundEstimates& out, std::size_t max_gated,
-                    std::string& failure);
+  bool solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, const std::vector<ReceiverMeasurement>& receivers,
+                    RoundEstimates& out, std::size_t max_gated, std::string& failure);
 
   Formation formation_;
   positioning::MeasurementModel model_;

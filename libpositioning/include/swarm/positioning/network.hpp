@@ -76,6 +76,9 @@ struct NetworkSolution {
   int parameters = 0;                       // including the information prior's nuisance parameters
   int iterations = 0;
   bool converged = false;
+  // For fault detection (solve_network only; see network_normalized_residuals): per observation,
+  // each measurement's leverage aⱼᵀ(JᵀJ)⁻¹aⱼ, from the covariances' selected inverse.
+  std::vector<std::vector<double>> leverage;
 };
 
 Result<NetworkSolution> solve_network(const NetworkProblem& problem, const MlOptions& options = {});
@@ -98,8 +101,9 @@ std::vector<std::vector<double>> network_normalized_residuals(const NetworkProbl
 
 // What each node's protection level needs from a solved window (integrity.hpp): its covariance, and
 // the largest horizontal slope over every measurement of the window (a fault on any of them moves
-// every node it is tied to). The information prior (marginalised rounds) and the priors count as
-// fault-free information: their measurements passed the window's test while they were in it.
+// every node it is tied to), one solve of the normal equations per measurement. The information
+// prior (marginalised rounds) and the priors count as fault-free information: their measurements
+// passed the window's test while they were in it.
 Result<std::vector<FaultSensitivity>> network_sensitivities(const NetworkProblem& problem, const NetworkSolution& solution);
 
 // The Cramér-Rao bound of the joint fix at the problem's own node positions (measured values unused):
