@@ -179,6 +179,7 @@ int FlightController::on_round(const std::vector<Fix>& fixes) {
   // predicted the follower to fly in between) say the filter is what is wrong: the follower is
   // re-acquired from the newer one instead of being refused for ever.
   std::vector<Eigen::Index> keep;
+  std::vector<const Rows*> reacquire;  // re-initialised after the update (the others' rows were built on the old state)
   int taken = 0;
   {
     Eigen::Index at = 0;
@@ -198,9 +199,7 @@ int FlightController::on_round(const std::vector<Fix>& fixes) {
         const Vec2 moved_fix = r.fix->position - f.refused_fix, moved_estimate = estimate - f.refused_estimate;
         const double spread = std::sqrt(r.fix->covariance.trace() + f.refused_fix_variance) + gains_.fix_noise_floor_m;
         if (f.refused > 0 && (moved_fix - moved_estimate).norm() <= 3.0 * spread) {
-          place_on_slot(r.fix->drone, f, 0.0);
-          x_.segment<2>(r.col) = r.fix->position;
-          p_.block<2, 2>(r.col, r.col) = r.fix->covariance + Eigen::Matrix2d::Identity() * gains_.fix_noise_floor_m * gains_.fix_noise_floor_m;
+          reacquire.push_back(&r);
           f.refused = 0;
           ++reacquired_;
         } else {
@@ -214,7 +213,19 @@ int FlightController::on_round(const std::vector<Fix>& fixes) {
       at += size;
     }
   }
-  if (keep.empty()) return 0;
+  // A re-acquired follower starts again from its fix, uncorrelated with the others.
+  auto reinitialise = [&] {
+    for (const Rows* r : reacquire) {
+      Follower& f = followers_.at(r->fix->drone);
+      place_on_slot(r->fix->drone, f, 0.0);
+      x_.segment<2>(r->col) = r->fix->position;
+      p_.block<2, 2>(r->col, r->col) = r->fix->covariance + Eigen::Matrix2d::Identity() * gains_.fix_noise_floor_m * gains_.fix_noise_floor_m;
+    }
+  };
+  if (keep.empty()) {
+    reinitialise();
+    return 0;
+  }
   if (static_cast<Eigen::Index>(keep.size()) < m) {
     const auto k = static_cast<Eigen::Index>(keep.size());
     Eigen::VectorXd y2(k);
@@ -231,7 +242,10 @@ int FlightController::on_round(const std::vector<Fix>& fixes) {
   const Eigen::MatrixXd ph = p_ * h.transpose();
   const Eigen::MatrixXd innovation = h * ph + noise;
   const Eigen::LDLT<Eigen::MatrixXd> solve(innovation);
-  if (solve.info() != Eigen::Success) return 0;
+  if (solve.info() != Eigen::Success) {
+    reinitialise();
+    return 0;
+  }
   if (!together_) ++rounds_apart_;  // a round with fixes (rows holds at least one)
   const Eigen::MatrixXd k = solve.solve(ph.transpose()).transpose();
   x_ += k * y;
@@ -239,6 +253,7 @@ int FlightController::on_round(const std::vector<Fix>& fixes) {
   const Eigen::MatrixXd a = Eigen::MatrixXd::Identity(n, n) - k * h;
   p_ = a * p_ * a.transpose() + k * noise * k.transpose();
   p_ = 0.5 * (p_ + p_.transpose());
+  reinitialise();
   return taken;
 }
 
