@@ -607,7 +607,8 @@ RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const Sw
   if (!out.cooperative)
     for (auto& [id, f] : fixes) {
       // Each fix's protection level and own test, now that its own estimate is what is reported.
-      protect_own(f, *std::find_if(receivers.begin(), receivers.end(), [&](const ReceiverMeasurement& m) { return m.receiver == id; }),
+      const int drone = id;  // (a structured binding cannot be captured before C++20's clang 16)
+      protect_own(f, *std::find_if(receivers.begin(), receivers.end(), [&](const ReceiverMeasurement& m) { return m.receiver == drone; }),
                   beliefs);
       if (out.alerts.count(id)) f.estimate.integrity = positioning::IntegrityState::alert;
       out.fixes.push_back(std::move(f));
