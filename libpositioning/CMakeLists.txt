@@ -15,4 +15,5 @@ add_library(swarm_positioning
 )
 add_library(swarm::positioning ALIAS swarm_positioning)
 target_include_directories(swarm_positioning PUBLIC include PRIVATE src)
-target_link_libraries(swarm_positioning PUBLIC Eigen3::Eigen PRIVATE fmt::fmt swarm_flags)
+find_package(Threads REQUIRED)  # a large window's protection levels are computed on several threads
+target_link_libraries(swarm_positioning PUBLIC Eigen3::Eigen PRIVATE fmt::fmt swarm_flags Threads::Threads)

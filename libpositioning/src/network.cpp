@@ -11,11 +11,13 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <optional>
 #include <set>
+#include <thread>
 
 namespace swarm::positioning {
 namespace {
@@ -686,30 +688,97 @@ Result<std::vector<FaultSensitivity>> network_sensitivities(const NetworkProblem
   PreorderedLdlt ldlt;
   ldlt.compute(regularised(assemble(normal, l.cols), l.cols));
   if (ldlt.info() != Eigen::Success) return make_error(ErrorCode::degenerate_geometry, "network: normal equations not factorisable");
-  // One solve per measurement: u = (JᵀJ)⁻¹aⱼ is what a unit error on it moves every unknown by, and
-  // aⱼᵀu its leverage (1 − Sⱼⱼ). Every measurement of the window, not only those a node takes part
-  // in: a fault also moves a node through the emitters it shares, by too much to leave out.
+  // A unit error on measurement j moves node i by Xᵢᵀaⱼ, Xᵢ = (JᵀJ)⁻¹Eᵢ the inverse's two columns of
+  // that node, and adds 1 − hⱼ to the test (hⱼ = aⱼᵀ(JᵀJ)⁻¹aⱼ, the leverage). Every measurement of
+  // the window counts, not only those a node takes part in: a fault also moves a node through the
+  // emitters it shares, by too much to leave out. Two solves per node (in blocks of them) instead of
+  // one per measurement: a window has ~18 measurements per node.
+  std::vector<std::vector<double>> leverage = solution.leverage;
+  if (leverage.size() != p.observations.size()) {
+    NetworkSolution fresh;
+    leverages(p, l, s, SelectedInverse(ldlt), fresh);
+    leverage = std::move(fresh.leverage);
+  }
+  // Each measurement's Jacobian row over the free columns, and σ² / (1 − h): squared metres of slope
+  // per squared unit of Xᵢᵀaⱼ.
+  struct Row {
+    std::vector<std::pair<int, double>> entries;  // (column, value)
+    double scale_sq;
+  };
+  std::vector<Row> rows;
+  rows.reserve(static_cast<std::size_t>(measured));
   LocalSystem local;
   local.keep_rows = true;
   LocalScratch scratch;
-  VectorXd a = VectorXd::Zero(l.cols);
   for (std::size_t o = 0; o < p.observations.size(); ++o) {
     local_system(p, l, s, o, local, scratch);
-    for (const auto& row : local.rows) {
-      a.setZero();
-      for (const auto& [c, v] : row)
-        if (local.cols[c] >= 0) a(local.cols[c]) += v;
-      const VectorXd u = ldlt.solve(a);
-      const double s_jj = 1.0 - a.dot(u);
-      for (std::size_t i = 0; i < p.nodes.size(); ++i) {
-        const int c = l.node_col[i];
-        if (c < 0) continue;
-        const double h = u.segment<2>(c).norm();
-        if (h == 0.0) continue;
-        const double slope = s_jj > 1e-12 ? h * p.sigma_rad / std::sqrt(s_jj) : std::numeric_limits<double>::infinity();
-        out[i].max_slope_m = std::max(out[i].max_slope_m, slope);
-      }
+    for (std::size_t k = 0; k < local.rows.size(); ++k) {
+      Row r;
+      for (const auto& [c, v] : local.rows[k])
+        if (local.cols[c] >= 0) r.entries.emplace_back(local.cols[c], v);
+      if (r.entries.empty()) continue;
+      const double h = k < leverage[o].size() ? leverage[o][k] : 0.0;
+      const double s_jj = 1.0 - h;
+      r.scale_sq = s_jj > 1e-12 ? p.sigma_rad * p.sigma_rad / s_jj : std::numeric_limits<double>::infinity();
+      rows.push_back(std::move(r));
     }
+  }
+  // The nodes in column order, so a group's unit vectors start the forward solve late.
+  std::vector<int> free_nodes;
+  for (std::size_t i = 0; i < p.nodes.size(); ++i)
+    if (l.node_col[i] >= 0) free_nodes.push_back(static_cast<int>(i));
+  std::sort(free_nodes.begin(), free_nodes.end(), [&](int a, int b) { return l.node_col[a] < l.node_col[b]; });
+  // Groups of nodes small enough that their inverse columns stay in cache while every measurement
+  // reads them. The solve is ours, not Eigen's one right-hand side at a time: with the right-hand
+  // sides of a group side by side (row-major), each entry of L updates a contiguous row of them.
+  constexpr Eigen::Index kGroup = 16;
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, 2 * kGroup, Eigen::RowMajor>;
+  const SparseMatrix& factor = ldlt.matrixL().nestedExpression();  // no permutation: the natural order
+  const VectorXd& d = ldlt.vectorD();
+  const std::size_t groups = (free_nodes.size() + kGroup - 1) / kGroup;
+  auto group_work = [&](std::size_t g) {
+    const std::size_t first = g * kGroup;
+    const auto count = static_cast<Eigen::Index>(std::min<std::size_t>(kGroup, free_nodes.size() - first));
+    Rows x = Rows::Zero(l.cols, 2 * kGroup);  // (JᵀJ)⁻¹ at the group's columns: row c, node b's x and y
+    int start = l.cols;
+    for (Eigen::Index b = 0; b < count; ++b) {
+      const int c = l.node_col[free_nodes[first + static_cast<std::size_t>(b)]];
+      x(c, 2 * b) = 1.0;
+      x(c + 1, 2 * b + 1) = 1.0;
+      start = std::min(start, c);
+    }
+    for (int j = start; j < l.cols; ++j)  // L y = e (unit lower)
+      for (SparseMatrix::InnerIterator it(factor, j); it; ++it)
+        if (it.row() > j) x.row(it.row()) -= it.value() * x.row(j);
+    for (int j = 0; j < l.cols; ++j) x.row(j) /= d(j);
+    for (int j = l.cols - 1; j >= 0; --j)  // Lᵀ x = D⁻¹ y
+      for (SparseMatrix::InnerIterator it(factor, j); it; ++it)
+        if (it.row() > j) x.row(j) -= it.value() * x.row(it.row());
+    Eigen::Array<double, 1, 2 * kGroup> moved;
+    Eigen::Array<double, 1, kGroup> worst_sq = Eigen::Array<double, 1, kGroup>::Zero();
+    Eigen::Array<double, 1, kGroup> h_sq;
+    for (const Row& r : rows) {
+      moved.setZero();
+      for (const auto& [c, v] : r.entries) moved += v * x.row(c).array();
+      moved = moved.square();
+      for (Eigen::Index b = 0; b < kGroup; ++b) h_sq(b) = moved(2 * b) + moved(2 * b + 1);
+      if (std::isfinite(r.scale_sq)) worst_sq = worst_sq.max(h_sq * r.scale_sq);
+      else worst_sq = (h_sq > 0.0).select(std::numeric_limits<double>::infinity(), worst_sq);
+    }
+    for (Eigen::Index b = 0; b < count; ++b) out[free_nodes[first + static_cast<std::size_t>(b)]].max_slope_m = std::sqrt(worst_sq(b));
+  };
+  const std::size_t threads = std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), groups / 4);
+  if (threads <= 1) {
+    for (std::size_t g = 0; g < groups; ++g) group_work(g);
+  } else {
+    std::atomic<std::size_t> next{0};
+    auto drain = [&] {
+      for (std::size_t g = next++; g < groups; g = next++) group_work(g);
+    };
+    std::vector<std::thread> helpers;
+    for (std::size_t t = 1; t < threads; ++t) helpers.emplace_back(drain);
+    drain();
+    for (auto& t : helpers) t.join();
   }
   return out;
 }

@@ -80,6 +80,13 @@ int run_analyze_integrity(const IntegrityOptions& options, std::ostream& out, st
   std::vector<sim::IntegritySample> samples;
   sim::IntegrityTally tally;
   long unavailable_misleading = 0;  // PL ≥ AL and error > PL: unavailable, and it would have misled
+  // The estimates whose error most exceeded their level (ok or unavailable), to reproduce by seed.
+  struct Exceedance {
+    std::uint64_t seed;
+    int round;
+    sim::IntegritySample sample;
+  };
+  std::vector<Exceedance> exceedances;
   for (int k = 0; k < options.runs; ++k) {
     sim::MissionOverrides o = options.overrides;
     o.seed = base + static_cast<std::uint64_t>(k);
@@ -87,16 +94,30 @@ int run_analyze_integrity(const IntegrityOptions& options, std::ostream& out, st
       tally.add(r, params.alert_limit_m);
       for (const sim::IntegritySample& x : r.integrity) {
         if (x.state == positioning::IntegrityState::unavailable && x.error_m > x.protection_level_m) ++unavailable_misleading;
+        if (x.state != positioning::IntegrityState::alert && x.error_m > x.protection_level_m) exceedances.push_back({*o.seed, r.round, x});
         if (!options.plot_path.empty()) samples.push_back(x);
       }
     }
   }
   const long nominal = tally.ok - tally.misleading;
+  std::sort(exceedances.begin(), exceedances.end(), [](const Exceedance& a, const Exceedance& b) {
+    return a.sample.error_m / a.sample.protection_level_m > b.sample.error_m / b.sample.protection_level_m;
+  });
+  constexpr std::size_t kListed = 10;
+  if (exceedances.size() > kListed) exceedances.resize(kListed);
   if (options.json) {
     nlohmann::ordered_json j = integrity_json(tally, params);
     j["runs"] = options.runs;
     j["nominal"] = nominal;
     j["unavailable_misleading"] = unavailable_misleading;
+    auto& list = j["exceedances"] = nlohmann::ordered_json::array();
+    for (const Exceedance& e : exceedances)
+      list.push_back({{"seed", e.seed},
+                      {"round", e.round},
+                      {"drone", e.sample.drone},
+                      {"state", positioning::to_string(e.sample.state)},
+                      {"error_m", e.sample.error_m},
+                      {"protection_level_m", e.sample.protection_level_m}});
     out << nlohmann::ordered_json{{"integrity", j}}.dump() << "\n";
   } else {
     out << fmt::format("scenario {}: {} runs (seeds {}..{}), integrity risk {:.0e} per estimate, alert limit {:.2f} m\n", s->name(), options.runs,
@@ -109,6 +130,10 @@ int run_analyze_integrity(const IntegrityOptions& options, std::ostream& out, st
     out << fmt::format("{:<40} {:>10}\n", "unavailable and PE > PL", unavailable_misleading);
     out << fmt::format("{:<40} {:>10}\n", "alert (fault detected, not excluded)", tally.alerts);
     out << integrity_line(tally, params);
+    if (!exceedances.empty()) out << fmt::format("largest error over protection level (of {} listed at most):\n", kListed);
+    for (const Exceedance& e : exceedances)
+      out << fmt::format("  seed {} round {} drone {}: error {:.3f} m, protection level {:.3f} m ({}), ratio {:.2f}\n", e.seed, e.round, e.sample.drone,
+                         e.sample.error_m, e.sample.protection_level_m, positioning::to_string(e.sample.state), e.sample.error_m / e.sample.protection_level_m);
   }
   if (!options.plot_path.empty()) {
     std::ofstream svg(options.plot_path);
