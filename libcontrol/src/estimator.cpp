@@ -28,10 +28,6 @@ constexpr double kDefaultSigmaRad = 1.7453292519943295e-3;  // 0.1°, weights wh
 constexpr double kFalseGatePerSolve = 0.01;
 constexpr std::size_t kMaxGatedPerRound = 32;
 
-double gate_sigmas(std::size_t measurements) {
-  return std::max(4.0, std::sqrt(2.0 * std::log(std::max<double>(static_cast<double>(measurements), 1.0) / kFalseGatePerSolve)));
-}
-
 bool is_known(const positioning::SourceRef& ref) { return std::holds_alternative<positioning::EmitterId>(ref); }
 
 bool anonymous(const ReceiverMeasurement& m) {
@@ -254,20 +250,29 @@ void SwarmEstimator::protect_own(DroneFix& fix, const ReceiverMeasurement& m, co
     jac.block<2, 2>(k, c) = whiten;
     k += 2;
   }
-  positioning::FaultSensitivity s = positioning::dense_sensitivity(jac, sigma_rad_);
+  const auto measured = static_cast<Eigen::Index>(rows.size());
+  positioning::FaultSensitivity s = positioning::dense_sensitivity(jac, sigma_rad_, measured);
+  // Both tests below are run: χ² ≤ T² bounds every |wⱼ| by T as well (Cauchy-Schwarz), so the level
+  // is that of the tighter one (T for a few measurements: 3.3σ with one redundant).
+  s.detection_sigmas = std::min(positioning::detection_sigmas(static_cast<int>(measured), kFalseGatePerSolve),
+                                std::sqrt(positioning::test_threshold(s.dof, integrity_.false_alarm)));
   // The fix's own covariance already has the emitters' uncertainty left out; the model's includes it.
   protect(fix.estimate, s);
-  // The residual test of the same model: the measurements' residuals at the fix (the prior rows' are
-  // zero there), what the model cannot absorb of them, against χ²(n − p). Without uncertain emitters it
-  // is the fix's own χ²; with them, an emitter's believed error is not mistaken for a fault.
+  // The level's tests on the same model: the measurements' residuals at the fix (the prior rows' are
+  // zero there), what the model cannot absorb of them, against χ²(n − p) and each normalised (data
+  // snooping, as the window's). With uncertain emitters, an emitter's believed error is not mistaken
+  // for a fault.
   if (noise_free_ || s.dof < 1) return;
   Eigen::VectorXd r = Eigen::VectorXd::Zero(n);
-  for (std::size_t j = 0; j < rows.size(); ++j) r(static_cast<Eigen::Index>(j)) = rows[j].residual / sigma_rad_;
+  for (std::size_t j = 0; j < rows.size(); ++j) r(static_cast<Eigen::Index>(j)) = rows[j].residual;
   const Eigen::MatrixXd normal = jac.transpose() * jac;
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
   if (ldlt.info() != Eigen::Success) return;
-  const Eigen::VectorXd unexplained = r - jac * ldlt.solve(jac.transpose() * r);
-  if (unexplained.squaredNorm() > positioning::test_threshold(s.dof, integrity_.false_alarm)) fix.estimate.integrity = positioning::IntegrityState::alert;
+  const Eigen::VectorXd unexplained = (r - jac * ldlt.solve(jac.transpose() * r)) / sigma_rad_;
+  const Eigen::VectorXd w = positioning::dense_normalized_residuals(jac, r, sigma_rad_, measured);
+  if (unexplained.squaredNorm() > positioning::test_threshold(s.dof, integrity_.false_alarm) ||
+      (w.size() > 0 && w.cwiseAbs().maxCoeff() > s.detection_sigmas))
+    fix.estimate.integrity = positioning::IntegrityState::alert;
 }
 
 bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, const std::vector<ReceiverMeasurement>& receivers,
@@ -365,7 +370,7 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
     for (std::size_t k = 0; k < sources[o].entries.size(); ++k) all[o].push_back(k);
     measured += sources[o].entries.size();
   }
-  const double gate = gate_sigmas(measured);  // on normalised residuals
+  const double gate = positioning::detection_sigmas(static_cast<int>(measured), kFalseGatePerSolve);  // on normalised residuals
   for (const auto& start : starts) {
     // The start is all that differs between attempts: the window is solved in place, and copied
     // only once a gross error must leave it (at 1000 drones a copy per attempt, history included,
@@ -461,6 +466,10 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
   if (auto s = positioning::network_sensitivities(net, *solution)) sensitivity = std::move(s).value();
   else
     for (auto& x : sensitivity) x.covariance = Eigen::Matrix2d::Constant(std::numeric_limits<double>::infinity());
+  // Every normalised residual of the window passed the gate, and the window χ² at 0.999 (which bounds
+  // each by its own threshold too).
+  const double window_test = std::sqrt(positioning::chi_square_quantile(0.999, std::max(1, solution->measurements - solution->parameters)));
+  for (auto& x : sensitivity) x.detection_sigmas = std::min(gate, window_test);
   for (std::size_t i = 0; i < ids.size(); ++i) {
     if (beliefs.at(ids[i]).trusted || !observed[i]) continue;
     DroneFix f;
@@ -486,6 +495,28 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
     out.fixes.push_back(std::move(f));
   }
   return true;
+}
+
+void SwarmEstimator::fuse_with_beliefs(RoundEstimates& out, const SwarmBelief& beliefs) const {
+  const double gate = positioning::chi_square_quantile(0.999, 2);
+  for (DroneFix& f : out.fixes) {
+    const auto it = beliefs.find(f.estimate.drone);
+    if (it == beliefs.end() || it->second.trusted) continue;
+    const DroneBelief& b = it->second;
+    const Eigen::Matrix2d& pe = f.estimate.covariance;
+    if (!b.covariance.allFinite() || !(b.covariance.determinant() > 0.0) || !pe.allFinite() || !(pe.determinant() > 0.0)) continue;
+    const Vec2 d = f.estimate.position - b.position;
+    // A belief the estimate contradicts is left to the controller's re-acquisition, not fused.
+    if (d.dot((pe + b.covariance).ldlt().solve(d)) > gate) continue;
+    const Eigen::Matrix2d ib = b.covariance.inverse(), ie = pe.inverse();
+    const Eigen::Matrix2d fused = (ib + ie).inverse();
+    const DroneEstimate e = make_estimate(f.estimate.drone, fused * (ib * b.position + ie * f.estimate.position), fused);
+    // The level stays the estimate's: the fused error is a weighted mean of the estimate's (within
+    // its level) and the belief's (a fraction of it), so within the larger of the two.
+    f.estimate.position = e.position;
+    f.estimate.covariance = e.covariance;
+    f.estimate.slot_error_m = e.slot_error_m;
+  }
 }
 
 RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const SwarmBelief& beliefs) {
@@ -599,7 +630,14 @@ RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const Sw
         history_ = history;
         if (!with_history) history_.clear();
         window_.erase(window_.begin(), window_.end() - static_cast<long>(rounds));
-        if ((solved = solve_window(beliefs, fixes, receivers, out, max_gated, failure))) break;
+        if ((solved = solve_window(beliefs, fixes, receivers, out, max_gated, failure))) {
+          // This round alone, every earlier one left out: its estimates are independent of the
+          // beliefs, which came from those rounds. Where a drone's estimate agrees with its belief,
+          // the two are fused; moving it on this round alone would only add this round's noise
+          // (measured: a drone held within 2 cm moved 0.37 m on a σ = 0.2 m newest-round estimate).
+          if (keep == Keep::newest && (window.size() > 1 || !history.empty())) fuse_with_beliefs(out, beliefs);
+          break;
+        }
       }
     }
     if (!solved) ++out.rejected[failure];

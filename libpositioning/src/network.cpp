@@ -2,9 +2,11 @@
 
 #include "damping.hpp"
 #include "swarm/positioning/geometry.hpp"
+#include "swarm/positioning/integrity.hpp"
 #include "swarm/positioning/selected_inverse.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/Sparse>
 #include <fmt/format.h>
@@ -689,39 +691,78 @@ Result<std::vector<FaultSensitivity>> network_sensitivities(const NetworkProblem
   ldlt.compute(regularised(assemble(normal, l.cols), l.cols));
   if (ldlt.info() != Eigen::Success) return make_error(ErrorCode::degenerate_geometry, "network: normal equations not factorisable");
   // A unit error on measurement j moves node i by Xᵢᵀaⱼ, Xᵢ = (JᵀJ)⁻¹Eᵢ the inverse's two columns of
-  // that node, and adds 1 − hⱼ to the test (hⱼ = aⱼᵀ(JᵀJ)⁻¹aⱼ, the leverage). Every measurement of
-  // the window counts, not only those a node takes part in: a fault also moves a node through the
-  // emitters it shares, by too much to leave out. Two solves per node (in blocks of them) instead of
-  // one per measurement: a window has ~18 measurements per node.
-  std::vector<std::vector<double>> leverage = solution.leverage;
-  if (leverage.size() != p.observations.size()) {
-    NetworkSolution fresh;
-    leverages(p, l, s, SelectedInverse(ldlt), fresh);
-    leverage = std::move(fresh.leverage);
-  }
-  // Each measurement's Jacobian row over the free columns, and σ² / (1 − h): squared metres of slope
-  // per squared unit of Xᵢᵀaⱼ.
+  // that node, and shifts its normalised residual by √S_jj/σ (S_jj = 1 − aⱼᵀ(JᵀJ)⁻¹aⱼ). Every
+  // measurement of the window counts, not only those a node takes part in: a fault also moves a node
+  // through the emitters it shares, by too much to leave out. Two solves per node (in groups) instead
+  // of one per measurement: a window has ~18 measurements per node.
+  // Dual faults (integrity.hpp): every pair of one observation's measurements, whose cross-leverage
+  // aⱼᵀ(JᵀJ)⁻¹aₖ the selected inverse holds (an observation's unknowns are pairwise on its pattern).
+  const SelectedInverse inverse(ldlt);
+  const double sigma_sq = p.sigma_rad * p.sigma_rad;
+  const double negligible_sq = 1e-18;  // m²: a move below a nanometre is none
+  const double inf = std::numeric_limits<double>::infinity();
   struct Row {
-    std::vector<std::pair<int, double>> entries;  // (column, value)
-    double scale_sq;
+    std::vector<std::pair<int, double>> entries;  // (column, value) of a Jacobian row, or a combination of two
+    double scale_sq;                              // squared metres of Hslope per squared unit of Xᵢᵀa (∞: unseen)
   };
-  std::vector<Row> rows;
-  rows.reserve(static_cast<std::size_t>(measured));
+  struct Vertex {
+    int j, k;  // measurements of the observation
+    double fj, fk;  // the fault on each at this vertex of the pair's undetected parallelogram
+  };
+  struct Observation {
+    std::vector<Row> rows;          // its measurements, then the pairs' unseen combinations
+    std::size_t measured = 0;       // how many of `rows` are measurements
+    std::vector<Vertex> vertices;   // of the pairs, each an error of |fⱼuⱼ + fₖuₖ|
+    double vertex_bound = 0.0;      // max |fⱼ| + |fₖ|: |fⱼuⱼ + fₖuₖ| ≤ that · max|u|
+  };
+  auto cross = [&](const Row& a, const Row& b) {
+    double h = 0.0;
+    for (const auto& [ca, va] : a.entries)
+      for (const auto& [cb, vb] : b.entries)
+        if (const auto z = inverse.at(ca, cb)) h += va * vb * *z;
+    return h;
+  };
+  auto combined = [&](const Row& a, const Row& b, const Eigen::Vector2d& f) {
+    Row r{a.entries, inf};
+    for (auto& e : r.entries) e.second *= f(0);
+    for (const auto& [c, v] : b.entries) r.entries.emplace_back(c, f(1) * v);
+    return r;
+  };
+  std::vector<Observation> observations;
+  observations.reserve(p.observations.size());
   LocalSystem local;
   local.keep_rows = true;
   LocalScratch scratch;
   for (std::size_t o = 0; o < p.observations.size(); ++o) {
     local_system(p, l, s, o, local, scratch);
-    for (std::size_t k = 0; k < local.rows.size(); ++k) {
+    Observation ob;
+    std::vector<double> s_jj;
+    for (const auto& row : local.rows) {
       Row r;
-      for (const auto& [c, v] : local.rows[k])
+      for (const auto& [c, v] : row)
         if (local.cols[c] >= 0) r.entries.emplace_back(local.cols[c], v);
       if (r.entries.empty()) continue;
-      const double h = k < leverage[o].size() ? leverage[o][k] : 0.0;
-      const double s_jj = 1.0 - h;
-      r.scale_sq = s_jj > 1e-12 ? p.sigma_rad * p.sigma_rad / s_jj : std::numeric_limits<double>::infinity();
-      rows.push_back(std::move(r));
+      s_jj.push_back(1.0 - cross(r, r));
+      r.scale_sq = s_jj.back() > 1e-12 ? sigma_sq / s_jj.back() : inf;
+      ob.rows.push_back(std::move(r));
     }
+    ob.measured = ob.rows.size();
+    for (std::size_t j = 0; j < ob.measured; ++j)
+      for (std::size_t k = j + 1; k < ob.measured; ++k) {
+        Eigen::Matrix2d s_ff;
+        const double s_jk = -cross(ob.rows[j], ob.rows[k]);
+        s_ff << s_jj[j], s_jk, s_jk, s_jj[k];
+        const DualFaultVertices v = dual_fault_vertices(s_ff, p.sigma_rad);
+        // A combination the test cannot see: any node it moves is unbounded.
+        for (Eigen::Index c = 0; c < v.unseen.cols(); ++c) ob.rows.push_back(combined(ob.rows[j], ob.rows[k], v.unseen.col(c)));
+        for (Eigen::Index c = 0; c < 2; ++c) {
+          const double fj = v.vertices(0, c), fk = v.vertices(1, c);
+          if (fj == 0.0 && fk == 0.0) continue;
+          ob.vertices.push_back({static_cast<int>(j), static_cast<int>(k), fj, fk});
+          ob.vertex_bound = std::max(ob.vertex_bound, std::abs(fj) + std::abs(fk));
+        }
+      }
+    if (!ob.rows.empty()) observations.push_back(std::move(ob));
   }
   // The nodes in column order, so a group's unit vectors start the forward solve late.
   std::vector<int> free_nodes;
@@ -754,16 +795,34 @@ Result<std::vector<FaultSensitivity>> network_sensitivities(const NetworkProblem
     for (int j = l.cols - 1; j >= 0; --j)  // Lᵀ x = D⁻¹ y
       for (SparseMatrix::InnerIterator it(factor, j); it; ++it)
         if (it.row() > j) x.row(j) -= it.value() * x.row(it.row());
-    Eigen::Array<double, 1, 2 * kGroup> moved;
+    using Moves = Eigen::Array<double, 1, 2 * kGroup>;  // per node of the group, its x and y move
+    std::vector<Moves> moves;
     Eigen::Array<double, 1, kGroup> worst_sq = Eigen::Array<double, 1, kGroup>::Zero();
-    Eigen::Array<double, 1, kGroup> h_sq;
-    for (const Row& r : rows) {
-      moved.setZero();
-      for (const auto& [c, v] : r.entries) moved += v * x.row(c).array();
-      moved = moved.square();
-      for (Eigen::Index b = 0; b < kGroup; ++b) h_sq(b) = moved(2 * b) + moved(2 * b + 1);
-      if (std::isfinite(r.scale_sq)) worst_sq = worst_sq.max(h_sq * r.scale_sq);
-      else worst_sq = (h_sq > 0.0).select(std::numeric_limits<double>::infinity(), worst_sq);
+    Eigen::Array<double, 1, kGroup> h_sq, largest_sq;
+    for (const Observation& ob : observations) {
+      moves.resize(ob.rows.size());
+      largest_sq.setZero();
+      for (std::size_t k = 0; k < ob.rows.size(); ++k) {
+        const Row& r = ob.rows[k];
+        Moves& m = moves[k];
+        m.setZero();
+        for (const auto& [c, v] : r.entries) m += v * x.row(c).array();
+        for (Eigen::Index b = 0; b < kGroup; ++b) h_sq(b) = m(2 * b) * m(2 * b) + m(2 * b + 1) * m(2 * b + 1);
+        if (k < ob.measured) largest_sq = largest_sq.max(h_sq);
+        if (std::isfinite(r.scale_sq)) worst_sq = worst_sq.max(h_sq * r.scale_sq);
+        else worst_sq = (h_sq * sigma_sq > negligible_sq).select(inf, worst_sq);
+      }
+      if (ob.vertices.empty()) continue;
+      for (Eigen::Index b = 0; b < count; ++b) {
+        // Most observations are too far from the node for any vertex to matter.
+        if (ob.vertex_bound * ob.vertex_bound * largest_sq(b) <= worst_sq(b)) continue;
+        for (const Vertex& v : ob.vertices) {
+          const Moves& uj = moves[static_cast<std::size_t>(v.j)];
+          const Moves& uk = moves[static_cast<std::size_t>(v.k)];
+          const double ex = v.fj * uj(2 * b) + v.fk * uk(2 * b), ey = v.fj * uj(2 * b + 1) + v.fk * uk(2 * b + 1);
+          worst_sq(b) = std::max(worst_sq(b), ex * ex + ey * ey);
+        }
+      }
     }
     for (Eigen::Index b = 0; b < count; ++b) out[free_nodes[first + static_cast<std::size_t>(b)]].max_slope_m = std::sqrt(worst_sq(b));
   };

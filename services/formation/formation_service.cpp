@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <memory>
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 #include <utility>
 
@@ -272,6 +273,9 @@ void FormationService::publish_status(int round, msg::FormationPhase phase, cons
   st.emitters(std::vector<std::int32_t>(emitters.begin(), emitters.end()));
   const auto& belief = mission_.controller().belief();
   const auto states = report ? report->states : mission_.states();
+  std::map<int, const control::DroneEstimate*> assessed;  // this round's estimates, acted on or not
+  if (report)
+    for (const control::DroneEstimate& e : report->outcome.assessed) assessed[e.drone] = &e;
   for (const auto& [id, state] : states) {
     msg::DroneStatus d;
     d.drone(id);
@@ -279,6 +283,12 @@ void FormationService::publish_status(int round, msg::FormationPhase phase, cons
     if (const auto b = belief.find(id); b != belief.end()) {
       d.estimate(dds::to_msg(b->second.position));
       d.estimated_error_m((*mission_.formation().slot(id) - b->second.position).norm());
+    }
+    if (const auto e = assessed.find(id); e != assessed.end()) {
+      d.assessed(true);
+      d.fix(dds::to_msg(e->second->position));
+      d.protection_level_m(e->second->protection_level_m);
+      d.integrity(dds::to_msg(e->second->integrity));
     }
     st.drones().push_back(d);
   }
@@ -288,6 +298,9 @@ void FormationService::publish_status(int round, msg::FormationPhase phase, cons
     st.converged(report->outcome.converged);
     st.unlocated(static_cast<std::uint32_t>(report->unlocated));
     st.outliers(static_cast<std::uint32_t>(report->outcome.outliers));
+    st.alerts(static_cast<std::uint32_t>(report->outcome.alerts));
+    st.unavailable(static_cast<std::uint32_t>(report->outcome.unavailable));
+    st.reacquired(std::vector<std::int32_t>(report->outcome.reacquired.begin(), report->outcome.reacquired.end()));
   }
   st.emissions_total(static_cast<std::uint32_t>(mission_.emissions_total()));
   st.stamp_ns(dds::now_ns());

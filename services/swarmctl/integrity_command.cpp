@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <ostream>
 
@@ -87,12 +88,16 @@ int run_analyze_integrity(const IntegrityOptions& options, std::ostream& out, st
     sim::IntegritySample sample;
   };
   std::vector<Exceedance> exceedances;
+  std::map<int, sim::IntegrityTally> by_round;  // where the unavailable estimates are
+  std::map<int, std::vector<double>> levels;    // per round, every finite level
   for (int k = 0; k < options.runs; ++k) {
     sim::MissionOverrides o = options.overrides;
     o.seed = base + static_cast<std::uint64_t>(k);
     for (const sim::RoundRecord& r : sim::run_adjustment_mission(*s, o).rounds) {
       tally.add(r, params.alert_limit_m);
+      if (!r.integrity.empty()) by_round[r.round].add(r, params.alert_limit_m);
       for (const sim::IntegritySample& x : r.integrity) {
+        if (x.state != positioning::IntegrityState::alert) levels[r.round].push_back(x.protection_level_m);
         if (x.state == positioning::IntegrityState::unavailable && x.error_m > x.protection_level_m) ++unavailable_misleading;
         if (x.state != positioning::IntegrityState::alert && x.error_m > x.protection_level_m) exceedances.push_back({*o.seed, r.round, x});
         if (!options.plot_path.empty()) samples.push_back(x);
@@ -100,6 +105,11 @@ int run_analyze_integrity(const IntegrityOptions& options, std::ostream& out, st
     }
   }
   const long nominal = tally.ok - tally.misleading;
+  auto median = [](std::vector<double>& v) {
+    if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
   std::sort(exceedances.begin(), exceedances.end(), [](const Exceedance& a, const Exceedance& b) {
     return a.sample.error_m / a.sample.protection_level_m > b.sample.error_m / b.sample.protection_level_m;
   });
@@ -110,6 +120,10 @@ int run_analyze_integrity(const IntegrityOptions& options, std::ostream& out, st
     j["runs"] = options.runs;
     j["nominal"] = nominal;
     j["unavailable_misleading"] = unavailable_misleading;
+    auto& rounds = j["by_round"] = nlohmann::ordered_json::array();
+    for (auto& [round, t] : by_round)
+      rounds.push_back({{"round", round}, {"estimates", t.estimates}, {"availability", t.availability()}, {"unavailable", t.unavailable},
+                        {"alerts", t.alerts}, {"misleading", t.misleading}, {"median_protection_level_m", median(levels[round])}});
     auto& list = j["exceedances"] = nlohmann::ordered_json::array();
     for (const Exceedance& e : exceedances)
       list.push_back({{"seed", e.seed},
@@ -130,6 +144,10 @@ int run_analyze_integrity(const IntegrityOptions& options, std::ostream& out, st
     out << fmt::format("{:<40} {:>10}\n", "unavailable and PE > PL", unavailable_misleading);
     out << fmt::format("{:<40} {:>10}\n", "alert (fault detected, not excluded)", tally.alerts);
     out << integrity_line(tally, params);
+    out << fmt::format("{:>5} {:>10} {:>12} {:>11} {:>7} {:>10} {:>10}\n", "round", "estimates", "availability", "unavailable", "alerts", "misleading", "median PL");
+    for (auto& [round, t] : by_round)
+      out << fmt::format("{:>5} {:>10} {:>11.2f}% {:>11} {:>7} {:>10} {:>8.3f} m\n", round, t.estimates, 100.0 * t.availability(), t.unavailable, t.alerts,
+                         t.misleading, median(levels[round]));
     if (!exceedances.empty()) out << fmt::format("largest error over protection level (of {} listed at most):\n", kListed);
     for (const Exceedance& e : exceedances)
       out << fmt::format("  seed {} round {} drone {}: error {:.3f} m, protection level {:.3f} m ({}), ratio {:.2f}\n", e.seed, e.round, e.sample.drone,

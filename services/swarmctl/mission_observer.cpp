@@ -1,11 +1,12 @@
 #include "mission_observer.hpp"
 
+#include "swarm/dds/convert.hpp"
 #include "swarm/sim/scoring.hpp"
 
 namespace swarm::cli {
 
-MissionObserver::MissionObserver(control::Formation formation, std::chrono::milliseconds pose_grace)
-    : formation_(std::move(formation)), pose_grace_(pose_grace) {}
+MissionObserver::MissionObserver(control::Formation formation, std::chrono::milliseconds pose_grace, bool score_integrity)
+    : formation_(std::move(formation)), pose_grace_(pose_grace), score_integrity_(score_integrity) {}
 
 void MissionObserver::on_status(const msg::FormationStatus& s) {
   const int round = static_cast<int>(s.round());
@@ -74,6 +75,15 @@ std::optional<sim::RoundRecord> MissionObserver::next() {
   r.rejected = static_cast<int>(s.unlocated());
   r.cooperative = s.cooperative();
   r.outliers = static_cast<int>(s.outliers());
+  r.reacquired.assign(s.reacquired().begin(), s.reacquired().end());
+  if (score_integrity_ && !r.emitters.empty()) {
+    const auto measured_at = positions_at(next_round_ - 1);
+    for (const auto& d : s.drones()) {
+      const auto at = measured_at.find(d.drone());
+      if (!d.assessed() || at == measured_at.end()) continue;
+      r.integrity.push_back({d.drone(), (Eigen::Vector2d(d.fix().x(), d.fix().y()) - at->second).norm(), d.protection_level_m(), dds::from_msg(d.integrity())});
+    }
+  }
   last_phase_ = s.phase();
   last_states_.clear();
   for (const auto& d : s.drones()) last_states_[d.drone()] = d.state();

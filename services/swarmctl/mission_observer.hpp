@@ -18,7 +18,11 @@ namespace swarm::cli {
 class MissionObserver {
  public:
   using Clock = std::chrono::steady_clock;
-  explicit MissionObserver(control::Formation formation, std::chrono::milliseconds pose_grace = std::chrono::milliseconds(1500));
+  // `score_integrity`: each round's estimates are scored against where the drones were when they
+  // measured, the poses they published after the round before; with drift they moved since (unseen),
+  // so a drifting scenario is not scored.
+  explicit MissionObserver(control::Formation formation, std::chrono::milliseconds pose_grace = std::chrono::milliseconds(1500),
+                           bool score_integrity = true);
 
   void on_status(const msg::FormationStatus& s);
   void on_truth(const msg::GroundTruth& g);
@@ -42,6 +46,7 @@ class MissionObserver {
 
   control::Formation formation_;
   std::chrono::milliseconds pose_grace_;
+  bool score_integrity_;
   std::map<int, Status> statuses_;                      // by round
   std::map<int, std::map<int, Eigen::Vector2d>> poses_;  // round → drone → true position (after the round)
   int next_round_ = 0;

@@ -68,6 +68,8 @@ J to_json(const msg::PositionEstimate& m) {
           {"residual_rad", num(m.residual_rad())},
           {"assignment", assignment},
           {"outliers", m.outliers()},
+          {"protection_level_m", num(m.protection_level_m())},
+          {"integrity", dds::integrity_name(m.integrity())},
           {"stamp_ns", m.stamp_ns()}};
 }
 
@@ -84,9 +86,15 @@ J to_json(const msg::MotionCommand& m) {
 
 J to_json(const msg::FormationStatus& m) {
   J drones = J::array();
-  for (const auto& d : m.drones())
-    drones.push_back({{"drone", d.drone()}, {"state", dds::state_name(d.state())}, {"estimate", vec(d.estimate())},
-                      {"estimated_error_m", d.estimated_error_m()}});
+  for (const auto& d : m.drones()) {
+    J drone = {{"drone", d.drone()}, {"state", dds::state_name(d.state())}, {"estimate", vec(d.estimate())}, {"estimated_error_m", d.estimated_error_m()}};
+    if (d.assessed()) {
+      drone["fix"] = vec(d.fix());
+      drone["protection_level_m"] = num(d.protection_level_m());
+      drone["integrity"] = dds::integrity_name(d.integrity());
+    }
+    drones.push_back(std::move(drone));
+  }
   return {{"round", m.round()},
           {"phase", dds::phase_name(m.phase())},
           {"emitters", m.emitters()},
@@ -97,6 +105,9 @@ J to_json(const msg::FormationStatus& m) {
           {"cooperative", m.cooperative()},
           {"converged", m.converged()},
           {"outliers", m.outliers()},
+          {"alerts", m.alerts()},
+          {"unavailable", m.unavailable()},
+          {"reacquired", m.reacquired()},
           {"stamp_ns", m.stamp_ns()}};
 }
 

@@ -10,6 +10,7 @@
 #include "swarm/dds/shutdown.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cstdlib>
 #include <ostream>
@@ -46,10 +47,12 @@ void print_status(const msg::FormationStatus& s, std::ostream& out) {
   out << fmt::format("round {}  phase {}  emissions {}  max estimated error {:.3e} m  unlocated {}  outliers {}{}\n", s.round(),
                      dds::phase_name(s.phase()), s.emissions_total(), s.max_estimated_error_m(), s.unlocated(), s.outliers(),
                      s.converged() ? "  converged" : "");
-  out << fmt::format("{:>6}  {:<10} {:>12} {:>12} {:>14}\n", "drone", "state", "x (m)", "y (m)", "est. error (m)");
+  out << fmt::format("integrity: {} alerts  {} unavailable  re-acquired [{}]\n", s.alerts(), s.unavailable(), fmt::join(s.reacquired(), " "));
+  out << fmt::format("{:>6}  {:<10} {:>12} {:>12} {:>14} {:>10} {:<11}\n", "drone", "state", "x (m)", "y (m)", "est. error (m)", "PL (m)", "integrity");
   for (const auto& d : s.drones())
-    out << fmt::format("{:>6}  {:<10} {:>12.4f} {:>12.4f} {:>14.3e}\n", fmt::format("FY{:02d}", d.drone()), dds::state_name(d.state()),
-                       d.estimate().x(), d.estimate().y(), d.estimated_error_m());
+    out << fmt::format("{:>6}  {:<10} {:>12.4f} {:>12.4f} {:>14.3e} {:>10} {:<11}\n", fmt::format("FY{:02d}", d.drone()), dds::state_name(d.state()),
+                       d.estimate().x(), d.estimate().y(), d.estimated_error_m(), d.assessed() ? fmt::format("{:.3f}", d.protection_level_m()) : "-",
+                       d.assessed() ? dds::integrity_name(d.integrity()) : "-");
 }
 
 }  // namespace

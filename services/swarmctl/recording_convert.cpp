@@ -161,6 +161,8 @@ recording::PositionEstimate to_proto(const msg::PositionEstimate& m) {
   p.set_cov_yy(m.cov_yy());
   p.set_residual_rad(m.residual_rad());
   p.set_outliers(m.outliers());
+  p.set_protection_level_m(m.protection_level_m());
+  p.set_integrity(static_cast<recording::IntegrityState>(m.integrity()));
   for (const auto& a : m.assignment()) {
     auto* q = p.add_assignment();
     q->set_signal(a.signal());
@@ -184,6 +186,8 @@ msg::PositionEstimate from_proto(const recording::PositionEstimate& p) {
   m.cov_yy(p.cov_yy());
   m.residual_rad(p.residual_rad());
   m.outliers(p.outliers());
+  m.protection_level_m(p.protection_level_m());
+  m.integrity(static_cast<msg::IntegrityState>(p.integrity()));
   fill(m.assignment(), p.assignment(), msg::MAX_SIGNALS, [](const recording::SignalAssignment& q) {
     msg::SignalAssignment a;
     a.signal(q.signal());
@@ -231,6 +235,10 @@ recording::FormationStatus to_proto(const msg::FormationStatus& m) {
     q->set_state(static_cast<recording::DroneState>(d.state()));
     put(q->mutable_estimate(), d.estimate());
     q->set_estimated_error_m(d.estimated_error_m());
+    q->set_assessed(d.assessed());
+    put(q->mutable_fix(), d.fix());
+    q->set_protection_level_m(d.protection_level_m());
+    q->set_integrity(static_cast<recording::IntegrityState>(d.integrity()));
   }
   p.set_max_estimated_error_m(m.max_estimated_error_m());
   p.set_emissions_total(m.emissions_total());
@@ -238,6 +246,9 @@ recording::FormationStatus to_proto(const msg::FormationStatus& m) {
   p.set_cooperative(m.cooperative());
   p.set_converged(m.converged());
   p.set_outliers(m.outliers());
+  p.set_alerts(m.alerts());
+  p.set_unavailable(m.unavailable());
+  for (auto id : m.reacquired()) p.add_reacquired(id);
   p.set_stamp_ns(m.stamp_ns());
   return p;
 }
@@ -253,6 +264,10 @@ msg::FormationStatus from_proto(const recording::FormationStatus& p) {
     d.state(static_cast<msg::DroneState>(q.state()));
     d.estimate(get(q.estimate()));
     d.estimated_error_m(q.estimated_error_m());
+    d.assessed(q.assessed());
+    d.fix(get(q.fix()));
+    d.protection_level_m(q.protection_level_m());
+    d.integrity(static_cast<msg::IntegrityState>(q.integrity()));
     return d;
   });
   m.max_estimated_error_m(p.max_estimated_error_m());
@@ -261,6 +276,9 @@ msg::FormationStatus from_proto(const recording::FormationStatus& p) {
   m.cooperative(p.cooperative());
   m.converged(p.converged());
   m.outliers(p.outliers());
+  m.alerts(p.alerts());
+  m.unavailable(p.unavailable());
+  fill(m.reacquired(), p.reacquired(), msg::MAX_DRONES, same);
   m.stamp_ns(p.stamp_ns());
   return m;
 }

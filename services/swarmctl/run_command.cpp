@@ -231,7 +231,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
 
   dds::EventLoop loop;
-  MissionObserver observer(formation);
+  MissionObserver observer(formation, std::chrono::milliseconds(1500), !(s.noise().drift_m() > 0.0));
   std::atomic<bool> interrupted{false};
   dds::SignalWatcher watcher([&](int) {
     interrupted = true;
@@ -375,6 +375,9 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
     if (state == msg::DRONE_LOST) lost.push_back(id);
   if (!rounds.empty()) {
     const sim::RoundRecord& last = rounds.back();
+    const positioning::IntegrityParams integrity = control::integrity_params(s);
+    sim::IntegrityTally tally;
+    for (const sim::RoundRecord& r : rounds) tally.add(r, integrity.alert_limit_m);
     if (o.json) {
       nlohmann::ordered_json summary;
       summary["converged"] = rc == 0;
@@ -386,9 +389,11 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
       summary["domain"] = domain;
       summary["processes"] = supervisor.size();
       summary["restarts"] = supervisor.restarts();
+      summary["integrity"] = integrity_json(tally, integrity);
       out << nlohmann::ordered_json{{"summary", summary}}.dump() << "\n";
     } else {
       out << final_line(rc == 0, last.round, last.emissions_total, last.score);
+      out << integrity_line(tally, integrity);
       if (!lost.empty()) out << fmt::format("lost: {}\n", fmt::join(lost, " "));
       for (const auto& [name, n] : supervisor.restarts_by_service()) out << fmt::format("restarted: {} x{}\n", name, n);
     }

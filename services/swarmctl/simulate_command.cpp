@@ -161,12 +161,15 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
     crlb_mean += crlbs[k] / options.runs;
     rounds_mean += static_cast<double>(rounds[k]) / options.runs;
   }
-  const double p95 = percentile(finals, 0.95), worst = *std::max_element(finals.begin(), finals.end());
+  const double p95 = percentile(finals, 0.95);
+  const auto worst_at = std::max_element(finals.begin(), finals.end());
+  const double worst = *worst_at;
+  const std::uint64_t worst_seed = base_seed + static_cast<std::uint64_t>(worst_at - finals.begin());  // to run it again alone
   if (options.json) {
     nlohmann::ordered_json j;
     j["runs"] = options.runs;
     j["converged_runs"] = converged;
-    j["final_max_slot_error_m"] = {{"mean", mean}, {"p95", p95}, {"worst", worst}};
+    j["final_max_slot_error_m"] = {{"mean", mean}, {"p95", p95}, {"worst", worst}, {"worst_seed", worst_seed}};
     j["final_crlb_max_m_mean"] = crlb_mean;
     j["rounds_mean"] = rounds_mean;
     if (!accuracy.empty()) {
@@ -179,7 +182,7 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
   } else {
     out << fmt::format("scenario {}: {} runs (seeds {}..{}), {} converged, mean {:.2f} rounds\n", s.name(), options.runs, base_seed,
                        base_seed + static_cast<std::uint64_t>(options.runs) - 1, converged, rounds_mean);
-    out << fmt::format("final max slot error: mean {:.4f} m, p95 {:.4f} m, worst {:.4f} m\n", mean, p95, worst);
+    out << fmt::format("final max slot error: mean {:.4f} m, p95 {:.4f} m, worst {:.4f} m (seed {})\n", mean, p95, worst, worst_seed);
     if (crlb_mean > 0) out << fmt::format("one-round CRLB of the final geometry (max over receivers): {:.4f} m\n", crlb_mean);
     out << integrity_line(tally, integrity);
     if (!accuracy.empty()) accuracy.print(out);

@@ -8,6 +8,7 @@
 #include "swarm/dds/convert.hpp"
 #include "swarm/scenario/scenario_file.hpp"
 #include "swarm/recording/recording_file.hpp"
+#include "swarm/sim/integrity_tally.hpp"
 #include "swarm/sim/mission.hpp"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -94,15 +95,33 @@ TEST(DdsMission, OutlierScenarioOverDdsMatchesSimulateRoundByRound) {
   const sim::MissionResult offline = sim::run_adjustment_mission(load("cumcm-q1-3-outliers.textproto"));
   ASSERT_EQ(dds.size(), offline.rounds.size() + 1) << "one line per round plus the summary";
   int outliers = 0;
+  const positioning::IntegrityParams params = control::integrity_params(load("cumcm-q1-3-outliers.textproto"));
+  sim::IntegrityTally total;
   for (std::size_t k = 0; k < offline.rounds.size(); ++k) {
     const sim::RoundRecord& r = offline.rounds[k];
     EXPECT_EQ(dds[k]["emitters"].get<std::vector<int>>(), r.emitters) << "round " << r.round;
     EXPECT_NEAR(dds[k]["max_slot_error_m"].get<double>(), r.score.max_slot_error_m, 1e-9) << "round " << r.round;
     EXPECT_EQ(dds[k]["outliers"].get<int>(), r.outliers) << "round " << r.round;
     outliers += r.outliers;
+    // Every estimate's level and state travel in the formation's status; the scorer finds the
+    // same Stanford counts as simulate.
+    if (r.emitters.empty()) continue;
+    sim::IntegrityTally t;
+    t.add(r, 0.0);
+    total.add(r, params.alert_limit_m);
+    ASSERT_TRUE(dds[k].contains("integrity")) << "round " << r.round;
+    EXPECT_EQ(dds[k]["integrity"]["estimates"].get<long>(), t.estimates) << "round " << r.round;
+    EXPECT_EQ(dds[k]["integrity"]["unavailable"].get<long>(), t.unavailable) << "round " << r.round;
+    EXPECT_EQ(dds[k]["integrity"]["alerts"].get<long>(), t.alerts) << "round " << r.round;
+    EXPECT_EQ(dds[k]["integrity"]["misleading"].get<long>(), t.misleading) << "round " << r.round;
+    EXPECT_EQ(dds[k].value("reacquired", std::vector<int>{}), r.reacquired) << "round " << r.round;
   }
   EXPECT_GT(outliers, 5) << "5 % of 36 angles a round are off by up to 10°";
+  EXPECT_GT(total.unavailable, 0) << "the first round's levels exceed the alert limit";
   EXPECT_LT(offline.rounds.back().score.max_slot_error_m, 0.3);
+  const auto& summary = dds.back()["summary"]["integrity"];
+  EXPECT_EQ(summary["estimates"].get<long>(), total.estimates);
+  EXPECT_EQ(summary["misleading"].get<long>(), total.misleading);
 }
 
 // Station keeping over DDS: the simulated drones drift in every round period (told of a silent one

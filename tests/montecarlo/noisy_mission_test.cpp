@@ -222,8 +222,10 @@ TEST(NoisyFlight, FlightCircleWithTheSameGainsOverFiftySeeds) {
 // Navigation integrity (issue 27): a thousand seeds per outlier scenario (σ = 0.1°, 5 % of the angles
 // off by up to ±10°; the cone, the hexagon and the 16-drone circle were never tuned on). The tail is
 // asserted, not only the mean: before exclusion and re-acquisition the worst run of cumcm-q1-3-outliers
-// ended 35.35 m off (seed 2821). Measured: worst 0.205 / 0.136 / 0.166 / 0.198 m, worst/mean
-// 2.1-2.8, no misleading estimate in 480 000, availability 88-93 %.
+// ended 35.35 m off (seed 2821); with single-fault levels only, seed 157 of the cone moved a drone
+// 9.9 m under a level of 2.37 m. Measured: worst 0.206 / 0.136 / 0.166 / 0.223 m, worst/mean
+// 2.1-2.8, no misleading estimate in 480 000 (one unavailable one, not acted on, with its error above
+// its level), worst error/level of an ok estimate 0.63, availability 83-90 %.
 TEST(IntegrityTails, NoOutlierRunEndsADroneAMetreOffAndNoEstimateMisleads) {
   for (const char* name : {"cumcm-q1-3-outliers", "cone-outliers", "hexagon-outliers", "circle-16-outliers"}) {
     const scenario::Scenario s = scenario_named(name);
@@ -245,9 +247,11 @@ TEST(IntegrityTails, NoOutlierRunEndsADroneAMetreOffAndNoEstimateMisleads) {
     EXPECT_LT(worst, 1.0) << name;
     EXPECT_LE(worst, 3.0 * mean) << name;
     EXPECT_LE(static_cast<double>(tally.misleading), params.integrity_risk * static_cast<double>(tally.estimates)) << name;
+    EXPECT_LE(tally.worst_error_over_pl, 0.8) << name;  // measured ≤ 0.64: the levels are not barely enough
     // Availability is below the 99 % the issue asks (the first rounds' levels exceed 5 % of the
-    // spacing while the emitters are known to metres): asserted where it stands, so that it can only rise.
-    EXPECT_GE(tally.availability(), 0.87) << name;
+    // spacing while the emitters are known to metres, and ~2 % of receiver rounds alert): asserted
+    // where it stands, so that it can only rise.
+    EXPECT_GE(tally.availability(), 0.83) << name;
   }
 }
 

@@ -78,9 +78,7 @@ msg::PositionEstimate to_msg(int round, const control::DroneFix& f) {
   e.cov_yy(f.estimate.covariance(1, 1));
   e.residual_rad(f.residual_rad);
   e.protection_level_m(f.estimate.protection_level_m);
-  e.integrity(f.estimate.integrity == positioning::IntegrityState::alert         ? msg::INTEGRITY_ALERT
-              : f.estimate.integrity == positioning::IntegrityState::unavailable ? msg::INTEGRITY_UNAVAILABLE
-                                                                                 : msg::INTEGRITY_OK);
+  e.integrity(to_msg(f.estimate.integrity));
   for (const auto& [signal, emitter] : f.assignment) {
     msg::SignalAssignment a;
     a.signal(static_cast<std::uint32_t>(std::stoul(signal.substr(1))));
@@ -103,9 +101,7 @@ control::DroneFix from_msg(const msg::PositionEstimate& e, const control::Format
   f.residual_rad = e.residual_rad();
   if (!std::isnan(e.heading_rad())) f.heading_rad = e.heading_rad();
   f.estimate.protection_level_m = e.protection_level_m();
-  f.estimate.integrity = e.integrity() == msg::INTEGRITY_ALERT         ? positioning::IntegrityState::alert
-                         : e.integrity() == msg::INTEGRITY_UNAVAILABLE ? positioning::IntegrityState::unavailable
-                                                                       : positioning::IntegrityState::ok;
+  f.estimate.integrity = from_msg(e.integrity());
   return f;
 }
 
@@ -126,6 +122,26 @@ control::EstimateReport to_report(const msg::PositionEstimate& e, const control:
 }
 
 std::string anonymous_source(std::uint32_t signal) { return fmt::format("s{}", signal); }
+
+msg::IntegrityState to_msg(positioning::IntegrityState state) {
+  switch (state) {
+    case positioning::IntegrityState::ok: return msg::INTEGRITY_OK;
+    case positioning::IntegrityState::unavailable: return msg::INTEGRITY_UNAVAILABLE;
+    case positioning::IntegrityState::alert: return msg::INTEGRITY_ALERT;
+  }
+  return msg::INTEGRITY_ALERT;
+}
+
+positioning::IntegrityState from_msg(msg::IntegrityState state) {
+  switch (state) {
+    case msg::INTEGRITY_OK: return positioning::IntegrityState::ok;
+    case msg::INTEGRITY_UNAVAILABLE: return positioning::IntegrityState::unavailable;
+    case msg::INTEGRITY_ALERT: return positioning::IntegrityState::alert;
+  }
+  return positioning::IntegrityState::alert;  // a value this build does not know is not acted on
+}
+
+std::string_view integrity_name(msg::IntegrityState state) { return positioning::to_string(from_msg(state)); }
 
 std::string_view phase_name(msg::FormationPhase phase) {
   switch (phase) {

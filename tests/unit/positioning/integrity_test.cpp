@@ -110,25 +110,81 @@ Eigen::MatrixXd bearing_jacobian() {
   return j;
 }
 
-TEST(Integrity, SlopesAreWhatAPlantedBiasDoesToTheFixAndToTheTest) {
+// The largest |D f| over the biases f whose normalised-residual shifts W f lie on the boundary of the
+// unit square (every point of its four edges on a grid, corners included): D the moves per unit bias
+// on each of two measurements, W the shifts of their two normalised residuals. What a dual fault the
+// test just misses can do, searched over the whole boundary rather than at the corners alone.
+double largest_error_on_boundary(const Eigen::Matrix2d& d, const Eigen::Matrix2d& w) {
+  const Eigen::Matrix2d to_bias = w.inverse();
+  double best = 0.0;
+  constexpr int kSteps = 2000;
+  for (int i = 0; i <= kSteps; ++i) {
+    const double t = -1.0 + 2.0 * i / kSteps;
+    for (const Eigen::Vector2d& g : {Eigen::Vector2d(1.0, t), Eigen::Vector2d(-1.0, t), Eigen::Vector2d(t, 1.0), Eigen::Vector2d(t, -1.0)})
+      best = std::max(best, (d * to_bias * g).norm());
+  }
+  return best;
+}
+
+TEST(Integrity, SlopesAreWhatPlantedBiasesDoToTheFixAndToItsResiduals) {
   const Eigen::MatrixXd j = bearing_jacobian();
   const FaultSensitivity s = dense_sensitivity(j, kSigma);
   EXPECT_EQ(s.dof, 2);
-  // Brute force: a bias b on each measurement in turn, the least-squares error it causes and the test
-  // statistic it adds; their ratio is that measurement's slope, the largest one the sensitivity's.
+  // Brute force: a bias on one measurement, or on two at once in every proportion; the least-squares
+  // error it causes over the shift it gives the larger of its measurements' normalised residuals
+  // (each residual per unit bias on its own measurement is S_jj, measured the same way).
   const Eigen::MatrixXd normal = j.transpose() * j;
-  double largest = 0.0;
-  for (int k = 0; k < 5; ++k) {
-    Eigen::VectorXd bias = Eigen::VectorXd::Zero(5);
-    bias(k) = 1.0 * kDeg;
+  auto planted = [&](const Eigen::VectorXd& bias) {
     const Eigen::VectorXd dx = normal.ldlt().solve(j.transpose() * bias);
-    const Eigen::VectorXd residual = bias - j * dx;
-    const double lambda = residual.squaredNorm() / (kSigma * kSigma);
-    largest = std::max(largest, dx.head<2>().norm() / std::sqrt(lambda));
+    return std::pair<Eigen::Vector2d, Eigen::VectorXd>{dx.head<2>(), bias - j * dx};
+  };
+  auto unit = [](int k) {
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(5);
+    b(k) = 1.0;
+    return b;
+  };
+  Eigen::VectorXd s_jj(5);
+  for (int k = 0; k < 5; ++k) s_jj(k) = planted(unit(k)).second(k);
+  auto shift = [&](const Eigen::VectorXd& residual, int k) { return residual(k) / (kSigma * std::sqrt(s_jj(k))); };
+  double single = 0.0, dual = 0.0;
+  for (int k = 0; k < 5; ++k) {
+    const auto [dk, rk] = planted(unit(k));
+    single = std::max(single, dk.norm() / std::abs(shift(rk, k)));
+    for (int m = k + 1; m < 5; ++m) {
+      const auto [dm, rm] = planted(unit(m));
+      Eigen::Matrix2d d, w;
+      d << dk, dm;
+      w << shift(rk, k), shift(rm, k), shift(rk, m), shift(rm, m);
+      dual = std::max(dual, largest_error_on_boundary(d, w));
+    }
   }
-  EXPECT_NEAR(s.max_slope_m, largest, 1e-9 * largest);
+  EXPECT_GT(dual, single);  // a pair can hide better than either of its measurements
+  EXPECT_NEAR(s.max_slope_m, dual, 1e-9 * dual);
   const Eigen::Matrix2d cov = kSigma * kSigma * normal.inverse().topLeftCorner<2, 2>();
   EXPECT_TRUE(s.covariance.isApprox(cov, 1e-9));
+  // Rows past `measurements` are fault-free: with only the first two faulty, only they count.
+  EXPECT_LT(dense_sensitivity(j, kSigma, 2).max_slope_m, s.max_slope_m);
+}
+
+// Four bearings and three unknowns (x, y, heading) leave one degree of freedom: every pair of them
+// holds a combination the fit absorbs, which moves the fix without moving any residual. A dual fault
+// is then unbounded, though each single one is seen.
+TEST(Integrity, ADualFaultTheResidualsCannotSeeLeavesNoBound) {
+  const Eigen::MatrixXd j = bearing_jacobian().topRows(4);
+  const FaultSensitivity s = dense_sensitivity(j, kSigma);
+  EXPECT_EQ(s.dof, 1);
+  EXPECT_TRUE(std::isinf(s.max_slope_m));
+  EXPECT_TRUE(std::isfinite(dense_sensitivity(j, kSigma, 1).max_slope_m));  // one faulty row: seen
+  Eigen::Matrix2d rank_one;  // S_FF of two measurements with one redundancy between them
+  rank_one << 0.5, 0.5, 0.5, 0.5;
+  const DualFaultVertices v = dual_fault_vertices(rank_one, kSigma);
+  ASSERT_EQ(v.unseen.cols(), 1);
+  EXPECT_NEAR(std::abs(v.unseen.col(0).dot(Eigen::Vector2d(1.0, -1.0).normalized())), 1.0, 1e-12);  // equal and opposite
+  // The seen combination, scaled to shift the residuals by one σ: (1, 1)/√2 shifts each by
+  // S·f / (σ√0.5) = (0.5·√2)/(σ·√0.5) = 1/σ per unit of it, so a unit shift is σ of it.
+  EXPECT_NEAR(v.vertices.col(0).norm(), kSigma, 1e-12 * kSigma);
+  Eigen::Matrix2d nothing_checks = Eigen::Matrix2d::Zero();
+  EXPECT_EQ(dual_fault_vertices(nothing_checks, kSigma).unseen.cols(), 2);
 }
 
 TEST(Integrity, ProtectionLevelBoundsTheWorstUndetectedBiasAndNeedsRedundancy) {
@@ -137,8 +193,15 @@ TEST(Integrity, ProtectionLevelBoundsTheWorstUndetectedBiasAndNeedsRedundancy) {
   IntegrityParams p;
   p.fault_probability = 0.05;
   const double pl = protection_level(s, p);
-  // The largest bias the test misses at its threshold moves the fix by max slope × T: within the PL.
-  EXPECT_GE(pl, s.max_slope_m * std::sqrt(test_threshold(s.dof, p.false_alarm)));
+  ASSERT_TRUE(std::isfinite(s.max_slope_m));
+  // Not tested, no bound; tested at k_det, the largest fault it misses (mean shift k_det + k_md)
+  // moves the fix by max slope × (k_det + k_md), plus the noise's k_md·σ_H.
+  EXPECT_TRUE(std::isinf(pl));
+  s.detection_sigmas = 4.5;
+  const double k_md = normal_upper_quantile(0.5e-5 / (1.0 - std::pow(0.95, 5)));
+  const double faulted = s.max_slope_m * (4.5 + k_md) + k_md * std::sqrt(s.covariance.trace());
+  EXPECT_GT(faulted, std::sqrt(-2.0 * std::log(0.5e-5)) * kSigma);  // the faulted term is the level here
+  EXPECT_NEAR(protection_level(s, p), faulted, 1e-12 * faulted);
   // Fault-free only (faults rarer than the risk): k·σ_major with k = √(−2 ln(risk/2)).
   p.fault_probability = 0.0;
   const double sigma_major = std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(s.covariance).eigenvalues().maxCoeff());

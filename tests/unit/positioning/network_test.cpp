@@ -4,8 +4,11 @@
 #include "swarm/positioning/geometry.hpp"
 #include "swarm/positioning/network.hpp"
 
+#include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
 #include <random>
 
 namespace swarm::positioning {
@@ -247,9 +250,12 @@ TEST(Network, ResidualsNameTheGrossError) {
 }
 
 // The protection level's slopes of a joint window against brute force: a small bias planted on each
-// measurement in turn, the window solved again, each node's displacement over the square root of the
-// test statistic the bias added; the largest over the measurements is the node's max slope.
-TEST(Network, SensitivitiesAreWhatAPlantedBiasDoesToEveryNodeAndToTheTest) {
+// measurement in turn, the window solved again; each node's displacement, and each residual of the
+// bias's observation (the window is noise-free: the unbiased residuals are zero). A single fault's
+// slope is the displacement per σ of shift of its own normalised residual; a pair's the largest
+// displacement over the biases that shift neither of theirs by more than σ (searched on the boundary
+// of that set). Both are linear in the biases.
+TEST(Network, SensitivitiesAreWhatPlantedBiasesDoToEveryNodeAndToTheResiduals) {
   NetworkProblem net = swarm_at_slots(MeasurementModel::pair_angles);
   add_round(net, {0, 1, 4, 7}, table1());
   add_round(net, {0, 2, 5, 8}, table1());
@@ -257,20 +263,53 @@ TEST(Network, SensitivitiesAreWhatAPlantedBiasDoesToEveryNodeAndToTheTest) {
   ASSERT_TRUE(sol.ok()) << sol.error().message;
   const auto sens = network_sensitivities(net, *sol);
   ASSERT_TRUE(sens.ok()) << sens.error().message;
-  std::vector<double> brute(net.nodes.size(), 0.0);
-  const double bias = 1e-5;
-  for (std::size_t o = 0; o < net.observations.size(); ++o)
-    for (std::size_t k = 0; k < net.observations[o].angles.size(); ++k) {
-      NetworkProblem planted = net;
-      planted.nodes = sol->nodes;
-      planted.observations[o].angles[k].rad += bias;
-      const auto moved = solve_network(planted);
-      ASSERT_TRUE(moved.ok());
-      const double statistic = moved->sum_squared / (net.sigma_rad * net.sigma_rad);
-      for (std::size_t i = 0; i < net.nodes.size(); ++i)
-        brute[i] = std::max(brute[i], (moved->nodes[i] - sol->nodes[i]).norm() / std::sqrt(statistic));
-    }
-  for (std::size_t i = 2; i < net.nodes.size(); ++i) EXPECT_NEAR((*sens)[i].max_slope_m, brute[i], 2e-3 * brute[i]) << "FY0" << i;
+  const double bias = 1e-5, sigma = net.sigma_rad;
+  struct Planted {
+    std::vector<Vec2> moved;    // per node, per unit of bias
+    std::vector<double> shift;  // per measurement of the observation, its residual per unit of bias
+  };
+  auto plant = [&](std::size_t o, std::size_t k) {
+    NetworkProblem planted = net;
+    planted.nodes = sol->nodes;
+    planted.observations[o].angles[k].rad += bias;
+    const auto moved = solve_network(planted);
+    EXPECT_TRUE(moved.ok());
+    Planted out;
+    for (std::size_t i = 0; i < net.nodes.size(); ++i) out.moved.push_back((moved->nodes[i] - sol->nodes[i]) / bias);
+    const auto residuals = network_residuals(planted, *moved);  // (kept: a range-for over [o] of a temporary dangles)
+    for (double r : residuals[o]) out.shift.push_back(r / bias);
+    return out;
+  };
+  std::vector<double> single(net.nodes.size(), 0.0), brute(net.nodes.size(), 0.0);
+  for (std::size_t o = 0; o < net.observations.size(); ++o) {
+    std::vector<Planted> alone;
+    const std::size_t n = net.observations[o].angles.size();
+    for (std::size_t k = 0; k < n; ++k) alone.push_back(plant(o, k));
+    // S_kk is the residual of k per unit bias on k; a normalised residual is r / (σ√S_kk).
+    auto w = [&](std::size_t at, std::size_t from) { return alone[from].shift[at] / (sigma * std::sqrt(alone[at].shift[at])); };
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t i = 0; i < net.nodes.size(); ++i) single[i] = std::max(single[i], alone[k].moved[i].norm() / std::abs(w(k, k)));
+    // A pair's biases whose two normalised-residual shifts lie on the unit square's boundary (its
+    // four edges on a grid, corners included): the largest move of each node among them.
+    for (std::size_t j = 0; j < n; ++j)
+      for (std::size_t k = j + 1; k < n; ++k) {
+        Eigen::Matrix2d shifts;
+        shifts << w(j, j), w(j, k), w(k, j), w(k, k);
+        const Eigen::Matrix2d to_bias = shifts.inverse();
+        constexpr int kSteps = 400;
+        for (int t = 0; t <= kSteps; ++t) {
+          const double u = -1.0 + 2.0 * t / kSteps;
+          for (const Eigen::Vector2d& g : {Eigen::Vector2d(1.0, u), Eigen::Vector2d(-1.0, u), Eigen::Vector2d(u, 1.0), Eigen::Vector2d(u, -1.0)}) {
+            const Eigen::Vector2d f = to_bias * g;
+            for (std::size_t i = 0; i < net.nodes.size(); ++i) brute[i] = std::max(brute[i], (f(0) * alone[j].moved[i] + f(1) * alone[k].moved[i]).norm());
+          }
+        }
+      }
+  }
+  for (std::size_t i = 2; i < net.nodes.size(); ++i) {
+    EXPECT_NEAR((*sens)[i].max_slope_m, brute[i], 2e-3 * brute[i]) << "FY0" << i;
+    EXPECT_GT(brute[i], single[i]) << "FY0" << i;  // the pairs are what sets the level
+  }
   EXPECT_EQ((*sens)[5].measurements, 72);
 }
 

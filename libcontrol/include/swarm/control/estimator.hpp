@@ -109,6 +109,9 @@ class SwarmEstimator {
   // residual test: failed, the fix is an alert (a fault detected that one fix cannot exclude).
   void protect_own(DroneFix& fix, const ReceiverMeasurement& m, const SwarmBelief& beliefs) const;
   void protect(DroneEstimate& e, const positioning::FaultSensitivity& s) const;
+  // Each estimate of a round solved alone, information-weighted with the drone's belief where the
+  // two agree (χ²(2) at 0.999).
+  void fuse_with_beliefs(RoundEstimates& out, const SwarmBelief& beliefs) const;
   // Solves the window, excluding up to `max_gated` gross errors; false (and why in `failure`) when no
   // start gives a solution consistent within noise.
   bool solve_window(const SwarmBelief& beliefs, const std::map<int, DroneFix>& fixes, const std::vector<ReceiverMeasurement>& receivers,

@@ -100,10 +100,10 @@ std::vector<std::vector<double>> network_residuals(const NetworkProblem& problem
 std::vector<std::vector<double>> network_normalized_residuals(const NetworkProblem& problem, const NetworkSolution& solution);
 
 // What each node's protection level needs from a solved window (integrity.hpp): its covariance, and
-// the largest horizontal slope over every measurement of the window (a fault on any of them moves
-// every node it is tied to), one solve of the normal equations per measurement. The information
-// prior (marginalised rounds) and the priors count as fault-free information: their measurements
-// passed the window's test while they were in it.
+// the largest horizontal slope over the window's fault modes: every measurement (a fault on any of
+// them moves every node it is tied to) and every pair of measurements of one observation. The
+// information prior (marginalised rounds) and the priors count as fault-free information: their
+// measurements passed the window's test while they were in it. Large windows use every core.
 Result<std::vector<FaultSensitivity>> network_sensitivities(const NetworkProblem& problem, const NetworkSolution& solution);
 
 // The Cramér-Rao bound of the joint fix at the problem's own node positions (measured values unused):

@@ -46,4 +46,9 @@ std::string anonymous_source(std::uint32_t signal);
 std::string_view phase_name(msg::FormationPhase phase);
 std::string_view state_name(msg::DroneState state);
 
+// An estimate's integrity state ("ok", "unavailable", "alert"), both ways.
+msg::IntegrityState to_msg(positioning::IntegrityState state);
+positioning::IntegrityState from_msg(msg::IntegrityState state);
+std::string_view integrity_name(msg::IntegrityState state);
+
 }  // namespace swarm::dds
