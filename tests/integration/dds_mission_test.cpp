@@ -292,6 +292,9 @@ TEST(DdsMission, StatusAndEchoObserveARunningMission) {
         mustered.insert(e["drone"].get<int>());
       } else {
         estimated.insert(e["drone"].get<int>());
+        // Every estimate carries its protection level and integrity state.
+        EXPECT_TRUE(e.contains("protection_level_m") && e.contains("integrity")) << line;
+        if (e["status"] == "ok") EXPECT_TRUE(e["integrity"] == "ok" || e["integrity"] == "unavailable" || e["integrity"] == "alert") << line;
       }
     }
   }
@@ -303,6 +306,14 @@ TEST(DdsMission, StatusAndEchoObserveARunningMission) {
   EXPECT_GE(j["round"].get<int>(), 1);
   EXPECT_EQ(j["drones"].size(), 10u);
   EXPECT_TRUE(j["phase"] == "adjusting" || j["phase"] == "converged") << j.dump();
+  EXPECT_TRUE(j.contains("alerts") && j.contains("unavailable") && j.contains("reacquired")) << j.dump();
+  int assessed = 0;
+  for (const auto& d : j["drones"])
+    if (d.contains("integrity")) {
+      ++assessed;
+      EXPECT_TRUE(d.contains("fix") && d.contains("protection_level_m")) << d.dump();
+    }
+  EXPECT_GT(assessed, 0) << "the round's assessed drones carry their level and state: " << j.dump();
 }
 
 // The children of a process, from /proc.
