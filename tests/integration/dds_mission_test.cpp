@@ -294,7 +294,9 @@ TEST(DdsMission, StatusAndEchoObserveARunningMission) {
         estimated.insert(e["drone"].get<int>());
         // Every estimate carries its protection level and integrity state.
         EXPECT_TRUE(e.contains("protection_level_m") && e.contains("integrity")) << line;
-        if (e["status"] == "ok") EXPECT_TRUE(e["integrity"] == "ok" || e["integrity"] == "unavailable" || e["integrity"] == "alert") << line;
+        if (e["status"] == "ok") {
+          EXPECT_TRUE(e["integrity"] == "ok" || e["integrity"] == "unavailable" || e["integrity"] == "alert") << line;
+        }
       }
     }
   }
