@@ -9,6 +9,7 @@
 
 #include <set>
 #include <string>
+#include <vector>
 
 namespace swarm::cli {
 namespace {
@@ -77,6 +78,44 @@ TEST(Channels, ARoundsEstimatesAndCommandsReadBackEntryByEntry) {
   EXPECT_EQ(back.commands()[0].kind(), msg::COMMAND_VELOCITY);
   EXPECT_EQ(back.commands()[0].speed_mps(), 9.5);
   EXPECT_EQ(back.commands()[0].yaw_rate_rad_s(), -0.01);
+}
+
+// The integrity of a round survives a recording: each estimate's level and state, and the status's
+// per-drone fix, level and state and its counts.
+TEST(Channels, IntegrityFieldsReadBack) {
+  msg::PositionEstimates estimates;
+  msg::PositionEstimate e;
+  e.drone(3);
+  e.protection_level_m(1.25);
+  e.integrity(msg::INTEGRITY_UNAVAILABLE);
+  estimates.estimates().push_back(e);
+  const msg::PositionEstimates eb = from_proto(to_proto(estimates));
+  ASSERT_EQ(eb.estimates().size(), 1u);
+  EXPECT_EQ(eb.estimates()[0].protection_level_m(), 1.25);
+  EXPECT_EQ(eb.estimates()[0].integrity(), msg::INTEGRITY_UNAVAILABLE);
+
+  msg::FormationStatus st;
+  st.alerts(2);
+  st.unavailable(5);
+  st.reacquired({4, 7});
+  msg::DroneStatus d;
+  d.drone(4);
+  d.assessed(true);
+  d.fix().x(12.5);
+  d.fix().y(-3.0);
+  d.protection_level_m(0.75);
+  d.integrity(msg::INTEGRITY_ALERT);
+  st.drones().push_back(d);
+  const msg::FormationStatus sb = from_proto(to_proto(st));
+  EXPECT_EQ(sb.alerts(), 2u);
+  EXPECT_EQ(sb.unavailable(), 5u);
+  EXPECT_EQ(sb.reacquired(), (std::vector<std::int32_t>{4, 7}));
+  ASSERT_EQ(sb.drones().size(), 1u);
+  EXPECT_TRUE(sb.drones()[0].assessed());
+  EXPECT_EQ(sb.drones()[0].fix().x(), 12.5);
+  EXPECT_EQ(sb.drones()[0].fix().y(), -3.0);
+  EXPECT_EQ(sb.drones()[0].protection_level_m(), 0.75);
+  EXPECT_EQ(sb.drones()[0].integrity(), msg::INTEGRITY_ALERT);
 }
 
 TEST(Channels, TheRecordedImuStateReadsBackFieldByField) {
