@@ -40,7 +40,7 @@ add_subdirectory(services)
 install(FILES deploy/fastdds/loopback.xml deploy/fastdds/network.xml deploy/fastdds/discovery-client.xml
         DESTINATION ${CMAKE_INSTALL_DATADIR}/silentswarm/fastdds)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/silentswarm/scenarios)
-# make-pki.sh, for `swarmctl run --secure` and a user's own PKI (secure mode, README "Security").
+# make-pki.sh, for `swarmctl run --secure` and a user's own PKI (secure mode, docs/operations.md "Security").
 install(PROGRAMS deploy/security/make-pki.sh DESTINATION ${CMAKE_INSTALL_DATADIR}/silentswarm/security)
 
 if(SWARM_BUILD_TESTS)

@@ -1,4 +1,4 @@
-# SilentSwarm mission with compose, secure (DDS Security: README "Security"): swarm-positioning,
+# SilentSwarm mission with compose, secure (DDS Security: docs/operations.md "Security"): swarm-positioning,
 # swarm-formation and the ten drones of scenarios/cumcm-q1-3.textproto, one container each, every
 # participant authenticated with its own certificate, its permissions checked, its topics encrypted.
 #   deploy/security/make-pki.sh --dir deploy/security/pki --drones 10      (once; keep pki/ private)

@@ -9,7 +9,7 @@
 # UDP only: no multicast, no shared memory across containers. The scenario is mounted read-only.
 # Each service beats its health file; `swarmctl health` is its health check.
 #
-# Restarts (README "Faults"): a service that dies (exits non-zero: a crash, SIGKILL, an OOM kill) is
+# Restarts (docs/operations.md "Faults"): a service that dies (exits non-zero: a crash, SIGKILL, an OOM kill) is
 # restarted by the engine and rejoins the running mission. swarm-formation and the drones keep a
 # state file on the `mission-state` volume (round, beliefs, emissions, membership; rounds taken
 # part in, commands flown) and continue from it; positioning rebuilds its window from the topics'

@@ -14,7 +14,7 @@
 # Roles (the permissions; everything not allowed is denied):
 #   drone-<ids>   publishes swarm/bearing_measurement, swarm/emitter_announcement, swarm/imu_state and,
 #                 simulated, sim/ground_truth and sim/emission, in its own partitions drone-<id> only
-#                 (how a sample is bound to its writer: see the README, "Security"); reads
+#                 (how a sample is bound to its writer: see docs/operations.md, "Security"); reads
 #                 swarm/emitter_schedule, swarm/motion_commands and sim/emission
 #   positioning   publishes swarm/position_estimates; reads the schedule, announcements, measurements
 #   formation     publishes the schedule, swarm/motion_commands, swarm/formation_status; reads the
@@ -137,7 +137,7 @@ topics_xml() { local t; for t in "$@"; do printf '          <topic>%s</topic>\n'
 partitions_xml() { local p; for p in "$@"; do printf '          <partition>%s</partition>\n' "$p"; done; }
 
 # permissions NAME "publish topics" "publish partitions" "subscribe topics" — readers subscribe in
-# every partition ("*"): writers each have their own (see the README).
+# every partition ("*"): writers each have their own (see docs/operations.md, "Security").
 permissions() {
   local name=$1 pub=$2 pub_parts=$3 sub=$4
   {

@@ -39,7 +39,7 @@ struct DroneAgentOptions {
   // no reader has matched this process's measurements for this long, the agent ends with
   // kNewParticipant and swarm-drone starts it again on a new participant, which every peer
   // discovers and authenticates anew. It mends the stuck pair of Fast DDS 2.9.1's SecurityManager
-  // race (README "Security"); 0 turns it off.
+  // race (docs/operations.md "Security"); 0 turns it off.
   std::chrono::milliseconds unmatched_timeout{4000};
 };
 

@@ -2,7 +2,7 @@
 // swarm-drone's state file (--state-file): what a drone agent killed at any instant needs to go on
 // where it was, per hosted drone: the last round it took part in, the last command it flew, the next
 // control step, and what its airframe asks to carry over (the simulator's body and odometry; a real
-// autopilot keeps its own). Written atomically after every change (README "Faults").
+// autopilot keeps its own). Written atomically after every change (docs/operations.md "Faults").
 
 #include <map>
 #include <string>

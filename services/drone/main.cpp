@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "truth seed (default: the scenario's)");
   app.add_flag("--anonymous", anonymous, "announce emissions without the emitter number");
   std::string state_file;
-  app.add_option("--state-file", state_file, "resume from this file when it exists, and keep it current (README \"Faults\")");
+  app.add_option("--state-file", state_file, "resume from this file when it exists, and keep it current (docs/operations.md \"Faults\")");
   int unmatched_timeout_ms = 4000;
   app.add_option("--unmatched-timeout-ms", unmatched_timeout_ms,
                  "scheduled, positioning discovered, and no reader of its measurements for this long: start again on a new "

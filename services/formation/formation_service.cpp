@@ -24,7 +24,7 @@ namespace {
 using Clock = dds::EventLoop::Clock;
 
 // Secure, the muster waits long enough for a drone whose link to positioning is stuck (Fast DDS
-// 2.9.1's SecurityManager race, README "Security") to mend it: its watchdog makes a new participant
+// 2.9.1's SecurityManager race, docs/operations.md "Security") to mend it: its watchdog makes a new participant
 // after 4 s (swarm-drone --unmatched-timeout-ms), which authenticates in about 2 s. The wait ends
 // as soon as every drone is heard, so only a mission with a drone unheard pays for it.
 constexpr std::chrono::milliseconds kSecureMusterTimeout{10000};

@@ -2,7 +2,7 @@
 // swarm-formation's state file (--state-file): the mission's control::MissionState as JSON, written
 // atomically (a temporary file in the same directory, fsync, rename) before every schedule and after
 // every report, so that a formation killed at any instant and started again continues the mission
-// at the next round with the beliefs it had (README "Faults").
+// at the next round with the beliefs it had (docs/operations.md "Faults").
 
 #include "swarm/control/formation.hpp"
 #include "swarm/control/mission.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// swarmctl's exit codes, one table for every verb (README "Exit codes"); CLI11's usage errors map to
+// swarmctl's exit codes, one table for every verb (docs/cli.md "Exit codes"); CLI11's usage errors map to
 // `usage` too (its own codes 105-109 said nothing a script could rely on).
 
 namespace swarm::cli {

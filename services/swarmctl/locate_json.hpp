@@ -1,5 +1,5 @@
 #pragma once
-// The JSON-lines schema of `swarmctl locate` (documented in the README): one request object in, one
+// The JSON-lines schema of `swarmctl locate` (documented in docs/cli.md): one request object in, one
 // result object out.
 
 #include "swarm/positioning/locate.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 // `swarmctl tune SCENARIO...`: tunes flying scenarios' PID gains and position filter over seeds, by
 // coordinate descent on one objective (see tune_command.cpp), and prints the tuned `controller`
-// block with its evaluation. The README's gains come from this command.
+// block with its evaluation. The tuned gains in scenarios/flight-pid.textproto come from this command.
 
 #include <cstdint>
 #include <iosfwd>

@@ -1,5 +1,5 @@
 # libFuzzer targets (clang: the `fuzz` preset, -fsanitize=fuzzer,address,undefined). Under ctest
-# (label fuzz) each runs SWARM_FUZZ_SECONDS on its seeds; the README has the long command and its
+# (label fuzz) each runs SWARM_FUZZ_SECONDS on its seeds; docs/testing.md has the long command and its
 # figures. The seeds: scenarios/, bench/scenarios/, the locate demo's lines, and what the recording
 # and measurement targets write themselves (SWARM_FUZZ_SEED_DIR), and regressions/: inputs that
 # crashed a target once, kept as seeds.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The long fuzz run of the README: every libFuzzer target for N executions (default 1e6) on the same
+# The long fuzz run of docs/testing.md: every libFuzzer target for N executions (default 1e6) on the same
 # seeds as its ctest, one after the other, then a table: executions, wall time, rate, the slowest
 # input, peak RSS. Fails if any target fails (a crash, a leak, an input slower than 1 s, > 2 GB).
 #   tests/fuzz/fuzz_campaign.sh [BIN_DIR [WORK [RUNS]]]   (defaults: build-asan/bin /tmp/swarm-fuzz 1000000)

@@ -530,7 +530,7 @@ TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstima
       continue;
     }
     // Noise-free, so 1e-9 m (the criterion of the DDS-versus-simulate tests); that every round was
-    // estimated from all its measurements is checked below. Often bit for bit; see README.
+    // estimated from all its measurements is checked below.
     EXPECT_NEAR(it->second.position().x(), want.position().x(), 1e-9) << "round " << want.round() << " drone " << want.drone();
     EXPECT_NEAR(it->second.position().y(), want.position().y(), 1e-9) << "round " << want.round() << " drone " << want.drone();
   }
@@ -581,7 +581,7 @@ TEST(DdsMission, ADroneOnARecordedSensorLogIsLocatedWhereTheSimulatedDroneWas) {
       if (e.round() == 1 && e.drone() == id) first = cli::from_proto(e);
   ASSERT_TRUE(first.has_value());
   ASSERT_EQ(static_cast<int>(first->status()), static_cast<int>(msg::ESTIMATE_OK)) << "the simulated drone was located";
-  // Its log, in the replay format (README "drone agent"), and a second line that is not its round.
+  // Its log, in the replay format (docs/design.md), and a second line that is not its round.
   nlohmann::json line{{"round", 1}, {"sigma_rad", heard->sigma_rad()}};
   for (const auto& a : heard->angles()) line["angles"].push_back({{"signal_a", a.signal_a()}, {"signal_b", a.signal_b()}, {"rad", a.rad()}});
   for (const auto& b : heard->bearings()) line["bearings"].push_back({{"signal", b.signal()}, {"rad", b.rad()}});

@@ -325,7 +325,7 @@ TEST(Fault, SwarmctlRunRestartsAKilledServiceAndTheMissionGoesOn) {
   EXPECT_NE(err.find("event=restarted service=swarm-formation"), std::string::npos) << err;
   // The mission goes on to its last round, located, in the restarted formation's own log. (What
   // swarmctl run's scorer prints is not asserted here: in one CI run its status reader got nothing
-  // from the restarted formation after round 4 — a known defect, see README Faults.)
+  // from the restarted formation after round 4 — a known defect, see docs/operations.md "Faults".)
   const std::string formation_log = h.read("swarm-formation");
   EXPECT_NE(formation_log.find("event=resumed source=state_file"), std::string::npos) << formation_log;
   const std::map<int, std::string> rounds = reported_rounds(formation_log);
@@ -370,7 +370,7 @@ std::vector<std::string> drone_args(int id, const std::string& state_file) {
 }
 
 // A drone scheduled by a formation, with positioning discovered, while no reader matches its
-// measurements (the stuck pair of Fast DDS 2.9.1's SecurityManager race, README "Security"; here a
+// measurements (the stuck pair of Fast DDS 2.9.1's SecurityManager race, docs/operations.md "Security"; here a
 // participant that calls itself positioning and reads nothing) starts again on a new participant,
 // from where the last one left it, waiting twice as long each time; once a reader matches, it stays.
 TEST(Fault, ADroneWhoseMeasurementsPositioningNeverMatchesStartsAgainOnANewParticipant) {

@@ -1,5 +1,5 @@
 #pragma once
-// The QoS of SilentSwarm's topics (services/common/include/swarm/dds/topics.hpp, README "Topics"),
+// The QoS of SilentSwarm's topics (services/common/include/swarm/dds/topics.hpp, docs/design.md "Topics"),
 // spelled with Cyclone DDS's C API: reliable, transient local, keep last `depth`, and for the
 // drones' topics automatic liveliness with the 1.5 s lease. A Cyclone endpoint with these matches
 // the Fast DDS ones.

@@ -104,7 +104,7 @@ TEST_F(Interop, CycloneObserverSeesTheEstimatesAndStatusesSwarmctlReports) {
 // GUID starts, the GUID begins with SHA-256 of the certificate's subject, and "O=SilentSwarm,
 // CN=observer" hashes below positioning's and formation's. With a drone whose subject hashes lower,
 // Fast DDS 2.9 starts, proposes DH-MODP with a raw key Cyclone 0.10 cannot decode, and the handshake
-// fails (logged by Cyclone; the README's security section lists which).
+// fails (logged by Cyclone; docs/operations.md "Security" lists which).
 TEST_F(Interop, CycloneObserverWithItsCredentialsReadsASecureMission) {
   Harness h;
   const std::string pki = make_pki(h, "pki"), security = h.log("cyclone-security.xml");

@@ -6,7 +6,7 @@
 #   1. Random loss of every packet into lo, 0 %, 20 %, 40 %: `swarmctl run` of the Q1(3) mission
 #      converges at 0 % and 20 %; at 40 % it converges or ends with a report (exit 1 and a summary
 #      line, or the scorer's "not scored" when no status reached it), and never hangs (180 s). Rounds and wall time per level are printed
-#      (README "Faults").
+#      (docs/operations.md "Faults").
 #   2. Drone 3 cut off for three rounds (everything its process sends dropped), in a mission that is
 #      still adjusting (latency-10: noise, a tolerance it never reaches, cut to 16 rounds): the
 #      formation marks it lost, then back when the link returns, and locates and commands it again

@@ -1,4 +1,4 @@
-// `swarmctl locate` line handling: the README's schema in and out, bad lines answered and counted.
+// `swarmctl locate` line handling: docs/cli.md's schema in and out, bad lines answered and counted.
 #include "locate_command.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The services' state files (README "Faults"): what is written is read back exactly, and a damaged
+// The services' state files (docs/operations.md "Faults"): what is written is read back exactly, and a damaged
 // or foreign file is refused with the field named, never half-used.
 #include "drone_state.hpp"
 #include "state_file.hpp"

@@ -32,7 +32,7 @@ struct ParticipantOptions {
   // Participant liveliness lease (default: Fast DDS's 20 s). The participant announces itself every
   // quarter lease, and at least every kAnnouncementPeriod (participant.cpp says why).
   std::optional<std::chrono::milliseconds> lease;
-  // DDS Security (README "Security"), on when SWARM_SECURITY_DIR (--security-dir) names a PKI made by
+  // DDS Security (docs/operations.md "Security"), on when SWARM_SECURITY_DIR (--security-dir) names a PKI made by
   // deploy/security/make-pki.sh: the identity this participant authenticates as (drone-3, drone-0-9,
   // positioning, formation, observer, recorder), whose certificate, key and permissions are there.
   std::string identity;

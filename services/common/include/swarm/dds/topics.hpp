@@ -1,6 +1,6 @@
 #pragma once
 // Every topic of SilentSwarm, its type and its QoS, in one place. Writers and readers of a topic
-// take their QoS from here, so they always match (README "Topics" documents the same table).
+// take their QoS from here, so they always match (docs/design.md "Topics" documents the same table).
 //
 //   swarm/emitter_schedule      formation → all          RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
 //   swarm/emitter_announcement  emitting drone → pos.    RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 64, liveliness lease
