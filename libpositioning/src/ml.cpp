@@ -25,7 +25,7 @@ void accumulate(const Problem& problem, const Vec2& p, double psi, Mat3& jtj, Ve
       const Vec2& ea = problem.emitters[m.a];
       const Vec2& eb = problem.emitters[m.b];
       const double signed_angle = wrap_angle(bearing_to(p, eb) - bearing_to(p, ea));
-      // ∂|δ|/∂p = sign(δ)·(g_b - g_a)  (PROBLEM.md: h = g_j - g_i)
+      // ∂|δ|/∂p = sign(δ)·(g_b - g_a)  (docs/problem.md: h = g_j - g_i)
       const Vec2 h = (signed_angle < 0 ? -1.0 : 1.0) * (bearing_gradient(p, eb) - bearing_gradient(p, ea));
       const double r = m.rad - std::abs(signed_angle);
       jtj.topLeftCorner<2, 2>() += h * h.transpose();

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Prepares rootful podman on Debian 12 for the container tests (see ../shared notes, DDS.md):
+# Prepares rootful podman on Debian 12 for the container tests (docs/operations.md, "Containers"):
 #  - the packages (podman with runc: crun rejects this kernel's hybrid cgroups),
 #  - a containers.conf with runc, netavark and rlimits within the VM's hard limits (podman's
 #    defaults exceed them), written to $1/containers.conf; callers export CONTAINERS_CONF to use it,

@@ -1,5 +1,5 @@
 #pragma once
-// The CUMCM 2022 B reference geometry (PROBLEM.md): nominal slots and the Table 1 initial positions.
+// The CUMCM 2022 B reference geometry (docs/problem.md): nominal slots and the Table 1 initial positions.
 
 #include "swarm/positioning/measurement.hpp"
 

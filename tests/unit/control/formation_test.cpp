@@ -1,4 +1,4 @@
-// Formation specs: slot coordinates and numbering as PROBLEM.md gives them.
+// Formation specs: slot coordinates and numbering as docs/problem.md gives them.
 #include "swarm/control/formation.hpp"
 
 #include <gtest/gtest.h>

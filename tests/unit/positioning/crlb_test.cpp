@@ -1,4 +1,4 @@
-// Cramér-Rao bound: PROBLEM.md's worked example, rank deficiency, and agreement with the ML normal matrix.
+// Cramér-Rao bound: docs/problem.md's worked example, rank deficiency, and agreement with the ML normal matrix.
 #include "contest_geometry.hpp"
 #include "swarm/positioning/crlb.hpp"
 #include "swarm/positioning/ml.hpp"
@@ -13,7 +13,7 @@ using testing::deg;
 using testing::nominal_slot;
 
 TEST(Crlb, MatchesTheWorkedExampleForFy02WithFourEmitters) {
-  // PROBLEM.md: receiver FY02 at its slot, emitters FY00, FY01, FY04, FY07, σ = 0.1°: ≈ 0.43 m.
+  // docs/problem.md: receiver FY02 at its slot, emitters FY00, FY01, FY04, FY07, σ = 0.1°: ≈ 0.43 m.
   const Problem p = make_problem(MeasurementModel::bearings,
                                  {nominal_slot(0), nominal_slot(1), nominal_slot(4), nominal_slot(7)}, nominal_slot(2));
   const auto bound = crlb(p, nominal_slot(2), deg(0.1));

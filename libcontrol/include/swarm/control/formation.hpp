@@ -24,7 +24,7 @@ class Formation {
   // FY00 at the centre, `count` drones on the circle, FY01 on +x, numbered counter-clockwise.
   static Formation circle(double radius_m, int count);
   // Triangular lattice of `rows` rows, FY01 at the apex on +x, origin at the middle of the base row
-  // (PROBLEM.md's coordinates: FY13 at the origin for five rows).
+  // (docs/problem.md's coordinates: FY13 at the origin for five rows).
   static Formation cone(int rows, double spacing_m);
   // Seed §2.1: FY00 in the centre and FY01..FY06 on a regular hexagon of side `spacing_m`.
   static Formation hexagon(double spacing_m);

@@ -2,7 +2,7 @@
 // Cramér-Rao lower bound on the position error of a receiver at p, for iid Gaussian angle noise σ.
 //   bearings, heading unknown: J = (1/σ²)[Σ g gᵀ - (1/N)(Σ g)(Σ g)ᵀ]
 //   pair angles (i, j):        J = (1/σ²) Σ h hᵀ,  h = g_j - g_i
-// with g = (sin φ, -cos φ)/|e - p| (PROBLEM.md). RMSE >= sqrt(trace(J⁻¹)).
+// with g = (sin φ, -cos φ)/|e - p| (docs/problem.md). RMSE >= sqrt(trace(J⁻¹)).
 
 #include "swarm/positioning/problem.hpp"
 

@@ -24,7 +24,7 @@ inline double wrap_angle(double rad) {
 // Direction of the line from p to e in the formation frame.
 inline double bearing_to(const Vec2& p, const Vec2& e) { return std::atan2(e.y() - p.y(), e.x() - p.x()); }
 
-// ∂(bearing_to(p, e))/∂p = (sin θ, -cos θ) / |e - p|  (PROBLEM.md's g_i).
+// ∂(bearing_to(p, e))/∂p = (sin θ, -cos θ) / |e - p|  (docs/problem.md's g_i).
 inline Vec2 bearing_gradient(const Vec2& p, const Vec2& e) {
   const Vec2 d = e - p;
   return Vec2(d.y(), -d.x()) / d.squaredNorm();
