@@ -633,8 +633,7 @@ RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const Sw
         if ((solved = solve_window(beliefs, fixes, receivers, out, max_gated, failure))) {
           // This round alone, every earlier one left out: its estimates are independent of the
           // beliefs, which came from those rounds. Where a drone's estimate agrees with its belief,
-          // the two are fused; moving it on this round alone would only add this round's noise
-          // (measured: a drone held within 2 cm moved 0.37 m on a σ = 0.2 m newest-round estimate).
+          // the two are fused; moving it on this round alone would only add this round's noise.
           if (keep == Keep::newest && (window.size() > 1 || !history.empty())) fuse_with_beliefs(out, beliefs);
           break;
         }
