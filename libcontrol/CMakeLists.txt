@@ -2,11 +2,14 @@
 # the PID correction of relative position and speed. Pure C++ and Eigen on libpositioning; no DDS.
 add_library(swarm_control
   src/adjustment.cpp
-  src/emitter_policy.cpp
+  src/emitter_policies.cpp
+  src/policies/crlb_greedy.cpp
+  src/policies/fixed_schedule.cpp
   src/estimator.cpp
   src/information.cpp
   src/formation.cpp
   src/flight_controller.cpp
+  src/flight_defaults.cpp
   src/flight_mission.cpp
   src/frames.cpp
   src/mission.cpp

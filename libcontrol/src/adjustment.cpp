@@ -10,21 +10,24 @@ constexpr double kDefaultSigmaRad = 1.7453292519943295e-3;  // 0.1°, weights wh
 
 }  // namespace
 
+PolicyConfig policy_config(const AdjustmentConfig& c) {
+  PolicyConfig pc;
+  pc.max_emitters = c.max_emitters;
+  pc.model = c.model;
+  pc.sigma_rad = c.sigma_rad > 0 ? c.sigma_rad : kDefaultSigmaRad;
+  pc.emitters_are_estimated = c.estimation == Estimation::cooperative;
+  pc.history = c.estimation == Estimation::cooperative && c.keep_history;
+  pc.drift_m = c.drift_m;
+  pc.rotate_candidates = c.rotate_candidates;
+  return pc;
+}
+
 AdjustmentController::AdjustmentController(Formation formation, AdjustmentConfig config)
     : formation_(std::move(formation)), config_(std::move(config)), estimator_(formation_, config_) {
   if (config_.trusted.empty()) config_.trusted = {formation_.origin_id(), formation_.axis_id()};
   if (config_.initial_uncertainty_m <= 0.0) config_.initial_uncertainty_m = 0.1 * formation_.spacing_m();
   for (const Slot& s : formation_.slots()) belief_[s.id] = initial_belief(s.id);
-  PolicyConfig pc;
-  pc.max_emitters = config_.max_emitters;
-  pc.model = config_.model;
-  pc.sigma_rad = effective_sigma();
-  pc.emitters_are_estimated = config_.estimation == Estimation::cooperative;
-  pc.history = filtered();
-  pc.drift_m = config_.drift_m;
-  pc.rotate_candidates = config_.rotate_candidates;
-  if (config_.policy == PolicyKind::fixed_schedule) policy_ = std::make_unique<FixedSchedulePolicy>(formation_, config_.max_emitters);
-  else policy_ = std::make_unique<CrlbGreedyPolicy>(formation_, pc);
+  policy_ = make_emitter_policy(config_.policy, formation_, policy_config(config_));
 }
 
 DroneBelief AdjustmentController::initial_belief(int drone) const {
@@ -70,9 +73,9 @@ void AdjustmentController::drift(int periods) {
     if (!b.trusted) b.covariance += config_.drift_m * config_.drift_m * periods * Eigen::Matrix2d::Identity();
 }
 
-bool AdjustmentController::filtered() const { return config_.estimation == Estimation::cooperative && config_.keep_history; }
+bool AdjustmentController::filtered() const { return policy_config(config_).history; }
 
-double AdjustmentController::effective_sigma() const { return config_.sigma_rad > 0 ? config_.sigma_rad : kDefaultSigmaRad; }
+double AdjustmentController::effective_sigma() const { return policy_config(config_).sigma_rad; }
 
 std::vector<int> AdjustmentController::schedule(int round) {
   std::vector<int> emitters = policy_->select(round, belief_);

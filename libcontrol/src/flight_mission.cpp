@@ -39,11 +39,12 @@ int steps_per_round(const scenario::FlightPlan& plan) {
   return std::max(1, static_cast<int>(std::lround(plan.round_period_s() / plan.time_step_s())));
 }
 
-FlightMission::FlightMission(Formation formation, FlightGains gains, const scenario::FlightPlan& plan, int max_emitters)
+FlightMission::FlightMission(Formation formation, FlightGains gains, const scenario::FlightPlan& plan, std::string_view policy,
+                             const PolicyConfig& policy_config)
     : formation_(formation),
       gains_(gains),
       controller_(formation, gains),
-      policy_(formation, max_emitters),
+      policy_(make_emitter_policy(policy, formation_, policy_config)),
       dt_(plan.time_step_s()),
       steps_per_round_(control::steps_per_round(plan)),
       legs_(leg_spans(plan)),
@@ -86,11 +87,8 @@ void FlightMission::imu(int drone, int step, const ImuState& state) {
 RoundPlan FlightMission::plan(int step) {
   RoundPlan p;
   p.round = round_of(step);
-  SwarmBelief planned;
-  for (int id : present_)
-    if (!catching_up_.count(id)) planned[id];
-  p.emitters = policy_.select(p.round, planned);
-  for (const auto& [id, unused] : planned) {
+  for (int id : present_) {
+    if (catching_up_.count(id)) continue;
     DroneBelief b;
     // Every drone where the filter has it: an emitter's position for the receivers, a receiver's own
     // prior. (With emitters at their slots, the groups the schedule alternates between are located
@@ -102,6 +100,8 @@ RoundPlan FlightMission::plan(int step) {
     if (!b.trusted) b.covariance = controller_.covariance(id).value_or(Eigen::Matrix2d::Zero());
     p.participants[id] = b;
   }
+  // The policy chooses from these beliefs, as an adjusting mission's does from its own.
+  p.emitters = policy_->select(p.round, p.participants);
   emissions_total_ += static_cast<int>(p.emitters.size());
   auto& emitters = round_emitters_[p.round];
   emitters.clear();

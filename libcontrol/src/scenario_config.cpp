@@ -1,8 +1,30 @@
 #include "swarm/control/scenario_config.hpp"
 
+#include "swarm/control/flight_defaults.hpp"
+
 #include <numbers>
 
 namespace swarm::control {
+
+std::optional<scenario::LoadError> check_scenario(const scenario::Scenario& s, const std::string& file) {
+  const std::string& name = s.emitter_policy().name();
+  const PolicyRegistration* policy = find_emitter_policy(name);
+  if (!policy)
+    return scenario::LoadError{file, 0, 0, "emitter_policy.name", "no emitter policy named \"" + name + "\" (registered: " + emitter_policy_names() + ")"};
+  if (s.has_flight_plan() && !policy->flies)
+    return scenario::LoadError{file, 0, 0, "emitter_policy.name", "the emitter policy \"" + name + "\" cannot plan a flying mission's rounds"};
+  return std::nullopt;
+}
+
+std::optional<scenario::LoadError> load_checked_scenario(const std::string& path, scenario::Scenario& out) {
+  if (auto e = scenario::load_scenario(path, out)) return e;
+  return check_scenario(out, path);
+}
+
+std::optional<scenario::LoadError> parse_checked_scenario(const std::string& text, const std::string& name, scenario::Scenario& out) {
+  if (auto e = scenario::parse_scenario(text, name, out)) return e;
+  return check_scenario(out, name);
+}
 
 Formation formation_from_spec(const scenario::Formation& spec) {
   switch (spec.shape_case()) {
@@ -26,7 +48,7 @@ positioning::MeasurementModel measurement_model(const scenario::Scenario& s) {
 AdjustmentConfig adjustment_config(const scenario::Scenario& s) {
   AdjustmentConfig c;
   c.estimation = s.controller().estimation() == scenario::Controller::INDIVIDUAL ? Estimation::individual : Estimation::cooperative;
-  c.policy = s.emitter_policy().kind() == scenario::EmitterPolicy::FIXED_SCHEDULE ? PolicyKind::fixed_schedule : PolicyKind::crlb_greedy;
+  c.policy = s.emitter_policy().name();
   c.max_emitters = s.emitter_policy().max_emitters();
   c.model = measurement_model(s);
   c.sigma_rad = s.noise().bearing_sigma_deg() * std::numbers::pi / 180.0;
@@ -66,18 +88,22 @@ ErrorWeights weights(const scenario::PidGains& g) { return {g.position_weight(),
 }  // namespace
 
 FlightGains flight_gains(const scenario::Scenario& s) {
+  const scenario::Controller& c = s.controller();
+  // A controller block without PID gains flies the tuned ones.
+  const scenario::PidGains speed = c.has_speed_pid() ? c.speed_pid() : tuned_speed_pid();
+  const scenario::PidGains heading = c.has_heading_pid() ? c.heading_pid() : tuned_heading_pid();
   FlightGains g;
-  g.speed = pid_gains(s.controller().speed_pid());
-  g.speed_error = weights(s.controller().speed_pid());
-  g.heading = pid_gains(s.controller().heading_pid());
-  g.heading_error = weights(s.controller().heading_pid());
-  g.correction = s.controller().correction();
-  g.dead_reckoning_noise_m = s.controller().dead_reckoning_noise_m();
-  g.fix_noise_floor_m = s.controller().fix_noise_floor_m();
-  g.correct_below_m = s.controller().correct_below_m();
-  g.slot_prior_m = s.controller().slot_prior_m();
-  g.imu_heading_noise_rad = s.controller().imu_heading_noise_deg() * std::numbers::pi / 180.0;
-  g.heading_smoothing = s.controller().heading_smoothing();
+  g.speed = pid_gains(speed);
+  g.speed_error = weights(speed);
+  g.heading = pid_gains(heading);
+  g.heading_error = weights(heading);
+  g.correction = c.correction();
+  g.dead_reckoning_noise_m = c.dead_reckoning_noise_m();
+  g.fix_noise_floor_m = c.fix_noise_floor_m();
+  g.correct_below_m = c.correct_below_m();
+  g.slot_prior_m = c.slot_prior_m();
+  g.imu_heading_noise_rad = c.imu_heading_noise_deg() * std::numbers::pi / 180.0;
+  g.heading_smoothing = c.heading_smoothing();
   for (int id : trusted_references(s, formation_from_spec(s.formation()))) g.start_on_slot.insert(id);
   g.innovation_false_alarm = s.integrity().false_alarm();
   return g;

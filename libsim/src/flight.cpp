@@ -63,9 +63,9 @@ FlightResult run_flight_mission(const scenario::Scenario& s, const MissionOverri
   if (correction) gains.correction = *correction;
 
   // The control loop swarm-formation runs, and positioning's estimator.
-  control::FlightMission mission(formation, gains, s.flight_plan(), s.emitter_policy().max_emitters());
   control::AdjustmentConfig estimation = control::adjustment_config(s);
   estimation.sigma_rad = sensing.sigma_rad;
+  control::FlightMission mission(formation, gains, s.flight_plan(), s.emitter_policy().name(), control::policy_config(estimation));
   control::SwarmEstimator estimator(formation, estimation);
 
   // Truth: everyone at its slot (plus the scenario's initial deviations), heading along +x at the

@@ -119,8 +119,7 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
   const double sigma_rad = sensing.sigma_rad;
   config.sigma_rad = sigma_rad;  // the controller knows its sensor's noise level
   if (overrides.individual) config.estimation = *overrides.individual ? control::Estimation::individual : control::Estimation::cooperative;
-  if (overrides.fixed_schedule)
-    config.policy = *overrides.fixed_schedule ? control::PolicyKind::fixed_schedule : control::PolicyKind::crlb_greedy;
+  if (overrides.policy) config.policy = *overrides.policy;
   if (overrides.quiet_below_m) config.quiet_below_m = *overrides.quiet_below_m;
 
   // The coordinator swarm-formation runs, on a virtual clock; everyone is present from the start and

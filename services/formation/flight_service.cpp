@@ -25,7 +25,8 @@ double ms_between(Clock::time_point a, Clock::time_point b) { return std::chrono
 }  // namespace
 
 FlightService::FlightService(const scenario::Scenario& s, FlightOptions options)
-    : mission_(control::formation_from_spec(s.formation()), control::flight_gains(s), s.flight_plan(), s.emitter_policy().max_emitters()),
+    : mission_(control::formation_from_spec(s.formation()), control::flight_gains(s), s.flight_plan(), s.emitter_policy().name(),
+               control::policy_config(control::adjustment_config(s))),
       options_(options),
       leader_(mission_.formation().origin_id()) {
   dds::ParticipantOptions po;

@@ -1,5 +1,6 @@
 #include "bound_command.hpp"
 
+#include "swarm/control/scenario_config.hpp"
 #include "swarm/scenario/scenario_file.hpp"
 
 #include <fmt/format.h>
@@ -66,7 +67,7 @@ nlohmann::ordered_json DroneAccuracy::json() const {
 
 std::optional<scenario::Scenario> load_adjustment_scenario(const std::string& path, const std::string& command, std::ostream& err) {
   scenario::Scenario s;
-  if (const auto e = scenario::load_scenario(path, s)) {
+  if (const auto e = control::load_checked_scenario(path, s)) {
     err << "swarmctl analyze " << command << ": " << e->what() << "\n";
     return std::nullopt;
   }

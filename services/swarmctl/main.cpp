@@ -14,6 +14,7 @@
 #include "simulate_command.hpp"
 #include "tune_command.hpp"
 
+#include "swarm/control/emitter_policy.hpp"
 #include "swarm/dds/service_main.hpp"
 #include "swarm/dds/shutdown.hpp"
 
@@ -102,7 +103,9 @@ int main(int argc, char** argv) {
   auto* outlier_fraction_opt = simulate->add_option("--outlier-fraction", outlier_fraction, "Override the sensor's gross-error rate (noise.outlier_fraction)")->check(finite_range(0.0, 0.5));
   auto* outlier_deg_opt = simulate->add_option("--outlier-deg", outlier_deg, "Override the gross errors' size, uniform in ± this (noise.outlier_deg)")->check(finite_range(0.0, 90.0));
   simulate->add_option("--estimation", estimation, "cooperative | individual")->check(CLI::IsMember({"cooperative", "individual"}));
-  simulate->add_option("--policy", policy, "crlb-greedy | fixed-schedule")->check(CLI::IsMember({"crlb-greedy", "fixed-schedule"}));
+  std::vector<std::string> policies;
+  for (const auto& p : swarm::control::emitter_policies()) policies.emplace_back(p.name);
+  simulate->add_option("--policy", policy, "Override the emitter policy: " + swarm::control::emitter_policy_names())->check(CLI::IsMember(policies));
 
   swarm::cli::TuneOptions tune;
   auto* tune_cmd = app.add_subcommand("tune", "Tune a flying scenario's PID gains and position filter over seeds (coordinate descent)");
@@ -325,7 +328,7 @@ int main(int argc, char** argv) {
     if (*outlier_fraction_opt) sim.overrides.outlier_fraction = outlier_fraction;
     if (*outlier_deg_opt) sim.overrides.outlier_deg = outlier_deg;
     if (!estimation.empty()) sim.overrides.individual = estimation == "individual";
-    if (!policy.empty()) sim.overrides.fixed_schedule = policy == "fixed-schedule";
+    if (!policy.empty()) sim.overrides.policy = policy;
     return swarm::cli::run_simulate(sim, std::cout, std::cerr);
   }
   return 0;

@@ -22,10 +22,10 @@ RecordedMission recorded_mission(const std::string& path, const std::string& sce
   scenario::Scenario s;
   std::string scenario_name;
   if (!scenario_path.empty()) {
-    if (const auto e = scenario::load_scenario(scenario_path, s)) throw RecordingError(e->what(), false);
+    if (const auto e = control::load_checked_scenario(scenario_path, s)) throw RecordingError(e->what(), false);
     scenario_name = scenario_path;
   } else if (!h.scenario_text().empty()) {
-    if (const auto e = scenario::parse_scenario(h.scenario_text(), path + " (its scenario " + h.scenario_name() + ")", s))
+    if (const auto e = control::parse_checked_scenario(h.scenario_text(), path + " (its scenario " + h.scenario_name() + ")", s))
       throw RecordingError(e->what(), false);
     scenario_name = h.scenario_name();
   } else {

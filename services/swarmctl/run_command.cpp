@@ -180,7 +180,7 @@ std::string default_profile() { return shipped("fastdds", "loopback.xml"); }
 
 int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   scenario::Scenario s;
-  if (const auto e = scenario::load_scenario(o.scenario_path, s)) {
+  if (const auto e = control::load_checked_scenario(o.scenario_path, s)) {
     err << "swarmctl run: " << e->what() << "\n";
     return exit_usage;
   }

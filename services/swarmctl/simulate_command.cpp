@@ -95,7 +95,7 @@ int run_flight(const scenario::Scenario& s, const SimulateOptions& options, std:
 
 int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream& err) {
   scenario::Scenario s;
-  if (const auto e = scenario::load_scenario(options.scenario_path, s)) {
+  if (const auto e = control::load_checked_scenario(options.scenario_path, s)) {
     err << "swarmctl simulate: " << e->what() << "\n";
     return 2;
   }

@@ -1,6 +1,8 @@
 #include "tune_command.hpp"
 
 #include "flight_report.hpp"
+#include "swarm/control/scenario_config.hpp"
+#include "swarm/control/flight_defaults.hpp"
 #include "swarm/scenario/scenario_file.hpp"
 #include "swarm/sim/flight.hpp"
 
@@ -117,7 +119,7 @@ int run_tune(const TuneOptions& o, std::ostream& out, std::ostream& err) {
   std::vector<scenario::Scenario> flights;
   for (const std::string& path : o.scenario_paths) {
     scenario::Scenario s;
-    if (const auto e = scenario::load_scenario(path, s)) {
+    if (const auto e = control::load_checked_scenario(path, s)) {
       err << "swarmctl tune: " << e->what() << "\n";
       return 2;
     }
@@ -125,6 +127,9 @@ int run_tune(const TuneOptions& o, std::ostream& out, std::ostream& err) {
       err << "swarmctl tune: " << path << " has no flight_plan: only flying scenarios have PID gains to tune\n";
       return 2;
     }
+    // Tuning starts from the gains the scenario flies: its own, or the tuned defaults it leaves out.
+    if (!s.controller().has_speed_pid()) *s.mutable_controller()->mutable_speed_pid() = control::tuned_speed_pid();
+    if (!s.controller().has_heading_pid()) *s.mutable_controller()->mutable_heading_pid() = control::tuned_heading_pid();
     flights.push_back(s);
   }
   if (flights.empty()) {

@@ -66,15 +66,15 @@ Stats measure(const std::string& name, int n, const MissionOverrides& base) {
 
 // The same runs serve several tests: measured once.
 Stats runs(const std::string& name, int n, MissionOverrides base = {}) {
-  static std::map<std::tuple<std::string, int, bool>, Stats> done;
-  const auto key = std::make_tuple(name, n, base.fixed_schedule.value_or(false));
+  static std::map<std::tuple<std::string, int, std::string>, Stats> done;
+  const auto key = std::make_tuple(name, n, base.policy.value_or(std::string()));
   if (const auto it = done.find(key); it != done.end()) return it->second;
   return done[key] = measure(name, n, base);
 }
 
 MissionOverrides fixed_schedule() {
   MissionOverrides o;
-  o.fixed_schedule = true;
+  o.policy = "fixed-schedule";
   return o;
 }
 

@@ -1,3 +1,4 @@
+#include "swarm/control/scenario_config.hpp"
 #include "swarm/dds/service_main.hpp"
 
 #include "swarm/dds/health.hpp"
@@ -89,7 +90,7 @@ std::vector<int> drone_ids(const std::string& user_data) {
 
 scenario::Scenario load_scenario_or_throw(const std::string& path) {
   scenario::Scenario s;
-  if (const auto e = scenario::load_scenario(path, s)) throw std::runtime_error(e->what());
+  if (const auto e = control::load_checked_scenario(path, s)) throw std::runtime_error(e->what());
   return s;
 }
 

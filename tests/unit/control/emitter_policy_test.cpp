@@ -1,5 +1,6 @@
 // Emitter selection under electromagnetic silence.
-#include "swarm/control/emitter_policy.hpp"
+#include "swarm/control/policies/crlb_greedy.hpp"
+#include "swarm/control/policies/fixed_schedule.hpp"
 
 #include <gtest/gtest.h>
 

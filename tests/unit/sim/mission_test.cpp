@@ -48,7 +48,7 @@ TEST(Mission, IndividualEstimationAlsoConvergesButSlower) {
 
 TEST(Mission, FixedSchedulePolicyRuns) {
   MissionOverrides o;
-  o.fixed_schedule = true;
+  o.policy = "fixed-schedule";
   const MissionResult m = run_adjustment_mission(load("cumcm-q1-3"), o);
   ASSERT_GT(m.rounds.size(), 1u);
   EXPECT_EQ(m.rounds[1].emitters, (std::vector<int>{0, 1, 2, 3}));
@@ -118,6 +118,50 @@ TEST(Flight, TheSameSeedFliesTheSameFlight) {
   for (std::size_t k = 0; k < a.samples.size(); ++k) ASSERT_EQ(a.samples[k].rms_slot_error_m, b.samples[k].rms_slot_error_m);
   o.seed = 4;
   EXPECT_NE(run_flight_mission(s, o, true).rms_error_m, a.rms_error_m) << "another seed, other noise";
+}
+
+// Mean and worst RMS of `runs` seeded flights from the scenario's seed on.
+std::pair<double, double> flight_rms(const scenario::Scenario& s, int runs) {
+  double sum = 0.0, worst = 0.0;
+  MissionOverrides o;
+  for (int k = 0; k < runs; ++k) {
+    o.seed = s.seed() + static_cast<std::uint64_t>(k);
+    const double rms = run_flight_mission(s, o, true).rms_error_m;
+    sum += rms;
+    worst = std::max(worst, rms);
+  }
+  return {sum / runs, worst};
+}
+
+TEST(Flight, AScenarioWithoutGainsFliesTheTunedDefaults) {
+  // A 60 m circle of 8 whose controller block says only `correction: true`: the tuned gains fly it.
+  scenario::Scenario s = load("flight-circle");
+  s.mutable_formation()->mutable_circle()->set_radius_m(60);
+  s.mutable_controller()->Clear();
+  s.mutable_controller()->set_correction(true);
+  // Measured over these 20 seeds: mean 0.364 m, worst 0.395 m (zero gains, before the defaults: 37.7 m).
+  const auto [mean, worst] = flight_rms(s, 20);
+  EXPECT_LT(mean, 0.40);
+  EXPECT_LT(worst, 0.44);
+}
+
+TEST(Flight, FliesTheScenariosEmitterPolicy) {
+  scenario::Scenario s = load("flight-pid");
+  const FlightResult fixed = run_flight_mission(s, {}, true);
+  s.mutable_emitter_policy()->set_name("crlb-greedy");
+  const FlightResult greedy = run_flight_mission(s, {}, true);
+  ASSERT_EQ(fixed.rounds.size(), greedy.rounds.size());
+  int different = 0;
+  for (std::size_t k = 0; k < fixed.rounds.size(); ++k) {
+    EXPECT_EQ(greedy.rounds[k].emitters.size(), 4u);
+    EXPECT_EQ(greedy.rounds[k].emitters.front(), 0) << "the leader emits first";
+    different += greedy.rounds[k].emitters != fixed.rounds[k].emitters;
+  }
+  EXPECT_GT(different, 0) << "crlb-greedy chose its own emitters, not the fixed rotation";
+  // Measured over these 20 seeds: mean 0.321 m, worst 0.379 m (the fixed schedule: 0.310, 0.394).
+  const auto [mean, worst] = flight_rms(s, 20);
+  EXPECT_LT(mean, 0.36);
+  EXPECT_LT(worst, 0.42);
 }
 
 TEST(Kinematics, ReachableTargetsAreReachedExactly) {

@@ -23,11 +23,10 @@
 namespace swarm::control {
 
 enum class Estimation { cooperative, individual };
-enum class PolicyKind { crlb_greedy, fixed_schedule };
 
 struct AdjustmentConfig {
   Estimation estimation = Estimation::cooperative;
-  PolicyKind policy = PolicyKind::crlb_greedy;
+  std::string policy = "crlb-greedy";  // a registered emitter policy (emitter_policy.hpp)
   int max_emitters = 3;
   positioning::MeasurementModel model = positioning::MeasurementModel::pair_angles;
   double sigma_rad = 0.0;       // the sensor's noise; 0 = noise-free (full gain always)
@@ -53,6 +52,10 @@ struct AdjustmentConfig {
   // control::integrity_params).
   positioning::IntegrityParams integrity;
 };
+
+// What the configuration tells its emitter policy: the set size, the sensor, and whether the
+// estimator keeps every round (the policy then scores a set by what it adds to that history).
+PolicyConfig policy_config(const AdjustmentConfig& config);
 
 struct RoundOutcome {
   std::vector<DroneEstimate> estimates;

@@ -1,16 +1,20 @@
 #pragma once
 // Electromagnetic silence: which drones emit this round. The origin drone (FY00) always emits, plus
 // at most K others. Policies see beliefs only.
+//
+// Each policy is one file under policies/ and one entry of the registry (emitter_policies.cpp);
+// scenarios name it (emitter_policy.name), and so does `swarmctl simulate --policy`.
 
 #include "swarm/control/belief.hpp"
 #include "swarm/control/formation.hpp"
-#include "swarm/control/information.hpp"
-#include "swarm/control/worker_pool.hpp"
 #include "swarm/positioning/measurement.hpp"
 
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
+#include <string>
+#include <string_view>
 #include <vector>
 
 namespace swarm::control {
@@ -48,63 +52,22 @@ struct PolicyConfig {
   unsigned threads = 0;
 };
 
-// Picks the set whose believed geometry gives the receivers the smallest predicted error (sum of the
-// CRLB's mean square over the receivers) plus the emitters' own belief uncertainty, so that the
-// best-established drones emit. With history, the predicted error is the bound after this round given
-// every earlier schedule's information (kept at the beliefs of its round), so the set that covers what
-// the history leaves weakest wins, not the one that is best for a single round again and again. A small penalty on past emissions rotates the duty; with individual
-// estimation an emitter is not corrected in its round, so emitting twice running is penalised.
-// Exhaustive over the K-subsets when there are at most `exhaustive_limit` of them, otherwise the
-// best pair exhaustively and the rest greedily.
-class CrlbGreedyPolicy final : public EmitterPolicy {
- public:
-  CrlbGreedyPolicy(const Formation& formation, PolicyConfig config, std::size_t exhaustive_limit = 2000);
-  std::vector<int> select(int round, const SwarmBelief& belief) override;
-  [[nodiscard]] const char* name() const override { return "crlb-greedy"; }
-
-  // The score of one emitter set (lower is better); public for tests and benchmarks.
-  [[nodiscard]] double score(const std::vector<int>& emitters, const SwarmBelief& belief, int round) const;
-
- private:
-  [[nodiscard]] bool use_history(const SwarmBelief& belief) const;
-  // The predicted error after one more round (`net`, nodes named by `node`) given the history on
-  // this round's sample.
-  [[nodiscard]] double history_score(const positioning::NetworkProblem& net, const std::map<int, int>& node) const;
-  [[nodiscard]] std::vector<int> choose(int round, const SwarmBelief& belief) const;
-  // score() of every set, on up to config_.threads threads.
-  [[nodiscard]] std::vector<double> score_all(const std::vector<std::vector<int>>& sets, const SwarmBelief& belief, int round) const;
-  // The trusted drones plus an evenly spread, round-rotated sample of the others (the origin apart).
-  [[nodiscard]] std::vector<int> candidates(int round, const SwarmBelief& belief) const;
-  // The joint problem of one round of `emitters` heard by `listeners`, at the beliefs.
-  positioning::NetworkProblem round_problem(const std::vector<int>& emitters, const std::vector<int>& listeners, const SwarmBelief& belief,
-                                            std::map<int, int>& node) const;
-
-  const Formation& formation_;
-  PolicyConfig config_;
-  std::size_t exhaustive_limit_;
-  InformationHistory predicted_;  // Λ of the rounds scheduled so far (history mode)
-  int last_round_ = 0;            // the round predicted_ was last given (drift since grows it)
-  struct Sample {
-    std::map<int, int> node;  // drone → node
-    positioning::InformationPrior prior;
-  };
-  std::optional<Sample> sample_;  // history mode: this round's scoring sample (every drone of a small swarm)
-  // The threads score_all() shares the work with, started on its first parallel stage and kept.
-  // Mutable: score_all() is const but runs only inside select(), so never twice at once.
-  mutable std::unique_ptr<WorkerPool> scoring_threads_;
+// A registered policy: the name scenarios give it, what it does, and whether it can plan a flying
+// mission's rounds (beliefs that move between rounds, drones lost and back mid-flight).
+struct PolicyRegistration {
+  std::string_view name;
+  std::string_view summary;
+  bool flies = false;
+  std::unique_ptr<EmitterPolicy> (*make)(const Formation& formation, const PolicyConfig& config) = nullptr;
 };
 
-// A fixed rotation through the non-origin drones in id order, K at a time.
-class FixedSchedulePolicy final : public EmitterPolicy {
- public:
-  FixedSchedulePolicy(const Formation& formation, int max_emitters);
-  std::vector<int> select(int round, const SwarmBelief& belief) override;
-  [[nodiscard]] const char* name() const override { return "fixed-schedule"; }
-
- private:
-  int origin_;
-  std::vector<int> others_;
-  int k_;
-};
+// Every registered policy, in the order `swarmctl` lists them.
+std::span<const PolicyRegistration> emitter_policies();
+// nullptr when no policy has that name.
+const PolicyRegistration* find_emitter_policy(std::string_view name);
+// "crlb-greedy, fixed-schedule": the names, for messages and --help.
+std::string emitter_policy_names();
+// The named policy; std::invalid_argument naming the registered ones when there is none.
+std::unique_ptr<EmitterPolicy> make_emitter_policy(std::string_view name, const Formation& formation, const PolicyConfig& config);
 
 }  // namespace swarm::control

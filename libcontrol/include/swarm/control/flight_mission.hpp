@@ -21,8 +21,10 @@
 #include "swarm/scenario/scenario.pb.h"
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
+#include <string_view>
 #include <vector>
 
 namespace swarm::control {
@@ -64,7 +66,12 @@ int steps_per_round(const scenario::FlightPlan& plan);
 
 class FlightMission {
  public:
-  FlightMission(Formation formation, FlightGains gains, const scenario::FlightPlan& plan, int max_emitters);
+  // `policy`: a registered emitter policy that flies (emitter_policy.hpp), given `policy_config`.
+  FlightMission(Formation formation, FlightGains gains, const scenario::FlightPlan& plan, std::string_view policy,
+                const PolicyConfig& policy_config);
+  // The policy holds on to formation(): the mission stays where it was built.
+  FlightMission(const FlightMission&) = delete;
+  FlightMission& operator=(const FlightMission&) = delete;
 
   [[nodiscard]] int steps() const { return steps_; }
   [[nodiscard]] double dt_s() const { return dt_; }
@@ -108,7 +115,7 @@ class FlightMission {
   Formation formation_;
   FlightGains gains_;
   FlightController controller_;
-  FixedSchedulePolicy policy_;
+  std::unique_ptr<EmitterPolicy> policy_;
   double dt_;
   int steps_per_round_;
   int steps_;

@@ -7,10 +7,23 @@
 #include "swarm/control/flight_controller.hpp"
 #include "swarm/control/formation.hpp"
 #include "swarm/scenario/scenario.pb.h"
+#include "swarm/scenario/scenario_file.hpp"
+
+#include <optional>
+#include <string>
 
 #include <vector>
 
 namespace swarm::control {
+
+// What the schema check (scenario::load_scenario) cannot know, the control side checks: the emitter
+// policy is a registered one and, for a flying scenario, one that flies. `file` names the scenario in
+// the error.
+std::optional<scenario::LoadError> check_scenario(const scenario::Scenario& s, const std::string& file);
+// scenario::load_scenario and parse_scenario, then check_scenario: what every command and service
+// loads a scenario with.
+std::optional<scenario::LoadError> load_checked_scenario(const std::string& path, scenario::Scenario& out);
+std::optional<scenario::LoadError> parse_checked_scenario(const std::string& text, const std::string& name, scenario::Scenario& out);
 
 Formation formation_from_spec(const scenario::Formation& spec);
 positioning::MeasurementModel measurement_model(const scenario::Scenario& s);

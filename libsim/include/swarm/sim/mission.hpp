@@ -28,7 +28,7 @@ struct MissionOverrides {
   std::optional<std::uint64_t> seed;
   std::optional<double> sigma_deg;     // bearing noise
   std::optional<bool> individual;      // estimation mode
-  std::optional<bool> fixed_schedule;  // emitter policy
+  std::optional<std::string> policy;  // a registered emitter policy
   std::optional<int> max_rounds;       // the scenario's stop.max_rounds
   std::optional<double> outlier_fraction;  // the scenario's noise.outlier_fraction
   std::optional<double> outlier_deg;       // and noise.outlier_deg

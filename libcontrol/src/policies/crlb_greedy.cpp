@@ -1,4 +1,4 @@
-#include "swarm/control/emitter_policy.hpp"
+#include "swarm/control/policies/crlb_greedy.hpp"
 
 #include "swarm/control/triangular_inverse.hpp"
 
@@ -322,25 +322,6 @@ std::vector<double> CrlbGreedyPolicy::score_all(const std::vector<std::vector<in
   else work(0);
   for (const auto& e : failed)
     if (e) std::rethrow_exception(e);
-  return out;
-}
-
-FixedSchedulePolicy::FixedSchedulePolicy(const Formation& formation, int max_emitters)
-    : origin_(formation.origin_id()), k_(max_emitters) {
-  for (int id : formation.ids())
-    if (id != origin_) others_.push_back(id);
-  std::sort(others_.begin(), others_.end());
-}
-
-std::vector<int> FixedSchedulePolicy::select(int round, const SwarmBelief& belief) {
-  std::vector<int> out{origin_};
-  // The rotation over the drones still planned with: a lost drone drops out of it. (An empty belief,
-  // as the flight mission passes, plans with everyone.)
-  std::vector<int> others;
-  for (int id : others_)
-    if (belief.empty() || belief.count(id)) others.push_back(id);
-  const int n = static_cast<int>(others.size());
-  for (int i = 0; i < k_ && i < n; ++i) out.push_back(others[((round - 1) * k_ + i) % n]);
   return out;
 }
 
