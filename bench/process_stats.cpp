@@ -25,12 +25,6 @@ ProcessUsage usage(pid_t pid) {
   return u;
 }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5)];
-}
-
 double mean(const std::vector<double>& v) {
   double m = 0.0;
   for (double x : v) m += x / static_cast<double>(v.size());

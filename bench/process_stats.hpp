@@ -3,6 +3,8 @@
 
 #include <sys/types.h>
 
+#include "swarm/positioning/percentile.hpp"
+
 #include <vector>
 
 namespace swarm::bench {
@@ -15,8 +17,7 @@ struct ProcessUsage {
 // Zeros once the process is gone (reaped).
 ProcessUsage usage(pid_t pid);
 
-// The p-quantile (nearest rank) of v; 0 when empty.
-double percentile(std::vector<double> v, double p);
+using positioning::percentile;  // the one definition (percentile.hpp)
 // The mean of v; 0 when empty.
 double mean(const std::vector<double>& v);
 

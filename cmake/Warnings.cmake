@@ -3,8 +3,10 @@ add_library(swarm_flags INTERFACE)
 target_compile_options(swarm_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 # GCC 12 reports false maybe-uninitialized warnings inside std::variant<int, std::string> copies, and
 # false -Wrestrict on std::string concatenation, at -O2/-O3 (GCC PRs 105562, 105329): noise, not bugs.
+# It also reports a designated initializer that leaves members to their default member initializers
+# as missing (GCC PR 96868), which is what naming the fields is for (Mission::Action and the like).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(swarm_flags INTERFACE -Wno-maybe-uninitialized -Wno-restrict)
+  target_compile_options(swarm_flags INTERFACE -Wno-maybe-uninitialized -Wno-restrict -Wno-missing-field-initializers)
 endif()
 if(SWARM_WERROR)
   target_compile_options(swarm_flags INTERFACE -Werror)

@@ -9,6 +9,7 @@ add_library(swarm_control
   src/information.cpp
   src/formation.cpp
   src/flight_controller.cpp
+  src/flight_coordinator.cpp
   src/flight_defaults.cpp
   src/flight_mission.cpp
   src/frames.cpp

@@ -9,6 +9,7 @@ add_library(swarm_positioning
   src/ml.cpp
   src/network.cpp
   src/parity.cpp
+  src/percentile.cpp
   src/problem.cpp
   src/request.cpp
   src/selected_inverse.cpp

@@ -232,6 +232,32 @@ RoundReport Mission::finish_round(MissionTime now) {
   return report;
 }
 
+const char* reason_name(MissionReason reason) {
+  switch (reason) {
+    case MissionReason::none: return "";
+    case MissionReason::start_failed: return "start_failed";
+    case MissionReason::muster_timeout: return "muster_timeout";
+    case MissionReason::keeping_station: return "keeping_station";
+    case MissionReason::holding: return "holding";
+    case MissionReason::converged: return "converged";
+    case MissionReason::references_lost: return "references_lost";
+    case MissionReason::max_rounds: return "max_rounds";
+    case MissionReason::join_timeout: return "join_timeout";
+    case MissionReason::station_kept: return "station_kept";
+    case MissionReason::done: return "done";
+  }
+  return "";
+}
+
+std::string reason_text(MissionReason reason) {
+  switch (reason) {
+    case MissionReason::muster_timeout: return "muster_timeout: some readers did not acknowledge the round-0 schedule; starting anyway";
+    case MissionReason::keeping_station: return "keeping station: converged; silent while every predicted error stays below quiet_below_m";
+    case MissionReason::holding: return "holding: converged; waiting for absent drones before the next round";
+    default: return reason_name(reason);
+  }
+}
+
 Mission::Action Mission::next(MissionTime now) {
   changed_ = false;
   if (!started_) started_ = now;
@@ -247,12 +273,11 @@ Mission::Action Mission::next(MissionTime now) {
         // needs is matched at both ends.
         stage_ = Stage::mustering;
         deadline_ = now + timing_.muster_timeout;
-        return Action{Do::muster, {}, RoundPlan{0, {}, {}}, std::nullopt, 0, {}, {}};
+        return {.what = Do::muster, .plan = RoundPlan{.round = 0}};
       }
       if (now >= start_deadline + timing_.join_timeout) {
         stage_ = Stage::done;
-        Action a{Do::finished, {}, {}, std::nullopt, 1, "start_failed", {}};
-        return a;
+        return finish(1, MissionReason::start_failed);
       }
       return wait_until(now + kPoll);
     }
@@ -262,7 +287,7 @@ Mission::Action Mission::next(MissionTime now) {
       const bool all_heard = resuming_ || std::includes(heard_.begin(), heard_.end(), present_.begin(), present_.end());
       if (!(acknowledged_ && all_heard) && now < deadline_) return wait_until(std::min(deadline_, now + kPoll));
       Action a = wait_until(now + timing_.muster_settle);
-      if (!acknowledged_) a.reason = "muster_timeout: some readers did not acknowledge the round-0 schedule; starting anyway";
+      if (!acknowledged_) a.reason = MissionReason::muster_timeout;
       // Resumed, nobody was expected to answer: naming every drone unheard would be a false alarm.
       if (!resuming_) std::set_difference(present_.begin(), present_.end(), heard_.begin(), heard_.end(), std::back_inserter(a.unheard));
       stage_ = Stage::settling;
@@ -285,12 +310,12 @@ Mission::Action Mission::next(MissionTime now) {
         if (!references_deadline_) references_deadline_ = now + timing_.join_timeout;
         if (now < *references_deadline_) return wait_until(std::min(*references_deadline_, now + kPoll));
         stage_ = Stage::done;
-        return Action{Do::finished, {}, {}, last_report_, 1, "references_lost", {}};
+        return finish(1, MissionReason::references_lost, last_report_);
       }
       references_deadline_.reset();
       if (round_ >= max_rounds_) {
         stage_ = Stage::done;
-        return Action{Do::finished, {}, {}, std::nullopt, 1, "max_rounds", {}};
+        return finish(1, MissionReason::max_rounds);
       }
       ++round_;
       if (round_ > 1) controller_.drift(1);  // the round period since the last one
@@ -306,11 +331,11 @@ Mission::Action Mission::next(MissionTime now) {
       scheduled_at_ = now;
       deadline_ = now + timing_.round_timeout;
       stage_ = Stage::collecting;
-      return Action{Do::schedule, {}, RoundPlan{round_, emitters_, controller_.belief()}, std::nullopt, 0, {}, {}};
+      return {.what = Do::schedule, .plan = RoundPlan{.round = round_, .emitters = emitters_, .participants = controller_.belief()}};
     }
     case Stage::collecting: {
       if (estimates_.size() < participants_.size() && now < deadline_) return wait_until(deadline_);
-      Action a{Do::report, {}, {}, finish_round(now), 0, {}, {}};
+      Action a{.what = Do::report, .report = finish_round(now)};
       const RoundReport& r = *a.report;
       const int keep = controller_.config().keep_station_rounds;
       if (r.phase == MissionPhase::converged && keep > 0 && (!station_until_ || round_ < *station_until_)) {
@@ -322,7 +347,7 @@ Mission::Action Mission::next(MissionTime now) {
         a.report->phase = MissionPhase::keeping_station;
         last_report_->phase = MissionPhase::keeping_station;
         stage_ = Stage::keeping_station;
-        a.reason = "keeping station: converged; silent while every predicted error stays below quiet_below_m";
+        a.reason = MissionReason::keeping_station;
         round_start_ += timing_.round_period;
         return a;
       }
@@ -330,11 +355,13 @@ Mission::Action Mission::next(MissionTime now) {
         stage_ = Stage::done;
         a.what = Do::finished;
         a.exit_code = r.phase == MissionPhase::converged ? 0 : 1;
-        a.reason = r.phase == MissionPhase::converged ? "converged" : !references_present() ? "references_lost" : "max_rounds";
+        a.reason = r.phase == MissionPhase::converged ? MissionReason::converged
+                   : !references_present()              ? MissionReason::references_lost
+                                                        : MissionReason::max_rounds;
         return a;
       }
       stage_ = converged_ && r.absent > 0 ? Stage::holding : Stage::scheduling;
-      if (stage_ == Stage::holding) a.reason = "holding: converged; waiting for absent drones before the next round";
+      if (stage_ == Stage::holding) a.reason = MissionReason::holding;
       round_start_ += timing_.round_period;
       return a;
     }
@@ -351,7 +378,7 @@ Mission::Action Mission::next(MissionTime now) {
       }
       if (!references_present()) {
         stage_ = Stage::done;
-        return Action{Do::finished, {}, {}, last_report_, 1, "references_lost", {}};
+        return finish(1, MissionReason::references_lost, last_report_);
       }
       if (now >= join_deadline_ && planned_.size() != participants_.size()) {  // someone was lost meanwhile: fly on
         stage_ = Stage::scheduling;
@@ -363,14 +390,14 @@ Mission::Action Mission::next(MissionTime now) {
         again.phase = MissionPhase::converged;
         again.commands.clear();
         last_report_ = again;
-        return Action{Do::finished, {}, {}, again, 0, "join_timeout", {}};
+        return finish(0, MissionReason::join_timeout, again);
       }
       return wait_until(std::min(join_deadline_, now + kPoll));
     }
     case Stage::keeping_station: {
       if (round_ >= *station_until_) {  // the last period was reported (converged): done
         stage_ = Stage::done;
-        return Action{Do::finished, {}, {}, std::nullopt, 0, "station_kept", {}};
+        return finish(0, MissionReason::station_kept);
       }
       if (now < round_start_) return wait_until(round_start_);
       apply_membership();
@@ -397,10 +424,10 @@ Mission::Action Mission::next(MissionTime now) {
       for (int id : participants_) quiet.commands[id] = Vec2::Zero();  // everyone holds
       if (last_report_) quiet.outcome.max_estimated_error_m = last_report_->outcome.max_estimated_error_m;  // no new fix
       last_report_ = quiet;
-      return Action{Do::quiet, {}, {}, quiet, 0, {}, {}};
+      return {.what = Do::quiet, .report = quiet};
     }
     case Stage::done:
-      return Action{Do::finished, {}, {}, std::nullopt, phase() == MissionPhase::converged ? 0 : 1, "done", {}};
+      return finish(phase() == MissionPhase::converged ? 0 : 1, MissionReason::done);
   }
   return wait_until(now + kPoll);
 }

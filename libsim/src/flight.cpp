@@ -1,6 +1,7 @@
 #include "swarm/sim/flight.hpp"
 
 #include "swarm/control/estimator.hpp"
+#include "swarm/control/flight_coordinator.hpp"
 #include "swarm/control/frames.hpp"
 #include "swarm/control/scenario_config.hpp"
 #include "swarm/sim/airframe.hpp"
@@ -98,47 +99,84 @@ FlightResult run_flight_mission(const scenario::Scenario& s, const MissionOverri
     return out;
   };
 
-  for (int step = 0; step < mission.steps(); ++step) {
-    // Every drone reads its IMU at the start of the step.
-    std::map<int, control::ImuState> imu;
+  // The coordinator swarm-formation runs, on a virtual clock and unpaced: everyone is present from
+  // the start, every link is up and every state, track and estimate is in before it is waited for,
+  // so no timeout ever fires.
+  control::MissionTiming timing;
+  timing.muster_settle = std::chrono::milliseconds(0);
+  timing.time_scale = 0.0;
+  control::FlightCoordinator coordinator(mission, timing);
+  for (int id : formation.ids()) {
+    coordinator.drone_joined(id);
+    coordinator.muster_answered(id);
+  }
+  coordinator.positioning_present(true);
+  coordinator.links_ready(true);
+  coordinator.muster_acknowledged(true);
+  // Every drone reads its IMU at the start of a step (after flying the one before), as its agent
+  // reports it; the leader's goes into its announcement.
+  std::map<int, control::ImuState> imu;
+  auto read_imus = [&](int step) {
     for (auto& [id, b] : bodies) {
       imu[id] = read_imu(b, yaw_jitter, imu_rng.at(id));
-      if (id != leader) mission.imu(id, step, imu[id]);
+      coordinator.imu(id, step, imu[id]);
     }
-    const control::LegSpan& leg = leg_at(mission.legs(), step);
-    if (mission.emission_step(step)) {
-      // An emission round: the leader announces its track with its emission; the scheduled drones
-      // emit, every other drone measures its bearings with its own sensor.
-      const control::RoundPlan plan = mission.plan(step);
-      mission.leader_track(leader_track(step, bodies.at(leader), imu.at(leader), leg, leading));
-      control::RoundMeasurements m;
-      m.round = plan.round;
-      m.emitters = plan.emitters;
-      // Each receiver measures the emitters in the order of their numbers (as swarm-drone's simulated
-      // sensor does, so both draw the same noise for the same emitter).
-      std::vector<int> by_number = plan.emitters;
-      std::sort(by_number.begin(), by_number.end());
-      std::vector<const Body*> emitting;
-      for (int id : by_number) emitting.push_back(&bodies.at(id));
-      for (auto& [id, body] : bodies)
-        if (std::find(plan.emitters.begin(), plan.emitters.end(), id) == plan.emitters.end())
-          m.receivers.push_back(sensor.measure(body, emitting, sensor_rng.at(id)));
-      mission.estimates(plan.round, control::reports_for(estimator.estimate(m, plan.participants), plan.participants));
-      RoundRecord r;
-      r.round = plan.round;
-      r.emitters = plan.emitters;
-      r.positions = truth_in_formation();
-      r.score = score(formation, r.positions);
-      r.emissions_total = mission.emissions_total();
-      result.rounds.push_back(r);
+  };
+  read_imus(0);
+
+  control::MissionTime now{};
+  for (bool running = true; running;) {
+    const control::FlightCoordinator::Action a = coordinator.next(now);
+    switch (a.what) {
+      case control::FlightCoordinator::Do::wait:
+        now = std::max(now + std::chrono::milliseconds(1), a.until);
+        break;
+      case control::FlightCoordinator::Do::muster:
+        break;
+      case control::FlightCoordinator::Do::schedule: {
+        // An emission round: the leader announces its track with its emission; the scheduled drones
+        // emit, every other drone measures its bearings with its own sensor.
+        const control::RoundPlan& plan = a.plan;
+        coordinator.leader_track(plan.round, leader_track(a.step, bodies.at(leader), imu.at(leader), leg_at(mission.legs(), a.step), leading));
+        control::RoundMeasurements m;
+        m.round = plan.round;
+        m.emitters = plan.emitters;
+        // Each receiver measures the emitters in the order of their numbers (as swarm-drone's simulated
+        // sensor does, so both draw the same noise for the same emitter).
+        std::vector<int> by_number = plan.emitters;
+        std::sort(by_number.begin(), by_number.end());
+        std::vector<const Body*> emitting;
+        for (int id : by_number) emitting.push_back(&bodies.at(id));
+        for (auto& [id, body] : bodies)
+          if (std::find(plan.emitters.begin(), plan.emitters.end(), id) == plan.emitters.end())
+            m.receivers.push_back(sensor.measure(body, emitting, sensor_rng.at(id)));
+        for (const control::EstimateReport& r : control::reports_for(estimator.estimate(m, plan.participants), plan.participants))
+          coordinator.estimate(r);
+        break;
+      }
+      case control::FlightCoordinator::Do::command: {
+        if (a.round) {
+          RoundRecord r;
+          r.round = a.round->round;
+          r.emitters = a.round->emitters;
+          r.positions = truth_in_formation();
+          r.score = score(formation, r.positions);
+          r.emissions_total = mission.emissions_total();
+          result.rounds.push_back(r);
+        }
+        // The leader flies its plan; followers fly their commands.
+        fly_leader(bodies.at(leader), leg_at(mission.legs(), a.step), mission.dt_s(), limits, leading);
+        for (const control::VelocityCommand& c : a.commands) fly(bodies.at(c.drone), c.speed_mps, c.yaw_rate_rad_s, mission.dt_s(), limits);
+        std::map<int, Eigen::Vector3d> positions;
+        for (const auto& [id, b] : bodies) positions[id] = b.position;
+        scorer.add(a.step, positions, bodies.at(leader).attitude.z());
+        read_imus(a.step + 1);
+        break;
+      }
+      case control::FlightCoordinator::Do::finished:
+        running = false;
+        break;
     }
-    // The leader flies its plan; followers fly their commands.
-    const std::vector<control::VelocityCommand> commands = mission.step(step);
-    fly_leader(bodies.at(leader), leg, mission.dt_s(), limits, leading);
-    for (const control::VelocityCommand& c : commands) fly(bodies.at(c.drone), c.speed_mps, c.yaw_rate_rad_s, mission.dt_s(), limits);
-    std::map<int, Eigen::Vector3d> positions;
-    for (const auto& [id, b] : bodies) positions[id] = b.position;
-    scorer.add(step, positions, bodies.at(leader).attitude.z());
   }
   scorer.finish(result);
   result.emissions_total = mission.emissions_total();

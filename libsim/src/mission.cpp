@@ -231,7 +231,7 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
         on_report(*a.report);
         break;
       case control::Mission::Do::finished:
-        if (a.report && a.reason != "join_timeout") on_report(*a.report);
+        if (a.report && a.reason != control::MissionReason::join_timeout) on_report(*a.report);
         result.converged = a.exit_code == 0;
         running = false;
         break;

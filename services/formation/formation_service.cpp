@@ -30,11 +30,7 @@ using Clock = dds::EventLoop::Clock;
 constexpr std::chrono::milliseconds kSecureMusterTimeout{10000};
 
 control::MissionTiming timing(const FormationOptions& o) {
-  control::MissionTiming t;
-  t.start_timeout = o.start_timeout;
-  t.join_timeout = o.join_timeout;
-  t.round_timeout = o.round_timeout;
-  t.round_period = o.round_period;
+  control::MissionTiming t = o.timing;
   if (!dds::security_dir().empty()) t.muster_timeout = std::max(t.muster_timeout, kSecureMusterTimeout);
   return t;
 }
@@ -341,7 +337,7 @@ int FormationService::run() {
     for (int id : mission_.take_added()) spdlog::info("event=drone_added drone={} round={}", id, mission_.round() + (a.what == control::Mission::Do::schedule ? 0 : 1));
     switch (a.what) {
       case control::Mission::Do::wait:
-        if (!a.reason.empty()) spdlog::warn("event={}", a.reason);
+        if (a.reason != control::MissionReason::none) spdlog::warn("event={}", control::reason_text(a.reason));
         if (!a.unheard.empty())
           spdlog::warn("event=muster_timeout unheard={} detail=\"positioning did not answer these drones' musters; starting anyway\"",
                        fmt::join(a.unheard, ","));
@@ -362,7 +358,7 @@ int FormationService::run() {
       case control::Mission::Do::report:
         publish_report(*a.report);
         save_state();
-        if (!a.reason.empty()) spdlog::info("event={}", a.reason);
+        if (a.reason != control::MissionReason::none) spdlog::info("event={}", control::reason_text(a.reason));
         break;
       case control::Mission::Do::quiet:
         // A silent round period: every drone holds (its hold tells a simulated drone the period passed).
@@ -371,7 +367,7 @@ int FormationService::run() {
         break;
       case control::Mission::Do::finished:
         if (a.report) {
-          if (a.reason == "join_timeout") {
+          if (a.reason == control::MissionReason::join_timeout) {
             spdlog::warn("event=join_timeout absent={}", a.report->absent);
             publish_status(a.report->round, msg::PHASE_CONVERGED, a.report->emitters, &*a.report);
           } else {
@@ -379,10 +375,10 @@ int FormationService::run() {
           }
         }
         if (a.exit_code == 0) spdlog::info("event=converged round={} emissions={} lost={}", mission_.round(), mission_.emissions_total(), fmt::join(mission_.lost(), ","));
-        else spdlog::error("event=failed round={} reason={} references_present={}", mission_.round(), a.reason, mission_.references_present());
+        else spdlog::error("event=failed round={} reason={} references_present={}", mission_.round(), control::reason_name(a.reason), mission_.references_present());
         // What the start was waiting for (a start that never comes is otherwise a mystery: seen with
         // security on shared memory and after compose restarted the formation).
-        if (a.reason == "start_failed")
+        if (a.reason == control::MissionReason::start_failed)
           spdlog::error("event=start_conditions peers={} commands_matched={} schedules_matched={} (needs peers + 1 with positioning) "
                         "observer_awaited={} observer_seen={} status_matched={} muster_acknowledged={}",
                         drones_by_peer_.size(), commands_->matched(), schedules_->matched(), !options_.await_peer.empty(), observer_peer_,

@@ -29,10 +29,7 @@ namespace swarm::formation_service {
 struct FormationOptions {
   int domain = 0;
   bool type_information = false;
-  std::chrono::milliseconds start_timeout{10000};  // start with the drones present by then
-  std::chrono::milliseconds join_timeout{30000};   // a drone not seen by then is given up
-  std::chrono::milliseconds round_timeout{5000};   // wait this long for a round's estimates
-  std::chrono::milliseconds round_period{0};       // minimum time between schedules (pacing)
+  control::MissionTiming timing;                   // start, join and round timeouts, round period
   std::string state_file;                          // written every round; read at start to resume
   std::string await_peer;                          // start once a participant with this user data is seen ("": none)
 };

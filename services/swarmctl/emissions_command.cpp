@@ -1,6 +1,7 @@
 #include "emissions_command.hpp"
 
 #include "bound_command.hpp"
+#include "swarm/positioning/percentile.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -42,8 +43,7 @@ int run_analyze_emissions(const EmissionsOptions& options, std::ostream& out, st
     }
     double measured = 0;
     for (double f : finals) measured += f / options.runs;
-    std::sort(finals.begin(), finals.end());
-    const double p95 = finals[static_cast<std::size_t>(0.95 * static_cast<double>(finals.size() - 1))];
+    const double p95 = positioning::percentile(finals, 0.95);
     if (options.json) {
       out << nlohmann::ordered_json{{"quiet_below_m", target},     {"runs", options.runs},          {"rounds_mean", rounds},
                                     {"emissions_mean", emissions}, {"predicted_max_m", predicted}, {"bound_max_m", bound},

@@ -5,6 +5,7 @@
 #include "flight_report.hpp"
 #include "plot_svg.hpp"
 #include "swarm/control/scenario_config.hpp"
+#include "swarm/positioning/percentile.hpp"
 #include "round_report.hpp"
 #include "swarm/scenario/scenario_file.hpp"
 #include "swarm/sim/flight.hpp"
@@ -19,13 +20,7 @@
 namespace swarm::cli {
 namespace {
 
-double percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  const double pos = p * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(pos);
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
+using positioning::percentile;
 
 // Flying scenarios: the PID run and, for comparison, the same flight (same seed, same noise) without
 // correction.

@@ -2,6 +2,7 @@
 
 #include "flight_report.hpp"
 #include "swarm/control/scenario_config.hpp"
+#include "swarm/positioning/percentile.hpp"
 #include "swarm/control/flight_defaults.hpp"
 #include "swarm/scenario/scenario_file.hpp"
 #include "swarm/sim/flight.hpp"
@@ -101,7 +102,7 @@ Evaluation evaluate(const scenario::Scenario& s, const std::vector<std::uint64_t
   }
   std::sort(rms.begin(), rms.end());
   for (double r : rms) e.rms_mean += r / static_cast<double>(rms.size());
-  e.rms_p95 = rms[static_cast<std::size_t>(std::floor(0.95 * static_cast<double>(rms.size() - 1)))];
+  e.rms_p95 = positioning::percentile(rms, 0.95);
   e.rms_worst = rms.back();
   return e;
 }

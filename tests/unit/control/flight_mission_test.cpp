@@ -1,5 +1,5 @@
-// control::FlightMission and FlightController: the flying mission's coordinator and its filter, as
-// swarm-formation and the offline flight both run them.
+// control::FlightMission and FlightController: the flying mission's control loop and its filter, as
+// the flight coordinator runs them in swarm-formation and the offline flight.
 #include "swarm/control/flight_mission.hpp"
 #include "swarm/positioning/locate.hpp"
 #include "swarm/scenario/scenario_file.hpp"

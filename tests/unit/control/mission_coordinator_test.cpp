@@ -178,7 +178,7 @@ TEST(Mission, ARoundEndsWhenEveryParticipantAnsweredAndIgnoresStaleEstimates) {
   EXPECT_EQ(d.now, answered);  // no waiting for the timeout once everyone answered
   ASSERT_EQ(end.what, Do::finished);
   EXPECT_EQ(end.exit_code, 0);
-  EXPECT_EQ(end.reason, "converged");
+  EXPECT_EQ(end.reason, MissionReason::converged);
   ASSERT_TRUE(end.report);
   EXPECT_EQ(end.report->phase, MissionPhase::converged);
   EXPECT_EQ(end.report->commands.size(), 7u);  // every participant is told its round is over
@@ -208,7 +208,7 @@ void expect_quiet_periods_then_the_end(Driver& d, int first, int last) {
   const auto end = d.until_action();
   ASSERT_EQ(end.what, Do::finished);
   EXPECT_EQ(end.exit_code, 0);
-  EXPECT_EQ(end.reason, "station_kept");
+  EXPECT_EQ(end.reason, MissionReason::station_kept);
 }
 
 // Station keeping: converged at round 1 with fixes of 1-σ radius √(2·10⁻⁴) m; each silent period's
@@ -335,11 +335,11 @@ TEST(Mission, ConvergedWhileADroneIsAbsentHoldsSilentUntilTheJoinTimeout) {
   d.answer_all(RoundPlan{1, {}, d.mission.controller().belief()});
   const auto report = d.until_action();
   ASSERT_EQ(report.what, Do::report);
-  EXPECT_NE(report.reason.find("holding"), std::string::npos);
+  EXPECT_EQ(report.reason, MissionReason::holding);
   // Silent: no schedule while holding, until the join timeout ends the mission as converged.
   const auto end = d.until_action();
   ASSERT_EQ(end.what, Do::finished);
-  EXPECT_EQ(end.reason, "join_timeout");
+  EXPECT_EQ(end.reason, MissionReason::join_timeout);
   EXPECT_EQ(end.exit_code, 0);
   EXPECT_EQ(d.mission.round(), 1);
   EXPECT_EQ(d.mission.emissions_total(), static_cast<int>(report.report->emitters.size()));
@@ -369,7 +369,7 @@ TEST(Mission, ADroneJoiningEndsTheHoldingAndIsAdjusted) {
   d.answer_all(r2.plan);
   const auto end = d.until_action();
   ASSERT_EQ(end.what, Do::finished);
-  EXPECT_EQ(end.reason, "converged");
+  EXPECT_EQ(end.reason, MissionReason::converged);
 }
 
 TEST(Mission, LosingAReferenceFailsTheMission) {
@@ -382,7 +382,7 @@ TEST(Mission, LosingAReferenceFailsTheMission) {
   const auto end = d.until_action();
   ASSERT_EQ(end.what, Do::finished);
   EXPECT_EQ(end.exit_code, 1);
-  EXPECT_EQ(end.reason, "references_lost");
+  EXPECT_EQ(end.reason, MissionReason::references_lost);
   EXPECT_EQ(end.report->phase, MissionPhase::failed);
 }
 
@@ -401,7 +401,7 @@ TEST(Mission, RunningOutOfRoundsFails) {
     } else {
       ASSERT_EQ(out.what, Do::finished);
       EXPECT_EQ(out.exit_code, 1);
-      EXPECT_EQ(out.reason, "max_rounds");
+      EXPECT_EQ(out.reason, MissionReason::max_rounds);
     }
   }
 }
@@ -412,7 +412,7 @@ TEST(Mission, NoPositioningServiceMeansNoStart) {
   d.mission.links_ready(true);
   const auto a = d.until_action();
   ASSERT_EQ(a.what, Do::finished);
-  EXPECT_EQ(a.reason, "start_failed");
+  EXPECT_EQ(a.reason, MissionReason::start_failed);
   EXPECT_EQ(a.exit_code, 1);
   EXPECT_EQ(d.mission.round(), 0);
 }
@@ -448,7 +448,7 @@ TEST(Mission, ResumedMissionContinuesAtTheNextRoundWithTheSavedBeliefs) {
   ASSERT_EQ(plan.what, Do::schedule);
   first.answer_all(plan.plan, 5.0);  // off the slots: not converged
   const auto report = first.until_action();
-  ASSERT_EQ(report.what, Do::report) << report.reason;
+  ASSERT_EQ(report.what, Do::report) << reason_name(report.reason);
   plan = first.until_action();
   ASSERT_EQ(plan.what, Do::schedule);
   ASSERT_EQ(plan.plan.round, 2);
@@ -470,7 +470,7 @@ TEST(Mission, ResumedMissionContinuesAtTheNextRoundWithTheSavedBeliefs) {
   const Mission::Action settle = again.mission.next(again.now);
   ASSERT_EQ(settle.what, Do::wait);
   EXPECT_TRUE(settle.unheard.empty()) << "resumed drones do not muster again: none is unheard";
-  EXPECT_TRUE(settle.reason.empty()) << settle.reason;
+  EXPECT_EQ(settle.reason, MissionReason::none) << reason_name(settle.reason);
   const auto next = again.until_action();
   ASSERT_EQ(next.what, Do::schedule);
   EXPECT_EQ(next.plan.round, 3) << "the round after the saved one, never 1";
@@ -490,7 +490,7 @@ TEST(Mission, NoRoundIsScheduledWithoutTheReferences) {
   for (int id : all_ids()) d.mission.drone_lost(id);
   const auto end = d.until_action();
   EXPECT_EQ(end.what, Do::finished);
-  EXPECT_EQ(end.reason, "references_lost");
+  EXPECT_EQ(end.reason, MissionReason::references_lost);
   EXPECT_EQ(d.mission.round(), 1);
 }
 

@@ -1,6 +1,7 @@
 #pragma once
-// The flying mission's coordinator (seed §2.3): one control loop, driven by swarm-formation over DDS
-// and by libsim's offline flight, so the two fly the same mission by construction.
+// The flying mission's control loop (seed §2.3): what to schedule and command at each step.
+// control::FlightCoordinator decides when (the steps, the waits, membership, the end) and drives it,
+// in swarm-formation over DDS and in libsim's offline flight alike.
 //
 // Time is counted in control steps of the flight plan's `time_step_s`; every `round_period_s` a step
 // is an emission round. At step k:

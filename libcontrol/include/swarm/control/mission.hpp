@@ -29,14 +29,20 @@ namespace swarm::control {
 
 using MissionTime = std::chrono::steady_clock::time_point;
 
+// The timeouts of both coordinators (Mission, FlightCoordinator), declared once: swarm-formation's
+// options fill them in. A flight's rounds come every round_period_s, so its round timeout defaults
+// to kFlightRoundTimeout instead.
 struct MissionTiming {
   std::chrono::milliseconds start_timeout{10000};  // start with the drones present by then
-  std::chrono::milliseconds join_timeout{30000};   // a drone not seen by then is given up
+  std::chrono::milliseconds join_timeout{30000};   // adjusting: a drone not seen by then is given up
   std::chrono::milliseconds round_timeout{5000};   // wait this long for a round's estimates
-  std::chrono::milliseconds round_period{0};       // minimum time between schedules (pacing)
+  std::chrono::milliseconds round_period{0};       // adjusting: minimum time between schedules (pacing)
   std::chrono::milliseconds muster_timeout{3000};  // start round 1 anyway after this
   std::chrono::milliseconds muster_settle{100};    // after the muster, before round 1
+  std::chrono::milliseconds step_timeout{1000};    // flying: wait this long for a step's IMU states
+  double time_scale = 1.0;                         // flying: mission time per real time; 0: unpaced
 };
+inline constexpr std::chrono::milliseconds kFlightRoundTimeout{3000};
 
 // keeping_station: converged, watched until stop.keep_station_rounds have passed (converged after).
 enum class MissionPhase { waiting_for_drones, adjusting, converged, failed, keeping_station };
@@ -94,6 +100,25 @@ struct MissionState {
   bool reported = false;  // round's commands went out (false: saved at its schedule)
 };
 
+// Why the mission finished, or a condition worth logging on the way (none: nothing to say).
+enum class MissionReason {
+  none,
+  start_failed,     // finished: the drones, positioning or the links were not ready by the timeouts
+  muster_timeout,   // wait: some readers did not acknowledge the muster; starting anyway
+  keeping_station,  // report: converged, now silent while every predicted error stays below target
+  holding,          // report: converged; waiting for absent drones before the next round
+  converged,        // finished
+  references_lost,  // finished: the frame's references are gone
+  max_rounds,       // finished: the round budget is spent
+  join_timeout,     // finished: converged, absent drones given up
+  station_kept,     // finished: the station-keeping watch is over
+  done,             // finished: next() after the end
+};
+// The reason's name in logs and tests ("start_failed", ...).
+const char* reason_name(MissionReason reason);
+// The log line's text: the name, with what it means for the conditions that are not an end.
+std::string reason_text(MissionReason reason);
+
 class Mission {
  public:
   enum class Do {
@@ -110,9 +135,9 @@ class Mission {
     MissionTime until{};
     RoundPlan plan;
     std::optional<RoundReport> report;
-    int exit_code = 0;                 // finished: 0 converged, 1 failed
-    std::string reason;                // finished or a warning worth logging
-    std::vector<int> unheard;          // muster timed out without these drones' answers
+    int exit_code = 0;                           // finished: 0 converged, 1 failed
+    MissionReason reason = MissionReason::none;  // finished, or a condition worth logging
+    std::vector<int> unheard;                    // muster timed out without these drones' answers
   };
 
   Mission(Formation formation, AdjustmentConfig config, int max_rounds, MissionTiming timing);
@@ -161,7 +186,10 @@ class Mission {
   void apply_membership();
   [[nodiscard]] int absent() const;
   RoundReport finish_round(MissionTime now);
-  Action wait_until(MissionTime t) { return Action{Do::wait, t, {}, std::nullopt, 0, {}, {}}; }
+  static Action wait_until(MissionTime t) { return {.what = Do::wait, .until = t}; }
+  static Action finish(int exit_code, MissionReason reason, std::optional<RoundReport> report = std::nullopt) {
+    return {.what = Do::finished, .report = std::move(report), .exit_code = exit_code, .reason = reason};
+  }
 
   AdjustmentController controller_;
   MissionTiming timing_;
