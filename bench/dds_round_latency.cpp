@@ -289,7 +289,7 @@ MissionNumbers mission(const std::string& scenario, int drones, int per_process,
   auto formation = std::make_unique<ChildProcess>(common({kBin + "/swarm-formation", "--start-timeout-ms", "60000"}), env, dir + "/formation.log");
   std::vector<ChildProcess*> agents;
   for (int k = 0; k < drones; k += per_process) {
-    ps.push_back(std::make_unique<ChildProcess>(common({kBin + "/swarm-drone", "--ids", fmt::format("{}-{}", k, std::min(drones, k + per_process) - 1)}),
+    ps.push_back(std::make_unique<ChildProcess>(common({kBin + "/swarm-drone-sim", "--ids", fmt::format("{}-{}", k, std::min(drones, k + per_process) - 1)}),
                                                 env, fmt::format("{}/drone-{}.log", dir, k)));
     agents.push_back(ps.back().get());
   }
@@ -372,7 +372,7 @@ FlightNumbers flight(const std::string& scenario, int drones, int per_process, i
                                                   dir + "/flight-formation.log");
   std::vector<ChildProcess*> agents;
   for (int k = 0; k < drones; k += per_process) {
-    ps.push_back(std::make_unique<ChildProcess>(common({kBin + "/swarm-drone", "--ids", fmt::format("{}-{}", k, std::min(drones, k + per_process) - 1)}),
+    ps.push_back(std::make_unique<ChildProcess>(common({kBin + "/swarm-drone-sim", "--ids", fmt::format("{}-{}", k, std::min(drones, k + per_process) - 1)}),
                                                 env, fmt::format("{}/drone-{}.log", dir, k)));
     agents.push_back(ps.back().get());
   }

@@ -69,34 +69,34 @@ services:
 
   drone-0:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "0", "--state-file", "/state/drone-0.json"]
+    command: ["swarm-drone-sim", "--scenario", "/mission/scenario.textproto", "--id", "0", "--state-file", "/state/drone-0.json"]
   drone-1:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "1", "--state-file", "/state/drone-1.json"]
+    command: ["swarm-drone-sim", "--scenario", "/mission/scenario.textproto", "--id", "1", "--state-file", "/state/drone-1.json"]
   drone-2:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "2", "--state-file", "/state/drone-2.json"]
+    command: ["swarm-drone-sim", "--scenario", "/mission/scenario.textproto", "--id", "2", "--state-file", "/state/drone-2.json"]
   drone-3:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "3", "--state-file", "/state/drone-3.json"]
+    command: ["swarm-drone-sim", "--scenario", "/mission/scenario.textproto", "--id", "3", "--state-file", "/state/drone-3.json"]
   drone-4:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "4", "--state-file", "/state/drone-4.json"]
+    command: ["swarm-drone-sim", "--scenario", "/mission/scenario.textproto", "--id", "4", "--state-file", "/state/drone-4.json"]
   drone-5:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "5", "--state-file", "/state/drone-5.json"]
+    command: ["swarm-drone-sim", "--scenario", "/mission/scenario.textproto", "--id", "5", "--state-file", "/state/drone-5.json"]
   drone-6:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "6", "--state-file", "/state/drone-6.json"]
+    command: ["swarm-drone-sim", "--scenario", "/mission/scenario.textproto", "--id", "6", "--state-file", "/state/drone-6.json"]
   drone-7:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "7", "--state-file", "/state/drone-7.json"]
+    command: ["swarm-drone-sim", "--scenario", "/mission/scenario.textproto", "--id", "7", "--state-file", "/state/drone-7.json"]
   drone-8:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "8", "--state-file", "/state/drone-8.json"]
+    command: ["swarm-drone-sim", "--scenario", "/mission/scenario.textproto", "--id", "8", "--state-file", "/state/drone-8.json"]
   drone-9:
     <<: *participant
-    command: ["swarm-drone", "--scenario", "/mission/scenario.textproto", "--id", "9", "--state-file", "/state/drone-9.json"]
+    command: ["swarm-drone-sim", "--scenario", "/mission/scenario.textproto", "--id", "9", "--state-file", "/state/drone-9.json"]
 
 networks:
   swarm: {}

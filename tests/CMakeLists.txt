@@ -43,7 +43,7 @@ if(NOT SWARM_SANITIZE)
   target_include_directories(dds_mission_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(dds_mission_test PRIVATE swarmctl_dds swarm::sim GTest::gtest_main ZLIB::ZLIB fmt::fmt swarm_flags)
   target_compile_definitions(dds_mission_test PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(dds_mission_test swarm-drone swarm-positioning swarm-formation swarmctl)
+  add_dependencies(dds_mission_test swarm-drone swarm-drone-sim swarm-positioning swarm-formation swarmctl)
   gtest_discover_tests(dds_mission_test PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 
   # Faults (issue 13): services killed and restarted mid-mission. (One label: gtest_discover_tests
@@ -52,7 +52,7 @@ if(NOT SWARM_SANITIZE)
   target_include_directories(dds_fault_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(dds_fault_test PRIVATE swarmctl_dds swarm::sim GTest::gtest_main fmt::fmt swarm_flags)
   target_compile_definitions(dds_fault_test PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(dds_fault_test swarm-drone swarm-positioning swarm-formation swarmctl)
+  add_dependencies(dds_fault_test swarm-drone swarm-drone-sim swarm-positioning swarm-formation swarmctl)
   gtest_discover_tests(dds_fault_test PROPERTIES LABELS fault RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 
   # DDS Security (issue 15): secure missions with make-pki.sh's PKI, outsiders, refused certificates,
@@ -61,7 +61,7 @@ if(NOT SWARM_SANITIZE)
   target_include_directories(dds_security_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(dds_security_test PRIVATE swarmctl_dds swarm::sim GTest::gtest_main fmt::fmt swarm_flags)
   target_compile_definitions(dds_security_test PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(dds_security_test swarm-drone swarm-positioning swarm-formation swarmctl)
+  add_dependencies(dds_security_test swarm-drone swarm-drone-sim swarm-positioning swarm-formation swarmctl)
   gtest_discover_tests(dds_security_test PROPERTIES LABELS security RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 endif()
 

@@ -1,7 +1,7 @@
 # SilentSwarm: one image for every service; the command picks it.
 #   docker build -f deploy/docker/Dockerfile -t silentswarm .          (from the repository root)
 #   docker run --rm silentswarm swarmctl simulate /opt/silentswarm/share/silentswarm/scenarios/cumcm-q1-3.textproto
-#   docker run silentswarm swarm-drone --scenario /scenario.textproto --id 3
+#   docker run silentswarm swarm-drone-sim --scenario /scenario.textproto --id 3
 #   docker run silentswarm fast-discovery-server -i 0 -p 11811
 # deploy/compose.yaml runs a whole mission. Plain Dockerfile syntax: Docker and podman/buildah alike.
 # The build stage and the runtime base are independent until the final COPY, so BuildKit (or

@@ -12,7 +12,7 @@
   its health check). Participants already matched keep talking while the server is down, and
   re-join a restarted server by themselves (tests/netns/multihost_test.sh).
 
-  Use:  FASTRTPS_DEFAULT_PROFILES_FILE=deploy/fastdds/discovery-client.xml swarm-drone ...
+  Use:  FASTRTPS_DEFAULT_PROFILES_FILE=deploy/fastdds/discovery-client.xml swarm-drone-sim ...
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

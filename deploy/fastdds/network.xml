@@ -7,7 +7,7 @@
   on every interface. Discovery: multicast by default; with ROS_DISCOVERY_SERVER=<ip>:<port> set,
   every participant is a client of that discovery server instead (no multicast needed at all).
 
-  Use:  FASTRTPS_DEFAULT_PROFILES_FILE=deploy/fastdds/network.xml ROS_DISCOVERY_SERVER=10.0.0.2:11811 swarm-drone ...
+  Use:  FASTRTPS_DEFAULT_PROFILES_FILE=deploy/fastdds/network.xml ROS_DISCOVERY_SERVER=10.0.0.2:11811 swarm-drone-sim ...
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

@@ -72,35 +72,37 @@ bool coordinate(double v) { return std::isfinite(v) && std::abs(v) <= kMaxLength
 const std::string kLength = fmt::format("must be a positive number of metres, at most {:g}", kMaxLengthM);
 
 std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
-  if (!s.has_formation() || s.formation().shape_case() == Formation::SHAPE_NOT_SET)
-    return at.error(s, {{"formation"}}, "a scenario needs a formation (circle, cone, hexagon or slots)");
-  const Formation& f = s.formation();
+  const Mission& m = s.mission();
+  const Simulation& sim = s.simulation();
+  if (!m.has_formation() || m.formation().shape_case() == Formation::SHAPE_NOT_SET)
+    return at.error(s, {{"mission"}, {"formation"}}, "a scenario needs a mission with a formation (circle, cone, hexagon or slots)");
+  const Formation& f = m.formation();
   switch (f.shape_case()) {
     case Formation::kCircle:
-      if (!length(f.circle().radius_m())) return at.error(s, {{"formation"}, {"circle"}, {"radius_m"}}, "radius_m " + kLength);
+      if (!length(f.circle().radius_m())) return at.error(s, {{"mission"}, {"formation"}, {"circle"}, {"radius_m"}}, "radius_m " + kLength);
       if (f.circle().count() < 3 || f.circle().count() > kMaxDrones - 1)
-        return at.error(s, {{"formation"}, {"circle"}, {"count"}},
+        return at.error(s, {{"mission"}, {"formation"}, {"circle"}, {"count"}},
                         fmt::format("count must be in [3, {}]: a formation has at most {} drones (the centre and the circle)", kMaxDrones - 1, kMaxDrones));
       break;
     case Formation::kCone:
-      if (f.cone().rows() < 2 || f.cone().rows() > 40) return at.error(s, {{"formation"}, {"cone"}, {"rows"}}, "rows must be in [2, 40]");
-      if (!length(f.cone().spacing_m())) return at.error(s, {{"formation"}, {"cone"}, {"spacing_m"}}, "spacing_m " + kLength);
+      if (f.cone().rows() < 2 || f.cone().rows() > 40) return at.error(s, {{"mission"}, {"formation"}, {"cone"}, {"rows"}}, "rows must be in [2, 40]");
+      if (!length(f.cone().spacing_m())) return at.error(s, {{"mission"}, {"formation"}, {"cone"}, {"spacing_m"}}, "spacing_m " + kLength);
       break;
     case Formation::kHexagon:
-      if (!length(f.hexagon().spacing_m())) return at.error(s, {{"formation"}, {"hexagon"}, {"spacing_m"}}, "spacing_m " + kLength);
+      if (!length(f.hexagon().spacing_m())) return at.error(s, {{"mission"}, {"formation"}, {"hexagon"}, {"spacing_m"}}, "spacing_m " + kLength);
       break;
     case Formation::kSlots: {
       if (f.slots().slot_size() < 3 || f.slots().slot_size() > kMaxDrones)
-        return at.error(s, {{"formation"}, {"slots"}}, fmt::format("a slot list needs 3 to {} slots, not {}", kMaxDrones, f.slots().slot_size()));
+        return at.error(s, {{"mission"}, {"formation"}, {"slots"}}, fmt::format("a slot list needs 3 to {} slots, not {}", kMaxDrones, f.slots().slot_size()));
       std::set<int> ids;
       for (int i = 0; i < f.slots().slot_size(); ++i) {
         const Slot& slot = f.slots().slot(i);
         if (!slot.has_id() || slot.id() < 0 || slot.id() > kMaxDroneId)
-          return at.error(s, {{"formation"}, {"slots"}, {"slot", i}, {"id"}}, fmt::format("every slot needs an id in [0, {}]", kMaxDroneId));
+          return at.error(s, {{"mission"}, {"formation"}, {"slots"}, {"slot", i}, {"id"}}, fmt::format("every slot needs an id in [0, {}]", kMaxDroneId));
         if (!ids.insert(slot.id()).second)
-          return at.error(s, {{"formation"}, {"slots"}, {"slot", i}, {"id"}}, fmt::format("slot id {} is used twice", slot.id()));
+          return at.error(s, {{"mission"}, {"formation"}, {"slots"}, {"slot", i}, {"id"}}, fmt::format("slot id {} is used twice", slot.id()));
         if (!coordinate(slot.x_m()) || !coordinate(slot.y_m()))
-          return at.error(s, {{"formation"}, {"slots"}, {"slot", i}}, fmt::format("slot coordinates must be finite, within ±{:g} m", kMaxLengthM));
+          return at.error(s, {{"mission"}, {"formation"}, {"slots"}, {"slot", i}}, fmt::format("slot coordinates must be finite, within ±{:g} m", kMaxLengthM));
       }
       break;
     }
@@ -109,87 +111,87 @@ std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
   const std::vector<int> ids = formation_ids(f);
   auto known = [&](int id) { return std::find(ids.begin(), ids.end(), id) != ids.end(); };
 
-  for (int i = 0; i < s.initial().drone_size(); ++i) {
-    const InitialPosition& d = s.initial().drone(i);
+  for (int i = 0; i < sim.initial().drone_size(); ++i) {
+    const InitialPosition& d = sim.initial().drone(i);
     if (!known(d.id()))
-      return at.error(s, {{"initial"}, {"drone", i}, {"id"}}, fmt::format("drone {} is not in the formation", d.id()));
+      return at.error(s, {{"simulation"}, {"initial"}, {"drone", i}, {"id"}}, fmt::format("drone {} is not in the formation", d.id()));
     if (d.where_case() == InitialPosition::WHERE_NOT_SET)
-      return at.error(s, {{"initial"}, {"drone", i}}, "give polar { rho_m theta_deg } or cartesian { x_m y_m }");
+      return at.error(s, {{"simulation"}, {"initial"}, {"drone", i}}, "give polar { rho_m theta_deg } or cartesian { x_m y_m }");
     const double a = d.has_polar() ? d.polar().rho_m() : d.cartesian().x_m();
     const double b = d.has_polar() ? d.polar().theta_deg() : d.cartesian().y_m();
     if (!coordinate(a) || !std::isfinite(b) || (!d.has_polar() && !coordinate(b)) || (d.has_polar() && d.polar().rho_m() < 0))
-      return at.error(s, {{"initial"}, {"drone", i}, {d.has_polar() ? "polar" : "cartesian"}},
+      return at.error(s, {{"simulation"}, {"initial"}, {"drone", i}, {d.has_polar() ? "polar" : "cartesian"}},
                       fmt::format("coordinates must be finite, lengths within ±{:g} m (and rho_m >= 0)", kMaxLengthM));
   }
-  const double dev = s.initial().random_deviation_fraction();
+  const double dev = sim.initial().random_deviation_fraction();
   if (!(dev >= 0.0 && dev <= 0.5))
-    return at.error(s, {{"initial"}, {"random_deviation_fraction"}}, "random_deviation_fraction must be in [0, 0.5]");
-  if (!(s.noise().bearing_sigma_deg() >= 0.0 && s.noise().bearing_sigma_deg() < 10.0))
-    return at.error(s, {{"noise"}, {"bearing_sigma_deg"}}, "bearing_sigma_deg must be in [0, 10)");
-  if (!(s.noise().outlier_fraction() >= 0.0 && s.noise().outlier_fraction() <= 0.5))
-    return at.error(s, {{"noise"}, {"outlier_fraction"}}, "outlier_fraction must be in [0, 0.5]: a majority of gross errors is no longer an outlier");
-  if (!(s.noise().outlier_deg() >= 0.0 && s.noise().outlier_deg() <= 90.0))
-    return at.error(s, {{"noise"}, {"outlier_deg"}}, "outlier_deg must be in [0, 90]");
-  if (!(s.noise().drift_m() >= 0.0 && s.noise().drift_m() < kMaxLengthM))
-    return at.error(s, {{"noise"}, {"drift_m"}}, "drift_m must be a length >= 0 (0: no drift)");
-  if (s.noise().drift_m() > 0.0 && s.has_flight_plan())
-    return at.error(s, {{"noise"}, {"drift_m"}}, "drift_m is for hovering formations: a flight models its own dead reckoning (controller.dead_reckoning_noise_m)");
-  const Attitude& j = s.noise().attitude_jitter_deg();
+    return at.error(s, {{"simulation"}, {"initial"}, {"random_deviation_fraction"}}, "random_deviation_fraction must be in [0, 0.5]");
+  if (!(m.noise().bearing_sigma_deg() >= 0.0 && m.noise().bearing_sigma_deg() < 10.0))
+    return at.error(s, {{"mission"}, {"noise"}, {"bearing_sigma_deg"}}, "bearing_sigma_deg must be in [0, 10)");
+  if (!(sim.disturbance().outlier_fraction() >= 0.0 && sim.disturbance().outlier_fraction() <= 0.5))
+    return at.error(s, {{"simulation"}, {"disturbance"}, {"outlier_fraction"}}, "outlier_fraction must be in [0, 0.5]: a majority of gross errors is no longer an outlier");
+  if (!(sim.disturbance().outlier_deg() >= 0.0 && sim.disturbance().outlier_deg() <= 90.0))
+    return at.error(s, {{"simulation"}, {"disturbance"}, {"outlier_deg"}}, "outlier_deg must be in [0, 90]");
+  if (!(m.noise().drift_m() >= 0.0 && m.noise().drift_m() < kMaxLengthM))
+    return at.error(s, {{"mission"}, {"noise"}, {"drift_m"}}, "drift_m must be a length >= 0 (0: no drift)");
+  if (m.noise().drift_m() > 0.0 && m.has_flight_plan())
+    return at.error(s, {{"mission"}, {"noise"}, {"drift_m"}}, "drift_m is for hovering formations: a flight models its own dead reckoning (controller.dead_reckoning_noise_m)");
+  const Attitude& j = sim.disturbance().attitude_jitter_deg();
   for (const auto& [value, name] : {std::pair{j.roll(), "roll"}, {j.pitch(), "pitch"}, {j.yaw(), "yaw"}})
-    if (!(value >= 0.0 && value < 45.0)) return at.error(s, {{"noise"}, {"attitude_jitter_deg"}, {name}}, "jitter must be in [0, 45) degrees");
-  if (!(s.emitter_policy().quiet_below_m() >= 0.0 && s.emitter_policy().quiet_below_m() < kMaxLengthM))
-    return at.error(s, {{"emitter_policy"}, {"quiet_below_m"}}, "quiet_below_m must be a length >= 0 (0: emission control off)");
-  const int k = s.emitter_policy().max_emitters();
+    if (!(value >= 0.0 && value < 45.0)) return at.error(s, {{"simulation"}, {"disturbance"}, {"attitude_jitter_deg"}, {name}}, "jitter must be in [0, 45) degrees");
+  if (!(m.emitter_policy().quiet_below_m() >= 0.0 && m.emitter_policy().quiet_below_m() < kMaxLengthM))
+    return at.error(s, {{"mission"}, {"emitter_policy"}, {"quiet_below_m"}}, "quiet_below_m must be a length >= 0 (0: emission control off)");
+  const int k = m.emitter_policy().max_emitters();
   if (k < 2 || k >= static_cast<int>(ids.size()) - 1)
-    return at.error(s, {{"emitter_policy"}, {"max_emitters"}},
+    return at.error(s, {{"mission"}, {"emitter_policy"}, {"max_emitters"}},
                     fmt::format("max_emitters must be in [2, {}]: a fix needs three emitters and somebody must listen", ids.size() - 2));
-  for (int i = 0; i < s.trusted_reference_size(); ++i)
-    if (!known(s.trusted_reference(i)))
-      return at.error(s, {{"trusted_reference", i}}, fmt::format("trusted reference {} is not in the formation", s.trusted_reference(i)));
-  if (s.trusted_reference_size() == 1)
-    return at.error(s, {{"trusted_reference", 0}}, "give two trusted references (origin and axis) or none for the default");
-  if (!(s.controller().gain() > 0.0 && s.controller().gain() <= 1.0))
-    return at.error(s, {{"controller"}, {"gain"}}, "gain must be in (0, 1]");
-  if (!finite_positive(s.stop().tolerance_m())) return at.error(s, {{"stop"}, {"tolerance_m"}}, "tolerance_m must be positive");
-  if (s.stop().max_rounds() < 1 || s.stop().max_rounds() > 100000)
-    return at.error(s, {{"stop"}, {"max_rounds"}}, "max_rounds must be in [1, 100000]");
-  if (s.stop().keep_station_rounds() < 0 || s.stop().keep_station_rounds() > 100000)
-    return at.error(s, {{"stop"}, {"keep_station_rounds"}}, "keep_station_rounds must be in [0, 100000]");
-  if (s.stop().keep_station_rounds() > 0 && !(s.emitter_policy().quiet_below_m() > 0.0))
-    return at.error(s, {{"stop"}, {"keep_station_rounds"}},
+  for (int i = 0; i < m.trusted_reference_size(); ++i)
+    if (!known(m.trusted_reference(i)))
+      return at.error(s, {{"mission"}, {"trusted_reference", i}}, fmt::format("trusted reference {} is not in the formation", m.trusted_reference(i)));
+  if (m.trusted_reference_size() == 1)
+    return at.error(s, {{"mission"}, {"trusted_reference", 0}}, "give two trusted references (origin and axis) or none for the default");
+  if (!(m.controller().gain() > 0.0 && m.controller().gain() <= 1.0))
+    return at.error(s, {{"mission"}, {"controller"}, {"gain"}}, "gain must be in (0, 1]");
+  if (!finite_positive(m.stop().tolerance_m())) return at.error(s, {{"mission"}, {"stop"}, {"tolerance_m"}}, "tolerance_m must be positive");
+  if (m.stop().max_rounds() < 1 || m.stop().max_rounds() > 100000)
+    return at.error(s, {{"mission"}, {"stop"}, {"max_rounds"}}, "max_rounds must be in [1, 100000]");
+  if (m.stop().keep_station_rounds() < 0 || m.stop().keep_station_rounds() > 100000)
+    return at.error(s, {{"mission"}, {"stop"}, {"keep_station_rounds"}}, "keep_station_rounds must be in [0, 100000]");
+  if (m.stop().keep_station_rounds() > 0 && !(m.emitter_policy().quiet_below_m() > 0.0))
+    return at.error(s, {{"mission"}, {"stop"}, {"keep_station_rounds"}},
                     "keep_station_rounds needs emitter_policy.quiet_below_m > 0: the predicted error that calls a round");
-  if (s.stop().keep_station_rounds() > 0 && s.has_flight_plan())
-    return at.error(s, {{"stop"}, {"keep_station_rounds"}}, "keep_station_rounds is for hovering formations, not flights");
-  if (s.snapshots_per_round() < 1 || s.snapshots_per_round() > 1000)
-    return at.error(s, {{"snapshots_per_round"}}, "snapshots_per_round must be in [1, 1000]");
-  const Kinematics& kin = s.kinematics();
+  if (m.stop().keep_station_rounds() > 0 && m.has_flight_plan())
+    return at.error(s, {{"mission"}, {"stop"}, {"keep_station_rounds"}}, "keep_station_rounds is for hovering formations, not flights");
+  if (m.snapshots_per_round() < 1 || m.snapshots_per_round() > 1000)
+    return at.error(s, {{"mission"}, {"snapshots_per_round"}}, "snapshots_per_round must be in [1, 1000]");
+  const Kinematics& kin = m.kinematics();
   for (const auto& [value, name] : {std::pair{kin.max_speed_mps(), "max_speed_mps"}, {kin.max_accel_mps2(), "max_accel_mps2"},
                                     {kin.round_duration_s(), "round_duration_s"}, {kin.max_turn_rate_deg_s(), "max_turn_rate_deg_s"}})
-    if (!finite_positive(value) || value > 1e4) return at.error(s, {{"kinematics"}, {name}}, "must be positive, at most 1e4");
-  for (const auto& [value, name] : {std::pair{s.controller().dead_reckoning_noise_m(), "dead_reckoning_noise_m"}, {s.controller().fix_noise_floor_m(), "fix_noise_floor_m"},
-                                    {s.controller().correct_below_m(), "correct_below_m"}, {s.controller().slot_prior_m(), "slot_prior_m"},
-                                    {s.controller().imu_heading_noise_deg(), "imu_heading_noise_deg"}})
-    if (!(value >= 0.0 && std::isfinite(value))) return at.error(s, {{"controller"}, {name}}, "must be a finite number >= 0");
-  if (!(s.controller().heading_smoothing() > 0.0 && s.controller().heading_smoothing() <= 1.0))
-    return at.error(s, {{"controller"}, {"heading_smoothing"}}, "must be in (0, 1]: the weight of each heading reading");
-  if (s.has_flight_plan()) {
-    const FlightPlan& plan = s.flight_plan();
-    if (plan.leg_size() == 0) return at.error(s, {{"flight_plan"}}, "a flight plan needs at least one leg");
+    if (!finite_positive(value) || value > 1e4) return at.error(s, {{"mission"}, {"kinematics"}, {name}}, "must be positive, at most 1e4");
+  for (const auto& [value, name] : {std::pair{m.controller().dead_reckoning_noise_m(), "dead_reckoning_noise_m"}, {m.controller().fix_noise_floor_m(), "fix_noise_floor_m"},
+                                    {m.controller().correct_below_m(), "correct_below_m"}, {m.controller().slot_prior_m(), "slot_prior_m"},
+                                    {m.controller().imu_heading_noise_deg(), "imu_heading_noise_deg"}})
+    if (!(value >= 0.0 && std::isfinite(value))) return at.error(s, {{"mission"}, {"controller"}, {name}}, "must be a finite number >= 0");
+  if (!(m.controller().heading_smoothing() > 0.0 && m.controller().heading_smoothing() <= 1.0))
+    return at.error(s, {{"mission"}, {"controller"}, {"heading_smoothing"}}, "must be in (0, 1]: the weight of each heading reading");
+  if (m.has_flight_plan()) {
+    const FlightPlan& plan = m.flight_plan();
+    if (plan.leg_size() == 0) return at.error(s, {{"mission"}, {"flight_plan"}}, "a flight plan needs at least one leg");
     if (!finite_positive(plan.time_step_s()) || !finite_positive(plan.round_period_s()) || plan.round_period_s() < plan.time_step_s())
-      return at.error(s, {{"flight_plan"}, {"round_period_s"}}, "time_step_s and round_period_s must be positive, period >= step");
+      return at.error(s, {{"mission"}, {"flight_plan"}, {"round_period_s"}}, "time_step_s and round_period_s must be positive, period >= step");
     for (const auto& [value, name] : {std::pair{plan.leader_accel_mps2(), "leader_accel_mps2"}, {plan.leader_turn_accel_deg_s2(), "leader_turn_accel_deg_s2"}})
-      if (!(value >= 0.0 && std::isfinite(value))) return at.error(s, {{"flight_plan"}, {name}}, "must be a finite number >= 0 (0: the airframe's limit)");
+      if (!(value >= 0.0 && std::isfinite(value))) return at.error(s, {{"mission"}, {"flight_plan"}, {name}}, "must be a finite number >= 0 (0: the airframe's limit)");
     double total_s = 0.0;
     for (const Leg& leg : plan.leg()) total_s += leg.duration_s();
     if (!(total_s / plan.time_step_s() <= 1e7))
-      return at.error(s, {{"flight_plan"}, {"time_step_s"}}, "the plan has more than 10 million steps of time_step_s");
+      return at.error(s, {{"mission"}, {"flight_plan"}, {"time_step_s"}}, "the plan has more than 10 million steps of time_step_s");
     for (int i = 0; i < plan.leg_size(); ++i) {
       const Leg& leg = plan.leg(i);
-      if (!finite_positive(leg.duration_s())) return at.error(s, {{"flight_plan"}, {"leg", i}, {"duration_s"}}, "duration_s must be positive");
+      if (!finite_positive(leg.duration_s())) return at.error(s, {{"mission"}, {"flight_plan"}, {"leg", i}, {"duration_s"}}, "duration_s must be positive");
       if (!(leg.speed_mps() >= 0.0 && leg.speed_mps() <= kin.max_speed_mps()))
-        return at.error(s, {{"flight_plan"}, {"leg", i}, {"speed_mps"}}, "speed_mps must be in [0, kinematics.max_speed_mps]");
+        return at.error(s, {{"mission"}, {"flight_plan"}, {"leg", i}, {"speed_mps"}}, "speed_mps must be in [0, kinematics.max_speed_mps]");
       if (!(std::abs(leg.turn_rate_deg_s()) <= kin.max_turn_rate_deg_s()))
-        return at.error(s, {{"flight_plan"}, {"leg", i}, {"turn_rate_deg_s"}}, "turn_rate_deg_s exceeds kinematics.max_turn_rate_deg_s");
+        return at.error(s, {{"mission"}, {"flight_plan"}, {"leg", i}, {"turn_rate_deg_s"}}, "turn_rate_deg_s exceeds kinematics.max_turn_rate_deg_s");
     }
   }
   return std::nullopt;
@@ -201,18 +203,6 @@ std::string LoadError::what() const {
   std::string where = file;
   if (line > 0) where += fmt::format(":{}:{}", line, column);
   return fmt::format("{}: {}{}", where, field.empty() ? "" : field + ": ", message);
-}
-
-Scenario mission_only(const Scenario& s) {
-  Scenario m = s;
-  m.clear_initial();
-  m.mutable_noise()->clear_attitude_jitter_deg();
-  // The outlier model is how the simulated sensor goes wrong: the estimator must find gross errors
-  // from the measurements alone, not from being told how many there are.
-  m.mutable_noise()->clear_outlier_fraction();
-  m.mutable_noise()->clear_outlier_deg();
-  m.clear_seed();
-  return m;
 }
 
 std::vector<int> formation_ids(const Formation& f) {
@@ -267,6 +257,13 @@ std::optional<LoadError> load_scenario(const std::string& path, Scenario& out) {
   if (text.size() > kMaxFileBytes)
     return LoadError{path, 0, 0, "", fmt::format("more than {} bytes: larger than the limit for a scenario file", kMaxFileBytes)};
   return parse_scenario(text, path, out);
+}
+
+std::optional<LoadError> load_mission(const std::string& path, Mission& out) {
+  Scenario s;
+  if (auto e = load_scenario(path, s)) return e;
+  out = s.mission();  // the simulation part goes with `s`
+  return std::nullopt;
 }
 
 }  // namespace swarm::scenario

@@ -6,24 +6,30 @@
 
 namespace swarm::control {
 
-std::optional<scenario::LoadError> check_scenario(const scenario::Scenario& s, const std::string& file) {
-  const std::string& name = s.emitter_policy().name();
+std::optional<scenario::LoadError> check_mission(const scenario::Mission& m, const std::string& file) {
+  const std::string& name = m.emitter_policy().name();
   const PolicyRegistration* policy = find_emitter_policy(name);
   if (!policy)
-    return scenario::LoadError{file, 0, 0, "emitter_policy.name", "no emitter policy named \"" + name + "\" (registered: " + emitter_policy_names() + ")"};
-  if (s.has_flight_plan() && !policy->flies)
-    return scenario::LoadError{file, 0, 0, "emitter_policy.name", "the emitter policy \"" + name + "\" cannot plan a flying mission's rounds"};
+    return scenario::LoadError{file, 0, 0, "mission.emitter_policy.name",
+                               "no emitter policy named \"" + name + "\" (registered: " + emitter_policy_names() + ")"};
+  if (m.has_flight_plan() && !policy->flies)
+    return scenario::LoadError{file, 0, 0, "mission.emitter_policy.name", "the emitter policy \"" + name + "\" cannot plan a flying mission's rounds"};
   return std::nullopt;
 }
 
 std::optional<scenario::LoadError> load_checked_scenario(const std::string& path, scenario::Scenario& out) {
   if (auto e = scenario::load_scenario(path, out)) return e;
-  return check_scenario(out, path);
+  return check_mission(out.mission(), path);
 }
 
 std::optional<scenario::LoadError> parse_checked_scenario(const std::string& text, const std::string& name, scenario::Scenario& out) {
   if (auto e = scenario::parse_scenario(text, name, out)) return e;
-  return check_scenario(out, name);
+  return check_mission(out.mission(), name);
+}
+
+std::optional<scenario::LoadError> load_checked_mission(const std::string& path, scenario::Mission& out) {
+  if (auto e = scenario::load_mission(path, out)) return e;
+  return check_mission(out, path);
 }
 
 Formation formation_from_spec(const scenario::Formation& spec) {
@@ -41,43 +47,43 @@ Formation formation_from_spec(const scenario::Formation& spec) {
   return Formation::from_slots({});
 }
 
-positioning::MeasurementModel measurement_model(const scenario::Scenario& s) {
-  return s.measurement() == scenario::BEARINGS ? positioning::MeasurementModel::bearings : positioning::MeasurementModel::pair_angles;
+positioning::MeasurementModel measurement_model(const scenario::Mission& m) {
+  return m.measurement() == scenario::BEARINGS ? positioning::MeasurementModel::bearings : positioning::MeasurementModel::pair_angles;
 }
 
-AdjustmentConfig adjustment_config(const scenario::Scenario& s) {
+AdjustmentConfig adjustment_config(const scenario::Mission& m) {
   AdjustmentConfig c;
-  c.estimation = s.controller().estimation() == scenario::Controller::INDIVIDUAL ? Estimation::individual : Estimation::cooperative;
-  c.policy = s.emitter_policy().name();
-  c.max_emitters = s.emitter_policy().max_emitters();
-  c.model = measurement_model(s);
-  c.sigma_rad = s.noise().bearing_sigma_deg() * std::numbers::pi / 180.0;
-  c.gain = s.controller().gain();
-  c.tolerance_m = s.stop().tolerance_m();
-  c.quiet_below_m = s.emitter_policy().quiet_below_m();
-  c.rotate_candidates = s.emitter_policy().rotate_candidates();
-  c.drift_m = s.noise().drift_m();
-  c.keep_station_rounds = s.stop().keep_station_rounds();
-  c.trusted.assign(s.trusted_reference().begin(), s.trusted_reference().end());
-  c.integrity = integrity_params(s);
+  c.estimation = m.controller().estimation() == scenario::Controller::INDIVIDUAL ? Estimation::individual : Estimation::cooperative;
+  c.policy = m.emitter_policy().name();
+  c.max_emitters = m.emitter_policy().max_emitters();
+  c.model = measurement_model(m);
+  c.sigma_rad = m.noise().bearing_sigma_deg() * std::numbers::pi / 180.0;
+  c.gain = m.controller().gain();
+  c.tolerance_m = m.stop().tolerance_m();
+  c.quiet_below_m = m.emitter_policy().quiet_below_m();
+  c.rotate_candidates = m.emitter_policy().rotate_candidates();
+  c.drift_m = m.noise().drift_m();
+  c.keep_station_rounds = m.stop().keep_station_rounds();
+  c.trusted.assign(m.trusted_reference().begin(), m.trusted_reference().end());
+  c.integrity = integrity_params(m);
   // Flying, every follower is located alone each round: the cooperative window offsets past rounds by
   // odometry in a frame that does not move, and a flying formation's frame does.
-  if (s.has_flight_plan()) c.estimation = Estimation::individual;
+  if (m.has_flight_plan()) c.estimation = Estimation::individual;
   return c;
 }
 
-positioning::IntegrityParams integrity_params(const scenario::Scenario& s) {
-  const scenario::Integrity& i = s.integrity();
+positioning::IntegrityParams integrity_params(const scenario::Mission& m) {
+  const scenario::Integrity& i = m.integrity();
   positioning::IntegrityParams p;
   p.integrity_risk = i.integrity_risk();
-  p.alert_limit_m = i.alert_limit_m() > 0 ? i.alert_limit_m() : i.alert_limit_fraction() * formation_from_spec(s.formation()).spacing_m();
+  p.alert_limit_m = i.alert_limit_m() > 0 ? i.alert_limit_m() : i.alert_limit_fraction() * formation_from_spec(m.formation()).spacing_m();
   p.fault_probability = i.fault_probability();
   p.false_alarm = i.false_alarm();
   return p;
 }
 
-std::vector<int> trusted_references(const scenario::Scenario& s, const Formation& formation) {
-  std::vector<int> trusted(s.trusted_reference().begin(), s.trusted_reference().end());
+std::vector<int> trusted_references(const scenario::Mission& m, const Formation& formation) {
+  std::vector<int> trusted(m.trusted_reference().begin(), m.trusted_reference().end());
   if (trusted.empty()) trusted = {formation.origin_id(), formation.axis_id()};
   return trusted;
 }
@@ -87,8 +93,8 @@ PidGains pid_gains(const scenario::PidGains& g) { return {g.kp(), g.ki(), g.kd()
 ErrorWeights weights(const scenario::PidGains& g) { return {g.position_weight(), g.rate_weight(), g.offset()}; }
 }  // namespace
 
-FlightGains flight_gains(const scenario::Scenario& s) {
-  const scenario::Controller& c = s.controller();
+FlightGains flight_gains(const scenario::Mission& m) {
+  const scenario::Controller& c = m.controller();
   // A controller block without PID gains flies the tuned ones.
   const scenario::PidGains speed = c.has_speed_pid() ? c.speed_pid() : tuned_speed_pid();
   const scenario::PidGains heading = c.has_heading_pid() ? c.heading_pid() : tuned_heading_pid();
@@ -104,8 +110,8 @@ FlightGains flight_gains(const scenario::Scenario& s) {
   g.slot_prior_m = c.slot_prior_m();
   g.imu_heading_noise_rad = c.imu_heading_noise_deg() * std::numbers::pi / 180.0;
   g.heading_smoothing = c.heading_smoothing();
-  for (int id : trusted_references(s, formation_from_spec(s.formation()))) g.start_on_slot.insert(id);
-  g.innovation_false_alarm = s.integrity().false_alarm();
+  for (int id : trusted_references(m, formation_from_spec(m.formation()))) g.start_on_slot.insert(id);
+  g.innovation_false_alarm = m.integrity().false_alarm();
   return g;
 }
 

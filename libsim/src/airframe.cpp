@@ -36,10 +36,10 @@ control::LeaderTrack leader_track(int step, const Body& leader, const control::I
           limits.turn_accel_rad_s2};
 }
 
-LeaderLimits leader_limits(const scenario::Scenario& s) {
-  const auto& p = s.flight_plan();
+LeaderLimits leader_limits(const scenario::Mission& m) {
+  const auto& p = m.flight_plan();
   LeaderLimits l;
-  l.accel_mps2 = p.leader_accel_mps2() > 0 ? std::min(p.leader_accel_mps2(), s.kinematics().max_accel_mps2()) : s.kinematics().max_accel_mps2();
+  l.accel_mps2 = p.leader_accel_mps2() > 0 ? std::min(p.leader_accel_mps2(), m.kinematics().max_accel_mps2()) : m.kinematics().max_accel_mps2();
   l.turn_accel_rad_s2 = p.leader_turn_accel_deg_s2() * std::numbers::pi / 180.0;
   return l;
 }

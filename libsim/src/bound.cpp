@@ -138,8 +138,8 @@ MissionBound mission_bound(const MissionResult& m, positioning::MeasurementModel
 
 MissionBound mission_bound(const scenario::Scenario& s, const MissionResult& mission, const MissionOverrides& overrides) {
   const SensorModel sensing = sensor_model(s, overrides);
-  return mission_bound(mission, sensing.model, sensing.sigma_rad, control::trusted_references(s, mission.formation), sensing.snapshots,
-                       s.noise().drift_m());
+  return mission_bound(mission, sensing.model, sensing.sigma_rad, control::trusted_references(s.mission(), mission.formation), sensing.snapshots,
+                       s.mission().noise().drift_m());
 }
 
 }  // namespace swarm::sim

@@ -56,17 +56,17 @@ void FlightScorer::finish(FlightResult& out) const {
 }
 
 FlightResult run_flight_mission(const scenario::Scenario& s, const MissionOverrides& overrides, std::optional<bool> correction) {
-  const std::uint64_t seed = overrides.seed.value_or(s.seed());
-  const control::Formation formation = control::formation_from_spec(s.formation());
+  const std::uint64_t seed = overrides.seed.value_or(s.simulation().seed());
+  const control::Formation formation = control::formation_from_spec(s.mission().formation());
   const int leader = formation.origin_id();
   const SensorModel sensing = sensor_model(s, overrides);
-  control::FlightGains gains = control::flight_gains(s);
+  control::FlightGains gains = control::flight_gains(s.mission());
   if (correction) gains.correction = *correction;
 
   // The control loop swarm-formation runs, and positioning's estimator.
-  control::AdjustmentConfig estimation = control::adjustment_config(s);
+  control::AdjustmentConfig estimation = control::adjustment_config(s.mission());
   estimation.sigma_rad = sensing.sigma_rad;
-  control::FlightMission mission(formation, gains, s.flight_plan(), s.emitter_policy().name(), control::policy_config(estimation));
+  control::FlightMission mission(formation, gains, s.mission().flight_plan(), s.mission().emitter_policy().name(), control::policy_config(estimation));
   control::SwarmEstimator estimator(formation, estimation);
 
   // Truth: everyone at its slot (plus the scenario's initial deviations), heading along +x at the
@@ -76,21 +76,21 @@ FlightResult run_flight_mission(const scenario::Scenario& s, const MissionOverri
   for (const auto& [id, p] : initial_positions(s, formation, seed)) {
     Body b;
     b.id = id;
-    b.position = Eigen::Vector3d(p.x(), p.y(), s.kinematics().altitude_m());
-    b.speed_mps = s.flight_plan().leg(0).speed_mps();
+    b.position = Eigen::Vector3d(p.x(), p.y(), s.mission().kinematics().altitude_m());
+    b.speed_mps = s.mission().flight_plan().leg(0).speed_mps();
     bodies[id] = b;
     sensor_rng.emplace(id, sensor_stream(seed, id));
     imu_rng.emplace(id, imu_stream(seed, id));
   }
   const BearingSensor sensor(sensing);
-  const KinematicLimits limits = kinematic_limits(s);
+  const KinematicLimits limits = kinematic_limits(s.mission());
   const double yaw_jitter = sensing.attitude_jitter_rad.z();
-  const LeaderLimits leading = leader_limits(s);
+  const LeaderLimits leading = leader_limits(s.mission());
 
   FlightResult result;
-  result.scenario = s.name();
+  result.scenario = s.mission().name();
   result.correction = gains.correction;
-  FlightScorer scorer(formation, s.flight_plan());
+  FlightScorer scorer(formation, s.mission().flight_plan());
 
   auto truth_in_formation = [&] {
     const Body& l = bodies.at(leader);

@@ -40,18 +40,20 @@ double final_crlb(const std::map<int, Body>& bodies, const std::vector<int>& emi
 
 SensorModel sensor_model(const scenario::Scenario& s, const MissionOverrides& overrides) {
   SensorModel m;
-  m.model = control::measurement_model(s);
-  m.sigma_rad = overrides.sigma_deg.value_or(s.noise().bearing_sigma_deg()) * kDegToRad;
-  const auto& j = s.noise().attitude_jitter_deg();
+  // The mission's stated noise is what the simulated sensor draws with; the disturbances are the
+  // simulation's own.
+  m.model = control::measurement_model(s.mission());
+  m.sigma_rad = overrides.sigma_deg.value_or(s.mission().noise().bearing_sigma_deg()) * kDegToRad;
+  const auto& j = s.simulation().disturbance().attitude_jitter_deg();
   m.attitude_jitter_rad = Eigen::Vector3d(j.roll(), j.pitch(), j.yaw()) * kDegToRad;
-  m.snapshots = s.snapshots_per_round();
-  m.outlier_fraction = overrides.outlier_fraction.value_or(s.noise().outlier_fraction());
-  m.outlier_rad = overrides.outlier_deg.value_or(s.noise().outlier_deg()) * kDegToRad;
+  m.snapshots = s.mission().snapshots_per_round();
+  m.outlier_fraction = overrides.outlier_fraction.value_or(s.simulation().disturbance().outlier_fraction());
+  m.outlier_rad = overrides.outlier_deg.value_or(s.simulation().disturbance().outlier_deg()) * kDegToRad;
   return m;
 }
 
-KinematicLimits kinematic_limits(const scenario::Scenario& s) {
-  return {s.kinematics().max_speed_mps(), s.kinematics().max_accel_mps2(), s.kinematics().max_turn_rate_deg_s() * kDegToRad};
+KinematicLimits kinematic_limits(const scenario::Mission& m) {
+  return {m.kinematics().max_speed_mps(), m.kinematics().max_accel_mps2(), m.kinematics().max_turn_rate_deg_s() * kDegToRad};
 }
 
 namespace {
@@ -89,16 +91,16 @@ control::RoundMeasurements measure_round(int round, std::vector<int> emitters, c
 std::map<int, Eigen::Vector2d> initial_positions(const scenario::Scenario& s, const control::Formation& f, std::uint64_t seed) {
   std::map<int, Eigen::Vector2d> out;
   for (const control::Slot& slot : f.slots()) out[slot.id] = slot.position;
-  for (const auto& d : s.initial().drone()) {
+  for (const auto& d : s.simulation().initial().drone()) {
     if (d.has_polar())
       out[d.id()] = Eigen::Vector2d(d.polar().rho_m() * std::cos(d.polar().theta_deg() * kDegToRad),
                                     d.polar().rho_m() * std::sin(d.polar().theta_deg() * kDegToRad));
     else
       out[d.id()] = Eigen::Vector2d(d.cartesian().x_m(), d.cartesian().y_m());
   }
-  const double dev = s.initial().random_deviation_fraction() * f.spacing_m();
+  const double dev = s.simulation().initial().random_deviation_fraction() * f.spacing_m();
   if (dev > 0.0) {
-    const std::vector<int> trusted = control::trusted_references(s, f);
+    const std::vector<int> trusted = control::trusted_references(s.mission(), f);
     std::mt19937_64 rng(seed ^ 0x5eed0001ULL);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     for (auto& [id, p] : out) {
@@ -112,9 +114,9 @@ std::map<int, Eigen::Vector2d> initial_positions(const scenario::Scenario& s, co
 }
 
 MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionOverrides& overrides) {
-  const std::uint64_t seed = overrides.seed.value_or(s.seed());
-  const control::Formation formation = control::formation_from_spec(s.formation());
-  control::AdjustmentConfig config = control::adjustment_config(s);
+  const std::uint64_t seed = overrides.seed.value_or(s.simulation().seed());
+  const control::Formation formation = control::formation_from_spec(s.mission().formation());
+  control::AdjustmentConfig config = control::adjustment_config(s.mission());
   const SensorModel sensing = sensor_model(s, overrides);
   const double sigma_rad = sensing.sigma_rad;
   config.sigma_rad = sigma_rad;  // the controller knows its sensor's noise level
@@ -126,7 +128,7 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
   // every link is up, so no timeout ever fires. The estimator is positioning's.
   control::MissionTiming timing;
   timing.muster_settle = std::chrono::milliseconds(0);
-  control::Mission mission(formation, config, overrides.max_rounds.value_or(s.stop().max_rounds()), timing);
+  control::Mission mission(formation, config, overrides.max_rounds.value_or(s.mission().stop().max_rounds()), timing);
   control::SwarmEstimator estimator(formation, config);
   for (int id : formation.ids()) {
     mission.drone_joined(id);
@@ -145,21 +147,21 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
   for (const auto& [id, p] : initial_positions(s, formation, seed)) {
     Body b;
     b.id = id;
-    b.position = Eigen::Vector3d(p.x(), p.y(), s.kinematics().altitude_m());
+    b.position = Eigen::Vector3d(p.x(), p.y(), s.mission().kinematics().altitude_m());
     b.attitude.z() = heading(rng);
     bodies[id] = b;
     odometry[id] = Eigen::Vector2d::Zero();
     sensor_rng.emplace(id, sensor_stream(seed, id));
   }
   const BearingSensor sensor(sensing);
-  const KinematicLimits limits = kinematic_limits(s);
+  const KinematicLimits limits = kinematic_limits(s.mission());
 
   MissionResult result;
-  result.scenario = s.name();
+  result.scenario = s.mission().name();
   result.formation = formation;
   result.policy = mission.controller().policy_name();
   result.estimation = config.estimation == control::Estimation::cooperative ? "cooperative" : "individual";
-  result.snapshots_per_round = s.snapshots_per_round();
+  result.snapshots_per_round = s.mission().snapshots_per_round();
   RoundRecord initial;
   initial.positions = planar(bodies);
   initial.score = score(formation, initial.positions);
@@ -167,8 +169,8 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
 
   std::map<int, Eigen::Vector2d> measured_at;  // the geometry of the round being measured
   // Round period `round` (from the second on) moved every untrusted drone by its drift, unobserved.
-  const double drift_m = s.noise().drift_m();
-  const std::vector<int> references = control::trusted_references(s, formation);
+  const double drift_m = s.mission().noise().drift_m();
+  const std::vector<int> references = control::trusted_references(s.mission(), formation);
   auto drift = [&](int round) {
     if (!(drift_m > 0.0) || round < 2) return;
     for (auto& [id, b] : bodies)
@@ -178,7 +180,7 @@ MissionResult run_adjustment_mission(const scenario::Scenario& s, const MissionO
     for (const auto& [id, displacement] : report.commands) {
       Body& b = bodies.at(id);
       const Eigen::Vector3d from = b.position;
-      b.position = move_towards(from, from + Eigen::Vector3d(displacement.x(), displacement.y(), 0.0), s.kinematics().round_duration_s(), limits);
+      b.position = move_towards(from, from + Eigen::Vector3d(displacement.x(), displacement.y(), 0.0), s.mission().kinematics().round_duration_s(), limits);
       odometry[id] += (b.position - from).head<2>();
     }
     RoundRecord r;

@@ -1,9 +1,9 @@
 #pragma once
 // What the drone agent needs from the drone it runs on, and nothing else: a direction-finding sensor
-// (BearingSource) and an airframe that flies, emits and reports its own state (Airframe). swarm-drone's
-// main chooses the implementations: the simulator's (simulated_drone.hpp, the only one that knows
-// the truth) or a recorded sensor log (replay_sensor.hpp); a real drone would implement them from its
-// antenna array and autopilot. The agent never sees a sim:: type.
+// (BearingSource) and an airframe that flies, emits and reports its own state (Airframe). Each drone
+// binary brings its implementations: swarm-drone-sim the simulator's (simulated_drone.hpp, the only
+// one that knows the truth), swarm-drone a recorded sensor log (replay_sensor.hpp); a real drone
+// implements them from its antenna array and autopilot. The agent never sees a sim:: type.
 
 #include "swarm/control/measurements.hpp"
 

@@ -50,22 +50,22 @@ SimulatedDrone::SimulatedDrone(const scenario::Scenario& s, int id, std::uint64_
     : id_(id),
       sensing_(sim::sensor_model(s)),
       sensor_(sensing_),
-      limits_(sim::kinematic_limits(s)),
-      leader_limits_(sim::leader_limits(s)),
-      round_duration_s_(s.kinematics().round_duration_s()),
+      limits_(sim::kinematic_limits(s.mission())),
+      leader_limits_(sim::leader_limits(s.mission())),
+      round_duration_s_(s.mission().kinematics().round_duration_s()),
       seed_(seed),
       sensor_rng_(sim::sensor_stream(seed, id)),
       imu_rng_(sim::imu_stream(seed, id)),
       sky_(sky) {
-  const control::Formation formation = control::formation_from_spec(s.formation());
+  const control::Formation formation = control::formation_from_spec(s.mission().formation());
   leader_ = id == formation.origin_id();
   // The references define the frame: drift is relative to them (as in the offline mission).
-  const std::vector<int> refs = control::trusted_references(s, formation);
-  if (std::find(refs.begin(), refs.end(), id) == refs.end()) drift_m_ = s.noise().drift_m();
-  const bool flying = s.has_flight_plan();
+  const std::vector<int> refs = control::trusted_references(s.mission(), formation);
+  if (std::find(refs.begin(), refs.end(), id) == refs.end()) drift_m_ = s.mission().noise().drift_m();
+  const bool flying = s.mission().has_flight_plan();
   if (flying) {
-    legs_ = control::leg_spans(s.flight_plan());
-    dt_s_ = s.flight_plan().time_step_s();
+    legs_ = control::leg_spans(s.mission().flight_plan());
+    dt_s_ = s.mission().flight_plan().time_step_s();
   }
   // As the offline missions: positions from the scenario; adjusting, headings from one generator
   // drawn in drone order; flying, everyone along +x at the first leg's speed.
@@ -75,9 +75,9 @@ SimulatedDrone::SimulatedDrone(const scenario::Scenario& s, int id, std::uint64_
     const double yaw = heading(headings);
     if (other != id) continue;
     body_.id = id;
-    body_.position = Eigen::Vector3d(p.x(), p.y(), s.kinematics().altitude_m());
+    body_.position = Eigen::Vector3d(p.x(), p.y(), s.mission().kinematics().altitude_m());
     body_.attitude.z() = flying ? 0.0 : yaw;
-    if (flying) body_.speed_mps = s.flight_plan().leg(0).speed_mps();
+    if (flying) body_.speed_mps = s.mission().flight_plan().leg(0).speed_mps();
   }
 }
 

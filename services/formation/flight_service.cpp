@@ -32,9 +32,9 @@ msg::DroneState drone_state(control::MemberState s) {
 
 }  // namespace
 
-FlightService::FlightService(const scenario::Scenario& s, FlightOptions options)
-    : mission_(control::formation_from_spec(s.formation()), control::flight_gains(s), s.flight_plan(), s.emitter_policy().name(),
-               control::policy_config(control::adjustment_config(s))),
+FlightService::FlightService(const scenario::Mission& mission, FlightOptions options)
+    : mission_(control::formation_from_spec(mission.formation()), control::flight_gains(mission), mission.flight_plan(), mission.emitter_policy().name(),
+               control::policy_config(control::adjustment_config(mission))),
       coordinator_(mission_, options.timing),
       options_(options),
       leader_(mission_.formation().origin_id()) {

@@ -43,7 +43,7 @@ struct LoopTimes {
 
 class FlightService {
  public:
-  FlightService(const scenario::Scenario& scenario, FlightOptions options);
+  FlightService(const scenario::Mission& mission, FlightOptions options);
   ~FlightService();
   // Flies the plan; 0 completed, 1 failed (the leader lost, never started), 3 stopped.
   int run();

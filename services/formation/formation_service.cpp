@@ -58,8 +58,8 @@ msg::DroneState to_msg(control::MemberState s) {
 
 }  // namespace
 
-FormationService::FormationService(const scenario::Scenario& scenario, FormationOptions options)
-    : mission_(control::formation_from_spec(scenario.formation()), control::adjustment_config(scenario), scenario.stop().max_rounds(),
+FormationService::FormationService(const scenario::Mission& mission, FormationOptions options)
+    : mission_(control::formation_from_spec(mission.formation()), control::adjustment_config(mission), mission.stop().max_rounds(),
                timing(options)),
       options_(options) {
   if (!options_.await_peer.empty()) mission_.require_observer();

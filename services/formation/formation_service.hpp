@@ -36,7 +36,7 @@ struct FormationOptions {
 
 class FormationService {
  public:
-  FormationService(const scenario::Scenario& scenario, FormationOptions options);
+  FormationService(const scenario::Mission& mission, FormationOptions options);
   ~FormationService();
   // Runs the mission; returns 0 converged, 1 failed (rounds exhausted, references lost), 3 stopped.
   int run();

@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.01, 1000.0));
   CLI11_PARSE(app, argc, argv);
   return swarm::dds::run_service("swarm-formation", common, [&](swarm::dds::StopHook& stop) {
-    const swarm::scenario::Scenario s = swarm::dds::load_mission_or_throw(scenario_path);
+    const swarm::scenario::Mission s = swarm::dds::load_mission_or_throw(scenario_path);
     if (s.has_flight_plan()) {
       swarm::formation_service::FlightOptions o;
       o.domain = swarm::dds::resolve_domain(common.domain);

@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(10, 600000));
   CLI11_PARSE(app, argc, argv);
   return swarm::dds::run_service("swarm-positioning", common, [&](swarm::dds::StopHook& stop) {
-    const swarm::scenario::Scenario s = swarm::dds::load_mission_or_throw(scenario_path);
+    const swarm::scenario::Mission s = swarm::dds::load_mission_or_throw(scenario_path);
     swarm::positioning_service::PositioningOptions o;
     o.domain = swarm::dds::resolve_domain(common.domain);
     o.type_information = common.type_information;

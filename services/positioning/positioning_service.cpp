@@ -26,9 +26,9 @@ bool finite(const msg::Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v
 
 }  // namespace
 
-PositioningService::PositioningService(const scenario::Scenario& scenario, PositioningOptions options)
-    : formation_(control::formation_from_spec(scenario.formation())),
-      config_(control::adjustment_config(scenario)),
+PositioningService::PositioningService(const scenario::Mission& mission, PositioningOptions options)
+    : formation_(control::formation_from_spec(mission.formation())),
+      config_(control::adjustment_config(mission)),
       options_(options),
       estimator_(formation_, config_) {
   dds::ParticipantOptions po;

@@ -49,7 +49,7 @@ struct Counters {
 
 class PositioningService {
  public:
-  PositioningService(const scenario::Scenario& scenario, PositioningOptions options);
+  PositioningService(const scenario::Mission& mission, PositioningOptions options);
   ~PositioningService();
   int run();
   void stop() { loop_.stop(); }

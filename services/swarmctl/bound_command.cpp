@@ -71,7 +71,7 @@ std::optional<scenario::Scenario> load_adjustment_scenario(const std::string& pa
     err << "swarmctl analyze " << command << ": " << e->what() << "\n";
     return std::nullopt;
   }
-  if (s.has_flight_plan()) {
+  if (s.mission().has_flight_plan()) {
     err << "swarmctl analyze " << command << ": " << path << " is a flying scenario; this analysis is of the adjustment missions\n";
     return std::nullopt;
   }
@@ -102,7 +102,7 @@ int run_analyze_bound(const BoundOptions& options, std::ostream& out, std::ostre
     return 0;
   }
   out << fmt::format("scenario {}: {} rounds, {} emissions, policy {}; Cramér-Rao bound of the final positions from every round's measurements\n",
-                     s.name(), bound.rounds, m.emissions_total, m.policy);
+                     s.mission().name(), bound.rounds, m.emissions_total, m.policy);
   out << "drone  bound (m)  final error this run (m)\n";
   for (const auto& [id, b] : bound.rmse_m) out << fmt::format("FY{:02d}   {:>9.4f}  {:>24.4f}\n", id, b, final_error(m, id));
   out << fmt::format("max bound {:.4f} m; final max slot error {:.4f} m\n", bound.max_m, m.rounds.back().score.max_slot_error_m);

@@ -15,13 +15,13 @@ int run_analyze_emissions(const EmissionsOptions& options, std::ostream& out, st
   const auto loaded = load_adjustment_scenario(options.scenario_path, "emissions", err);
   if (!loaded) return 2;
   const scenario::Scenario& s = *loaded;
-  const std::uint64_t base_seed = options.overrides.seed.value_or(s.seed());
+  const std::uint64_t base_seed = options.overrides.seed.value_or(s.simulation().seed());
   if (!options.json) {
-    const int watch = s.stop().keep_station_rounds();
+    const int watch = s.mission().stop().keep_station_rounds();
     out << fmt::format("scenario {}: {} runs per target (seeds {}..{}), at most {} rounds{}\n"
                        "quiet below (m)  rounds  emissions  predicted (m)  bound (m)  measured mean (m)  measured p95 (m)\n",
-                       s.name(), options.runs, base_seed, base_seed + static_cast<std::uint64_t>(options.runs) - 1,
-                       options.overrides.max_rounds.value_or(s.stop().max_rounds()),
+                       s.mission().name(), options.runs, base_seed, base_seed + static_cast<std::uint64_t>(options.runs) - 1,
+                       options.overrides.max_rounds.value_or(s.mission().stop().max_rounds()),
                        watch > 0 ? fmt::format(" to converge, then {} periods keeping station (rounds: every period, silent ones included; "
                                                "off: no emission control, so no watch either: rounds until max_rounds)",
                                                watch)

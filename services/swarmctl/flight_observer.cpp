@@ -7,7 +7,7 @@
 
 namespace swarm::cli {
 
-FlightObserver::FlightObserver(const scenario::Scenario& s) : scenario_(s), formation_(control::formation_from_spec(s.formation())) {}
+FlightObserver::FlightObserver(const scenario::Scenario& s) : scenario_(s), formation_(control::formation_from_spec(s.mission().formation())) {}
 
 void FlightObserver::on_truth(const msg::GroundTruth& g) {
   if (g.emitting() || g.step() == 0) return;  // signals, and the poses before the flight
@@ -40,9 +40,9 @@ int FlightObserver::poses_missing() const {
 
 sim::FlightResult FlightObserver::result() const {
   sim::FlightResult r;
-  r.scenario = scenario_.name();
+  r.scenario = scenario_.mission().name();
   r.correction = true;
-  sim::FlightScorer scorer(formation_, scenario_.flight_plan());
+  sim::FlightScorer scorer(formation_, scenario_.mission().flight_plan());
   const int leader = formation_.origin_id();
   for (const auto& [step, drones] : poses_) {
     const auto l = drones.find(leader);

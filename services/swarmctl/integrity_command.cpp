@@ -76,8 +76,8 @@ std::string render_stanford_svg(const std::vector<sim::IntegritySample>& samples
 int run_analyze_integrity(const IntegrityOptions& options, std::ostream& out, std::ostream& err) {
   const auto s = load_adjustment_scenario(options.scenario_path, "integrity", err);
   if (!s) return 2;
-  const positioning::IntegrityParams params = control::integrity_params(*s);
-  const std::uint64_t base = options.overrides.seed.value_or(s->seed());
+  const positioning::IntegrityParams params = control::integrity_params(s->mission());
+  const std::uint64_t base = options.overrides.seed.value_or(s->simulation().seed());
   std::vector<sim::IntegritySample> samples;
   sim::IntegrityTally tally;
   long unavailable_misleading = 0;  // PL ≥ AL and error > PL: unavailable, and it would have misled
@@ -134,7 +134,7 @@ int run_analyze_integrity(const IntegrityOptions& options, std::ostream& out, st
                       {"protection_level_m", e.sample.protection_level_m}});
     out << nlohmann::ordered_json{{"integrity", j}}.dump() << "\n";
   } else {
-    out << fmt::format("scenario {}: {} runs (seeds {}..{}), integrity risk {:.0e} per estimate, alert limit {:.2f} m\n", s->name(), options.runs,
+    out << fmt::format("scenario {}: {} runs (seeds {}..{}), integrity risk {:.0e} per estimate, alert limit {:.2f} m\n", s->mission().name(), options.runs,
                        base, base + static_cast<std::uint64_t>(options.runs) - 1, params.integrity_risk, params.alert_limit_m);
     out << fmt::format("{:<40} {:>10}\n", "Stanford region", "estimates");
     out << fmt::format("{:<40} {:>10}\n", "nominal (PE < PL ≤ AL)", nominal);
@@ -160,7 +160,7 @@ int run_analyze_integrity(const IntegrityOptions& options, std::ostream& out, st
       return 2;
     }
     svg << render_stanford_svg(samples, params.alert_limit_m,
-                               fmt::format("Stanford diagram: {} ({} runs from seed {})", s->name(), options.runs, base));
+                               fmt::format("Stanford diagram: {} ({} runs from seed {})", s->mission().name(), options.runs, base));
     err << "plot written to " << options.plot_path << "\n";
   }
   return static_cast<double>(tally.misleading) <= params.integrity_risk * static_cast<double>(tally.estimates) ? 0 : 1;

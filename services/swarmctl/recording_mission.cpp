@@ -34,9 +34,9 @@ RecordedMission recorded_mission(const std::string& path, const std::string& sce
 
   RecordedMission out;
   sim::MissionResult& m = out.mission;
-  m.scenario = s.name().empty() ? scenario_name : s.name();
-  m.formation = control::formation_from_spec(s.formation());
-  const control::AdjustmentConfig config = control::adjustment_config(s);
+  m.scenario = s.mission().name().empty() ? scenario_name : s.mission().name();
+  m.formation = control::formation_from_spec(s.mission().formation());
+  const control::AdjustmentConfig config = control::adjustment_config(s.mission());
   m.policy = control::AdjustmentController(m.formation, config).policy_name();
   m.estimation = config.estimation == control::Estimation::cooperative ? "cooperative" : "individual";
 

@@ -87,11 +87,11 @@ int fly(const scenario::Scenario& s, const RunOptions& o, int domain, dds::Event
         Supervisor& supervisor, std::optional<std::size_t> formation, const std::string& log_dir, std::ostream& out, std::ostream& err) {
   const std::size_t processes = supervisor.size();
   if (!o.json)
-    out << fmt::format("scenario {}: flying over DDS domain {}, {} processes, time scale {} (logs in {})\n", s.name(), domain, processes, o.time_scale,
+    out << fmt::format("scenario {}: flying over DDS domain {}, {} processes, time scale {} (logs in {})\n", s.mission().name(), domain, processes, o.time_scale,
                        log_dir)
         << std::flush;
   double plan_s = 0;
-  for (const auto& leg : s.flight_plan().leg()) plan_s += leg.duration_s();
+  for (const auto& leg : s.mission().flight_plan().leg()) plan_s += leg.duration_s();
   const int timeout_s = o.timeout_s.value_or(static_cast<int>(3.0 * plan_s / o.time_scale) + 60);
   const auto deadline = Clock::now() + std::chrono::seconds(timeout_s);
   std::optional<Clock::time_point> formation_exit;
@@ -137,7 +137,7 @@ int fly(const scenario::Scenario& s, const RunOptions& o, int domain, dds::Event
     out << nlohmann::ordered_json{{"summary", summary}}.dump() << "\n";
   } else {
     print_flight_table(fmt::format("{} of {} steps flown and scored; {} rounds; no correction simulated offline (same seed)", pid.samples.size(),
-                                   control::plan_steps(s.flight_plan()),
+                                   control::plan_steps(s.mission().flight_plan()),
                                    observer.rounds()),
                        pid, none, out);
     if (!observer.lost().empty()) out << fmt::format("lost: {}\n", fmt::join(observer.lost(), " "));
@@ -184,8 +184,8 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
     err << "swarmctl run: " << e->what() << "\n";
     return exit_usage;
   }
-  const bool flying = s.has_flight_plan();
-  const control::Formation formation = control::formation_from_spec(s.formation());
+  const bool flying = s.mission().has_flight_plan();
+  const control::Formation formation = control::formation_from_spec(s.mission().formation());
   const int domain = o.domain.value_or(o.attach ? dds::resolve_domain(std::nullopt) : fresh_domain());
   std::string profile = o.profile;
   if (profile.empty()) {
@@ -231,7 +231,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
 
   dds::EventLoop loop;
-  MissionObserver observer(formation, std::chrono::milliseconds(1500), !(s.noise().drift_m() > 0.0));
+  MissionObserver observer(formation, std::chrono::milliseconds(1500), !(s.mission().noise().drift_m() > 0.0));
   std::atomic<bool> interrupted{false};
   dds::SignalWatcher watcher([&](int) {
     interrupted = true;
@@ -267,13 +267,15 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
 
   // The children: positioning and formation first, then the drones.
   Supervisor supervisor(o.restart, [&err](const std::string& line) { err << "swarmctl run: " << line << "\n" << std::flush; });
-  // The services get the mission without the truth (scenario::mission_only), in a file of their own;
-  // only the simulated drones read the whole scenario.
+  // The services get the mission alone (a scenario without its simulation part), in a file of
+  // their own; only the simulated drones (swarm-drone-sim) read the whole scenario.
   const std::string mission_path = o.attach ? std::string{} : log_dir + "/mission.textproto";
   if (!o.attach) {
+    scenario::Scenario mission_only;
+    *mission_only.mutable_mission() = s.mission();
     std::string text;
-    google::protobuf::TextFormat::PrintToString(scenario::mission_only(s), &text);
-    std::ofstream(mission_path) << "# " << o.scenario_path << " without the simulator's truth (what swarm-positioning and swarm-formation read)\n"
+    google::protobuf::TextFormat::PrintToString(mission_only, &text);
+    std::ofstream(mission_path) << "# " << o.scenario_path << "'s mission, without the simulation (what swarm-positioning and swarm-formation read)\n"
                                 << text;
   }
   auto with = [&](std::vector<std::string> argv, const std::string& file) {
@@ -303,7 +305,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
     for (const std::vector<int>& group : drone_groups(formation.ids(), std::max(1, o.drones_per_process))) {
       // A restarted drone goes on from its state file (rounds, commands flown, the simulated body).
       std::vector<std::string> argv =
-          common({bin + "/swarm-drone", "--ids", fmt::format("{}", fmt::join(group, ",")), "--state-file", drone_state_file(group.front())});
+          common({bin + "/swarm-drone-sim", "--ids", fmt::format("{}", fmt::join(group, ",")), "--state-file", drone_state_file(group.front())});
       if (group.size() == 1 && std::count(o.anonymous.begin(), o.anonymous.end(), group[0])) argv.emplace_back("--anonymous");
       supervisor.add({argv, env, fmt::format("{}/swarm-drone-{}.log", log_dir, group.front())});
     }
@@ -322,17 +324,17 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   }
   if (!o.json) {
     if (o.attach)
-      out << fmt::format("scenario {}: {} over DDS domain {}, attached (services run elsewhere)\n", s.name(), formation.describe(), domain);
+      out << fmt::format("scenario {}: {} over DDS domain {}, attached (services run elsewhere)\n", s.mission().name(), formation.describe(), domain);
     else
-      out << fmt::format("scenario {}: {} over DDS domain {}, {} processes (logs in {})\n", s.name(), formation.describe(), domain,
+      out << fmt::format("scenario {}: {} over DDS domain {}, {} processes (logs in {})\n", s.mission().name(), formation.describe(), domain,
                          supervisor.size(), log_dir);
     out << table_header() << std::flush;
   }
   // Keeping station, the watch takes its periods in real time (a period is the scenario's
   // round_duration_s unless --round-period-ms says otherwise): the default covers them, 1.5 times over.
-  const double period_s = o.round_period_ms > 0 ? o.round_period_ms / 1000.0 : s.kinematics().round_duration_s();
-  const int watch = s.stop().keep_station_rounds();
-  const int timeout_s = o.timeout_s.value_or(watch > 0 ? 120 + static_cast<int>(1.5 * (watch + s.stop().max_rounds()) * period_s) : 120);
+  const double period_s = o.round_period_ms > 0 ? o.round_period_ms / 1000.0 : s.mission().kinematics().round_duration_s();
+  const int watch = s.mission().stop().keep_station_rounds();
+  const int timeout_s = o.timeout_s.value_or(watch > 0 ? 120 + static_cast<int>(1.5 * (watch + s.mission().stop().max_rounds()) * period_s) : 120);
   const auto deadline = Clock::now() + std::chrono::seconds(timeout_s);
   std::vector<sim::RoundRecord> rounds;
   std::optional<Clock::time_point> formation_exit;
@@ -375,7 +377,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
     if (state == msg::DRONE_LOST) lost.push_back(id);
   if (!rounds.empty()) {
     const sim::RoundRecord& last = rounds.back();
-    const positioning::IntegrityParams integrity = control::integrity_params(s);
+    const positioning::IntegrityParams integrity = control::integrity_params(s.mission());
     sim::IntegrityTally tally;
     for (const sim::RoundRecord& r : rounds) tally.add(r, integrity.alert_limit_m);
     if (o.json) {

@@ -25,7 +25,7 @@ using positioning::percentile;
 // Flying scenarios: the PID run and, for comparison, the same flight (same seed, same noise) without
 // correction.
 int run_flight(const scenario::Scenario& s, const SimulateOptions& options, std::ostream& out, std::ostream& err) {
-  const std::uint64_t base_seed = options.overrides.seed.value_or(s.seed());
+  const std::uint64_t base_seed = options.overrides.seed.value_or(s.simulation().seed());
   if (options.runs > 1) {
     std::vector<double> rms_pid, rms_none;
     int beating = 0, settle_misses = 0;
@@ -55,7 +55,7 @@ int run_flight(const scenario::Scenario& s, const SimulateOptions& options, std:
       j["manoeuvres_settling_after_10_s"] = settle_misses;
       out << nlohmann::ordered_json{{"monte_carlo", j}}.dump() << "\n";
     } else {
-      out << fmt::format("scenario {}: flying, {} runs (seeds {}..{})\n", s.name(), options.runs, base_seed,
+      out << fmt::format("scenario {}: flying, {} runs (seeds {}..{})\n", s.mission().name(), options.runs, base_seed,
                          base_seed + static_cast<std::uint64_t>(options.runs) - 1);
       out << fmt::format("RMS formation error with PID: mean {:.3f} m, p95 {:.3f} m, worst {:.3f} m (without correction: mean {:.3f} m)\n", mean,
                          p95, worst, none_mean);
@@ -70,7 +70,7 @@ int run_flight(const scenario::Scenario& s, const SimulateOptions& options, std:
     for (const auto& row : flight_leg_rows(pid, none)) out << row.dump() << "\n";
     out << nlohmann::ordered_json{{"summary", flight_summary(pid, none)}}.dump() << "\n";
   } else {
-    print_flight_table(fmt::format("scenario {}: flying, {} rounds, {} emissions (seed {})", s.name(), pid.rounds.size(), pid.emissions_total, base_seed),
+    print_flight_table(fmt::format("scenario {}: flying, {} rounds, {} emissions (seed {})", s.mission().name(), pid.rounds.size(), pid.emissions_total, base_seed),
                        pid, none, out);
   }
   if (!options.plot_path.empty()) {
@@ -79,7 +79,7 @@ int run_flight(const scenario::Scenario& s, const SimulateOptions& options, std:
       err << "swarmctl simulate: cannot write " << options.plot_path << "\n";
       return 2;
     }
-    svg << render_flight_svg(pid, none, control::formation_from_spec(s.formation()).origin_id(),
+    svg << render_flight_svg(pid, none, control::formation_from_spec(s.mission().formation()).origin_id(),
                              fmt::format("swarmctl simulate {} (offline, seed {})", options.scenario_path, base_seed));
     err << "plot written to " << options.plot_path << "\n";
   }
@@ -94,12 +94,12 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
     err << "swarmctl simulate: " << e->what() << "\n";
     return 2;
   }
-  if (s.has_flight_plan()) return run_flight(s, options, out, err);
-  const std::uint64_t base_seed = options.overrides.seed.value_or(s.seed());
+  if (s.mission().has_flight_plan()) return run_flight(s, options, out, err);
+  const std::uint64_t base_seed = options.overrides.seed.value_or(s.simulation().seed());
 
   if (options.runs <= 1) {
     const sim::MissionResult m = sim::run_adjustment_mission(s, options.overrides);
-    const positioning::IntegrityParams integrity = control::integrity_params(s);
+    const positioning::IntegrityParams integrity = control::integrity_params(s.mission());
     sim::IntegrityTally tally;
     for (const sim::RoundRecord& r : m.rounds) tally.add(r, integrity.alert_limit_m);
     if (options.json) {
@@ -137,7 +137,7 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
   std::vector<int> rounds;
   int converged = 0;
   DroneAccuracy accuracy;
-  const positioning::IntegrityParams integrity = control::integrity_params(s);
+  const positioning::IntegrityParams integrity = control::integrity_params(s.mission());
   sim::IntegrityTally tally;
   for (int k = 0; k < options.runs; ++k) {
     sim::MissionOverrides o = options.overrides;
@@ -175,7 +175,7 @@ int run_simulate(const SimulateOptions& options, std::ostream& out, std::ostream
     j["integrity"] = integrity_json(tally, integrity);
     out << nlohmann::ordered_json{{"monte_carlo", j}}.dump() << "\n";
   } else {
-    out << fmt::format("scenario {}: {} runs (seeds {}..{}), {} converged, mean {:.2f} rounds\n", s.name(), options.runs, base_seed,
+    out << fmt::format("scenario {}: {} runs (seeds {}..{}), {} converged, mean {:.2f} rounds\n", s.mission().name(), options.runs, base_seed,
                        base_seed + static_cast<std::uint64_t>(options.runs) - 1, converged, rounds_mean);
     out << fmt::format("final max slot error: mean {:.4f} m, p95 {:.4f} m, worst {:.4f} m (seed {})\n", mean, p95, worst, worst_seed);
     if (crlb_mean > 0) out << fmt::format("one-round CRLB of the final geometry (max over receivers): {:.4f} m\n", crlb_mean);

@@ -30,27 +30,27 @@ struct Parameter {
 
 std::vector<Parameter> parameters() {
   using S = scenario::Scenario;
-  auto speed = [](S& s) { return s.mutable_controller()->mutable_speed_pid(); };
-  auto heading = [](S& s) { return s.mutable_controller()->mutable_heading_pid(); };
+  auto speed = [](S& s) { return s.mutable_mission()->mutable_controller()->mutable_speed_pid(); };
+  auto heading = [](S& s) { return s.mutable_mission()->mutable_controller()->mutable_heading_pid(); };
   return {
-      {"speed_pid.kp", [](const S& s) { return s.controller().speed_pid().kp(); }, [=](S& s, double v) { speed(s)->set_kp(v); }, 0.02, 5},
-      {"speed_pid.ki", [](const S& s) { return s.controller().speed_pid().ki(); }, [=](S& s, double v) { speed(s)->set_ki(v); }, 0, 0.2},
-      {"speed_pid.kd", [](const S& s) { return s.controller().speed_pid().kd(); }, [=](S& s, double v) { speed(s)->set_kd(v); }, 0, 3},
-      {"speed_pid.rate_weight", [](const S& s) { return s.controller().speed_pid().rate_weight(); },
+      {"speed_pid.kp", [](const S& s) { return s.mission().controller().speed_pid().kp(); }, [=](S& s, double v) { speed(s)->set_kp(v); }, 0.02, 5},
+      {"speed_pid.ki", [](const S& s) { return s.mission().controller().speed_pid().ki(); }, [=](S& s, double v) { speed(s)->set_ki(v); }, 0, 0.2},
+      {"speed_pid.kd", [](const S& s) { return s.mission().controller().speed_pid().kd(); }, [=](S& s, double v) { speed(s)->set_kd(v); }, 0, 3},
+      {"speed_pid.rate_weight", [](const S& s) { return s.mission().controller().speed_pid().rate_weight(); },
        [=](S& s, double v) { speed(s)->set_rate_weight(v); }, 0, 20},
-      {"heading_pid.kp", [](const S& s) { return s.controller().heading_pid().kp(); }, [=](S& s, double v) { heading(s)->set_kp(v); }, 0.005, 2},
-      {"heading_pid.ki", [](const S& s) { return s.controller().heading_pid().ki(); }, [=](S& s, double v) { heading(s)->set_ki(v); }, 0, 0.5},
-      {"heading_pid.kd", [](const S& s) { return s.controller().heading_pid().kd(); }, [=](S& s, double v) { heading(s)->set_kd(v); }, 0, 2},
-      {"heading_pid.rate_weight", [](const S& s) { return s.controller().heading_pid().rate_weight(); },
+      {"heading_pid.kp", [](const S& s) { return s.mission().controller().heading_pid().kp(); }, [=](S& s, double v) { heading(s)->set_kp(v); }, 0.005, 2},
+      {"heading_pid.ki", [](const S& s) { return s.mission().controller().heading_pid().ki(); }, [=](S& s, double v) { heading(s)->set_ki(v); }, 0, 0.5},
+      {"heading_pid.kd", [](const S& s) { return s.mission().controller().heading_pid().kd(); }, [=](S& s, double v) { heading(s)->set_kd(v); }, 0, 2},
+      {"heading_pid.rate_weight", [](const S& s) { return s.mission().controller().heading_pid().rate_weight(); },
        [=](S& s, double v) { heading(s)->set_rate_weight(v); }, 0, 500},
-      {"dead_reckoning_noise_m", [](const S& s) { return s.controller().dead_reckoning_noise_m(); },
-       [](S& s, double v) { s.mutable_controller()->set_dead_reckoning_noise_m(v); }, 0.005, 2},
-      {"fix_noise_floor_m", [](const S& s) { return s.controller().fix_noise_floor_m(); },
-       [](S& s, double v) { s.mutable_controller()->set_fix_noise_floor_m(v); }, 0.02, 5},
-      {"correct_below_m", [](const S& s) { return s.controller().correct_below_m(); },
-       [](S& s, double v) { s.mutable_controller()->set_correct_below_m(v); }, 0.05, 100},
-      {"heading_smoothing", [](const S& s) { return s.controller().heading_smoothing(); },
-       [](S& s, double v) { s.mutable_controller()->set_heading_smoothing(v); }, 0.05, 1},
+      {"dead_reckoning_noise_m", [](const S& s) { return s.mission().controller().dead_reckoning_noise_m(); },
+       [](S& s, double v) { s.mutable_mission()->mutable_controller()->set_dead_reckoning_noise_m(v); }, 0.005, 2},
+      {"fix_noise_floor_m", [](const S& s) { return s.mission().controller().fix_noise_floor_m(); },
+       [](S& s, double v) { s.mutable_mission()->mutable_controller()->set_fix_noise_floor_m(v); }, 0.02, 5},
+      {"correct_below_m", [](const S& s) { return s.mission().controller().correct_below_m(); },
+       [](S& s, double v) { s.mutable_mission()->mutable_controller()->set_correct_below_m(v); }, 0.05, 100},
+      {"heading_smoothing", [](const S& s) { return s.mission().controller().heading_smoothing(); },
+       [](S& s, double v) { s.mutable_mission()->mutable_controller()->set_heading_smoothing(v); }, 0.05, 1},
   };
 }
 
@@ -124,13 +124,13 @@ int run_tune(const TuneOptions& o, std::ostream& out, std::ostream& err) {
       err << "swarmctl tune: " << e->what() << "\n";
       return 2;
     }
-    if (!s.has_flight_plan()) {
+    if (!s.mission().has_flight_plan()) {
       err << "swarmctl tune: " << path << " has no flight_plan: only flying scenarios have PID gains to tune\n";
       return 2;
     }
     // Tuning starts from the gains the scenario flies: its own, or the tuned defaults it leaves out.
-    if (!s.controller().has_speed_pid()) *s.mutable_controller()->mutable_speed_pid() = control::tuned_speed_pid();
-    if (!s.controller().has_heading_pid()) *s.mutable_controller()->mutable_heading_pid() = control::tuned_heading_pid();
+    if (!s.mission().controller().has_speed_pid()) *s.mutable_mission()->mutable_controller()->mutable_speed_pid() = control::tuned_speed_pid();
+    if (!s.mission().controller().has_heading_pid()) *s.mutable_mission()->mutable_controller()->mutable_heading_pid() = control::tuned_heading_pid();
     flights.push_back(s);
   }
   if (flights.empty()) {
@@ -140,7 +140,7 @@ int run_tune(const TuneOptions& o, std::ostream& out, std::ostream& err) {
   scenario::Scenario gains = flights.front();  // the parameters live in its controller
   auto with_gains = [&](const scenario::Scenario& g) {
     std::vector<scenario::Scenario> tuned = flights;
-    for (auto& f : tuned) *f.mutable_controller() = g.controller();
+    for (auto& f : tuned) *f.mutable_mission()->mutable_controller() = g.mission().controller();
     return tuned;
   };
   std::vector<std::uint64_t> seeds;
@@ -206,7 +206,7 @@ int run_tune(const TuneOptions& o, std::ostream& out, std::ostream& err) {
   std::string text;
   google::protobuf::TextFormat::Printer printer;
   printer.SetInitialIndentLevel(1);
-  printer.PrintToString(gains.controller(), &text);
+  printer.PrintToString(gains.mission().controller(), &text);
   out << "tuned controller (seeds " << o.first_seed << ".." << o.first_seed + static_cast<std::uint64_t>(o.seeds) - 1 << "):\ncontroller {\n"
       << text << "}\n";
   std::vector<Evaluation> each;

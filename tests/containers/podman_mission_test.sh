@@ -107,7 +107,7 @@ t0=$(now)
 run score -- swarmctl run $S --attach --json --timeout 120
 run positioning -- swarm-positioning --scenario $S
 run formation -- swarm-formation --scenario $S
-for id in $(seq 0 9); do run drone-$id -- swarm-drone --scenario $S --id $id; done
+for id in $(seq 0 9); do run drone-$id -- swarm-drone-sim --scenario $S --id $id; done
 
 rc=$(timeout 150 podman wait "${T}-score") || fail "the scorer did not finish within 150 s"
 container_s=$(since "$t0")

@@ -12,10 +12,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   swarm::scenario::Scenario s;
   const std::string text(reinterpret_cast<const char*>(data), size);
   if (swarm::control::parse_checked_scenario(text, "fuzz.textproto", s)) return 0;  // refused, with a reason
-  const swarm::control::Formation formation = swarm::control::formation_from_spec(s.formation());
+  const swarm::control::Formation formation = swarm::control::formation_from_spec(s.mission().formation());
   // What the loader accepted builds: the emitter policy too.
-  (void)swarm::control::make_emitter_policy(s.emitter_policy().name(), formation, {});
-  (void)swarm::control::adjustment_config(s);
+  (void)swarm::control::make_emitter_policy(s.mission().emitter_policy().name(), formation, {});
+  (void)swarm::control::adjustment_config(s.mission());
   (void)swarm::scenario::mission_only(s);
   if (formation.ids().empty()) std::abort();  // a scenario that validates has drones
   return 0;

@@ -118,7 +118,7 @@ TEST(DdsFlight, AFollowerWhoseAgentIsRestartedIsTakenBackToItsSlot) {
   // while the new agent is matched, so mission time runs on while it comes back.
   auto& formation = h.formation(sc, {"--time-scale", "5"});
   auto drone_3 = [&](const std::string& log) {
-    return &h.start(log, {"swarm-drone", "--scenario", kScenarios + sc, "--id", "3", "--state-file", state});
+    return &h.start(log, {"swarm-drone-sim", "--scenario", kScenarios + sc, "--id", "3", "--state-file", state});
   };
   cli::ChildProcess* three = nullptr;
   for (int id = 0; id <= 6; ++id) {

@@ -39,7 +39,7 @@ scenario::Scenario load(const std::string& name) {
   return s;
 }
 
-control::Formation formation_of(const std::string& name) { return control::formation_from_spec(load(name).formation()); }
+control::Formation formation_of(const std::string& name) { return control::formation_from_spec(load(name).mission().formation()); }
 
 // positioning, formation (with `formation_args`) and the ten drones of `scenario` except `skip`.
 cli::ChildProcess& start_mission(Harness& h, const std::string& scenario, std::vector<std::string> formation_args, int skip = -1) {
@@ -95,7 +95,7 @@ TEST(DdsMission, OutlierScenarioOverDdsMatchesSimulateRoundByRound) {
   const sim::MissionResult offline = sim::run_adjustment_mission(load("cumcm-q1-3-outliers.textproto"));
   ASSERT_EQ(dds.size(), offline.rounds.size() + 1) << "one line per round plus the summary";
   int outliers = 0;
-  const positioning::IntegrityParams params = control::integrity_params(load("cumcm-q1-3-outliers.textproto"));
+  const positioning::IntegrityParams params = control::integrity_params(load("cumcm-q1-3-outliers.textproto").mission());
   sim::IntegrityTally total;
   for (std::size_t k = 0; k < offline.rounds.size(); ++k) {
     const sim::RoundRecord& r = offline.rounds[k];
@@ -375,7 +375,7 @@ TEST(DdsMission, ServicesStopCleanlyOnSigtermAndLeaveNoSharedMemory) {
     const std::map<std::string, std::string> shm{{"FASTRTPS_DEFAULT_PROFILES_FILE", std::string(SWARM_SOURCE_DIR) + "/deploy/fastdds/loopback-shm.xml"}};
     auto& p = h.start("swarm-positioning", {"swarm-positioning", "--scenario", sc}, "", shm);
     auto& f = h.start("swarm-formation", {"swarm-formation", "--scenario", sc, "--start-timeout-ms", "60000"}, "", shm);  // waits for drones that never come
-    auto& d = h.start("swarm-drone-3", {"swarm-drone", "--scenario", sc, "--id", "3"}, "", shm);
+    auto& d = h.start("swarm-drone-3", {"swarm-drone-sim", "--scenario", sc, "--id", "3"}, "", shm);
     std::this_thread::sleep_for(1500ms);
     used = segments() != before;
     EXPECT_EQ(d.stop(), 0);

@@ -31,7 +31,7 @@ control::Formation formation_of(const std::string& name) {
   scenario::Scenario s;
   const auto e = scenario::load_scenario(kScenarios + name, s);
   EXPECT_FALSE(e.has_value()) << (e ? e->what() : "");
-  return control::formation_from_spec(s.formation());
+  return control::formation_from_spec(s.mission().formation());
 }
 
 // latency-10: ten drones, noise, a tolerance it never reaches: rounds go on until they are stopped.
@@ -364,7 +364,7 @@ TEST(Fault, WithRestartNeverAKilledServiceEndsTheMissionWithExit4) {
 }
 
 std::vector<std::string> drone_args(int id, const std::string& state_file) {
-  std::vector<std::string> a{"swarm-drone", "--scenario", kScenarios + kEndless, "--id", std::to_string(id)};
+  std::vector<std::string> a{"swarm-drone-sim", "--scenario", kScenarios + kEndless, "--id", std::to_string(id)};
   if (!state_file.empty()) a.insert(a.end(), {"--state-file", state_file});
   return a;
 }
@@ -389,7 +389,7 @@ TEST(Fault, ADroneWhoseMeasurementsPositioningNeverMatchesStartsAgainOnANewParti
   msg::EmitterSchedule muster;  // round 0: the muster (TRANSIENT_LOCAL: a reader that comes later gets it)
   muster.stamp_ns(dds::now_ns());
   schedules.write(muster);
-  h.start("swarm-drone-5", {"swarm-drone", "--scenario", kScenarios + kEndless, "--id", "5", "--unmatched-timeout-ms", "500"});
+  h.start("swarm-drone-5", {"swarm-drone-sim", "--scenario", kScenarios + kEndless, "--id", "5", "--unmatched-timeout-ms", "500"});
   auto count = [&](const std::string& what) { return count_of(h.read("swarm-drone-5"), what); };
   const auto since = std::chrono::steady_clock::now();
   // Each renewal is logged as stuck, then as resumed on the new participant (milliseconds later).

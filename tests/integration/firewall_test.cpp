@@ -1,5 +1,6 @@
-// The firewall, enforced: positioning and formation neither contain libsim nor read sim/ topics.
-// Each check has a positive control (swarm-drone does both), so a broken check cannot pass.
+// The firewall, enforced: positioning, formation and the aircraft's drone agent neither contain
+// libsim nor read sim/ topics. Each check has a positive control (swarm-drone-sim does both), so a
+// broken check cannot pass.
 #include "mission_harness.hpp"
 
 #include <cstdio>
@@ -23,10 +24,11 @@ int sim_symbols(const std::string& binary) {
   return n;
 }
 
-TEST(Firewall, PositioningAndFormationDoNotLinkLibsim) {
-  EXPECT_GT(sim_symbols("swarm-drone"), 0) << "control: the simulated drone does link libsim";
+TEST(Firewall, PositioningFormationAndTheAircraftsDroneAgentDoNotLinkLibsim) {
+  EXPECT_GT(sim_symbols("swarm-drone-sim"), 0) << "control: the simulated drones do link libsim";
   EXPECT_EQ(sim_symbols("swarm-positioning"), 0);
   EXPECT_EQ(sim_symbols("swarm-formation"), 0);
+  EXPECT_EQ(sim_symbols("swarm-drone"), 0) << "the drone agent for an aircraft ships no simulator";
 }
 
 TEST(Firewall, SwarmctlRunGivesTheServicesTheMissionWithoutTheTruth) {
@@ -40,9 +42,10 @@ TEST(Firewall, SwarmctlRunGivesTheServicesTheMissionWithoutTheTruth) {
   ASSERT_TRUE(in) << "no mission file for the services";
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("formation {"), std::string::npos);
-  EXPECT_EQ(text.find("\ninitial {"), std::string::npos) << "the initial positions (Table 1) are truth";
+  EXPECT_EQ(text.find("simulation {"), std::string::npos) << "the simulation part is truth";
+  EXPECT_EQ(text.find("initial {"), std::string::npos) << "the initial positions (Table 1) are truth";
   EXPECT_EQ(text.find("rho_m"), std::string::npos);
-  EXPECT_EQ(text.find("\nseed:"), std::string::npos);
+  EXPECT_EQ(text.find("seed:"), std::string::npos);
   // Control: the whole scenario (what the simulated drones read) has them.
   std::ifstream whole(kScenarios + "cumcm-q1-3.textproto");
   const std::string all((std::istreambuf_iterator<char>(whole)), std::istreambuf_iterator<char>());

@@ -108,7 +108,7 @@ class Harness {
     return start("swarm-formation", a);
   }
   cli::ChildProcess& drone(const std::string& scenario, int id) {
-    return start("swarm-drone-" + std::to_string(id), {"swarm-drone", "--scenario", kScenarios + scenario, "--id", std::to_string(id)});
+    return start("swarm-drone-" + std::to_string(id), {"swarm-drone-sim", "--scenario", kScenarios + scenario, "--id", std::to_string(id)});
   }
 
   // Waits (bounded) for a child to exit; nullopt on timeout.

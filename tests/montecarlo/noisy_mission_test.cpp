@@ -38,8 +38,8 @@ Stats measure(const std::string& name, int n, const MissionOverrides& base) {
   std::map<int, double> error_sq, bound_sq;
   for (int k = 0; k < n; ++k) {
     MissionOverrides o = base;
-    if (!o.sigma_deg && s.noise().bearing_sigma_deg() == 0) o.sigma_deg = 0.1;
-    o.seed = s.seed() + static_cast<std::uint64_t>(k);
+    if (!o.sigma_deg && s.mission().noise().bearing_sigma_deg() == 0) o.sigma_deg = 0.1;
+    o.seed = s.simulation().seed() + static_cast<std::uint64_t>(k);
     const MissionResult m = run_adjustment_mission(s, o);
     const double final_max = m.rounds.back().score.max_slot_error_m;
     st.mean += final_max / n;
@@ -116,7 +116,7 @@ TEST(InformationLimit, StationKeepingEmitsOnlyWhenTheDriftCallsForIt) {
   double predicted_worst = 0, final_mean = 0, prediction_gap = 0;
   for (int k = 0; k < kRuns; ++k) {
     MissionOverrides o;
-    o.seed = s.seed() + static_cast<std::uint64_t>(k);
+    o.seed = s.simulation().seed() + static_cast<std::uint64_t>(k);
     const MissionResult m = run_adjustment_mission(s, o);
     ASSERT_TRUE(m.converged) << "seed " << *o.seed;
     periods += m.rounds.back().round;
@@ -229,13 +229,13 @@ TEST(NoisyFlight, FlightCircleWithTheSameGainsOverFiftySeeds) {
 TEST(IntegrityTails, NoOutlierRunEndsADroneAMetreOffAndNoEstimateMisleads) {
   for (const char* name : {"cumcm-q1-3-outliers", "cone-outliers", "hexagon-outliers", "circle-16-outliers"}) {
     const scenario::Scenario s = scenario_named(name);
-    const positioning::IntegrityParams params = control::integrity_params(s);
+    const positioning::IntegrityParams params = control::integrity_params(s.mission());
     constexpr int kRuns = 1000;
     double mean = 0.0, worst = 0.0;
     IntegrityTally tally;
     for (int k = 0; k < kRuns; ++k) {
       MissionOverrides o;
-      o.seed = s.seed() + static_cast<std::uint64_t>(k);
+      o.seed = s.simulation().seed() + static_cast<std::uint64_t>(k);
       const MissionResult m = run_adjustment_mission(s, o);
       const double final_max = m.rounds.back().score.max_slot_error_m;
       mean += final_max / kRuns;

@@ -30,7 +30,7 @@ mission() {
   ip netns exec ${T}c "$BIN/swarm-formation" --scenario "$SCENARIO" --round-period-ms "$period" 2> "$LOGS/$name-formation.log" &
   f=$!
   for i in 0 1 2 3 4 5 6 7 8 9; do
-    ip netns exec ${T}a "$BIN/swarm-drone" --scenario "$SCENARIO" --id $i 2> "$LOGS/$name-drone$i.log" &
+    ip netns exec ${T}a "$BIN/swarm-drone-sim" --scenario "$SCENARIO" --id $i 2> "$LOGS/$name-drone$i.log" &
   done
   if ((kill_server)); then
     for _ in $(seq 300); do grep -q "event=round round=1 " "$LOGS/$name-formation.log" && break; sleep 0.1; done

@@ -77,8 +77,8 @@ chmod 644 "$SC"
 in_ns "$BIN/swarm-positioning" --scenario "$SC" > "$D/positioning.out" 2> "$D/positioning.log" &
 in_ns "$BIN/swarm-formation" --scenario "$SC" --round-period-ms 500 > "$D/formation.out" 2> "$D/formation.log" &
 formation=$!
-for i in 0 1 2 4 5 6 7 8 9; do in_ns "$BIN/swarm-drone" --scenario "$SC" --id $i > "$D/drone$i.out" 2> "$D/drone$i.log" & done
-in_ns setpriv --reuid=$CUT_UID --regid=$CUT_UID --clear-groups "$BIN/swarm-drone" --scenario "$SC" --id 3 > "$D/drone3.out" 2> "$D/drone3.log" &
+for i in 0 1 2 4 5 6 7 8 9; do in_ns "$BIN/swarm-drone-sim" --scenario "$SC" --id $i > "$D/drone$i.out" 2> "$D/drone$i.log" & done
+in_ns setpriv --reuid=$CUT_UID --regid=$CUT_UID --clear-groups "$BIN/swarm-drone-sim" --scenario "$SC" --id 3 > "$D/drone3.out" 2> "$D/drone3.log" &
 wait_for() {   # wait_for PATTERN SECONDS
   for _ in $(seq $(( $2 * 10 ))); do grep -q "$1" "$D/formation.log" && return 0; sleep 0.1; done
   return 1

@@ -26,7 +26,7 @@ ip netns exec ${T}ground "$BIN/swarm-formation" --scenario "$SCENARIO" --start-t
 f=$!
 first=0
 for host in a b c; do
-  ip netns exec ${T}$host "$BIN/swarm-drone" --scenario "$SCENARIO" --ids $first-$((first + 99)) 2> "$LOGS/drones-$host.log" &
+  ip netns exec ${T}$host "$BIN/swarm-drone-sim" --scenario "$SCENARIO" --ids $first-$((first + 99)) 2> "$LOGS/drones-$host.log" &
   first=$((first + 100))
 done
 for _ in $(seq 1200); do kill -0 $f 2>/dev/null || break; sleep 0.1; done

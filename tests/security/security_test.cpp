@@ -30,7 +30,7 @@ cli::ChildProcess& start_secure_mission(Harness& h, const std::string& pki, cons
   f.insert(f.end(), formation_args.begin(), formation_args.end());
   auto& formation = h.start("swarm-formation", f, "", env);
   for (int id = 0; id <= 9; ++id)
-    h.start("swarm-drone-" + std::to_string(id), {"swarm-drone", "--scenario", kScenarios + sc, "--id", std::to_string(id)}, "", env);
+    h.start("swarm-drone-" + std::to_string(id), {"swarm-drone-sim", "--scenario", kScenarios + sc, "--id", std::to_string(id)}, "", env);
   return formation;
 }
 

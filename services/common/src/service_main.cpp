@@ -94,7 +94,11 @@ scenario::Scenario load_scenario_or_throw(const std::string& path) {
   return s;
 }
 
-scenario::Scenario load_mission_or_throw(const std::string& path) { return scenario::mission_only(load_scenario_or_throw(path)); }
+scenario::Mission load_mission_or_throw(const std::string& path) {
+  scenario::Mission m;
+  if (const auto e = control::load_checked_mission(path, m)) throw std::runtime_error(e->what());
+  return m;
+}
 
 void StopHook::set(std::function<void()> stop) {
   std::lock_guard lock(mutex_);

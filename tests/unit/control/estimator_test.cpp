@@ -23,9 +23,9 @@ struct Mission {
 Mission load(const char* name) {
   Mission m;
   EXPECT_FALSE(scenario::load_scenario(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".textproto", m.s).has_value());
-  m.formation = formation_from_spec(m.s.formation());
-  m.config = adjustment_config(m.s);
-  for (const auto& [id, p] : sim::initial_positions(m.s, m.formation, m.s.seed())) {
+  m.formation = formation_from_spec(m.s.mission().formation());
+  m.config = adjustment_config(m.s.mission());
+  for (const auto& [id, p] : sim::initial_positions(m.s, m.formation, m.s.simulation().seed())) {
     m.bodies[id].id = id;
     m.bodies[id].position = Eigen::Vector3d(p.x(), p.y(), 0.0);
   }
@@ -34,10 +34,10 @@ Mission load(const char* name) {
 
 TEST(AdjustmentConfig, TheScenarioSaysWhetherTheCandidatesRotate) {
   scenario::Scenario s;
-  ASSERT_FALSE(scenario::parse_scenario("formation { circle { radius_m: 100 count: 40 } }\n", "a.textproto", s).has_value());
-  EXPECT_FALSE(adjustment_config(s).rotate_candidates);
-  s.mutable_emitter_policy()->set_rotate_candidates(true);
-  EXPECT_TRUE(adjustment_config(s).rotate_candidates);
+  ASSERT_FALSE(scenario::parse_scenario("mission { formation { circle { radius_m: 100 count: 40 } } }\n", "a.textproto", s).has_value());
+  EXPECT_FALSE(adjustment_config(s.mission()).rotate_candidates);
+  s.mutable_mission()->mutable_emitter_policy()->set_rotate_candidates(true);
+  EXPECT_TRUE(adjustment_config(s.mission()).rotate_candidates);
 }
 
 void fly(std::map<int, sim::Body>& bodies, const RoundOutcome& out) {

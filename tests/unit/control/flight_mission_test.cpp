@@ -26,7 +26,7 @@ scenario::Scenario load(const std::string& name) {
 
 FlightMission mission_of(const scenario::Scenario& s) {
   FlightGains g;
-  return FlightMission(Formation::hexagon(50), g, s.flight_plan(), "fixed-schedule", {.max_emitters = s.emitter_policy().max_emitters()});
+  return FlightMission(Formation::hexagon(50), g, s.mission().flight_plan(), "fixed-schedule", {.max_emitters = s.mission().emitter_policy().max_emitters()});
 }
 
 TEST(FlightMission, TheFlightPlanInStepsAndRounds) {
@@ -48,10 +48,10 @@ TEST(FlightMission, TheExtrapolatedTrackIsWhereTheLeaderFlies) {
   // every step in between must be exactly what it flew (noise-free IMU).
   const scenario::Scenario s = load("flight-pid");
   FlightMission m = mission_of(s);
-  const sim::KinematicLimits limits = sim::kinematic_limits(s);
-  const sim::LeaderLimits leading = sim::leader_limits(s);
+  const sim::KinematicLimits limits = sim::kinematic_limits(s.mission());
+  const sim::LeaderLimits leading = sim::leader_limits(s.mission());
   sim::Body leader;
-  leader.speed_mps = s.flight_plan().leg(0).speed_mps();
+  leader.speed_mps = s.mission().flight_plan().leg(0).speed_mps();
   double worst_heading = 0, worst_speed = 0;
   for (int step = 0; step < m.steps(); ++step) {
     const LegSpan& leg = sim::leg_at(m.legs(), step);
@@ -72,7 +72,7 @@ TEST(FlightMission, TheSteeringHeadingBlendsTheImuWithTheTurnCommanded) {
   FlightGains g;
   g.correction = false;  // commands copy the leader's turn rate: 0 until it announces one
   g.heading_smoothing = 0.5;
-  FlightMission m(Formation::hexagon(50), g, s.flight_plan(), "fixed-schedule", {.max_emitters = s.emitter_policy().max_emitters()});
+  FlightMission m(Formation::hexagon(50), g, s.mission().flight_plan(), "fixed-schedule", {.max_emitters = s.mission().emitter_policy().max_emitters()});
   m.imu(1, 0, {10.0, 0.0});
   EXPECT_EQ(*m.steering_heading(1), 0.0) << "the first reading as it is";
   m.step(0);
@@ -82,7 +82,7 @@ TEST(FlightMission, TheSteeringHeadingBlendsTheImuWithTheTurnCommanded) {
   m.imu(1, 2, {10.0, -0.02});
   EXPECT_NEAR(*m.steering_heading(1), -0.005, 1e-15);
   g.heading_smoothing = 1.0;
-  FlightMission raw(Formation::hexagon(50), g, s.flight_plan(), "fixed-schedule", {.max_emitters = s.emitter_policy().max_emitters()});
+  FlightMission raw(Formation::hexagon(50), g, s.mission().flight_plan(), "fixed-schedule", {.max_emitters = s.mission().emitter_policy().max_emitters()});
   raw.imu(1, 0, {10.0, 0.0});
   raw.step(0);
   raw.imu(1, 1, {10.0, 0.02});
@@ -388,9 +388,9 @@ TEST(FlightMission, ALostFollowerDoesNotHoldTheOthersCorrectionBack) {
   const scenario::Scenario s = load("flight-pid");
   const FlightGains g = gate_test_gains(0.05);
   const Formation f = Formation::hexagon(50);
-  const double v = s.flight_plan().leg(0).speed_mps();
+  const double v = s.mission().flight_plan().leg(0).speed_mps();
   auto speed_of_fy01 = [&](bool lose_fy06) {
-    FlightMission m(f, g, s.flight_plan(), "fixed-schedule", {.max_emitters = 2});  // the leader and two followers emit: round 2 fixes round 1's
+    FlightMission m(f, g, s.mission().flight_plan(), "fixed-schedule", {.max_emitters = 2});  // the leader and two followers emit: round 2 fixes round 1's
     if (lose_fy06) m.drone_lost(6);
     double speed = std::numeric_limits<double>::quiet_NaN();
     for (int round = 1; round <= 2; ++round) {

@@ -47,23 +47,23 @@ TEST(PolicyRegistry, EveryPolicyHasOneNameASummaryAndBuilds) {
 
 TEST(ScenarioCheck, AnUnknownPolicyIsRefusedNamingTheRegisteredOnes) {
   scenario::Scenario s = load("hexagon");
-  s.mutable_emitter_policy()->set_name("crlb_greedy");
-  const auto e = check_scenario(s, "x.textproto");
+  s.mutable_mission()->mutable_emitter_policy()->set_name("crlb_greedy");
+  const auto e = check_mission(s.mission(), "x.textproto");
   ASSERT_TRUE(e.has_value());
-  EXPECT_EQ(e->field, "emitter_policy.name");
+  EXPECT_EQ(e->field, "mission.emitter_policy.name");
   EXPECT_NE(e->what().find("x.textproto"), std::string::npos);
   EXPECT_NE(e->what().find("\"crlb_greedy\""), std::string::npos);
   EXPECT_NE(e->what().find(emitter_policy_names()), std::string::npos);
   // The loader refuses it too (the services and every command load through it).
   scenario::Scenario parsed;
-  const auto loaded = parse_checked_scenario("formation { hexagon {} } emitter_policy { name: \"greedy\" }", "y.textproto", parsed);
+  const auto loaded = parse_checked_scenario("mission { formation { hexagon {} } emitter_policy { name: \"greedy\" } }", "y.textproto", parsed);
   ASSERT_TRUE(loaded.has_value());
-  EXPECT_EQ(loaded->field, "emitter_policy.name");
+  EXPECT_EQ(loaded->field, "mission.emitter_policy.name");
   // Every registered policy flies, so a flight with either passes.
   for (const PolicyRegistration& p : emitter_policies()) {
     scenario::Scenario flight = load("flight-pid");
-    flight.mutable_emitter_policy()->set_name(std::string(p.name));
-    EXPECT_EQ(p.flies, !check_scenario(flight, "f.textproto").has_value()) << p.name;
+    flight.mutable_mission()->mutable_emitter_policy()->set_name(std::string(p.name));
+    EXPECT_EQ(p.flies, !check_mission(flight.mission(), "f.textproto").has_value()) << p.name;
   }
 }
 
@@ -81,8 +81,8 @@ void expect_same(const ErrorWeights& a, const ErrorWeights& b) {
 }
 
 TEST(FlightDefaults, AControllerWithoutGainsFliesTheTunedOnesFlightPidSpellsOut) {
-  const scenario::Scenario tuned = load("flight-pid");
-  scenario::Scenario bare = tuned;
+  const scenario::Mission tuned = load("flight-pid").mission();
+  scenario::Mission bare = tuned;
   // Only what describes the aircraft and its start is left: the controller's own values go.
   scenario::Controller c;
   c.set_correction(true);
@@ -100,7 +100,7 @@ TEST(FlightDefaults, AControllerWithoutGainsFliesTheTunedOnesFlightPidSpellsOut)
   EXPECT_EQ(a.heading_smoothing, b.heading_smoothing);
   EXPECT_GT(b.speed.kp, 0.0) << "not a zero gain: the follower is corrected";
   // A block that is given is flown as given, not merged with the defaults.
-  scenario::Scenario own = bare;
+  scenario::Mission own = bare;
   own.mutable_controller()->mutable_speed_pid()->set_kp(0.5);
   const FlightGains g = flight_gains(own);
   EXPECT_EQ(g.speed.kp, 0.5);

@@ -125,7 +125,7 @@ std::pair<double, double> flight_rms(const scenario::Scenario& s, int runs) {
   double sum = 0.0, worst = 0.0;
   MissionOverrides o;
   for (int k = 0; k < runs; ++k) {
-    o.seed = s.seed() + static_cast<std::uint64_t>(k);
+    o.seed = s.simulation().seed() + static_cast<std::uint64_t>(k);
     const double rms = run_flight_mission(s, o, true).rms_error_m;
     sum += rms;
     worst = std::max(worst, rms);
@@ -136,9 +136,9 @@ std::pair<double, double> flight_rms(const scenario::Scenario& s, int runs) {
 TEST(Flight, AScenarioWithoutGainsFliesTheTunedDefaults) {
   // A 60 m circle of 8 whose controller block says only `correction: true`: the tuned gains fly it.
   scenario::Scenario s = load("flight-circle");
-  s.mutable_formation()->mutable_circle()->set_radius_m(60);
-  s.mutable_controller()->Clear();
-  s.mutable_controller()->set_correction(true);
+  s.mutable_mission()->mutable_formation()->mutable_circle()->set_radius_m(60);
+  s.mutable_mission()->mutable_controller()->Clear();
+  s.mutable_mission()->mutable_controller()->set_correction(true);
   // Measured over these 20 seeds: mean 0.364 m, worst 0.395 m (zero gains, before the defaults: 37.7 m).
   const auto [mean, worst] = flight_rms(s, 20);
   EXPECT_LT(mean, 0.40);
@@ -148,7 +148,7 @@ TEST(Flight, AScenarioWithoutGainsFliesTheTunedDefaults) {
 TEST(Flight, FliesTheScenariosEmitterPolicy) {
   scenario::Scenario s = load("flight-pid");
   const FlightResult fixed = run_flight_mission(s, {}, true);
-  s.mutable_emitter_policy()->set_name("crlb-greedy");
+  s.mutable_mission()->mutable_emitter_policy()->set_name("crlb-greedy");
   const FlightResult greedy = run_flight_mission(s, {}, true);
   ASSERT_EQ(fixed.rounds.size(), greedy.rounds.size());
   int different = 0;

@@ -30,7 +30,7 @@ struct LeaderLimits {
   double accel_mps2 = 0.0;         // speed change per second (at most the airframe's)
   double turn_accel_rad_s2 = 0.0;  // turn-rate change per second; 0: at once
 };
-LeaderLimits leader_limits(const scenario::Scenario& s);
+LeaderLimits leader_limits(const scenario::Mission& m);
 
 // What the leader announces with its emission at `step`: its IMU, its turn rate, and the plan's leg.
 control::LeaderTrack leader_track(int step, const Body& leader, const control::ImuState& imu, const control::LegSpan& leg,

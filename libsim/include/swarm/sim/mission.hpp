@@ -30,8 +30,8 @@ struct MissionOverrides {
   std::optional<bool> individual;      // estimation mode
   std::optional<std::string> policy;  // a registered emitter policy
   std::optional<int> max_rounds;       // the scenario's stop.max_rounds
-  std::optional<double> outlier_fraction;  // the scenario's noise.outlier_fraction
-  std::optional<double> outlier_deg;       // and noise.outlier_deg
+  std::optional<double> outlier_fraction;  // the scenario's simulation.disturbance.outlier_fraction
+  std::optional<double> outlier_deg;       // and simulation.disturbance.outlier_deg
   std::optional<double> quiet_below_m;     // the scenario's emitter_policy.quiet_below_m
 };
 
@@ -79,7 +79,7 @@ struct MissionResult {
 
 // The scenario's sensor: its measurement model, bearing noise (σ overridable) and attitude jitter.
 SensorModel sensor_model(const scenario::Scenario& s, const MissionOverrides& overrides = {});
-KinematicLimits kinematic_limits(const scenario::Scenario& s);
+KinematicLimits kinematic_limits(const scenario::Mission& m);
 
 // One emission: every drone not in `emitters` measures them from the truth.
 control::RoundMeasurements measure_round(int round, std::vector<int> emitters, const std::map<int, Body>& bodies,

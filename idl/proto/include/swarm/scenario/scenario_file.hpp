@@ -34,12 +34,9 @@ std::optional<LoadError> load_scenario(const std::string& path, Scenario& out);
 // The same for text already in memory; `name` stands for the file in messages.
 std::optional<LoadError> parse_scenario(const std::string& text, const std::string& name, Scenario& out);
 
-// The part of a scenario the services (positioning, formation) may read: everything but the
-// simulator's truth. Cleared: the initial positions and their random deviations, the attitude
-// disturbance, and the seed (which draws both and the noise). Kept: the formation, emitter policy,
-// references, controller, stop criteria, measurement model and the sensor's stated noise, the
-// airframes' limits and the flight plan.
-Scenario mission_only(const Scenario& s);
+// A scenario file's mission only (what the services read): loaded and validated as a whole, the
+// simulation part (initial positions, seed, disturbances) is dropped before anything is returned.
+std::optional<LoadError> load_mission(const std::string& path, Mission& out);
 
 // The ids of the drones the formation defines, in slot order.
 std::vector<int> formation_ids(const Formation& formation);

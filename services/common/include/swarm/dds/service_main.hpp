@@ -43,9 +43,9 @@ std::vector<int> drone_ids(const std::string& user_data);
 
 // Loads the scenario or throws std::runtime_error with the loader's file:line:col message.
 scenario::Scenario load_scenario_or_throw(const std::string& path);
-// The same, keeping only what a service may read (scenario::mission_only): positioning and
-// formation never hold the simulator's truth, even when handed a whole scenario file.
-scenario::Scenario load_mission_or_throw(const std::string& path);
+// The scenario file's mission only (scenario::load_mission): a service is never handed the
+// simulation's truth, even when pointed at a whole scenario file.
+scenario::Mission load_mission_or_throw(const std::string& path);
 
 // Where a signal finds the running service: set() registers how to stop it (and stops it at once if
 // a signal came first); clear() before the service object goes.
