@@ -37,6 +37,8 @@ add_library(swarmctl_dds
 target_link_libraries(swarmctl_dds PUBLIC swarmctl_core swarm::dds swarm::recording PRIVATE swarm_state_io fmt::fmt spdlog::spdlog swarm_flags)
 target_compile_definitions(swarmctl_dds PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(swarmctl main.cpp)
+# The executable: main and one file per command, each registering its own options.
+file(GLOB SWARMCTL_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
+add_executable(swarmctl main.cpp ${SWARMCTL_COMMANDS})
 target_link_libraries(swarmctl PRIVATE swarmctl_dds CLI11::CLI11 spdlog::spdlog swarm_flags)
 install(TARGETS swarmctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
