@@ -1,5 +1,7 @@
 #include "swarm/scenario/scenario_file.hpp"
 
+#include "swarm/scenario/shapes.hpp"
+
 #include <fmt/format.h>
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
@@ -38,6 +40,9 @@ class Locator {
   };
 
   LoadError error(const Message& root, std::initializer_list<Step> path, const std::string& message) const {
+    return error(root, std::vector<Step>(path), message);
+  }
+  LoadError error(const Message& root, const std::vector<Step>& path, const std::string& message) const {
     const TextFormat::ParseInfoTree* tree = &root_;
     const Message* msg = &root;
     std::string dotted;
@@ -67,9 +72,7 @@ class Locator {
 };
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
-bool length(double v) { return finite_positive(v) && v <= kMaxLengthM; }
 bool coordinate(double v) { return std::isfinite(v) && std::abs(v) <= kMaxLengthM; }
-const std::string kLength = fmt::format("must be a positive number of metres, at most {:g}", kMaxLengthM);
 
 std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
   const Mission& m = s.mission();
@@ -77,36 +80,14 @@ std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
   if (!m.has_formation() || m.formation().shape_case() == Formation::SHAPE_NOT_SET)
     return at.error(s, {{"mission"}, {"formation"}}, "a scenario needs a mission with a formation (circle, cone, hexagon or slots)");
   const Formation& f = m.formation();
-  switch (f.shape_case()) {
-    case Formation::kCircle:
-      if (!length(f.circle().radius_m())) return at.error(s, {{"mission"}, {"formation"}, {"circle"}, {"radius_m"}}, "radius_m " + kLength);
-      if (f.circle().count() < 3 || f.circle().count() > kMaxDrones - 1)
-        return at.error(s, {{"mission"}, {"formation"}, {"circle"}, {"count"}},
-                        fmt::format("count must be in [3, {}]: a formation has at most {} drones (the centre and the circle)", kMaxDrones - 1, kMaxDrones));
-      break;
-    case Formation::kCone:
-      if (f.cone().rows() < 2 || f.cone().rows() > 40) return at.error(s, {{"mission"}, {"formation"}, {"cone"}, {"rows"}}, "rows must be in [2, 40]");
-      if (!length(f.cone().spacing_m())) return at.error(s, {{"mission"}, {"formation"}, {"cone"}, {"spacing_m"}}, "spacing_m " + kLength);
-      break;
-    case Formation::kHexagon:
-      if (!length(f.hexagon().spacing_m())) return at.error(s, {{"mission"}, {"formation"}, {"hexagon"}, {"spacing_m"}}, "spacing_m " + kLength);
-      break;
-    case Formation::kSlots: {
-      if (f.slots().slot_size() < 3 || f.slots().slot_size() > kMaxDrones)
-        return at.error(s, {{"mission"}, {"formation"}, {"slots"}}, fmt::format("a slot list needs 3 to {} slots, not {}", kMaxDrones, f.slots().slot_size()));
-      std::set<int> ids;
-      for (int i = 0; i < f.slots().slot_size(); ++i) {
-        const Slot& slot = f.slots().slot(i);
-        if (!slot.has_id() || slot.id() < 0 || slot.id() > kMaxDroneId)
-          return at.error(s, {{"mission"}, {"formation"}, {"slots"}, {"slot", i}, {"id"}}, fmt::format("every slot needs an id in [0, {}]", kMaxDroneId));
-        if (!ids.insert(slot.id()).second)
-          return at.error(s, {{"mission"}, {"formation"}, {"slots"}, {"slot", i}, {"id"}}, fmt::format("slot id {} is used twice", slot.id()));
-        if (!coordinate(slot.x_m()) || !coordinate(slot.y_m()))
-          return at.error(s, {{"mission"}, {"formation"}, {"slots"}, {"slot", i}}, fmt::format("slot coordinates must be finite, within ±{:g} m", kMaxLengthM));
-      }
-      break;
-    }
-    case Formation::SHAPE_NOT_SET: break;
+  const ShapeRegistration* shape = shape_of(f);
+  if (!shape) return at.error(s, {{"mission"}, {"formation"}}, "the formation's shape is not a registered one");
+  if (const auto problem = shape->check(f)) {
+    // Named from the scenario's root: mission.formation.<shape>.<the shape's path>.
+    const std::string name(shape->name);
+    std::vector<Locator::Step> path{{"mission"}, {"formation"}, {name.c_str()}};
+    for (const auto& [field, index] : problem->path) path.push_back({field.c_str(), index});
+    return at.error(s, path, problem->message);
   }
   const std::vector<int> ids = formation_ids(f);
   auto known = [&](int id) { return std::find(ids.begin(), ids.end(), id) != ids.end(); };
@@ -207,21 +188,8 @@ std::string LoadError::what() const {
 
 std::vector<int> formation_ids(const Formation& f) {
   std::vector<int> ids;
-  switch (f.shape_case()) {
-    case Formation::kCircle:
-      for (int k = 0; k <= f.circle().count(); ++k) ids.push_back(k);
-      break;
-    case Formation::kCone:
-      for (int k = 1; k <= f.cone().rows() * (f.cone().rows() + 1) / 2; ++k) ids.push_back(k);
-      break;
-    case Formation::kHexagon:
-      for (int k = 0; k <= 6; ++k) ids.push_back(k);
-      break;
-    case Formation::kSlots:
-      for (const Slot& s : f.slots().slot()) ids.push_back(s.id());
-      break;
-    case Formation::SHAPE_NOT_SET: break;
-  }
+  if (const ShapeRegistration* shape = shape_of(f))
+    for (const ShapeSlot& slot : shape->layout(f).slots) ids.push_back(slot.id);
   return ids;
 }
 

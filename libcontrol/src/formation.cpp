@@ -20,50 +20,10 @@ double nearest_neighbour(const std::vector<Slot>& slots) {
 
 }  // namespace
 
-Formation Formation::circle(double radius_m, int count) {
+Formation Formation::from_layout(const scenario::ShapeLayout& layout) {
   Formation f;
-  f.kind_ = Kind::circle;
-  f.slots_.push_back({0, Vec2::Zero()});
-  for (int k = 1; k <= count; ++k) {
-    const double a = 2.0 * std::numbers::pi * (k - 1) / count;
-    f.slots_.push_back({k, Vec2(radius_m * std::cos(a), radius_m * std::sin(a))});
-  }
-  f.origin_ = 0;
-  f.axis_ = 1;
-  f.radius_ = radius_m;
-  f.spacing_ = nearest_neighbour(f.slots_);
-  return f;
-}
-
-Formation Formation::cone(int rows, double spacing_m) {
-  Formation f;
-  f.kind_ = Kind::cone;
-  const double row_step = spacing_m * std::sqrt(3.0) / 2.0;
-  int id = 1;
-  for (int r = 0; r < rows; ++r)
-    for (int j = 0; j <= r; ++j)
-      f.slots_.push_back({id++, Vec2((rows - 1 - r) * row_step, spacing_m * (0.5 * r - j))});
-  // Origin: the base drone nearest the middle of the base row (FY13 for five rows).
-  const int base_first = rows * (rows - 1) / 2 + 1;
-  f.origin_ = base_first + (rows - 1) / 2;
-  f.axis_ = 1;
-  // Shift so the origin drone sits at (0, 0) (it already does for an odd number of rows).
-  const Vec2 shift = f.slots_[f.origin_ - 1].position;
-  for (Slot& s : f.slots_) s.position -= shift;
-  f.spacing_ = spacing_m;
-  return f;
-}
-
-Formation Formation::hexagon(double spacing_m) {
-  Formation f = circle(spacing_m, 6);
-  f.kind_ = Kind::hexagon;
-  return f;
-}
-
-Formation Formation::from_slots(std::vector<Slot> slots) {
-  Formation f;
-  f.kind_ = Kind::slots;
-  f.slots_ = std::move(slots);
+  f.description_ = layout.description;
+  for (const scenario::ShapeSlot& s : layout.slots) f.slots_.push_back({s.id, Vec2(s.x_m, s.y_m)});
   auto nearest_to = [&](const Vec2& p, int skip) {
     int best = -1;
     double d = std::numeric_limits<double>::infinity();
@@ -74,10 +34,38 @@ Formation Formation::from_slots(std::vector<Slot> slots) {
       }
     return best;
   };
-  f.origin_ = nearest_to(Vec2::Zero(), -1);
-  f.axis_ = nearest_to(*f.slot(f.origin_), f.origin_);
-  f.spacing_ = nearest_neighbour(f.slots_);
+  f.origin_ = layout.origin >= 0 ? layout.origin : nearest_to(Vec2::Zero(), -1);
+  f.axis_ = layout.axis >= 0 ? layout.axis : nearest_to(*f.slot(f.origin_), f.origin_);
+  f.spacing_ = layout.spacing_m > 0.0 ? layout.spacing_m : nearest_neighbour(f.slots_);
+  f.radius_ = layout.radius_m;
   return f;
+}
+
+Formation Formation::circle(double radius_m, int count) {
+  scenario::Formation spec;
+  spec.mutable_circle()->set_radius_m(radius_m);
+  spec.mutable_circle()->set_count(count);
+  return from_layout(scenario::shape_layout(spec));
+}
+
+Formation Formation::cone(int rows, double spacing_m) {
+  scenario::Formation spec;
+  spec.mutable_cone()->set_rows(rows);
+  spec.mutable_cone()->set_spacing_m(spacing_m);
+  return from_layout(scenario::shape_layout(spec));
+}
+
+Formation Formation::hexagon(double spacing_m) {
+  scenario::Formation spec;
+  spec.mutable_hexagon()->set_spacing_m(spacing_m);
+  return from_layout(scenario::shape_layout(spec));
+}
+
+Formation Formation::from_slots(std::vector<Slot> slots) {
+  scenario::ShapeLayout layout;
+  for (const Slot& s : slots) layout.slots.push_back({s.id, s.position.x(), s.position.y()});
+  layout.description = fmt::format("{} slots", slots.size());
+  return from_layout(layout);
 }
 
 std::vector<int> Formation::ids() const {
@@ -92,14 +80,5 @@ std::optional<Vec2> Formation::slot(int id) const {
   return std::nullopt;
 }
 
-std::string Formation::describe() const {
-  switch (kind_) {
-    case Kind::circle: return fmt::format("circle of {} around FY00, radius {} m", slots_.size() - 1, radius_);
-    case Kind::cone: return fmt::format("cone of {} drones, spacing {} m", slots_.size(), spacing_);
-    case Kind::hexagon: return fmt::format("hexagon cell, side {} m", radius_);
-    case Kind::slots: return fmt::format("{} slots", slots_.size());
-  }
-  return "formation";
-}
 
 }  // namespace swarm::control

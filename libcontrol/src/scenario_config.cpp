@@ -33,17 +33,7 @@ std::optional<scenario::LoadError> load_checked_mission(const std::string& path,
 }
 
 Formation formation_from_spec(const scenario::Formation& spec) {
-  switch (spec.shape_case()) {
-    case scenario::Formation::kCircle: return Formation::circle(spec.circle().radius_m(), spec.circle().count());
-    case scenario::Formation::kCone: return Formation::cone(spec.cone().rows(), spec.cone().spacing_m());
-    case scenario::Formation::kHexagon: return Formation::hexagon(spec.hexagon().spacing_m());
-    case scenario::Formation::kSlots: {
-      std::vector<Slot> slots;
-      for (const auto& s : spec.slots().slot()) slots.push_back({s.id(), Vec2(s.x_m(), s.y_m())});
-      return Formation::from_slots(std::move(slots));
-    }
-    case scenario::Formation::SHAPE_NOT_SET: break;
-  }
+  if (const scenario::ShapeRegistration* shape = scenario::shape_of(spec)) return Formation::from_layout(shape->layout(spec));
   return Formation::from_slots({});
 }
 

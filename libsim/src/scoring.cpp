@@ -24,8 +24,8 @@ FormationScore score(const control::Formation& formation, const std::map<int, Ei
   }
   s.rms_slot_error_m = n ? std::sqrt(sum_sq / n) : 0.0;
 
-  using Kind = control::Formation::Kind;
-  if (formation.kind() != Kind::circle && formation.kind() != Kind::hexagon) return s;
+  // A ring around the origin drone (circle, hexagon): how evenly it is held too.
+  if (!(formation.radius_m() > 0.0)) return s;
   const auto centre = positions.find(formation.origin_id());
   if (centre == positions.end()) return s;
   std::vector<double> radii, angles;

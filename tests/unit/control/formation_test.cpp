@@ -40,7 +40,7 @@ TEST(Formation, HexagonCellIsSixAroundTheCentre) {
   ASSERT_EQ(f.size(), 7u);
   for (int k = 1; k <= 6; ++k) EXPECT_NEAR(f.slot(k)->norm(), 50.0, 1e-9);
   EXPECT_NEAR((*f.slot(1) - *f.slot(2)).norm(), 50.0, 1e-9) << "side equals radius";
-  EXPECT_EQ(f.kind(), Formation::Kind::hexagon);
+  EXPECT_EQ(f.describe(), "hexagon cell, side 50 m");
 }
 
 TEST(Formation, SlotListPicksOriginNearestZeroAndAxisNearestOrigin) {

@@ -1,8 +1,10 @@
 #pragma once
-// Formation specs: the slots drones should occupy, in the formation frame (origin at the origin drone,
-// +x towards the axis drone). Circle, cone (triangular lattice), hexagon cell, or any slot list.
+// Formations: the slots drones should occupy, in the formation frame (origin at the origin drone,
+// +x towards the axis drone), laid out by a registered shape (swarm/scenario/shapes.hpp: circle,
+// cone, hexagon cell, any slot list).
 
 #include "swarm/positioning/measurement.hpp"
+#include "swarm/scenario/shapes.hpp"
 
 #include <optional>
 #include <string>
@@ -19,8 +21,9 @@ struct Slot {
 
 class Formation {
  public:
-  enum class Kind { circle, cone, hexagon, slots };
-
+  // A shape's layout: its slots, origin and axis drones (or the nearest ones), spacing and radius.
+  static Formation from_layout(const scenario::ShapeLayout& layout);
+  // The registered shapes' layouts by their parameters (what a scenario's formation block says).
   // FY00 at the centre, `count` drones on the circle, FY01 on +x, numbered counter-clockwise.
   static Formation circle(double radius_m, int count);
   // Triangular lattice of `rows` rows, FY01 at the apex on +x, origin at the middle of the base row
@@ -31,19 +34,18 @@ class Formation {
   // Any slot list; the origin drone is the slot nearest (0, 0), the axis drone the nearest other one.
   static Formation from_slots(std::vector<Slot> slots);
 
-  [[nodiscard]] Kind kind() const { return kind_; }
   [[nodiscard]] const std::vector<Slot>& slots() const { return slots_; }
   [[nodiscard]] std::vector<int> ids() const;
   [[nodiscard]] std::optional<Vec2> slot(int id) const;
   [[nodiscard]] int origin_id() const { return origin_; }  // always emits (FY00's role)
   [[nodiscard]] int axis_id() const { return axis_; }      // +x of the frame (FY01's role)
   [[nodiscard]] double spacing_m() const { return spacing_; }  // nearest-neighbour distance
-  [[nodiscard]] double radius_m() const { return radius_; }    // circle and hexagon
+  [[nodiscard]] double radius_m() const { return radius_; }    // a ring around the origin (circle, hexagon); 0: none
   [[nodiscard]] std::size_t size() const { return slots_.size(); }
-  [[nodiscard]] std::string describe() const;
+  [[nodiscard]] const std::string& describe() const { return description_; }
 
  private:
-  Kind kind_ = Kind::slots;
+  std::string description_;
   std::vector<Slot> slots_;
   int origin_ = 0;
   int axis_ = 1;
