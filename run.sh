@@ -80,7 +80,8 @@ case "${1:-}" in
     fi
     # The sanitizer build compiles at the lowest priority while the release tests run: those mostly
     # wait on DDS rounds and timers (about 0.7 of a core), and a nice-19 compiler yields to them
-    # at once. It took 4:45 of CI's 21:37 when it ran after them.
+    # at once; run after them, it would add its whole build time to the run's
+    # (docs/results/2026-12-18-ci-durations.md).
     mkdir -p build-asan
     asan_log=build-asan/build.log
     log "asan build in the background, at nice 19 (log: $asan_log)"

@@ -127,7 +127,8 @@ BENCHMARK(BM_Estimate_WithHistory)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark
 // Wall time: the policy scores on one thread per core (the CPU column would count the main one only).
 BENCHMARK(BM_Schedule_WithHistory)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
 // The same estimate at round 40: the history couples every drone with every drone that emitted in
-// the rounds it kept, so a round costs more the longer the mission has run (docs/results).
+// the rounds it kept, so a round costs more the longer the mission has run
+// (docs/results/2026-12-22-solver-benchmarks.md).
 void BM_Estimate_LateInTheMission(benchmark::State& s) { round_cost_with_history(s, Part::estimate, 40); }
 BENCHMARK(BM_Estimate_LateInTheMission)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(1);
 

@@ -8,7 +8,8 @@
 // The round between the services' round and this one is what the services add: the emitter policy,
 // the solve, their bookkeeping and logs. SWARM_FLOOR_IN_LISTENER=1 in the environment answers each
 // sample on Fast DDS's listener thread instead of a logic thread, SWARM_FLOOR_SIGNAL_OFF_PATH=1 has
-// the listeners measure without waiting for the simulated signals (designs measured: docs/results).
+// the listeners measure without waiting for the simulated signals (designs measured:
+// docs/results/2026-12-22-round-latency.md).
 
 #include <map>
 #include <string>

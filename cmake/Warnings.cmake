@@ -11,9 +11,9 @@ endif()
 if(SWARM_WERROR)
   target_compile_options(swarm_flags INTERFACE -Werror)
 endif()
-# UBSan's alignment and null checks doubled the compile time of the Eigen-heavy sources (locate.cpp
-# 22 s -> 49 s at -O1): left out. ASan still stops at a null dereference (SEGV with its stack), and
-# x86 does not fault on misalignment; every other UBSan check stays.
+# UBSan's alignment and null checks about double the compile time of the Eigen-heavy sources: left
+# out. ASan still stops at a null dereference (SEGV with its stack), and x86 does not fault on
+# misalignment; every other UBSan check stays.
 if(SWARM_SANITIZE)
   target_compile_options(swarm_flags INTERFACE -fsanitize=address,undefined -fno-sanitize=alignment,null
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -1,5 +1,5 @@
-# Test code itself at -O1 (the libraries it tests keep the build type's -O3): a third less compile
-# time for the test sources, which were a third of CI's release build.
+# Test code itself at -O1 (the libraries it tests keep the build type's -O3): the test sources are a
+# large part of the release build, and compile faster at -O1.
 add_compile_options($<$<CONFIG:Release>:-O1>)
 
 find_package(GTest REQUIRED)
@@ -46,7 +46,7 @@ if(NOT SWARM_SANITIZE)
   add_dependencies(dds_mission_test swarm-drone swarm-drone-sim swarm-positioning swarm-formation swarmctl)
   gtest_discover_tests(dds_mission_test PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 
-  # Faults (issue 13): services killed and restarted mid-mission. (One label: gtest_discover_tests
+  # Faults: services killed and restarted mid-mission. (One label: gtest_discover_tests
   # flattens a list of labels into the property list, and the properties after it are lost.)
   add_executable(dds_fault_test integration/fault_test.cpp)
   target_include_directories(dds_fault_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -55,7 +55,7 @@ if(NOT SWARM_SANITIZE)
   add_dependencies(dds_fault_test swarm-drone swarm-drone-sim swarm-positioning swarm-formation swarmctl)
   gtest_discover_tests(dds_fault_test PROPERTIES LABELS fault RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 
-  # DDS Security (issue 15): secure missions with make-pki.sh's PKI, outsiders, refused certificates,
+  # DDS Security: secure missions with make-pki.sh's PKI, outsiders, refused certificates,
   # roles and impersonation.
   add_executable(dds_security_test security/security_test.cpp)
   target_include_directories(dds_security_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration ${CMAKE_CURRENT_SOURCE_DIR}/support)

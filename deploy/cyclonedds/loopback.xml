@@ -5,9 +5,9 @@
   for participant indices 0..119 (the same RTPS port mapping). Nothing leaves the machine.
 
   SPDPInterval: Fast DDS learns of a participant only from its SPDP announcements, and Cyclone's
-  default period is 30 s: an observer started before the services (its first announcements went to
-  ports nobody had bound yet) stayed unknown to them for up to 30 s, and missed a mission that took
-  one second (seen in the interop test: 3 runs in 4). Every 0.5 s, 120 ports, on loopback only.
+  default period is 30 s: an observer started before the services (its first announcements go to
+  ports nobody has bound yet) stays unknown to them for up to 30 s, and misses a mission that takes
+  one second (docs/results/2026-12-22-faults.md). Every 0.5 s, 120 ports, on loopback only.
 
   Use:  CYCLONEDDS_URI=file://$PWD/deploy/cyclonedds/loopback.xml <a Cyclone DDS program>
 -->

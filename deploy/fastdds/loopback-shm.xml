@@ -14,8 +14,8 @@
   only (metatrafficUnicastLocatorList), user data over shared memory: the default of Fast DDS 2.10.2
   and later ("no metatraffic over SHM", eProsima/Fast-DDS#3753), not of 2.9.1. With discovery over
   the default SHM port (512 KB, 512 message slots, overflows dropped silently) a secure mission of
-  12 participants lost builtin traffic: endpoints stayed unmatched and the mission failed to start
-  in 2 of 2 runs (48 s each); with it over UDP and a larger segment, 4 of 4 converged in 5 s.
+  12 participants loses builtin traffic: endpoints stay unmatched and the mission does not start
+  (docs/results/2026-12-18-security.md).
 
   Use:  FASTRTPS_DEFAULT_PROFILES_FILE=deploy/fastdds/loopback-shm.xml swarm-formation ...
   (Fast DDS 2.9 reads FASTRTPS_DEFAULT_PROFILES_FILE; the services call load_profiles() first.)

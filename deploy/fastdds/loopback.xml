@@ -29,8 +29,8 @@
         <!-- up to 120 participants per domain on one host (the port rule allows no more) -->
         <maxInitialPeersRange>120</maxInitialPeersRange>
         <!-- 4 MB socket buffers (the kernel's rmem_max here; the default is 208 kB): a round of 1000
-             drones' measurements arrives in one burst, and with the default the kernel dropped
-             26 000 datagrams in a 30-round mission, each repaired a heartbeat (100 ms) later -->
+             drones' measurements arrives in one burst, and with the default the kernel drops
+             thousands of datagrams a mission, each repaired a heartbeat (100 ms) later -->
         <sendBufferSize>4194304</sendBufferSize>
         <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>

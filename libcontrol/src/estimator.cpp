@@ -329,7 +329,7 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
         return static_cast<int>(std::find(w.emitters.begin(), w.emitters.end(), id) - w.emitters.begin());
       };
       // Only entries between this round's emitters: a signal announced by a drone outside the
-      // round's plan is known by number but is no emitter of the window (fuzzing found the index).
+      // round's plan is known by number but is no emitter of the window (its index is past them).
       const int k = static_cast<int>(w.emitters.size());
       for (std::size_t e = 0; e < m.angles.size(); ++e) {
         const int i = index_of(m.angles[e].a), j = index_of(m.angles[e].b);
@@ -373,8 +373,7 @@ bool SwarmEstimator::solve_window(const SwarmBelief& beliefs, const std::map<int
   const double gate = positioning::detection_sigmas(static_cast<int>(measured), kFalseGatePerSolve);  // on normalised residuals
   for (const auto& start : starts) {
     // The start is all that differs between attempts: the window is solved in place, and copied
-    // only once a gross error must leave it (at 1000 drones a copy per attempt, history included,
-    // was tens of thousands of allocations a round).
+    // only once a gross error must leave it (a copy per attempt would copy the history with it).
     net.nodes = start;
     std::optional<positioning::NetworkProblem> pruned;
     std::vector<std::pair<std::size_t, std::size_t>> removed;
@@ -581,9 +580,7 @@ RoundEstimates SwarmEstimator::estimate(const RoundMeasurements& round, const Sw
     }
 
   // 2. Jointly over the window of recent rounds, anchored on the trusted drones. No priors from the
-  //    beliefs: they came from these same measurements. (Measured at σ = 0.1° on cumcm-q1-3: beliefs
-  //    as priors with a one-round window give a mean final error of 0.80 m, the three-round window
-  //    without them 0.18 m.)
+  //    beliefs: they came from these same measurements, which they would count twice.
   if (cooperative_) {
     WindowRound w{round.round, round_emitters, {}, round.odometry};
     for (const ReceiverMeasurement& m : receivers)

@@ -72,8 +72,8 @@ void FlightMission::imu(int drone, int step, const ImuState& state) {
   catching_up_.erase(drone);  // the service passes the states of the step under way only
   // The heading the controller steers on: the IMU's, blended with the heading the last command turned
   // it to (a complementary filter; heading_smoothing = 1 takes the IMU as it is). The heading loop's
-  // Δρ term (seed eq. (26)) turns heading noise into yaw commands: a follower on its slot was steered
-  // off it by the IMU's jitter alone.
+  // Δρ term (seed eq. (26)) turns heading noise into yaw commands: unblended, the IMU's jitter alone
+  // steers a follower on its slot off it.
   ImuState smoothed = state;
   if (const auto last = imu_.find(drone); last != imu_.end() && gains_.heading_smoothing < 1.0) {
     const auto yaw = yaw_commanded_.find(drone);

@@ -43,8 +43,8 @@ double lower_gamma_p(double a, double x) {
 double chi_square_cdf(double x, int dof) { return lower_gamma_p(0.5 * dof, 0.5 * x); }
 
 double chi_square_quantile(double probability, int dof) {
-  // A bisection over the incomplete gamma costs ~10 µs, and callers (every fix's gate, every window
-  // check) ask for the same few (probability, dof) pairs: remember the last few.
+  // A bisection evaluates the incomplete gamma some forty times, and callers (every fix's gate,
+  // every window check) ask for the same few (probability, dof) pairs: remember the last few.
   struct Entry {
     double probability = -1.0;
     int dof = -1;

@@ -39,8 +39,8 @@ bool anchored(const NetworkProblem& p, int node) { return node < static_cast<int
 // The columns in a fill-reducing order, found on the graph of the unknowns (a node's two columns and
 // an observation's heading are one vertex each; two vertices are adjacent when one observation or
 // one information block involves both) instead of on the normal matrix's columns: the factor then
-// needs no permutation of its own (PreorderedLdlt). Ordering the matrix's columns was 4.9 ms of a
-// 1000-drone round with history, on a graph with four times the entries.
+// needs no permutation of its own (PreorderedLdlt), and the graph ordered has about a quarter of the
+// matrix's entries (docs/results/2026-12-22-solver-benchmarks.md).
 std::vector<int> fill_reducing_order(const NetworkProblem& p, bool bearings) {
   const int n = static_cast<int>(p.nodes.size());
   const int v = n + (bearings ? static_cast<int>(p.observations.size()) : 0);
@@ -182,7 +182,7 @@ void local_system(const NetworkProblem& p, const Layout& l, const State& s, std:
   }
   // A measurement's Jacobian row has at most six non-zero entries, at columns known from the
   // measurement: added to the local normal equations as they are (scanning a dense row for them
-  // was a tenth of the solve at 1000 drones).
+  // would visit every column for every measurement).
   struct Entry {
     int col;
     double value;
@@ -376,7 +376,7 @@ std::optional<SelectedInverse> covariances(const NetworkProblem& p, const Layout
       continue;
     }
     // From the selected inverse; a node whose two columns the pattern does not tie (no observation
-    // touches it) by two solves of the factor, as before it.
+    // touches it) by two solves of the factor.
     std::optional<Eigen::Matrix2d> block = inverse ? inverse->block(c) : std::nullopt;
     if (!block && ldlt.info() == Eigen::Success) {
       block.emplace();
@@ -432,7 +432,7 @@ std::optional<Error> check(const NetworkProblem& p) {
     if (ob.receiver < 0 || ob.receiver >= n) return make_error(ErrorCode::unknown_emitter, "network: receiver node out of range");
     for (int e : ob.emitters)
       if (e < 0 || e >= n || e == ob.receiver) return make_error(ErrorCode::unknown_emitter, "network: emitter node out of range");
-    // Measurements index the observation's emitters (found by fuzzing: an index past them was read).
+    // Measurements index the observation's emitters: an index past them would be read out of bounds.
     const int k = static_cast<int>(ob.emitters.size());
     auto in_range = [k](int i) { return i >= 0 && i < k; };
     for (const IndexedAngle& a : ob.angles)
@@ -498,8 +498,8 @@ Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& 
   Normal trial = normal;
   NetworkSolution out;
   // τ = 1e-6: Madsen, Nielsen & Tingleff's choice for a start believed good (every start here is a
-  // belief, a fix or a slot near the answer); 1e-3 spent the first iterations only undamping
-  // (1000 drones with history: 83 → 64 ms a round, 100: 5.5 → 4.8 ms).
+  // belief, a fix or a slot near the answer); 1e-3 spends the first iterations only undamping
+  // (docs/results/2026-12-22-solver-benchmarks.md).
   detail::GainDamping damping(1e-6);
   PreorderedLdlt ldlt;
   SparseMatrix damped = pattern.matrix;
@@ -533,7 +533,7 @@ Result<NetworkSolution> solve_network(const NetworkProblem& p, const MlOptions& 
     const double predicted = delta.dot(normal.rhs) + delta.dot(damping_diagonal.cwiseProduct(delta));
     // At the minimum to rounding: the step promises less than the cost's own rounding (with an
     // information prior, xᵀΛx − 2ηᵀx + c cancels large terms: at 1000 drones the cost of a state
-    // scattered by 1e-9 of itself, and nine of twenty iterations were rejected steps promising 1e-14).
+    // scatters by 1e-9 of itself, and without this test a solve ends in rejected steps promising 1e-14).
     if (predicted <= 1e-12 * normal.sum_squared) {
       out.converged = true;
       break;
@@ -590,8 +590,8 @@ Result<InformationPrior> linearize_network(const NetworkProblem& p, const std::v
   const State s = start_state(q);  // headings at their best fit for these positions
   const bool bearings = q.model == MeasurementModel::bearings;
   // Per node pair, Σ over observations of the (heading-marginalised) local normal blocks.
-  // Collected in observation order, then sorted (stably: each pair's sum keeps that order) and merged:
-  // a tree of ~25 k blocks was 1.3 ms of a 1000-drone round.
+  // Collected in observation order, then sorted (stably: each pair's sum keeps that order) and merged,
+  // cheaper than summing in a tree (~25 k blocks at 1000 drones).
   struct Contribution {
     int row, col;
     Eigen::Matrix2d value;

@@ -125,7 +125,7 @@ Result<CompiledRequest> compile_request(const LocateRequest& request) {
     problem.model = MeasurementModel::pair_angles;
     for (std::size_t i = 0; i < request.angles.size(); ++i) {
       const PairAngle& m = request.angles[i];
-      // Named only in an error (formatting it for every measurement was 6000 strings a 1000-drone round).
+      // Named only in an error (formatting it for every measurement would cost a string per angle).
       const auto where = [&] { return fmt::format("angle {} ({}, {})", i, describe(m.a), describe(m.b)); };
       if (!std::isfinite(m.rad) || m.rad <= 0.0 || m.rad >= std::numbers::pi)
         return make_error(ErrorCode::invalid_angle, fmt::format("{} = {} rad is not in (0, π)", where(), m.rad));

@@ -27,8 +27,8 @@ void SelectedInverse::build(const Eigen::SparseMatrix<double>& l, const Eigen::V
   below_.assign(n, {});
   // Σ_k Z_ik L_kj for every row i of column j, by walking the Z columns of the rows k of column j
   // once each (Z_ik with i > k is in Z's column k, with i < k in column i: each pair is met once and
-  // serves both), with `where` marking column j's rows. The pairwise binary searches this replaces
-  // were 20 ms of a 1000-drone round with history (its columns hold every emitter ever).
+  // serves both), with `where` marking column j's rows: no binary search per pair, dear in the long
+  // columns of a window with history (they hold every emitter ever).
   std::vector<int> where(n, -1);
   std::vector<double> acc;
   for (int j = n - 1; j >= 0; --j) {

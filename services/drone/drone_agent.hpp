@@ -39,7 +39,7 @@ struct DroneAgentOptions {
   // no reader has matched this process's measurements for this long, the agent ends with
   // kNewParticipant and swarm-drone starts it again on a new participant, which every peer
   // discovers and authenticates anew. It mends the stuck pair of Fast DDS 2.9.1's SecurityManager
-  // race (docs/operations.md "Security"); 0 turns it off.
+  // race (docs/operations.md "Faults"); 0 turns it off.
   std::chrono::milliseconds unmatched_timeout{4000};
 };
 
@@ -88,8 +88,9 @@ class DroneAgent {
   // Runs `action` once the state that says it happened is in the state file. Adjusting, the saves
   // of a burst of samples (a round's commands for a hundred hosted drones) become one: actions wait
   // in order until the loop is idle, then one save, the actions, and one save of what they changed
-  // (profiled at 100 drones per process: three whole-file saves per drone per round were 75 % of
-  // its CPU). Flying, at once: a step's measurement is taken where the drone is before the step.
+  // (three whole-file saves per drone per round would be most of a 100-drone process's CPU:
+  // docs/results/2026-12-18-scaling-1000.md). Flying, at once: a step's measurement is taken where
+  // the drone is before the step.
   void after_saving(std::function<void()> action);
   void flush();                              // the coalesced save, then the actions waiting for it
   void save();                               // to the state file, when there is one

@@ -7,9 +7,10 @@
 
 namespace swarm::drone {
 
-void add_drone_options(CLI::App& app, DroneCommandLine& cli, const std::string& scenario_help) {
+void add_drone_options(CLI::App& app, DroneCommandLine& cli, const std::string& scenario_help, const std::string& seed_help) {
   dds::add_common_options(app, cli.common);
   app.add_option("--scenario", cli.scenario_path, scenario_help)->required()->check(CLI::ExistingFile);
+  app.add_option("--seed", cli.seed, seed_help);
   auto* one = app.add_option("--id", cli.id, "the drone this process is")->check(CLI::Range(0, 1023));
   app.add_option("--ids", cli.ids_text, "several drones in one process: 1-9, 0,2,5")->excludes(one);
   app.add_flag("--anonymous", cli.anonymous, "announce emissions without the emitter number");

@@ -26,8 +26,9 @@ struct DroneCommandLine {
   int unmatched_timeout_ms = 4000;
 };
 
-// The options every drone agent takes; `scenario_help` says what its --scenario file is read for.
-void add_drone_options(CLI::App& app, DroneCommandLine& cli, const std::string& scenario_help);
+// The options every drone agent takes; the helps say what its --scenario file is read for and what
+// its --seed draws.
+void add_drone_options(CLI::App& app, DroneCommandLine& cli, const std::string& scenario_help, const std::string& seed_help);
 // The drones this process hosts (--id or --ids); empty, with a message on `err`, when neither is given.
 std::vector<int> hosted_ids(const DroneCommandLine& cli, const char* binary);
 // The agent's options: the mission's kind (adjusting, keeping station or flying, the flight's steps),

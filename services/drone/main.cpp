@@ -28,8 +28,7 @@ class ReplayHardware : public swarm::drone::DroneHardware {
 int main(int argc, char** argv) {
   CLI::App app{"swarm-drone: a SilentSwarm drone agent on an aircraft's sensor (the simulator's drones: swarm-drone-sim)"};
   swarm::drone::DroneCommandLine cli;
-  swarm::drone::add_drone_options(app, cli, "scenario or mission file (only its mission part is read)");
-  app.add_option("--seed", cli.seed, "seed of the anonymous signal ids (default 1)");
+  swarm::drone::add_drone_options(app, cli, "scenario or mission file (only its mission part is read)", "seed of the anonymous signal ids (default 1)");
   std::string sensor;
   app.add_option("--sensor", sensor, "replay:FILE (a recorded direction-finder log, JSON lines; the airframe flies nothing)")->required();
   CLI11_PARSE(app, argc, argv);

@@ -37,8 +37,8 @@ class SimulatedHardware : public swarm::drone::DroneHardware {
 int main(int argc, char** argv) {
   CLI::App app{"swarm-drone-sim: SilentSwarm drone agents on simulated airframes and direction finders"};
   swarm::drone::DroneCommandLine cli;
-  swarm::drone::add_drone_options(app, cli, "scenario file (the mission, and the simulated truth: initial poses, disturbances, seed)");
-  app.add_option("--seed", cli.seed, "truth seed (default: the scenario's simulation.seed)");
+  swarm::drone::add_drone_options(app, cli, "scenario file (the mission, and the simulated truth: initial poses, disturbances, seed)",
+                                  "truth seed (default: the scenario's simulation.seed)");
   CLI11_PARSE(app, argc, argv);
   const std::vector<int> ids = swarm::drone::hosted_ids(cli, "swarm-drone-sim");
   if (ids.empty()) return 2;

@@ -14,10 +14,9 @@ namespace swarm::formation_service {
 using DronesByPeer = std::map<std::string, std::vector<int>>;  // participant GUID → its drones
 
 // Forgets participant `guid` and returns the drones it hosted that no other participant hosts: the
-// ones its leaving loses. A drone agent restarted while its old participant's lease ran out is
-// hosted by the new one already (discovered first): that drone is logged as moved, not lost (seen
-// as a drone never back after a restart: Fault.DroneWhoseOdometryStartsAgain…, a flake of the
-// group runs).
+// ones its leaving loses. A drone agent restarted while its old participant's lease runs out is
+// hosted by the new one already (discovered first): that drone is logged as moved, not lost (lost,
+// it would stay lost: the discovery that takes a drone back has come already).
 inline std::vector<int> drones_lost_with(DronesByPeer& peers, const std::string& guid) {
   const auto it = peers.find(guid);
   if (it == peers.end()) return {};

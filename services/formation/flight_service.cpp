@@ -20,16 +20,6 @@ namespace {
 
 double ms_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
 
-msg::DroneState drone_state(control::MemberState s) {
-  switch (s) {
-    case control::MemberState::ok: return msg::DRONE_OK;
-    case control::MemberState::unlocated: return msg::DRONE_UNLOCATED;
-    case control::MemberState::lost: return msg::DRONE_LOST;
-    case control::MemberState::absent: return msg::DRONE_ABSENT;
-  }
-  return msg::DRONE_ABSENT;
-}
-
 }  // namespace
 
 FlightService::FlightService(const scenario::Mission& mission, FlightOptions options)
@@ -145,7 +135,7 @@ void FlightService::publish_status(msg::FormationPhase phase) {
   for (const auto& [id, state] : coordinator_.states()) {
     msg::DroneStatus d;
     d.drone(id);
-    d.state(drone_state(state));
+    d.state(dds::to_msg(state));
     const auto slot = *mission_.formation().slot(id);
     const auto estimate = id == leader_ ? std::optional<positioning::Vec2>(slot) : mission_.estimate(id);
     if (estimate) {

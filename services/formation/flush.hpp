@@ -2,8 +2,8 @@
 // Before the formation's participant goes: the final status, the last commands and the last schedule
 // must reach their readers. The status first (the scorer's verdict comes from it), then each writer
 // with what is left of one budget, every one of them waited for: under 20 % loss the commands' wait
-// used to time out and skip the status's, and the scorer reported a converged mission as not scored
-// (network_faults).
+// can use up the budget, and a status waited for after them would be skipped (the scorer would
+// report a converged mission as not scored).
 
 #include <algorithm>
 #include <chrono>

@@ -24,7 +24,7 @@ namespace {
 using Clock = dds::EventLoop::Clock;
 
 // Secure, the muster waits long enough for a drone whose link to positioning is stuck (Fast DDS
-// 2.9.1's SecurityManager race, docs/operations.md "Security") to mend it: its watchdog makes a new participant
+// 2.9.1's SecurityManager race, docs/operations.md "Faults") to mend it: its watchdog makes a new participant
 // after 4 s (swarm-drone --unmatched-timeout-ms), which authenticates in about 2 s. The wait ends
 // as soon as every drone is heard, so only a mission with a drone unheard pays for it.
 constexpr std::chrono::milliseconds kSecureMusterTimeout{10000};
@@ -46,15 +46,6 @@ msg::FormationPhase to_msg(control::MissionPhase p) {
   return msg::PHASE_FAILED;
 }
 
-msg::DroneState to_msg(control::MemberState s) {
-  switch (s) {
-    case control::MemberState::ok: return msg::DRONE_OK;
-    case control::MemberState::unlocated: return msg::DRONE_UNLOCATED;
-    case control::MemberState::lost: return msg::DRONE_LOST;
-    case control::MemberState::absent: return msg::DRONE_ABSENT;
-  }
-  return msg::DRONE_ABSENT;
-}
 
 }  // namespace
 
@@ -275,7 +266,7 @@ void FormationService::publish_status(int round, msg::FormationPhase phase, cons
   for (const auto& [id, state] : states) {
     msg::DroneStatus d;
     d.drone(id);
-    d.state(to_msg(state));
+    d.state(dds::to_msg(state));
     if (const auto b = belief.find(id); b != belief.end()) {
       d.estimate(dds::to_msg(b->second.position));
       d.estimated_error_m((*mission_.formation().slot(id) - b->second.position).norm());
@@ -320,15 +311,15 @@ int FormationService::run() {
   while (true) {
     mission_.links_ready(links_ready());
     // The awaited observer counts once its status reader is matched too, not at its discovery: on a
-    // lossy link the endpoints matched seconds later, and a mission converged in two rounds ended
-    // before any status reached the scorer (network_faults at 20 % loss). Only observers read the status.
+    // lossy link the endpoints can match seconds later, and a mission converged in two rounds would
+    // end before any status reached the scorer. Only observers read the status.
     if (!options_.await_peer.empty()) mission_.observer_present(observer_peer_ && status_->matched() > 0);
     if (mustering_) mission_.muster_acknowledged(schedules_->wait_acknowledged(std::chrono::milliseconds(0)));
     resume_from_history();
     // The muster's answers count once positioning answered this instance's muster: a restarted
     // formation finds the running mission's answers in positioning's history just before that
-    // mission's rounds, and would otherwise start a new round 1 (seen in CI: positioning ignored it
-    // as stale, four rounds timed out) instead of resuming after them.
+    // mission's rounds, and would otherwise start a new round 1 (which positioning ignores as stale,
+    // so its rounds time out) instead of resuming after them.
     if (!muster_answers_.empty() && muster_answered_) {
       for (int id : muster_answers_) mission_.muster_answered(id);
       muster_answers_.clear();
@@ -376,8 +367,7 @@ int FormationService::run() {
         }
         if (a.exit_code == 0) spdlog::info("event=converged round={} emissions={} lost={}", mission_.round(), mission_.emissions_total(), fmt::join(mission_.lost(), ","));
         else spdlog::error("event=failed round={} reason={} references_present={}", mission_.round(), control::reason_name(a.reason), mission_.references_present());
-        // What the start was waiting for (a start that never comes is otherwise a mystery: seen with
-        // security on shared memory and after compose restarted the formation).
+        // What the start was waiting for (a start that never comes is otherwise a mystery).
         if (a.reason == control::MissionReason::start_failed)
           spdlog::error("event=start_conditions peers={} commands_matched={} schedules_matched={} (needs peers + 1 with positioning) "
                         "observer_awaited={} observer_seen={} status_matched={} muster_acknowledged={}",

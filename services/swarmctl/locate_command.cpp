@@ -13,7 +13,7 @@ namespace swarm::cli {
 namespace {
 
 // Answers are always valid UTF-8: bytes of a bad input line echoed in a parser message become U+FFFD
-// instead of throwing type_error.316 (which aborted the whole stream).
+// instead of throwing type_error.316 (which would abort the whole stream).
 template <class Json>
 std::string to_line(const Json& j) {
   return j.dump(-1, ' ', false, Json::error_handler_t::replace);

@@ -55,8 +55,8 @@ std::optional<sim::RoundRecord> MissionObserver::next() {
   if (it == statuses_.end()) {
     // A later round's status is in: this round's never will be. The topic keeps the latest status
     // only (KEEP_LAST 1) and delivers in order, so on a lossy link a status not yet repaired when the
-    // next one is written is gone (network_faults at 20 %: round 1's, and the scorer waited for it
-    // until the formation had ended). The round is skipped and named.
+    // next one is written is gone (waiting for it, the scorer would wait until the formation had
+    // ended). The round is skipped and named.
     it = statuses_.upper_bound(next_round_);
     if (it == statuses_.end()) return std::nullopt;
     for (int round = next_round_; round < it->first; ++round) skipped_.push_back(round);

@@ -1,6 +1,6 @@
 #pragma once
 // `swarmctl run`'s supervisor: starts the mission's services and restarts one that dies, so that a
-// crashed process does not cost the swarm its mission (issue 13). "Dies" is ended by a signal (a
+// crashed process does not cost the swarm its mission. "Dies" is ended by a signal (a
 // crash, SIGKILL, the OOM killer: exit status 128 + n); a service that exits on its own (the
 // formation's verdict, a setup error) is not restarted. Restarts wait a backoff that doubles from
 // `first_backoff` up to `max_backoff`, at most `max_restarts` per service; past that the supervisor

@@ -29,7 +29,7 @@ rc=$?
 set -e
 [[ $rc -eq 2 ]] || fail "missing input file exits 2, got $rc"
 
-# Issue 13: invalid UTF-8 aborted the stream with 134; deep nesting segfaulted with 139.
+# A bad line is answered and counted, never the end of the stream: invalid UTF-8, deep nesting.
 set +e
 out=$(printf '{"id":1}\n\xff\n{"id":3}\n' | "$swarmctl" locate 2>/dev/null); rc=$?
 set -e
@@ -41,7 +41,7 @@ set -e
 [[ $rc -eq 1 ]] || fail "deep nesting: exit 1 expected, got $rc"
 grep -q '"code":"too_deep"' <<<"$out" || fail "deep nesting answered too_deep: $out"
 
-# A directory is no input (it said "0 lines" and exited 0); usage errors exit 2 (CLI11 gave 105-109).
+# A directory is no input (not an empty one: exit 2); usage errors exit 2 (not CLI11's own 105-109).
 set +e
 "$swarmctl" locate --input / 2>/dev/null; rc=$?
 set -e

@@ -14,9 +14,9 @@
 # Everything made here (containers, networks, the image) is removed on exit, also on failure.
 # Prints the image size, the build time and the mission time in containers and on the host.
 # The image: by default the Dockerfile's `prebuilt` target, with the install tree of the build this
-# test belongs to (the same Debian as the image; compiling it all again in the image took 9 of CI's
-# 30 minutes); with --from-source the default target, compiled in the image as a user builds it
-# (about 10 minutes on 2 cores: the ctest `podman_image_from_source`, label `long`).
+# test belongs to (the same Debian as the image; compiling it all again in the image would add
+# minutes to every run); with --from-source the default target, compiled in the image as a user
+# builds it (about 10 minutes on 2 cores: the ctest `podman_image_from_source`, label `long`).
 # Needs root; exits 77 (ctest: skipped) otherwise.
 #   podman_mission_test.sh BIN_DIR SOURCE_DIR [--from-source]
 set -uo pipefail
@@ -231,7 +231,7 @@ secure_s=$(since "$t0")
 podman logs "$formation" > "$WORK/compose-secure-formation.log" 2>&1
 [[ $rc == 0 ]] || { tail -20 "$WORK/compose-secure-formation.log"; fail "secure compose: swarm-formation exited $rc"; }
 secure_rounds=$(grep -c 'event=round ' "$WORK/compose-secure-formation.log")
-# (Seen once in CI: 6 rounds. What the formation heard and when says which drone or link was late.)
+# (On a mismatch, what the formation heard and when says which drone or link was late.)
 [[ $secure_rounds == "$sim_rounds" ]] ||
   { grep -E "event=(drone_joined|drone_added|positioning_joined|muster|round |round_late|drone_lost|authentication)|muster_timeout" \
       "$WORK/compose-secure-formation.log" | head -40

@@ -1,8 +1,8 @@
 # libFuzzer targets (clang: the `fuzz` preset, -fsanitize=fuzzer,address,undefined). Under ctest
-# (label fuzz) each runs SWARM_FUZZ_SECONDS on its seeds; docs/testing.md has the long command and its
-# figures. The seeds: scenarios/, bench/scenarios/, the locate demo's lines, and what the recording
-# and measurement targets write themselves (SWARM_FUZZ_SEED_DIR), and regressions/: inputs that
-# crashed a target once, kept as seeds.
+# (label fuzz) each runs SWARM_FUZZ_SECONDS on its seeds; docs/testing.md has the long command,
+# docs/results/2026-12-18-fuzzing.md its figures. The seeds: scenarios/, bench/scenarios/, the
+# locate demo's lines, and what the recording and measurement targets write themselves
+# (SWARM_FUZZ_SEED_DIR), and regressions/: inputs that crashed a target once, kept as seeds.
 set(SWARM_FUZZ_SECONDS 15 CACHE STRING "Seconds each fuzz target runs under ctest")
 add_custom_target(fuzz_targets)
 

@@ -79,9 +79,9 @@ TEST(DdsFlight, AKilledFollowerIsLostAndTheOthersKeepFormationThroughTheTurn) {
   ASSERT_EQ(legs.size(), 5u);
   // The remaining five keep formation through both turns and both speed changes, and still beat no
   // correction on every leg (which falls 63 m behind in the turns). Measured: RMS 0.301 m over the
-  // flight, peaks of 0.22-0.52 m per leg after the loss (with all six: 0.318 m, peaks 0.28-0.62 m);
-  // before the joint filter 1.37 m and 2.3-2.8 m: one follower fewer means two receivers per round
-  // instead of three, and each one's fix then leaned on emitters it could not check.
+  // flight, peaks of 0.22-0.52 m per leg after the loss (with all six: 0.318 m, peaks 0.28-0.62 m).
+  // One follower fewer means two receivers per round instead of three, each fix leaning on emitters
+  // it cannot check: the joint filter carries that dependence.
   std::printf("with FY03 lost: RMS %.3f m, leg peaks", summary["rms_pid_m"].get<double>());
   for (const auto& leg : legs) std::printf(" %.3f", leg["pid_peak_rms_m"].get<double>());
   std::printf(" m\n");

@@ -549,7 +549,7 @@ TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstima
   expect_renders_in_chromium(h, svg, png);
 }
 
-// The drone agent on something that is not the simulator (issue 12): `--sensor replay:FILE`, a
+// The drone agent on something that is not the simulator: `--sensor replay:FILE`, a
 // recorded bearing log on an airframe that flies nothing. A first mission (all simulated) is
 // recorded; one listener's round-1 measurement becomes a replay log; a second mission, identical
 // but for that drone, which now reads its log, must locate it in round 1 exactly where the first
@@ -581,7 +581,7 @@ TEST(DdsMission, ADroneOnARecordedSensorLogIsLocatedWhereTheSimulatedDroneWas) {
       if (e.round() == 1 && e.drone() == id) first = cli::from_proto(e);
   ASSERT_TRUE(first.has_value());
   ASSERT_EQ(static_cast<int>(first->status()), static_cast<int>(msg::ESTIMATE_OK)) << "the simulated drone was located";
-  // Its log, in the replay format (docs/design.md), and a second line that is not its round.
+  // Its log, in the replay format (docs/cli.md), and a second line that is not its round.
   nlohmann::json line{{"round", 1}, {"sigma_rad", heard->sigma_rad()}};
   for (const auto& a : heard->angles()) line["angles"].push_back({{"signal_a", a.signal_a()}, {"signal_b", a.signal_b()}, {"rad", a.rad()}});
   for (const auto& b : heard->bearings()) line["bearings"].push_back({{"signal", b.signal()}, {"rad", b.rad()}});

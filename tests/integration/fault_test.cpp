@@ -1,4 +1,4 @@
-// Faults (issue 13): a service killed with SIGKILL and started again rejoins the running mission.
+// Faults: a service killed with SIGKILL and started again rejoins the running mission.
 // The real binaries over the loopback-only profile, one domain per test (mission_harness.hpp).
 #include "mission_harness.hpp"
 #include "swarm/control/scenario_config.hpp"
@@ -180,8 +180,8 @@ TEST(Fault, PositioningKilledAndRestartedRejoinsWithinTwoRounds) {
     EXPECT_EQ(h.read("swarm-drone-" + std::to_string(id)).find("event=link_stuck"), std::string::npos) << "drone " << id;
 }
 
-// Killed, then started again with the same --state-file: it continues at the next round (it
-// segfaulted 3 s after start, or began again at round 1, which everyone ignored).
+// Killed, then started again with the same --state-file: it continues at the next round (a new
+// round 1 would be ignored by everyone).
 TEST(Fault, FormationKilledAndRestartedContinuesFromItsStateFile) {
   Harness h;
   Watcher w(h.domain(), formation_of(kEndless));
@@ -295,10 +295,10 @@ bool until_rounds(const Harness& h, const std::function<bool(const std::map<int,
 }
 
 // swarmctl run's supervisor: a service killed mid-mission is restarted, the mission goes on to its
-// end, the restart is counted (it ended 3 s later with an undocumented 137). The kills follow the
-// rounds, not the clock: killed by a timer, the formation once died in round 13 of 14, and the
-// round it had scheduled is skipped on resume by design (no round number is used twice), which
-// left too few rounds after the restart to assert on (CI).
+// end, and the restart is counted. The kills follow the rounds, not the clock: killed by a timer,
+// the formation could die in round 13 of 14, and the round it had scheduled is skipped on resume by
+// design (no round number is used twice), which would leave too few rounds after the restart to
+// assert on.
 TEST(Fault, SwarmctlRunRestartsAKilledServiceAndTheMissionGoesOn) {
   Harness h;
   const std::string sc = fourteen_rounds(h), out = h.log("run-stdout");
@@ -324,8 +324,8 @@ TEST(Fault, SwarmctlRunRestartsAKilledServiceAndTheMissionGoesOn) {
   EXPECT_NE(err.find("event=restarted service=swarm-positioning"), std::string::npos) << err;
   EXPECT_NE(err.find("event=restarted service=swarm-formation"), std::string::npos) << err;
   // The mission goes on to its last round, located, in the restarted formation's own log. (What
-  // swarmctl run's scorer prints is not asserted here: in one CI run its status reader got nothing
-  // from the restarted formation after round 4 — a known defect, see docs/operations.md "Faults".)
+  // swarmctl run's scorer prints is not asserted here: its status reader may receive nothing from
+  // the restarted formation.)
   const std::string formation_log = h.read("swarm-formation");
   EXPECT_NE(formation_log.find("event=resumed source=state_file"), std::string::npos) << formation_log;
   const std::map<int, std::string> rounds = reported_rounds(formation_log);
@@ -370,7 +370,7 @@ std::vector<std::string> drone_args(int id, const std::string& state_file) {
 }
 
 // A drone scheduled by a formation, with positioning discovered, while no reader matches its
-// measurements (the stuck pair of Fast DDS 2.9.1's SecurityManager race, docs/operations.md "Security"; here a
+// measurements (the stuck pair of Fast DDS 2.9.1's SecurityManager race, docs/operations.md "Faults"; here a
 // participant that calls itself positioning and reads nothing) starts again on a new participant,
 // from where the last one left it, waiting twice as long each time; once a reader matches, it stays.
 TEST(Fault, ADroneWhoseMeasurementsPositioningNeverMatchesStartsAgainOnANewParticipant) {
@@ -507,8 +507,7 @@ TEST(Fault, DroneWhoseOdometryStartsAgainIsLocatedWhereItIsNotWhereItsOldOdometr
             << " m\n";
   EXPECT_GE(checked, 2) << "drone 5 located in at least two of the six rounds after its restart";
   EXPECT_LT(worst, 1.0) << "metres off its true position after the restart (its old odometry was " << odometry << " m)";
-  // Once seen in CI (12 rounds 2 s apart, one receiver missing from every round, drone 5 never heard
-  // after its restart): the logs that say which drone was missing and why.
+  // On failure, the logs that say which drone was missing and why.
   if (::testing::Test::HasFailure())
     std::cout << "formation:\n" << h.read("swarm-formation") << "\ndrone 5:\n" << h.read("swarm-drone-5") << "\ndrone 5 restarted:\n"
               << h.read("swarm-drone-5-2");

@@ -17,5 +17,5 @@ target_link_libraries(interop_test PRIVATE swarmctl_dds swarm::sim GTest::gtest_
 target_compile_definitions(interop_test PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(interop_test cyclone_observer cyclone_measurement_writer swarm-drone swarm-drone-sim swarm-positioning swarm-formation swarmctl)
 # One label only: a list ("a;b") inside PROPERTIES is split on its way to the discovery script and
-# takes the properties after it along (RUN_SERIAL was lost that way, and two missions shared a domain).
+# takes the properties after it along (RUN_SERIAL too: without it two missions could share a domain).
 gtest_discover_tests(interop_test PROPERTIES LABELS interop RUN_SERIAL TRUE TIMEOUT 180 DISCOVERY_TIMEOUT 60)

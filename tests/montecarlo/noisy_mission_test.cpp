@@ -1,4 +1,4 @@
-// Estimation at the information limit (issue 16), σ = 0.1°, seeded runs: the smoother's final error
+// Estimation at the information limit, σ = 0.1°, seeded runs: the smoother's final error
 // against the multi-round Cramér-Rao bound, the CRLB policy against the fixed rotation, and outliers.
 // Release build only (label "montecarlo"): statistical acceptance tests, not unit tests. The numbers
 // in the comments are what these runs measured; the margins are what a real regression would break.
@@ -80,8 +80,8 @@ MissionOverrides fixed_schedule() {
 
 TEST(InformationLimit, CumcmQ13ReachesTheMultiRoundBound) {
   const Stats st = runs("cumcm-q1-3", 200);
-  EXPECT_LE(st.mean, 0.10);                // measured 0.0912 m (the 3-round window and 1/(n+1) averaging: 0.176 m)
-  EXPECT_LE(st.worst, 3.0 * st.mean);      // measured 0.181 m (before: 2.74 m)
+  EXPECT_LE(st.mean, 0.10);                // measured 0.0912 m
+  EXPECT_LE(st.worst, 3.0 * st.mean);      // measured 0.181 m
   EXPECT_LE(st.worst_bound_ratio, 1.15);   // measured 1.03
 }
 
@@ -182,22 +182,20 @@ FlightStats fly_seeds(const std::string& name, const MissionOverrides& noise = {
   return st;
 }
 
-// The followers' filter carries each fix's dependence on its emitters (flight_controller.hpp): before
-// it, the first fixes against emitters believed on their slots were off by up to 2 m, the RMS was
-// 0.793 m (flight-pid) and 1.280 m (flight-circle), and the first leg rose above no correction in 17
-// and 12 of 50 runs, by up to 0.155 m.
+// The followers' filter carries each fix's dependence on its emitters (flight_controller.hpp):
+// without it the first fixes, against emitters believed on their slots, can be off by metres and the
+// first leg rises above no correction (docs/results/2026-12-22-flight.md).
 TEST(NoisyFlight, FlightPidOverFiftySeeds) {
   const FlightStats st = fly_seeds("flight-pid");
-  EXPECT_LT(st.rms_mean, 0.35);  // measured 0.314 m (the issue's target: 1.5 m)
+  EXPECT_LT(st.rms_mean, 0.35);  // measured 0.314 m (the target: 1.5 m)
   EXPECT_EQ(st.later_legs_beaten, st.later_legs);
   EXPECT_EQ(st.settle_misses, 0);
-  // Before the formation was corrected as one: 46 of 50, up to 1.2 mm above, in the second after
-  // the first fixes.
+  // The formation is corrected as one: no run's first leg rises above no correction's.
   EXPECT_EQ(st.first_leg_not_above, 50);
 }
 
-// Issue 27: 5 % of the bearings off by up to ±10°. Before the fixes' own residual test and the filter's
-// innovation test, flight-pid flew at 18.1 m RMS and beat no correction on every leg in 0/50 runs.
+// 5 % of the bearings off by up to ±10°, refused by the fixes' own residual test and the filter's
+// innovation test (docs/results/2026-12-25-integrity.md has the flight without them).
 // Measured: 0.375 m (1.19× clean), 0.733 m (1.06×), every leg beaten in 50/50 both.
 TEST(NoisyFlight, OutliersAreRefusedAndBothFlightsStillBeatNoCorrectionOnEveryLeg) {
   MissionOverrides outliers;
@@ -216,16 +214,16 @@ TEST(NoisyFlight, FlightCircleWithTheSameGainsOverFiftySeeds) {
   EXPECT_LT(st.rms_mean, 0.76);  // measured 0.689 m
   EXPECT_EQ(st.later_legs_beaten, st.later_legs);
   EXPECT_EQ(st.settle_misses, 0);
-  EXPECT_EQ(st.first_leg_not_above, 50);  // before: 48, up to 0.9 mm above
+  EXPECT_EQ(st.first_leg_not_above, 50);
 }
 
-// Navigation integrity (issue 27): a thousand seeds per outlier scenario (σ = 0.1°, 5 % of the angles
-// off by up to ±10°; the cone, the hexagon and the 16-drone circle were never tuned on). The tail is
-// asserted, not only the mean: before exclusion and re-acquisition the worst run of cumcm-q1-3-outliers
-// ended 35.35 m off (seed 2821); with single-fault levels only, seed 157 of the cone moved a drone
-// 9.9 m under a level of 2.37 m. Measured: worst 0.206 / 0.136 / 0.166 / 0.223 m, worst/mean
-// 2.1-2.8, no misleading estimate in 480 000 (one unavailable one, not acted on, with its error above
-// its level), worst error/level of an ok estimate 0.63, availability 83-90 %.
+// Navigation integrity: a thousand seeds per outlier scenario (σ = 0.1°, 5 % of the angles off by
+// up to ±10°; the cone, the hexagon and the 16-drone circle were never tuned on). The tail is
+// asserted, not only the mean: a single run with a drone moved on a faulty fix, or far beyond its
+// level, hides in a mean (docs/results/2026-12-25-integrity.md has such seeds). Measured: worst
+// 0.206 / 0.136 / 0.166 / 0.223 m, worst/mean 2.1-2.8, no misleading estimate in 480 000 (one
+// unavailable one, not acted on, with its error above its level), worst error/level of an ok
+// estimate 0.63, availability 83-90 %.
 TEST(IntegrityTails, NoOutlierRunEndsADroneAMetreOffAndNoEstimateMisleads) {
   for (const char* name : {"cumcm-q1-3-outliers", "cone-outliers", "hexagon-outliers", "circle-16-outliers"}) {
     const scenario::Scenario s = scenario_named(name);
@@ -248,7 +246,7 @@ TEST(IntegrityTails, NoOutlierRunEndsADroneAMetreOffAndNoEstimateMisleads) {
     EXPECT_LE(worst, 3.0 * mean) << name;
     EXPECT_LE(static_cast<double>(tally.misleading), params.integrity_risk * static_cast<double>(tally.estimates)) << name;
     EXPECT_LE(tally.worst_error_over_pl, 0.8) << name;  // measured ≤ 0.64: the levels are not barely enough
-    // Availability is below the 99 % the issue asks (the first rounds' levels exceed 5 % of the
+    // Availability is below 99 % (the first rounds' levels exceed 5 % of the
     // spacing while the emitters are known to metres, and ~2 % of receiver rounds alert): asserted
     // where it stands, so that it can only rise.
     EXPECT_GE(tally.availability(), 0.83) << name;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Network faults (issue 13), in a network namespace of this test's own that has only `lo`. Every
+# Network faults, in a network namespace of this test's own that has only `lo`. Every
 # participant uses the loopback profile (UDP on 127.0.0.1, no shared memory: shared memory would
 # bypass the interface the loss is injected on). The kernel here may lack netem: loss is iptables'
 # statistic match, and a cut link is an owner match on the cut drone's uid.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# DDS Security on the wire (issue 15): the same mission, plain and then secure, in a network
+# DDS Security on the wire: the same mission, plain and then secure, in a network
 # namespace of this test's own that has only `lo`, captured there with tcpdump. Every participant
 # uses the loopback profile (UDP, no shared memory, so every sample crosses the captured interface).
 # The sentinel is the measurements' payload: the scenario's sensor sigma, 0.123456789°, which every

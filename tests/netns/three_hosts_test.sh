@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Past one host (issue 14): three drone "hosts" of a hundred drones each and a fourth for the ground
+# Past one host: three drone "hosts" of a hundred drones each and a fourth for the ground
 # (discovery server, positioning, formation), network namespaces on a bridge this test creates,
 # multicast dropped, discovery through the Fast DDS discovery server only, UDP only. The 300-drone
 # circle must converge as `swarmctl simulate` does (2 rounds), every round with all 300 estimates,

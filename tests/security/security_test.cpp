@@ -1,4 +1,4 @@
-// DDS Security (issue 15): a mission with every participant authenticated (PKI-DH), its permissions
+// DDS Security: a mission with every participant authenticated (PKI-DH), its permissions
 // checked (Access-Permissions) and its topics encrypted (AES-GCM-GMAC), with the PKI of
 // deploy/security/make-pki.sh; and what an outsider, a foreign or expired certificate, a drone
 // reaching beyond its role and a drone claiming another's measurements get.
@@ -150,8 +150,8 @@ TEST_F(Secure, DroneCredentialsCannotWriteMotionCommands) {
   }
 }
 
-// A PKI for real drones (make-pki.sh --hardware) grants nobody the simulator's topics: a drone can
-// no longer publish "truth", which a simulated drone's identity may.
+// A PKI for real drones (make-pki.sh --hardware) grants nobody the simulator's topics: a drone
+// cannot publish "truth", which a simulated drone's identity may.
 TEST_F(Secure, WithAHardwarePkiADroneCannotWriteTheSimulatorsTruth) {
   Harness h;
   use(make_pki(h, "sim-pki"));

@@ -1,6 +1,6 @@
 // The scorer of a DDS mission and the formation status topic's KEEP_LAST 1: a status that a later one
 // replaced before it was repaired never comes, and the scorer goes on past it instead of waiting for
-// it until the mission has ended (network_faults at 20 % loss: nothing scored).
+// it until the mission has ended (under 20 % loss it would score nothing).
 #include "mission_observer.hpp"
 #include "scorer_samples.hpp"
 

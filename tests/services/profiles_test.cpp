@@ -1,6 +1,6 @@
 // The Fast DDS profiles file must load, or the participant refuses to start: Fast DDS on its own logs
-// a parse error and goes on with its defaults, and a restarted container whose network's DNS had no
-// answer yet for `discovery-server` then ran isolated from the mission (podman test, part 3).
+// a parse error and goes on with its defaults, and a restarted container whose network's DNS has no
+// answer yet for `discovery-server` would then run isolated from the mission.
 #include "swarm/dds/participant.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>

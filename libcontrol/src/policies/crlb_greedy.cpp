@@ -34,8 +34,7 @@ std::vector<int> spread_sample(const std::vector<int>& ids, std::size_t limit) {
 double CrlbGreedyPolicy::history_score(const positioning::NetworkProblem& net, const std::map<int, int>& node) const {
   // Σ over the free drones of trace(σ² M⁻¹), M = the history's information (the sample's marginal in
   // large swarms) plus this round's, dense: M is small (2 per drone of the problem) and dense once the
-  // history couples everyone, where the sparse factorisation only added overhead (40 s a circle-100
-  // mission against 2 s).
+  // history couples everyone, where the sparse factorisation only adds overhead.
   const auto round = positioning::linearize_network(net);
   if (!round) return 1e12;
   std::vector<int> column(net.nodes.size(), -1);
@@ -241,8 +240,9 @@ std::vector<int> CrlbGreedyPolicy::select(int round, const SwarmBelief& belief) 
 
 std::vector<int> CrlbGreedyPolicy::choose(int round, const SwarmBelief& belief) const {
   const int origin = formation_.origin_id();
-  // Without the origin there is no frame to score in; without anyone else nothing to choose (an
-  // empty pool made k = -1 and filled a mask of -1 entries: the segfault of a restarted formation).
+  // Without the origin there is no frame to score in; without anyone else nothing to choose (k is
+  // clamped at 0: the empty pool of a restarted formation that has heard nobody must not fill a mask
+  // of -1 entries).
   if (!belief.count(origin)) return {};
   const std::vector<int> pool = candidates(round, belief);
   const int k = std::max(0, std::min<int>(config_.max_emitters, static_cast<int>(pool.size()) - 1));

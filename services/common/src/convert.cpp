@@ -123,6 +123,16 @@ control::EstimateReport to_report(const msg::PositionEstimate& e, const control:
 
 std::string anonymous_source(std::uint32_t signal) { return fmt::format("s{}", signal); }
 
+msg::DroneState to_msg(control::MemberState state) {
+  switch (state) {
+    case control::MemberState::ok: return msg::DRONE_OK;
+    case control::MemberState::unlocated: return msg::DRONE_UNLOCATED;
+    case control::MemberState::lost: return msg::DRONE_LOST;
+    case control::MemberState::absent: return msg::DRONE_ABSENT;
+  }
+  return msg::DRONE_ABSENT;
+}
+
 msg::IntegrityState to_msg(positioning::IntegrityState state) {
   switch (state) {
     case positioning::IntegrityState::ok: return msg::INTEGRITY_OK;

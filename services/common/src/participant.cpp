@@ -220,8 +220,8 @@ Participant::Participant(const ParticipantOptions& options, std::function<void(c
   // A process killed and started again takes its predecessor's participant id, so its locators. A
   // Fast DDS 2.9.1 peer that still holds the dead predecessor (its lease not yet expired) does not
   // answer the newcomer's announcement: the newcomer learns of the peer only at the peer's next
-  // periodic announcement (measured: a restarted drone waited 2.9 s for the formation, with Fast
-  // DDS's default period of 3 s). Announcing at least every kAnnouncementPeriod bounds that wait.
+  // periodic announcement (with Fast DDS's default period, up to 3 s later). Announcing at least
+  // every kAnnouncementPeriod bounds that wait.
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   double announce_s = static_cast<double>(kAnnouncementPeriod.count()) / 1000.0;
   if (options.lease) {

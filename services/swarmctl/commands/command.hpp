@@ -21,21 +21,11 @@ struct Command {
 // CLI::Range lets NaN through (every comparison with it is false): a number, finite and in [lo, hi].
 CLI::Validator finite_range(double lo, double hi);
 
-std::vector<Command> add_locate(CLI::App& app);
-std::vector<Command> add_simulate(CLI::App& app);
-std::vector<Command> add_tune(CLI::App& app);
-std::vector<Command> add_analyze(CLI::App& app);  // its subcommands, each from its own file:
-std::vector<Command> add_analyze_unknown_emitters(CLI::App& analyze);
-std::vector<Command> add_analyze_bound(CLI::App& analyze);
-std::vector<Command> add_analyze_integrity(CLI::App& analyze);
-std::vector<Command> add_analyze_emissions(CLI::App& analyze);
-std::vector<Command> add_run(CLI::App& app);
-std::vector<Command> add_status(CLI::App& app);
-std::vector<Command> add_echo(CLI::App& app);
-std::vector<Command> add_record(CLI::App& app);
-std::vector<Command> add_replay(CLI::App& app);
-std::vector<Command> add_info(CLI::App& app);
-std::vector<Command> add_plot(CLI::App& app);
-std::vector<Command> add_health(CLI::App& app);
+// Each registers its subcommand on the app it is given (analyze's on the analyze group) and returns
+// the commands it added.
+using AddCommands = std::vector<Command>(CLI::App& parent);
+AddCommands add_locate, add_simulate, add_tune, add_analyze, add_run, add_status, add_echo, add_record, add_replay, add_info, add_plot,
+    add_health;
+AddCommands add_analyze_unknown_emitters, add_analyze_bound, add_analyze_integrity, add_analyze_emissions;
 
 }  // namespace swarm::cli

@@ -38,7 +38,7 @@ std::vector<Command> add_run(CLI::App& app) {
       ->check(CLI::Range(0, 1000));
   cmd->add_option("--record", run.record, "Also record every topic to this .swarmrec file (see swarmctl record)");
   auto* secure = cmd->add_flag("--secure", run.secure, "DDS Security with a throw-away PKI made for this run (deploy/security/make-pki.sh)");
-  // --secure makes its own PKI and points every process at it: a --security-dir beside it was ignored.
+  // --secure makes its own PKI and points every process at it: a --security-dir beside it would be ignored.
   dds::add_security_option(*cmd)->excludes(secure);
   cmd->add_flag("--attach", run.attach,
                 "Start nothing: score a mission whose services run elsewhere (containers, hosts); domain default $SWARM_DOMAIN_ID");

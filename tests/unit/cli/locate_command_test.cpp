@@ -123,8 +123,8 @@ TEST(LocateCommand, OptionsSelectTheMethod) {
   EXPECT_EQ(run_one(command, req.dump())["error"]["code"], "invalid_input");
 }
 
-// Issue 13, defect 1: a line of invalid UTF-8 aborted the stream (type_error.316 while echoing the
-// parser's message, which quotes the bad bytes). Every line is answered, and every answer is JSON.
+// A line of invalid UTF-8 must not end the stream (echoing the parser's message, which quotes the
+// bad bytes, could throw type_error.316). Every line is answered, and every answer is JSON.
 TEST(LocateCommand, InvalidUtf8LineIsAnsweredAndTheStreamGoesOn) {
   std::istringstream in(std::string(kFy02) + "\n\xff\xfe\n{\"id\":\"\xc3\x28\"}\n" + kFy02 + "\n");
   std::ostringstream out;
@@ -141,8 +141,8 @@ TEST(LocateCommand, InvalidUtf8LineIsAnsweredAndTheStreamGoesOn) {
   EXPECT_EQ(counters.by_code.at("invalid_json"), 2u);
 }
 
-// Defect 2: 50,000 nested arrays segfaulted (recursive dump of the echoed value). Refused by depth
-// before parsing; nesting within the limit still parses.
+// 50,000 nested arrays would overflow the stack (the echoed value is dumped recursively): refused by
+// depth before parsing; nesting within the limit still parses.
 TEST(LocateCommand, DeepNestingIsRefusedBeforeParsing) {
   LocateCommand command;
   const std::string deep = "{\"id\":" + std::string(50000, '[') + std::string(50000, ']') + "}";

@@ -56,8 +56,8 @@ TEST(CrlbGreedy, EmitsTheOriginPlusAtMostKAndPrefersTheTrustedAxis) {
   }
 }
 
-// Issue 13, defect 4: a restarted formation that had heard nobody scheduled with an empty belief,
-// and select() filled a mask of -1 entries (segfault). Nobody, or the origin alone: no crash.
+// A restarted formation that has heard nobody schedules with an empty belief: select() must not
+// fill a mask of -1 entries. Nobody, or the origin alone: no crash.
 TEST(CrlbGreedy, AnEmptyOrOriginOnlyBeliefSelectsWithoutCrashing) {
   const Formation f = Formation::circle(100, 9);
   PolicyConfig c;

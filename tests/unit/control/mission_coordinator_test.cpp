@@ -438,9 +438,9 @@ TEST(Mission, ReportsForEveryParticipant) {
   for (const auto& r : reports) EXPECT_EQ(r.round, 3);
 }
 
-// A restarted formation (issue 13): resumed from a saved state it continues at the next round with
-// the saved beliefs and emissions; its muster needs the acknowledgement only (drones that mustered
-// before do not answer again). Started again at round 1, everyone would have ignored it.
+// A restarted formation: resumed from a saved state it continues at the next round with the saved
+// beliefs and emissions; its muster needs the acknowledgement only (drones that mustered before do
+// not answer again). Started again at round 1, it would be ignored by everyone.
 TEST(Mission, ResumedMissionContinuesAtTheNextRoundWithTheSavedBeliefs) {
   Driver first;
   first.everyone_up(all_ids());

@@ -76,9 +76,9 @@ TEST(Network, OneRoundRecoversReceiversAndUntrustedEmittersExactly) {
   }
 }
 
-// Found by DdsMission.KilledDroneIsMarkedLostAndTheOthersConverge: a belief that no observation of
-// the window touches (a drone killed mid-mission) has its two columns tied by nothing, off the
-// factor's pattern for the selected inverse. It is undetermined; the solve and the others are not hurt.
+// A belief that no observation of the window touches (a drone killed mid-mission) has its two
+// columns tied by nothing, off the factor's pattern for the selected inverse. It is undetermined;
+// the solve and the others are not hurt.
 TEST(Network, ANodeNoObservationTouchesIsUndeterminedAndHurtsNobody) {
   for (MeasurementModel model : {MeasurementModel::pair_angles, MeasurementModel::bearings}) {
     NetworkProblem net = swarm_at_slots(model);
@@ -105,8 +105,8 @@ TEST(Network, NeedsTwoAnchors) {
   EXPECT_EQ(solve_network(net).error().code, ErrorCode::too_few_emitters);
 }
 
-// Found by fuzz_measurement: a measurement naming an emitter the observation does not list was read
-// past the end of its emitters (heap-buffer-overflow). Refused now, both models.
+// A measurement naming an emitter the observation does not list would be read past the end of its
+// emitters: refused, both models.
 TEST(Network, AMeasurementNamingAnUnlistedEmitterIsRefused) {
   for (MeasurementModel model : {MeasurementModel::pair_angles, MeasurementModel::bearings}) {
     NetworkProblem net = swarm_at_slots(model);

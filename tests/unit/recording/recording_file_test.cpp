@@ -165,9 +165,8 @@ TEST_F(RecordingFile, CorruptBytesNameTheOffsetOfTheBadRecord) {
   EXPECT_NE(c.error()->find("corrupt record at byte " + std::to_string(ends[0])), std::string::npos) << *c.error();
 }
 
-// Issue 13, defect 8: without checksums 43 of 100 random byte flips passed `swarmctl info`. Every
-// flip is now found: in the header (corrupt header, not "not a recording") or at the byte offset of
-// the record it hit.
+// The checksums find every flipped byte (without them many flips pass `swarmctl info`): in the
+// header (corrupt header, not "not a recording") or at the byte offset of the record it hit.
 TEST_F(RecordingFile, EveryFlippedByteIsFoundAndPlaced) {
   const std::string f = path("a.swarmrec");
   const auto ends = write(f);

@@ -139,7 +139,7 @@ TEST(Flight, AScenarioWithoutGainsFliesTheTunedDefaults) {
   s.mutable_mission()->mutable_formation()->mutable_circle()->set_radius_m(60);
   s.mutable_mission()->mutable_controller()->Clear();
   s.mutable_mission()->mutable_controller()->set_correction(true);
-  // Measured over these 20 seeds: mean 0.364 m, worst 0.395 m (zero gains, before the defaults: 37.7 m).
+  // Measured over these 20 seeds: mean 0.364 m, worst 0.395 m (zero gains: 37.7 m).
   const auto [mean, worst] = flight_rms(s, 20);
   EXPECT_LT(mean, 0.40);
   EXPECT_LT(worst, 0.44);
@@ -213,11 +213,11 @@ TEST(Sensor, AttitudeJitterDisturbsTheBearings) {
   EXPECT_GT(spread / 50, 1e-4) << "roll/pitch jitter changes the body-frame angle between off-level emitters";
 }
 
-// Integrity in an offline mission: the seed that sent a drone 35 m off for good before exclusion and
-// re-acquisition existed, and every estimate scored against the truth.
+// Integrity in an offline mission: seed 2821, whose round-1 outliers, without exclusion and
+// re-acquisition, move FY08 35 m the wrong way in one fix and have every later correct fix of it
+// rejected as implausible (docs/results/2026-12-25-integrity.md); every estimate scored against
+// the truth.
 TEST(IntegrityMission, Seed2821NoLongerMovesADroneOnAFaultyFixAndLocksItOut) {
-  // Before: in round 1 outliers passed into one fix, FY08 was moved 35.35 m the wrong way, and every
-  // later correct fix of it was rejected as implausible (final max slot error 35.35 m).
   MissionOverrides o;
   o.seed = 2821;
   const MissionResult m = run_adjustment_mission(load("cumcm-q1-3-outliers"), o);

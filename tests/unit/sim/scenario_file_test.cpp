@@ -108,9 +108,9 @@ TEST(ScenarioFile, TooManyEmittersAndMissingFormationAreRejected) {
   EXPECT_EQ(e->line, 2);
 }
 
-// Issue 13, defect 6: a circle of 2147483647 drones ran 29 s to 2.1 GB and died of bad_alloc; 100,000
-// drones or 20,000 slots ran silently past 20 s; radii of 1e308 ran and printed null errors. Refused
-// at load, before any work, with the field named.
+// Limits are refused at load, before any work, with the field named: without them a huge circle
+// exhausts memory, huge counts of drones or slots run long in silence, and huge radii print null
+// errors.
 TEST(ScenarioFile, LimitsAreEnforcedBeforeAnyWork) {
   Scenario s;
   for (const char* count : {"2147483647", "100000", "1024"}) {
@@ -156,7 +156,7 @@ TEST(ScenarioFile, LimitsAreEnforcedBeforeAnyWork) {
     ASSERT_TRUE(e.has_value()) << text;
     EXPECT_EQ(e->field, field) << text;
   }
-  // A file without a size (a device, a pipe) is read only up to the limit: /dev/zero was read for ever.
+  // A file without a size (a device, a pipe) is read only up to the limit: /dev/zero would be read for ever.
   const auto endless = load_scenario("/dev/zero", s);
   ASSERT_TRUE(endless.has_value());
   EXPECT_NE(endless->what().find("larger than the limit"), std::string::npos) << endless->what();

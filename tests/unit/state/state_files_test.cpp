@@ -60,7 +60,7 @@ TEST_F(StateFiles, ASaveStoppedBetweenRemovingTheOldFileAndMovingTheNewOneLosesN
   fs::remove(p);
   fs::remove(p + ".tmp");
   EXPECT_FALSE(state::exists(p));
-  // Durable saves rename over the old file after an fsync, as before.
+  // Durable saves rename over the old file after an fsync.
   state::write_atomically(p, "{\"n\":5}\n", true);
   state::write_atomically(p, "{\"n\":6}\n", true);
   EXPECT_EQ(state::read_object(p)["n"], 6);

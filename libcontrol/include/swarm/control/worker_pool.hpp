@@ -1,8 +1,8 @@
 #pragma once
 // Threads kept for work that is handed out many times a second (the emitter policy scores a stage's
-// candidate sets in parallel every round): starting a thread per call cost more than the work at
-// 10 drones (BM_Schedule_WithHistory/10: 0.81 ms on two new threads, 0.63 ms on one), while waking
-// a kept thread costs a few microseconds.
+// candidate sets in parallel every round): starting a thread per call costs more than the work at
+// 10 drones (docs/results/2026-12-22-solver-benchmarks.md), while waking a kept thread costs a few
+// microseconds.
 
 #include <condition_variable>
 #include <cstddef>

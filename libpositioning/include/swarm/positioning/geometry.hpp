@@ -12,7 +12,7 @@ namespace swarm::positioning {
 // Wraps an angle to (-π, π].
 inline double wrap_angle(double rad) {
   constexpr double pi = std::numbers::pi;
-  // The common cases without std::remainder (5 % of the network solver at 1000 drones), to the same
+  // The common cases without std::remainder (dear in the network solver's inner loop), to the same
   // result: within (π, 3π) it is rad − 2π, which floating point computes exactly (Sterbenz).
   if (rad > -pi && rad <= pi) return rad;
   if (rad > pi && rad < 3.0 * pi) return rad - 2.0 * pi;

@@ -7,7 +7,7 @@
 // (Takahashi, Fagan and Chen 1973), and every Z_ik the sum needs lies on the pattern of L: the rows
 // of a column of L form a clique of the filled graph. Sweeping the columns from the last one back
 // gives Z on that pattern in Σ_j |col_j(L)|² steps, where one dense solve per wanted column costs a
-// whole factor's worth each (measured: 35 % of a 100-drone cooperative round was those solves).
+// whole factor's worth each (docs/results/2026-12-22-solver-benchmarks.md).
 
 #include <Eigen/Core>
 #include <Eigen/SparseCholesky>

@@ -31,7 +31,7 @@ class ProductionOrder {
   ProductionOrder(RecordingReader& reader, std::int64_t window_ns);
   // The next record by production time (ties: file order); false when the reader is done.
   bool next(Record& record, std::int64_t& due_ns);
-  // Records held at most at once (for tests and the memory figure in docs/results).
+  // Records held at most at once (what the reordering keeps in memory; for tests).
   [[nodiscard]] std::size_t max_held() const { return max_held_; }
 
  private:

@@ -46,6 +46,9 @@ std::string anonymous_source(std::uint32_t signal);
 std::string_view phase_name(msg::FormationPhase phase);
 std::string_view state_name(msg::DroneState state);
 
+// A member of the formation as FormationStatus reports it (both coordinators' MemberState).
+msg::DroneState to_msg(control::MemberState state);
+
 // An estimate's integrity state ("ok", "unavailable", "alert"), both ways.
 msg::IntegrityState to_msg(positioning::IntegrityState state);
 positioning::IntegrityState from_msg(msg::IntegrityState state);

@@ -58,8 +58,8 @@ struct PeerEvent {
 // Loads the Fast DDS profiles file `path` (FASTRTPS_DEFAULT_PROFILES_FILE), trying again every
 // `retry` until `patience` has passed, and makes its default participant profile the one new
 // participants get. False if it never loaded. Fast DDS on its own logs a parse error and goes on with
-// its built-in defaults (simple discovery): a container restarted while its network's DNS had no
-// answer for `discovery-server` yet ran isolated from every discovery-server client (podman test).
+// its built-in defaults (simple discovery): a container restarted while its network's DNS has no
+// answer for `discovery-server` yet would run isolated from every discovery-server client.
 bool load_profiles_file(const std::string& path, std::chrono::milliseconds patience, std::chrono::milliseconds retry);
 
 // The domain to use: --domain if given, else SWARM_DOMAIN_ID, else 0. Fails on a value outside 0..232.

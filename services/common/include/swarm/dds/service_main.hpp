@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-// CLI11 costs about 10 s of compile per translation unit: only the mains include it.
+// CLI11 adds seconds of compile to every translation unit that includes it: only the mains do.
 namespace CLI {
 class App;
 class Option;
@@ -34,9 +34,9 @@ CLI::Option* add_security_option(CLI::App& app);
 // "1-9", "0,2,5", "0-3,7": ascending, unique. Throws std::invalid_argument naming the bad part.
 std::vector<int> parse_id_list(const std::string& text);
 // The shortest list parse_id_list reads back: "0-99,120,130-139". A drone process names its drones
-// with it in its participant's name and user data. Measured with Fast DDS 2.9.1: a process of drones
-// 10..99 named "swarm-drone 10,11,…,99" (over 255 characters: Fast DDS holds participant names in a
-// string_255) was never discovered by its peers; "swarm-drone 10-99" is.
+// with it in its participant's name and user data. Fast DDS 2.9.1 holds participant names in a
+// string_255: a process of drones 10..99 named "swarm-drone 10,11,…,99" (over 255 characters) is
+// never discovered by its peers; "swarm-drone 10-99" is.
 std::string format_id_list(std::vector<int> ids);
 // The drones a participant hosts, from its user data "swarm-drone ids=1,2,3"; {} for anything else.
 std::vector<int> drone_ids(const std::string& user_data);

@@ -8,23 +8,23 @@
 //   swarm/position_estimates    positioning → formation  RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 16 (one sample per round)
 //   swarm/motion_commands       formation → drones       RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 16 (one sample per round or step)
 //                               (16 rounds of history: a restarted drone or formation finds its last
-//                               command or fix there, as it did with 4 samples per drone)
+//                               command or fix there)
 //
 // TRANSIENT_LOCAL on the per-round topics too: endpoints of two peers match some time after the
 // peers discover each other, and a sample written in between would otherwise be lost to that
-// reader (seen: a round-1 measurement missing, positioning waiting for its deadline). Stale rounds
+// reader (a round-1 measurement missing, positioning waiting for its deadline). Stale rounds
 // a late reader receives are discarded by round number.
 //   swarm/formation_status      formation → all          RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
 //   swarm/imu_state             drone → formation        RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 4 per drone, liveliness lease
 //   sim/ground_truth            simulated drone → sim    RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 64 per drone
 //                               (a pose per control step: at --time-scale 40 a scorer descheduled for
-//                               20 ms fell 8 behind and a sample lost on the way could not be repaired;
-//                               a flight figure was then scored over six drones instead of seven)
+//                               20 ms falls 8 behind, and a sample lost on the way is repaired only
+//                               while the writer's history holds it, or the step is scored without it)
 //   sim/emission                simulated emitter → simulated receivers: the signal (the emitter's true
 //                               pose when it emits)      RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 8 per drone
 // The simulated signal has a topic of its own rather than a content filter on sim/ground_truth: Fast
-// DDS 2.9 evaluates an SQL filter through DynamicData for every sample and reader (measured with 10
-// drones: 7.2 → 4.7 ms of CPU per drone per round without it), and a receiver needs the signals only.
+// DDS 2.9 evaluates an SQL filter through DynamicData for every sample and reader, and a receiver
+// needs the signals only.
 
 #include "swarm/msg/swarmPubSubTypes.h"
 
@@ -93,7 +93,7 @@ Q endpoint_qos(const T& topic, Q q) {
 }
 
 // A reliable writer repairs a lost sample when a reader answers its heartbeat. Fast DDS's default
-// period is 3 s, longer than positioning's 2 s round deadline: one lost measurement cost a round.
+// period is 3 s, longer than positioning's 2 s round deadline: one lost measurement would cost a round.
 inline constexpr std::chrono::milliseconds kHeartbeatPeriod{100};
 
 template <class T>

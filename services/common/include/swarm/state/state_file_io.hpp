@@ -18,10 +18,11 @@ inline constexpr long long kMaxCount = 1'000'000'000;
 // and moved into place. `durable` also fsyncs before renaming it over the old one (survives power
 // loss too). Not durable, the old file is removed first and the new one renamed to a free name:
 // ext4 writes a file renamed over another out to the disk at once (its replace-via-rename
-// heuristic, auto_da_alloc): perf on a drone of a 10-drone `swarmctl run`, the save was 27 % of its
-// CPU (rename 17 %), now about 10 %. A save stopped between the two leaves the new file, complete,
-// at PATH.tmp: exists() and read_object() take it, and the next save moves it in first. (After a
-// power loss a non-durable file may be empty or missing: the drone then starts afresh.)
+// heuristic, auto_da_alloc), which would make the save a large share of a drone's CPU
+// (docs/results/2026-12-22-faults.md, "A drone's state save"). A save stopped between the two
+// leaves the new file, complete, at PATH.tmp: exists() and read_object() take it, and the next
+// save moves it in first. (After a power loss a non-durable file may be empty or missing: the drone
+// then starts afresh.)
 // Throws std::runtime_error naming the path and the OS error.
 void write_atomically(const std::string& path, const std::string& text, bool durable);
 
