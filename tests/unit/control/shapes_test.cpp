@@ -51,7 +51,9 @@ TEST(ShapeRegistry, EachShapeLaysOutWhatItsParametersSay) {
     EXPECT_EQ(f.origin_id(), frame[k].first) << shape->name;
     EXPECT_EQ(f.axis_id(), frame[k].second) << shape->name;
     // The laid-out shapes put their origin drone at (0, 0); a slot list's is the slot nearest it.
-    if (shape->name != "slots") EXPECT_NEAR(f.slot(f.origin_id())->norm(), 0.0, 1e-9) << shape->name;
+    if (shape->name != "slots") {
+      EXPECT_NEAR(f.slot(f.origin_id())->norm(), 0.0, 1e-9) << shape->name;
+    }
     EXPECT_GT(f.spacing_m(), 0.0) << shape->name;
     EXPECT_FALSE(f.describe().empty()) << shape->name;
   }
