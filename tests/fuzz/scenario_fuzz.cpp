@@ -16,7 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // What the loader accepted builds: the emitter policy too.
   (void)swarm::control::make_emitter_policy(s.mission().emitter_policy().name(), formation, {});
   (void)swarm::control::adjustment_config(s.mission());
-  (void)swarm::scenario::mission_only(s);
+  (void)swarm::control::flight_gains(s.mission());
+  (void)swarm::control::integrity_params(s.mission());
   if (formation.ids().empty()) std::abort();  // a scenario that validates has drones
   return 0;
 }
