@@ -73,14 +73,14 @@ bool FlightCoordinator::imu(int drone, int step, const ImuState& state) {
 
 bool FlightCoordinator::leader_track(int round, const LeaderTrack& track) {
   // It must describe the step its round was scheduled at (a stale or future one is dropped).
-  if (round != round_ || track.step != (round - 1) * mission_.steps_per_round()) return false;
+  if (round != current_.round || track.step != (round - 1) * mission_.steps_per_round()) return false;
   tracks_[round] = track;
   changed_ = true;
   return true;
 }
 
 bool FlightCoordinator::estimate(const EstimateReport& report) {
-  if (report.round != round_ || !participants_.count(report.drone)) return false;  // stale, or not asked for
+  if (report.round != current_.round || !participants_.count(report.drone)) return false;  // stale, or not asked for
   estimates_[report.drone] = report;
   changed_ = true;
   return true;
@@ -106,7 +106,7 @@ std::map<int, MemberState> FlightCoordinator::states() const {
   for (int id : mission_.formation().ids()) {
     MemberState s = lost_.count(id) ? MemberState::lost : present_.count(id) ? MemberState::ok : MemberState::absent;
     const bool located = id == leader_ || mission_.estimate(id).has_value();
-    if (s == MemberState::ok && !located && round_ > 0) s = MemberState::unlocated;
+    if (s == MemberState::ok && !located && current_.round > 0) s = MemberState::unlocated;
     if (mission_.catching_up(id)) s = MemberState::unlocated;  // back, not yet on the mission clock
     out[id] = s;
   }
@@ -192,12 +192,10 @@ FlightCoordinator::Action FlightCoordinator::next(MissionTime now) {
           if (id != leader_) mission_.imu(id, step_, s);
       if (!mission_.emission_step(step_)) return command(now, std::nullopt);
       RoundPlan plan = mission_.plan(step_);
-      round_ = plan.round;
-      emitters_ = plan.emitters;
       participants_.clear();
       estimates_.clear();
       for (const auto& [id, b] : plan.participants) participants_.insert(id);
-      current_ = FlightRound{.round = round_, .step = step_, .emitters = emitters_, .participants = static_cast<int>(participants_.size()),
+      current_ = FlightRound{.round = plan.round, .step = step_, .emitters = plan.emitters, .participants = static_cast<int>(participants_.size()),
                              .scheduled_at = now};
       stage_ = Stage::collecting;
       deadline_ = now + timing_.round_timeout;
@@ -210,18 +208,18 @@ FlightCoordinator::Action FlightCoordinator::next(MissionTime now) {
     }
     case Stage::collecting: {
       // The leader's track and one estimate per participant (or the timeout).
-      const bool in = tracks_.count(round_) && estimates_.size() >= participants_.size();
+      const bool in = tracks_.count(current_.round) && estimates_.size() >= participants_.size();
       if (!in && now < deadline_) return wait_until(deadline_);
       current_.late = !in;
       current_.complete_at = now;
       current_.estimates = static_cast<int>(estimates_.size());
-      const auto track = tracks_.find(round_);
+      const auto track = tracks_.find(current_.round);
       current_.track = track != tracks_.end();
       if (current_.track) mission_.leader_track(track->second);
       std::vector<EstimateReport> reports;
       for (const auto& [id, r] : estimates_) reports.push_back(r);
-      current_.fixes = mission_.estimates(round_, reports);
-      tracks_.erase(tracks_.begin(), tracks_.lower_bound(round_ - 2));
+      current_.fixes = mission_.estimates(current_.round, reports);
+      tracks_.erase(tracks_.begin(), tracks_.lower_bound(current_.round - 2));
       return command(now, current_);
     }
     case Stage::ending:

@@ -84,10 +84,9 @@ ErrorWeights weights(const scenario::PidGains& g) { return {g.position_weight(),
 }  // namespace
 
 FlightGains flight_gains(const scenario::Mission& m) {
-  const scenario::Controller& c = m.controller();
-  // A controller block without PID gains flies the tuned ones.
-  const scenario::PidGains speed = c.has_speed_pid() ? c.speed_pid() : tuned_speed_pid();
-  const scenario::PidGains heading = c.has_heading_pid() ? c.heading_pid() : tuned_heading_pid();
+  const scenario::Controller c = flown_controller(m.controller());
+  const scenario::PidGains& speed = c.speed_pid();
+  const scenario::PidGains& heading = c.heading_pid();
   FlightGains g;
   g.speed = pid_gains(speed);
   g.speed_error = weights(speed);

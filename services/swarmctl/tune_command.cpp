@@ -129,8 +129,7 @@ int run_tune(const TuneOptions& o, std::ostream& out, std::ostream& err) {
       return 2;
     }
     // Tuning starts from the gains the scenario flies: its own, or the tuned defaults it leaves out.
-    if (!s.mission().controller().has_speed_pid()) *s.mutable_mission()->mutable_controller()->mutable_speed_pid() = control::tuned_speed_pid();
-    if (!s.mission().controller().has_heading_pid()) *s.mutable_mission()->mutable_controller()->mutable_heading_pid() = control::tuned_heading_pid();
+    *s.mutable_mission()->mutable_controller() = control::flown_controller(s.mission().controller());
     flights.push_back(s);
   }
   if (flights.empty()) {

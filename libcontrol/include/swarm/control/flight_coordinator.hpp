@@ -103,8 +103,8 @@ class FlightCoordinator {
   [[nodiscard]] bool flying() const { return stage_ != Stage::starting; }
   [[nodiscard]] bool has_positioning() const { return positioning_; }
   [[nodiscard]] int step() const { return step_; }
-  [[nodiscard]] int round() const { return round_; }
-  [[nodiscard]] const std::vector<int>& emitters() const { return emitters_; }
+  [[nodiscard]] int round() const { return current_.round; }
+  [[nodiscard]] const std::vector<int>& emitters() const { return current_.emitters; }
   [[nodiscard]] const std::set<int>& present() const { return present_; }
   [[nodiscard]] const std::set<int>& lost() const { return lost_; }
   // Every drone taken back during the flight, and the drones absent when it started.
@@ -148,11 +148,9 @@ class FlightCoordinator {
   long late_steps_ = 0;
   std::map<int, std::map<int, ImuState>> imu_;  // step → drone → state
   std::map<int, LeaderTrack> tracks_;           // round → the leader's announced track
-  int round_ = 0;
-  std::vector<int> emitters_;
   std::set<int> participants_;
   std::map<int, EstimateReport> estimates_;     // this round's
-  FlightRound current_;
+  FlightRound current_;  // the round last scheduled (round 0 before the first)
 };
 
 }  // namespace swarm::control

@@ -8,9 +8,8 @@
 
 namespace swarm::control {
 
-// R(t) = kp e + ki Σe + kd Δe on e = I_x (x error) + I_v (relative speed): a speed change (m/s).
-scenario::PidGains tuned_speed_pid();
-// W(t) = kp e' + ki Σe' + kd Δe' on e' = I_y (y error) + I_ρ Δρ: a turn-rate change (rad/s).
-scenario::PidGains tuned_heading_pid();
+// The controller a flight flies: `controller` with the tuned speed_pid and heading_pid where it
+// gives none (a block that is given is kept as given).
+scenario::Controller flown_controller(const scenario::Controller& controller);
 
 }  // namespace swarm::control
