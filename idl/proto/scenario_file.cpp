@@ -1,6 +1,7 @@
 #include "swarm/scenario/scenario_file.hpp"
 
 #include "swarm/scenario/shapes.hpp"
+#include "shapes/shape_files.hpp"
 
 #include <fmt/format.h>
 #include <google/protobuf/io/tokenizer.h>
@@ -72,7 +73,6 @@ class Locator {
 };
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
-bool coordinate(double v) { return std::isfinite(v) && std::abs(v) <= kMaxLengthM; }
 
 std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
   const Mission& m = s.mission();
@@ -100,7 +100,7 @@ std::optional<LoadError> validate(const Scenario& s, const Locator& at) {
       return at.error(s, {{"simulation"}, {"initial"}, {"drone", i}}, "give polar { rho_m theta_deg } or cartesian { x_m y_m }");
     const double a = d.has_polar() ? d.polar().rho_m() : d.cartesian().x_m();
     const double b = d.has_polar() ? d.polar().theta_deg() : d.cartesian().y_m();
-    if (!coordinate(a) || !std::isfinite(b) || (!d.has_polar() && !coordinate(b)) || (d.has_polar() && d.polar().rho_m() < 0))
+    if (!shape_coordinate(a) || !std::isfinite(b) || (!d.has_polar() && !shape_coordinate(b)) || (d.has_polar() && d.polar().rho_m() < 0))
       return at.error(s, {{"simulation"}, {"initial"}, {"drone", i}, {d.has_polar() ? "polar" : "cartesian"}},
                       fmt::format("coordinates must be finite, lengths within ±{:g} m (and rho_m >= 0)", kMaxLengthM));
   }

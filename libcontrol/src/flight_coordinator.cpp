@@ -88,10 +88,7 @@ bool FlightCoordinator::estimate(const EstimateReport& report) {
 
 bool FlightCoordinator::awaited(int id) const { return mission_.present().count(id) && !mission_.catching_up(id); }
 
-bool FlightCoordinator::states_in(int step) const {
-  const auto in = imu_.find(step);
-  return std::all_of(present_.begin(), present_.end(), [&](int id) { return !awaited(id) || (in != imu_.end() && in->second.count(id)); });
-}
+bool FlightCoordinator::states_in(int step) const { return late(step).empty(); }
 
 std::vector<int> FlightCoordinator::late(int step) const {
   const auto in = imu_.find(step);

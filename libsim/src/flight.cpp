@@ -66,7 +66,8 @@ FlightResult run_flight_mission(const scenario::Scenario& s, const MissionOverri
   // The control loop swarm-formation runs, and positioning's estimator.
   control::AdjustmentConfig estimation = control::adjustment_config(s.mission());
   estimation.sigma_rad = sensing.sigma_rad;
-  control::FlightMission mission(formation, gains, s.mission().flight_plan(), s.mission().emitter_policy().name(), control::policy_config(estimation));
+  const std::string policy = overrides.policy.value_or(s.mission().emitter_policy().name());
+  control::FlightMission mission(formation, gains, s.mission().flight_plan(), policy, control::policy_config(estimation));
   control::SwarmEstimator estimator(formation, estimation);
 
   // Truth: everyone at its slot (plus the scenario's initial deviations), heading along +x at the

@@ -4,8 +4,6 @@
 #include "drone_main.hpp"
 #include "simulated_drone.hpp"
 
-#include "swarm/control/scenario_config.hpp"
-
 namespace {
 
 // The simulator's drones of this process: one simulated sky, one SimulatedDrone per id.

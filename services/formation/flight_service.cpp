@@ -195,10 +195,13 @@ int FlightService::run() {
   using Do = control::FlightCoordinator::Do;
   Clock::time_point t0 = Clock::now();
   while (!loop_.stopped()) {
-    // What the coordinator cannot hear of by events: the transport's matches and acknowledgements.
-    const auto peers = static_cast<int>(drones_by_peer_.size());
-    coordinator_.links_ready(commands_->matched() >= peers && schedules_->matched() >= peers + 1);
-    coordinator_.muster_acknowledged(schedules_->wait_acknowledged(std::chrono::milliseconds(0)));
+    // What the coordinator cannot hear of by events, and needs only until it flies: the transport's
+    // matches and the muster's acknowledgement.
+    if (coordinator_.starting()) {
+      const auto peers = static_cast<int>(drones_by_peer_.size());
+      coordinator_.links_ready(commands_->matched() >= peers && schedules_->matched() >= peers + 1);
+      coordinator_.muster_acknowledged(schedules_->wait_acknowledged(std::chrono::milliseconds(0)));
+    }
     const control::FlightCoordinator::Action a = coordinator_.next(Clock::now());
     switch (a.what) {
       case Do::wait:

@@ -158,6 +158,9 @@ TEST(Flight, FliesTheScenariosEmitterPolicy) {
     different += greedy.rounds[k].emitters != fixed.rounds[k].emitters;
   }
   EXPECT_GT(different, 0) << "crlb-greedy chose its own emitters, not the fixed rotation";
+  MissionOverrides by_option;
+  by_option.policy = "crlb-greedy";
+  EXPECT_EQ(run_flight_mission(load("flight-pid"), by_option, true).rms_error_m, greedy.rms_error_m) << "simulate --policy flies it too";
   // Measured over these 20 seeds: mean 0.321 m, worst 0.379 m (the fixed schedule: 0.310, 0.394).
   const auto [mean, worst] = flight_rms(s, 20);
   EXPECT_LT(mean, 0.36);

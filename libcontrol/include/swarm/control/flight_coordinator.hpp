@@ -101,6 +101,8 @@ class FlightCoordinator {
   [[nodiscard]] const FlightMission& mission() const { return mission_; }
   // Past the start: a drone discovered now comes back from a loss.
   [[nodiscard]] bool flying() const { return stage_ != Stage::starting; }
+  // Still waiting on the links and the muster's acknowledgement (links_ready, muster_acknowledged).
+  [[nodiscard]] bool starting() const { return stage_ == Stage::starting || stage_ == Stage::mustering; }
   [[nodiscard]] bool has_positioning() const { return positioning_; }
   [[nodiscard]] int step() const { return step_; }
   [[nodiscard]] int round() const { return current_.round; }
