@@ -30,6 +30,7 @@ find_package(spdlog REQUIRED)
 
 add_subdirectory(idl/proto)
 add_subdirectory(idl/dds)
+add_subdirectory(librecording)
 add_subdirectory(libpositioning)
 add_subdirectory(libcontrol)
 add_subdirectory(libsim)

@@ -16,9 +16,15 @@ add_custom_command(
   DEPENDS ${SWARM_IDL}
   COMMENT "fastddsgen swarm.idl")
 
-add_library(swarm_msgs ${SWARM_IDL_SOURCES} register_types_once.cpp)
+# The IDL's own text, compiled in: a recording stores it as every type's schema (encoding omgidl),
+# so tools that never saw this repository decode the samples (docs/recordings.md).
+file(READ ${SWARM_IDL} SWARM_IDL_TEXT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SWARM_IDL})
+configure_file(idl_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/gen/idl_text.cpp @ONLY)
+
+add_library(swarm_msgs ${SWARM_IDL_SOURCES} register_types_once.cpp ${CMAKE_CURRENT_BINARY_DIR}/gen/idl_text.cpp)
 add_library(swarm::msgs ALIAS swarm_msgs)
-target_include_directories(swarm_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/gen)
+target_include_directories(swarm_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/gen ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarm_msgs PUBLIC fastrtps fastcdr)
 set_source_files_properties(${SWARM_IDL_SOURCES} PROPERTIES COMPILE_OPTIONS "-w")
 # The generated registration runs once per process, not once per sample constructed

@@ -25,22 +25,3 @@ target_include_directories(swarm_scenario PUBLIC ${SWARM_PROTO_OUT} ${CMAKE_CURR
 target_link_libraries(swarm_scenario PUBLIC protobuf::libprotobuf PRIVATE fmt::fmt swarm_flags)
 # Generated code is not ours to warn about.
 set_source_files_properties(${SWARM_PROTO_OUT}/swarm/scenario/scenario.pb.cc PROPERTIES COMPILE_OPTIONS "-w")
-
-# Recordings (.swarmrec): the schema and the file reader/writer; no DDS here (swarmctl converts).
-file(MAKE_DIRECTORY ${SWARM_PROTO_OUT}/swarm/recording)
-add_custom_command(
-  OUTPUT ${SWARM_PROTO_OUT}/swarm/recording/recording.pb.cc ${SWARM_PROTO_OUT}/swarm/recording/recording.pb.h
-  COMMAND protobuf::protoc --proto_path=${CMAKE_CURRENT_SOURCE_DIR} --cpp_out=${SWARM_PROTO_OUT}/swarm/recording
-          ${CMAKE_CURRENT_SOURCE_DIR}/recording.proto
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/recording.proto protobuf::protoc
-  COMMENT "protoc recording.proto")
-add_library(swarm_recording
-  ${SWARM_PROTO_OUT}/swarm/recording/recording.pb.cc
-  recording_file.cpp
-  production_order.cpp
-)
-add_library(swarm::recording ALIAS swarm_recording)
-target_include_directories(swarm_recording PUBLIC ${SWARM_PROTO_OUT} ${CMAKE_CURRENT_SOURCE_DIR}/include)
-find_package(ZLIB REQUIRED)  # the records' CRC-32
-target_link_libraries(swarm_recording PUBLIC protobuf::libprotobuf PRIVATE ZLIB::ZLIB fmt::fmt swarm_flags)
-set_source_files_properties(${SWARM_PROTO_OUT}/swarm/recording/recording.pb.cc PROPERTIES COMPILE_OPTIONS "-w")

@@ -6,6 +6,7 @@ add_library(swarm_dds
   src/service_main.cpp
   src/log.cpp
   src/participant.cpp
+  src/raw_type.cpp
   src/shutdown.cpp
 )
 add_library(swarm::dds ALIAS swarm_dds)

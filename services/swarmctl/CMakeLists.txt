@@ -25,17 +25,23 @@ add_library(swarmctl_dds
   info_command.cpp
   mission_observer.cpp
   flight_observer.cpp
-  msg_json.cpp
   run_command.cpp
   observe_command.cpp
   plot_command.cpp
   recorder.cpp
-  recording_convert.cpp
+  recording_query.cpp
+  sample_json.cpp
   recording_mission.cpp
   replay_command.cpp
 )
 target_link_libraries(swarmctl_dds PUBLIC swarmctl_core swarm::dds swarm::recording PRIVATE swarm_state_io fmt::fmt spdlog::spdlog swarm_flags)
-target_compile_definitions(swarmctl_dds PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# What a recording names as its build: the commit, from git when the source is a clone.
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty OUTPUT_VARIABLE SWARM_BUILD OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE SWARM_BUILD_RC)
+if(NOT SWARM_BUILD_RC EQUAL 0 OR SWARM_BUILD STREQUAL "")
+  set(SWARM_BUILD "unknown")
+endif()
+target_compile_definitions(swarmctl_dds PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARM_BUILD="silentswarm ${PROJECT_VERSION} ${SWARM_BUILD}")
 
 # The executable: main and one file per command, each registering its own options.
 file(GLOB SWARMCTL_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)

@@ -1,82 +1,138 @@
 #include "info_command.hpp"
 
-#include "channels.hpp"
-#include "msg_json.hpp"
-#include "recording_convert.hpp"
-#include "swarm/recording/recording_file.hpp"
+#include "sample_json.hpp"
+#include "swarm/recording/cdr_json.hpp"
+#include "swarm/recording/salvage.hpp"
 
 #include <fmt/format.h>
 
-#include <map>
 #include <ostream>
+#include <set>
 
 namespace swarm::cli {
+namespace {
 
-nlohmann::ordered_json record_sample_json(const recording::Record& r) {
-  nlohmann::ordered_json j = nullptr;
-  for_each_channel([&](const auto& c) {
-    if ((r.*c.has)()) j = to_json(from_proto((r.*c.get)()));
-  });
-  return j;
-}
+using J = nlohmann::ordered_json;
 
-int run_info(const std::string& path, bool samples, bool json, bool salvage, std::ostream& out, std::ostream& err) {
-  recording::RecordingReader reader(path, salvage);
-  if (reader.error()) {  // before any sample: not a recording (or an unreadable header)
-    err << "swarmctl info: " << *reader.error() << "\n";
+int salvage_file(const std::string& path, std::ostream& out, std::ostream& err) {
+  recording::SalvageReport r;
+  try {
+    r = recording::salvage(path);
+  } catch (const std::exception& e) {
+    err << "swarmctl info: " << e.what() << "\n";
     return 2;
   }
-  const auto& h = reader.header();
-  std::map<std::string, long> per_topic;
-  long first_ns = -1, last_ns = -1;
-  recording::Record r;
-  while (reader.next(r)) {
-    ++per_topic[r.topic()];
-    if (first_ns < 0) first_ns = r.receive_ns();
-    last_ns = r.receive_ns();
-    if (samples) {
-      nlohmann::ordered_json line{{"receive_ns", r.receive_ns()}, {"topic", r.topic()}, {"sample", record_sample_json(r)}};
-      out << line.dump() << "\n";
+  out << fmt::format("{}: salvaged {} messages from {} complete chunks ({} bytes, was {}){}\n", path, r.messages, r.chunks, r.bytes_after,
+                     r.bytes_before, r.was_indexed ? "; it was indexed already" : "");
+  if (r.cut_at) out << fmt::format("  the old file was cut at byte {}: the {} bytes after it (a chunk being written) are gone\n", *r.cut_at, r.bytes_before - *r.cut_at);
+  for (const auto& d : r.damage) out << fmt::format("  skipped at byte {}: {}\n", d.offset, d.what);
+  return r.damage.empty() ? 0 : 1;
+}
+
+J summary_json(const recording::McapReader& reader) {
+  const auto& st = reader.statistics();
+  J topics = J::object();
+  for (const auto& [id, c] : reader.channels()) {
+    const auto n = st.channel_message_counts.find(id);
+    const auto s = reader.schemas().find(c.schema_id);
+    topics[c.topic] = {{"messages", n == st.channel_message_counts.end() ? 0 : n->second},
+                       {"schema", s == reader.schemas().end() ? "" : s->second.name},
+                       {"encoding", c.message_encoding},
+                       {"metadata", c.metadata}};
+  }
+  std::set<std::string> compression;
+  for (const auto& c : reader.chunk_indexes()) compression.insert(c.compression.empty() ? "none" : c.compression);
+  J attachments = J::array();
+  for (const auto& a : reader.attachments()) attachments.push_back({{"name", a.name}, {"media_type", a.media_type}, {"bytes", a.data.size()}});
+  J metadata = J::object();
+  for (const auto& m : reader.metadata()) metadata[m.name] = m.metadata;
+  J damage = J::array();
+  for (const auto& d : reader.damage()) damage.push_back({{"offset", d.offset}, {"what", d.what}});
+  return {{"path", reader.path()},
+          {"library", reader.header().library},
+          {"profile", reader.header().profile},
+          {"indexed", reader.indexed()},
+          {"scan_reason", reader.scan_reason()},
+          {"bytes", reader.file_bytes()},
+          {"messages", st.message_count},
+          {"start_ns", st.message_start_time},
+          {"end_ns", st.message_end_time},
+          {"span_s", st.message_count ? static_cast<double>(st.message_end_time - st.message_start_time) * 1e-9 : 0.0},
+          {"chunks", st.chunk_count},
+          {"compression", compression},
+          {"topics", topics},
+          {"attachments", attachments},
+          {"metadata", metadata},
+          {"cut_at", reader.cut_at() ? J(*reader.cut_at()) : J(nullptr)},
+          {"damage", damage}};
+}
+
+void print_summary(const J& j, std::ostream& out) {
+  out << fmt::format("{}: MCAP by {}, {} bytes, {}\n", j["path"].get<std::string>(), j["library"].get<std::string>(), j["bytes"].get<std::uint64_t>(),
+                     j["indexed"].get<bool>() ? "indexed" : "NOT indexed (" + j["scan_reason"].get<std::string>() + "): scanned");
+  for (const auto& [name, m] : j["metadata"].items())
+    for (const auto& [k, v] : m.items()) out << fmt::format("  {}.{}: {}\n", name, k, v.get<std::string>());
+  std::string compression;
+  for (const auto& c : j["compression"]) compression += (compression.empty() ? "" : ", ") + c.get<std::string>();
+  out << fmt::format("  {} messages over {:.3f} s in {} chunks ({})\n", j["messages"].get<std::uint64_t>(), j["span_s"].get<double>(),
+                     j["chunks"].get<std::uint64_t>(), compression.empty() ? "no chunks" : compression);
+  for (const auto& [topic, t] : j["topics"].items())
+    out << fmt::format("  {:<28} {:>8}  {}\n", topic, t["messages"].get<std::uint64_t>(), t["schema"].get<std::string>());
+  for (const auto& a : j["attachments"])
+    out << fmt::format("  attachment {} ({}, {} bytes)\n", a["name"].get<std::string>(), a["media_type"].get<std::string>(), a["bytes"].get<std::uint64_t>());
+  if (!j["cut_at"].is_null()) out << fmt::format("  cut at byte {}: its last chunk was never completed\n", j["cut_at"].get<std::uint64_t>());
+  for (const auto& d : j["damage"]) out << fmt::format("  damaged at byte {}: {}\n", d["offset"].get<std::uint64_t>(), d["what"].get<std::string>());
+}
+
+}  // namespace
+
+int run_info(const InfoOptions& o, std::ostream& out, std::ostream& err) {
+  if (o.salvage) return salvage_file(o.path, out, err);
+  std::unique_ptr<recording::McapReader> reader;
+  recording::Query query;
+  try {
+    reader = std::make_unique<recording::McapReader>(o.path);
+    query = make_query(*reader, o.range);
+  } catch (const std::exception& e) {
+    err << "swarmctl info: " << e.what() << "\n";
+    return 2;
+  }
+  long undecoded = 0;
+  if (o.samples) {
+    RecordingJson decode;
+    try {
+      reader->read(query, [&](const recording::Message& m) {
+        J line{{"log_time", m.header.log_time}, {"publish_time", m.header.publish_time}, {"topic", m.channel->topic}, {"sequence", m.header.sequence}};
+        try {
+          line["sample"] = decode(m);
+        } catch (const recording::DecodeError& e) {
+          if (undecoded++ == 0) err << fmt::format("swarmctl info: {} message {}: {}\n", m.channel->topic, m.header.sequence, e.what());
+          line["sample"] = nullptr;
+          line["error"] = e.what();
+        }
+        out << line.dump() << "\n";
+      });
+    } catch (const std::exception& e) {
+      err << "swarmctl info: " << e.what() << "\n";
+      return 1;
     }
+  } else {
+    const J j = summary_json(*reader);
+    if (o.json) out << j.dump() << "\n";
+    else print_summary(j, out);
   }
-  const double span_s = first_ns < 0 ? 0.0 : static_cast<double>(last_ns - first_ns) * 1e-9;
-  if (!samples) {
-    if (json) {
-      nlohmann::ordered_json j{{"path", path},
-                               {"version", h.version()},
-                               {"domain", h.domain()},
-                               {"recorder", h.recorder()},
-                               {"start_unix_ns", h.start_unix_ns()},
-                               {"records", reader.records()},
-                               {"span_s", span_s},
-                               {"bytes", reader.offset()},
-                               {"truncated", reader.truncated()},
-                               {"error", reader.error() ? nlohmann::ordered_json(*reader.error()) : nlohmann::ordered_json(nullptr)},
-                               {"topics", per_topic}};
-      if (salvage) {
-        nlohmann::ordered_json damage = nlohmann::ordered_json::array();
-        for (const auto& d : reader.damage()) damage.push_back({{"offset", d.offset}, {"kind", d.kind}, {"skipped_bytes", d.skipped_bytes}});
-        j["damage"] = damage;
-      }
-      out << j.dump() << "\n";
-    } else {
-      out << fmt::format("{}: recording v{} of domain {} by \"{}\"\n", path, h.version(), h.domain(), h.recorder());
-      out << fmt::format("  {} samples over {:.3f} s, {} bytes\n", reader.records(), span_s, reader.offset());
-      for (const auto& [topic, n] : per_topic) out << fmt::format("  {:<28} {}\n", topic, n);
-      for (const auto& d : reader.damage())
-        out << fmt::format("  damaged at byte {}: {}, {} bytes skipped\n", d.offset, d.kind, d.skipped_bytes);
-      out << "  " << reader.summary() << "\n";
-    }
-  }
-  if (!reader.damage().empty()) {
-    err << fmt::format("swarmctl info: salvaged: {} damaged stretch(es) skipped\n", reader.damage().size());
-    return 1;  // read what could be read; the file is still damaged
-  }
-  if (reader.error()) {
-    err << "swarmctl info: " << *reader.error() << "\n";
+  if (undecoded) {
+    err << fmt::format("swarmctl info: {} messages did not decode (printed with \"sample\": null and their \"error\")\n", undecoded);
     return 1;
   }
-  if (reader.truncated()) err << "swarmctl info: warning: " << reader.summary() << "\n";
+  if (!reader->damage().empty()) {
+    err << fmt::format("swarmctl info: {} damaged stretch(es) skipped; `swarmctl info --salvage {}` rewrites the file without them\n",
+                       reader->damage().size(), o.path);
+    return 1;
+  }
+  if (!reader->indexed())
+    err << fmt::format("swarmctl info: warning: {} is not indexed ({}): `swarmctl info --salvage {}` adds the summary\n", o.path, reader->scan_reason(),
+                       o.path);
   return 0;
 }
 

@@ -1,23 +1,28 @@
 #pragma once
-// `swarmctl info FILE.swarmrec`: what a recording holds (its header, samples per topic, the time it
-// spans, how the file ends), or with --samples every record as a JSON line
-// {"receive_ns", "topic", "sample"} for jq and scripts. Reads the file only; no DDS.
+// `swarmctl info FILE.mcap`: what a recording holds (from its summary: topics and their types,
+// messages per topic, the time it spans, chunks and compression, the recorder, the attachments),
+// or with --samples every message as a JSON line {"log_time", "publish_time", "topic", "sequence",
+// "sample"} for jq and scripts (decoded with the schema in the file). A file without a summary (its
+// recorder was killed) is scanned instead, and said so; --salvage rewrites it with one. Reads the
+// file only; no DDS.
 
-#include "swarm/recording/recording.pb.h"
-
-#include <nlohmann/json.hpp>
+#include "recording_query.hpp"
 
 #include <iosfwd>
 #include <string>
 
 namespace swarm::cli {
 
-// A record's sample as the JSON that `swarmctl echo` prints for the same sample on the bus.
-nlohmann::ordered_json record_sample_json(const recording::Record& record);
+struct InfoOptions {
+  std::string path;
+  bool samples = false;
+  bool json = false;
+  bool salvage = false;
+  RecordingRange range;
+};
 
-// 0 read to the end (also a cut-off tail, reported), 1 corrupt record (named by byte offset),
-// 2 not a readable recording.
-// `salvage`: skip damaged records to the next good one (listed; exit 1 when any was skipped).
-int run_info(const std::string& path, bool samples, bool json, bool salvage, std::ostream& out, std::ostream& err);
+// 0 read (a scanned file with only a cut tail too, with a warning), 1 damaged chunks skipped or a
+// sample that does not decode, 2 not a readable MCAP file or a bad option.
+int run_info(const InfoOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace swarm::cli

@@ -1,8 +1,8 @@
 #include "observe_command.hpp"
 
-#include "channels.hpp"
-#include "msg_json.hpp"
 #include "recorder.hpp"
+#include "sample_json.hpp"
+#include "swarm/recording/cdr_json.hpp"
 #include "run_command.hpp"
 #include "swarm/dds/convert.hpp"
 #include "swarm/dds/event_loop.hpp"
@@ -74,7 +74,7 @@ int run_status(const ObserveOptions& o, std::ostream& out, std::ostream& err) {
     err << fmt::format("swarmctl status: no formation status on domain {} within {} s\n", dds::resolve_domain(o.domain), o.wait_s);
     return 1;
   }
-  if (o.json) out << to_json(*latest).dump() << "\n";
+  if (o.json) out << sample_json(dds::kFormationStatus, *latest).dump() << "\n";
   else print_status(*latest, out);
   return 0;
 }
@@ -82,23 +82,28 @@ int run_status(const ObserveOptions& o, std::ostream& out, std::ostream& err) {
 int run_echo(const std::string& topic, const ObserveOptions& o, std::ostream& out, std::ostream& err) {
   dds::EventLoop loop;
   dds::SignalWatcher watcher([&](int) { loop.stop(); });
-  long seen = 0;
-  auto p = observer(o, "swarmctl echo");
-  auto print = [&](const auto& sample) {
-    auto line = to_json(sample).dump();
-    loop.post([&, line = std::move(line)] {
-      out << line << "\n" << std::flush;
-      if (++seen == o.count) loop.stop();
-    });
-  };
+  long seen = 0, undecoded = 0;
   bool known = false;
-  for_each_channel([&](const auto& c) {
-    if (topic != c.topic.name) return;
-    p->reader(c.topic, [print](const auto& sample, const auto&) { print(sample); });
+  std::unique_ptr<dds::Participant> p;
+  dds::for_each_topic([&](const auto& t) {
+    if (topic != t.name) return;
     known = true;
+    p = observer(o, "swarmctl echo");
+    // The sample's bytes, decoded with swarm.idl (sample_json.hpp) off the DDS thread.
+    p->raw_reader(t, [&, type = dds::type_name(t)](const dds::RawSample& s, const auto&) {
+      loop.post([&, type, cdr = s.cdr] {
+        try {
+          out << sample_json(type, cdr).dump() << "\n" << std::flush;
+        } catch (const recording::DecodeError& e) {
+          if (undecoded++ == 0) err << fmt::format("swarmctl echo: a sample of {} does not decode: {}\n", topic, e.what());
+          return;
+        }
+        if (++seen == o.count) loop.stop();
+      });
+    });
   });
   if (!known) {
-    err << fmt::format("swarmctl echo: unknown topic '{}' ({})\n", topic, channel_names());
+    err << fmt::format("swarmctl echo: unknown topic '{}' ({})\n", topic, dds::topic_names());
     return 2;
   }
   const auto until = o.wait_s > 0 ? Clock::now() + std::chrono::milliseconds(static_cast<long>(o.wait_s * 1000)) : Clock::time_point::max();
@@ -107,16 +112,51 @@ int run_echo(const std::string& topic, const ObserveOptions& o, std::ostream& ou
   return seen > 0 ? 0 : 1;
 }
 
+int run_echo_recording(const std::string& path, const std::string& topic, const RecordingRange& range, long count, std::ostream& out,
+                       std::ostream& err) {
+  std::unique_ptr<recording::McapReader> reader;
+  recording::Query query;
+  try {
+    reader = std::make_unique<recording::McapReader>(path);
+    RecordingRange r = range;
+    r.topics = {topic};
+    query = make_query(*reader, r);
+  } catch (const std::exception& e) {
+    err << "swarmctl echo: " << e.what() << "\n";
+    return 2;
+  }
+  RecordingJson decode;
+  long seen = 0, undecoded = 0;
+  struct Enough {};
+  try {
+    reader->read(query, [&](const recording::Message& m) {
+      try {
+        out << decode(m).dump() << "\n";
+      } catch (const recording::DecodeError& e) {
+        if (undecoded++ == 0) err << fmt::format("swarmctl echo: {} message {} does not decode: {}\n", topic, m.header.sequence, e.what());
+        return;
+      }
+      if (++seen == count) throw Enough{};
+    });
+  } catch (const Enough&) {
+  } catch (const std::exception& e) {
+    err << "swarmctl echo: " << e.what() << "\n";
+    return 1;
+  }
+  if (undecoded) return 1;
+  return seen > 0 ? 0 : 1;
+}
 
 int run_record(const std::string& output, const std::string& scenario_path, const ObserveOptions& o, std::ostream& out, std::ostream& err) {
   dds::EventLoop loop;
   dds::SignalWatcher watcher([&](int) { loop.stop(); });
   // A short lease: should the recorder die, writers stop waiting for its acknowledgements quickly.
-  auto p = observer(o, "swarmctl record", "recorder", dds::kLivelinessLease);
+  use_profile(o);
   const int domain = dds::resolve_domain(o.domain);
   std::unique_ptr<Recorder> recorder;
   try {
-    recorder = std::make_unique<Recorder>(*p, output, domain, "swarmctl record", scenario_path);
+    recorder = std::make_unique<Recorder>(recorder_participant(domain, "swarmctl record"),
+                                          RecorderOptions{.path = output, .recorder_name = "swarmctl record", .scenario_path = scenario_path});
   } catch (const std::exception& e) {
     err << "swarmctl record: " << e.what() << "\n";
     return 2;
@@ -125,9 +165,13 @@ int run_record(const std::string& output, const std::string& scenario_path, cons
                      o.wait_s > 0 ? fmt::format("for {} s", o.wait_s) : std::string("until Ctrl-C"));
   const auto until = o.wait_s > 0 ? Clock::now() + std::chrono::milliseconds(static_cast<long>(o.wait_s * 1000)) : Clock::time_point::max();
   loop.run_until(until);
-  p.reset();  // no sample arrives after this
-  out << fmt::format("recorded {} samples to {}: {}{}\n", recorder->records(), output, topic_counts(recorder->per_topic()),
-                     recorder->failed_writes() ? fmt::format(" ({} writes FAILED)", recorder->failed_writes()) : "");
+  try {
+    recorder->close();
+  } catch (const std::exception& e) {
+    err << "swarmctl record: " << e.what() << "\n";
+    return 2;
+  }
+  out << recording_report(*recorder) << "\n";
   if (recorder->failed_writes()) return 2;
   return recorder->records() > 0 ? 0 : 1;
 }

@@ -1,8 +1,10 @@
 #pragma once
 // Watching a running mission: `swarmctl status` prints the formation's latest status (it is
 // TRANSIENT_LOCAL, so a late observer gets it at once); `swarmctl echo TOPIC` prints a topic's
-// samples as JSON lines; `swarmctl record -o FILE` writes every topic's samples to a .swarmrec
-// recording (recorder.hpp) until Ctrl-C or --duration.
+// samples as JSON lines (or, --from FILE, a recording's); `swarmctl record -o FILE` writes every
+// topic's samples to an MCAP recording (recorder.hpp) until Ctrl-C or --duration.
+
+#include "recording_query.hpp"
 
 #include <iosfwd>
 #include <optional>
@@ -23,8 +25,13 @@ int run_status(const ObserveOptions& options, std::ostream& out, std::ostream& e
 // 0 at least one sample (or count reached), 1 none, 2 unknown topic.
 int run_echo(const std::string& topic, const ObserveOptions& options, std::ostream& out, std::ostream& err);
 
-// record: `output` is the .swarmrec file; wait_s the duration (0 = until Ctrl-C); `scenario_path`
-// (optional) is stored in the header. 0 when anything was recorded, 1 nothing, 2 the file (or the
+// echo --from: the recording's messages of `topic` as JSON lines (decoded with the file's own
+// schema); 0 at least one, 1 none or one that does not decode, 2 unreadable file or unknown topic.
+int run_echo_recording(const std::string& path, const std::string& topic, const RecordingRange& range, long count, std::ostream& out,
+                       std::ostream& err);
+
+// record: `output` is the .mcap file; wait_s the duration (0 = until Ctrl-C); `scenario_path`
+// (optional) is attached. 0 when anything was recorded, 1 nothing, 2 the file (or the
 // scenario) cannot be read or written.
 int run_record(const std::string& output, const std::string& scenario_path, const ObserveOptions& options, std::ostream& out,
                std::ostream& err);

@@ -1,5 +1,5 @@
 #pragma once
-// `swarmctl plot FILE.swarmrec -o FILE.svg [--scenario S]`: the picture of a recorded mission (see
+// `swarmctl plot FILE.mcap -o FILE.svg [--scenario S]`: the picture of a recorded mission (see
 // plot_svg.hpp), scored against the recorded simulated truth. `swarmctl simulate --plot` draws the
 // same picture of an offline run.
 
@@ -9,7 +9,7 @@
 namespace swarm::cli {
 
 struct PlotOptions {
-  std::string input;     // a .swarmrec recording
+  std::string input;     // an MCAP recording
   std::string output;    // the SVG to write
   std::string scenario;  // overrides the scenario stored in the recording
 };

@@ -1,5 +1,5 @@
 #pragma once
-// The picture of a mission, for `swarmctl simulate --plot` and `swarmctl plot FILE.swarmrec` alike:
+// The picture of a mission, for `swarmctl simulate --plot` and `swarmctl plot FILE.mcap` alike:
 // trajectories over the slots (where emitters stood ringed), the true slot error per round on a log
 // scale with the controller's own estimate beside it, which drones emitted in which round, and a
 // snapshot of the formation after each round (up to 16, spread over the mission).

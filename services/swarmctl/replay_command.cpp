@@ -1,24 +1,21 @@
 #include "replay_command.hpp"
 
-#include "channels.hpp"
-
+#include "recorded_topics.hpp"
 #include "recorder.hpp"
-#include "recording_convert.hpp"
 #include "run_command.hpp"
 #include "swarm/dds/participant.hpp"
 #include "swarm/dds/shutdown.hpp"
 #include "swarm/recording/production_order.hpp"
-#include "swarm/recording/recording_file.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <cstdlib>
-#include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
-#include <set>
 #include <ostream>
 #include <thread>
 
@@ -27,24 +24,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// One writer per replayed topic: publishes a record's sample, reports matches, flushes at the end.
+// One writer per replayed channel, of the topic (and so the type and QoS) the channel was recorded from.
 struct Publisher {
-  std::function<bool(const recording::Record&)> publish;  // false: the record holds another topic's sample
-  std::function<int()> matched;
-  std::function<bool(std::chrono::milliseconds)> flush;
+  std::shared_ptr<dds::Participant::Writer<dds::RawSample>> writer;
+  std::string topic;
 };
-
-template <class T, class Proto>
-Publisher publisher(dds::Participant& p, const T& topic, const Proto& (recording::Record::*get)() const,
-                bool (recording::Record::*has)() const) {
-  auto writer = std::make_shared<dds::Participant::Writer<typename T::Type>>(p.writer(topic));
-  return Publisher{[writer, get, has](const recording::Record& r) {
-                   if (!(r.*has)()) return false;
-                   writer->write(from_proto((r.*get)()));
-                   return true;
-                 },
-                 [writer] { return writer->matched(); }, [writer](std::chrono::milliseconds t) { return writer->wait_acknowledged(t); }};
-}
 
 }  // namespace
 
@@ -53,11 +37,16 @@ int run_replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
     err << "swarmctl replay: --speed must be positive\n";
     return 2;
   }
-  recording::RecordingReader reader(o.path);
-  if (reader.error()) {
-    err << "swarmctl replay: " << *reader.error() << "\n";
+  std::unique_ptr<recording::McapReader> reader;
+  recording::Query query;
+  try {
+    reader = std::make_unique<recording::McapReader>(o.path);
+    query = make_query(*reader, o.range);
+  } catch (const std::exception& e) {
+    err << "swarmctl replay: " << e.what() << "\n";
     return 2;
   }
+  if (!reader->indexed()) err << fmt::format("swarmctl replay: warning: {} is not indexed ({}): replaying its complete chunks\n", o.path, reader->scan_reason());
   if (!o.profile.empty()) ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", o.profile.c_str(), 1);
   else if (const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"); !env || !*env)
     if (const std::string d = default_profile(); !d.empty()) ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", d.c_str(), 1);
@@ -76,25 +65,33 @@ int run_replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
   po.identity = "replay";  // no role of make-pki.sh's: replay is a plain-mode tool
   auto participant = std::make_unique<dds::Participant>(po);
 
-  std::map<std::string, Publisher> all;
-  std::set<std::string_view> known;
-  auto add = [&](const auto& topic, auto get, auto has) {
-    known.insert(topic.name);
-    if (o.topics.empty() || std::count(o.topics.begin(), o.topics.end(), topic.name) > 0)
-      all.emplace(std::string(topic.name), publisher(*participant, topic, get, has));
-  };
-  for_each_channel([&](const auto& c) { add(c.topic, c.get, c.has); });
-  for (const auto& t : o.topics)
-    if (!known.count(t)) {
-      err << fmt::format("swarmctl replay: unknown topic '{}'\n", t);
-      return 2;
-    }
+  // A writer for every recorded channel whose topic this build knows (by name and type).
+  std::map<std::uint16_t, Publisher> publishers;
+  std::vector<std::string> unknown;
+  for (const auto& [id, c] : reader->channels()) {
+    if (!query.topics.empty() && std::find(query.topics.begin(), query.topics.end(), c.topic) == query.topics.end()) continue;
+    bool known = false;
+    dds::for_each_topic([&](const auto& t) {
+      if (t.name != c.topic) return;
+      const auto s = reader->schemas().find(c.schema_id);
+      if (c.message_encoding != "cdr" || s == reader->schemas().end() || s->second.name != dds::type_name(t)) return;
+      publishers.emplace(id, Publisher{std::make_shared<dds::Participant::Writer<dds::RawSample>>(participant->raw_writer(t)), c.topic});
+      known = true;
+    });
+    if (!known) unknown.push_back(c.topic);
+  }
+  for (const auto& t : unknown)
+    err << fmt::format("swarmctl replay: {}: not a topic of this build (or another type): not replayed\n", t);
+  if (publishers.empty()) {
+    err << "swarmctl replay: nothing to replay\n";
+    return 2;
+  }
 
   // Late subscribers would only get each writer's last samples: give them a moment to match first.
   const auto match_until = Clock::now() + std::chrono::milliseconds(static_cast<long>(o.wait_subscribers_s * 1000));
   while (Clock::now() < match_until && !stop) {
     bool every = true;
-    for (const auto& [name, c] : all) every = every && c.matched() > 0;
+    for (const auto& [id, p] : publishers) every = every && p.writer->matched() > 0;
     if (every) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -107,41 +104,49 @@ int run_replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
   }
 
   std::map<std::string, long> published;
-  long skipped = 0;
   const auto start = Clock::now();
-  recording::ProductionOrder order(reader, static_cast<std::int64_t>(o.reorder_window_s * 1e9));
-  recording::Record r;
-  std::int64_t due_ns = 0;
-  while (!stop && order.next(r, due_ns)) {
-    const auto it = all.find(r.topic());
-    if (it == all.end()) continue;
-    if (!o.as_fast_as_possible) {
-      const auto due = start + std::chrono::nanoseconds(static_cast<long long>(static_cast<double>(due_ns) / o.speed));
-      std::unique_lock lock(mutex);
-      cv.wait_until(lock, due, [&] { return stop.load(); });
-      if (stop) break;
+  // Paced from the start of the range replayed.
+  const std::uint64_t origin = std::max(query.start, recording_start_ns(*reader));
+  recording::ProductionOrder order(origin, static_cast<std::int64_t>(o.reorder_window_s * 1e9));
+  dds::RawSample sample;
+  auto publish_due = [&](bool draining) {
+    recording::DueMessage m;
+    while (!stop && order.pop(m, draining)) {
+      if (!o.as_fast_as_possible) {
+        const auto due = start + std::chrono::nanoseconds(static_cast<long long>(static_cast<double>(m.due_ns) / o.speed));
+        std::unique_lock lock(mutex);
+        cv.wait_until(lock, due, [&] { return stop.load(); });
+        if (stop) return;
+      }
+      auto& p = publishers.at(m.header.channel_id);
+      sample.cdr = std::move(m.data);
+      if (p.writer->write(sample)) ++published[p.topic];
     }
-    if (it->second.publish(r)) ++published[r.topic()];
-    else ++skipped;  // a record whose topic and sample disagree: not published
+  };
+  int rc = 0;
+  try {
+    reader->read(query, [&](const recording::Message& m) {
+      if (stop || !publishers.count(m.header.channel_id)) return;
+      order.push(m);
+      publish_due(false);
+    });
+    publish_due(true);
+  } catch (const std::exception& e) {
+    err << "swarmctl replay: " << e.what() << "\n";
+    rc = 1;
   }
-  for (auto& [name, c] : all) c.flush(std::chrono::seconds(5));
+  for (auto& [id, p] : publishers) p.writer->wait_acknowledged(std::chrono::seconds(5));
   const double took = std::chrono::duration<double>(Clock::now() - start).count();
   participant.reset();
 
   long total = 0;
   for (const auto& [t, n] : published) total += n;
   out << fmt::format("replayed {} samples from {} in {:.2f} s: {}\n", total, o.path, took, topic_counts(published));
-  if (skipped) err << fmt::format("swarmctl replay: {} records skipped (sample does not match its topic)\n", skipped);
   if (stop) {
     err << "swarmctl replay: interrupted\n";
     return 130;
   }
-  if (reader.error()) {
-    err << "swarmctl replay: " << *reader.error() << "\n";
-    return 1;
-  }
-  if (reader.truncated()) err << "swarmctl replay: warning: " << reader.summary() << "\n";
-  return 0;
+  return rc;
 }
 
 }  // namespace swarm::cli

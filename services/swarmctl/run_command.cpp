@@ -74,10 +74,14 @@ std::optional<int> check_services(Supervisor& supervisor, std::optional<std::siz
   return std::nullopt;
 }
 
-void report_recording(const Recorder* recorder, std::ostream& err) {
+void report_recording(Recorder* recorder, std::ostream& err) {
   if (!recorder) return;
-  err << fmt::format("swarmctl run: recorded {} samples to {}: {}{}\n", recorder->records(), recorder->path(), topic_counts(recorder->per_topic()),
-                     recorder->failed_writes() ? fmt::format(" ({} writes FAILED)", recorder->failed_writes()) : "");
+  try {
+    recorder->close();
+  } catch (const std::exception& e) {
+    err << "swarmctl run: " << e.what() << "\n";
+  }
+  err << "swarmctl run: " << recording_report(*recorder) << "\n";
 }
 
 // A flying mission: wait for the formation to complete the plan, then score the true poses (the PID
@@ -259,7 +263,10 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
   });
   std::unique_ptr<Recorder> recorder;
   if (!o.record.empty()) try {
-      recorder = std::make_unique<Recorder>(*participant, o.record, domain, o.attach ? "swarmctl run --attach" : "swarmctl run", o.scenario_path);
+      const std::string name = o.attach ? "swarmctl run --attach" : "swarmctl run";
+      auto rpo = recorder_participant(domain, name + " recorder");
+      rpo.type_information = o.type_information;
+      recorder = std::make_unique<Recorder>(rpo, RecorderOptions{.path = o.record, .recorder_name = name, .scenario_path = o.scenario_path});
     } catch (const std::exception& e) {
       err << "swarmctl run: " << e.what() << "\n";
       return exit_usage;

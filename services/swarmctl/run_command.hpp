@@ -28,7 +28,7 @@ struct RunOptions {
   bool type_information = false;
   std::vector<int> anonymous;          // drones that announce without their number
   bool attach = false;                 // score a mission started elsewhere; launch nothing
-  std::string record;                  // also record every topic to this .swarmrec file
+  std::string record;                  // also record every topic to this MCAP file
   double time_scale = 1.0;             // flying: mission time per real time
   RestartPolicy restart;               // --restart on-failure|never, --max-restarts
   bool secure = false;                 // a throw-away PKI in the log folder, every participant secure

@@ -199,8 +199,17 @@ class Participant::ReaderListener : public DataReaderListener {
 Participant::SampleMeta Participant::meta(const SampleInfo& info) {
   SampleMeta m;
   m.source_timestamp_ns = static_cast<std::int64_t>(info.source_timestamp.seconds()) * 1000000000LL + info.source_timestamp.nanosec();
+  m.reception_timestamp_ns = static_cast<std::int64_t>(info.reception_timestamp.seconds()) * 1000000000LL + info.reception_timestamp.nanosec();
   m.publication_handle = fold(info.publication_handle);
+  m.sequence_number = info.sample_identity.sequence_number().to64long();
   return m;
+}
+
+void Participant::keep_all_history(DataReaderQos& q) {
+  q.history().kind = KEEP_ALL_HISTORY_QOS;
+  // Fast DDS insists on max_samples >= max_instances * max_samples_per_instance.
+  q.resource_limits().max_samples_per_instance = kRawKeepAllSamples;
+  q.resource_limits().max_samples = kMaxInstances * kRawKeepAllSamples;
 }
 
 Participant::Participant(const ParticipantOptions& options, std::function<void(const PeerEvent&)> on_peer)
@@ -282,6 +291,12 @@ DataWriterQos Participant::default_writer_qos() const { return publisher_->get_d
 DataReaderQos Participant::default_reader_qos() const { return subscriber_->get_default_datareader_qos(); }
 
 eprosima::fastdds::dds::Topic* Participant::topic(std::string_view name, TypeSupport type) {
+  {
+    const std::string type_name = type.get_type_name();
+    const bool raw = dynamic_cast<RawType*>(type.get()) != nullptr;
+    if (const auto [it, fresh] = raw_types_.emplace(type_name, raw); !fresh && it->second != raw)
+      throw std::runtime_error(fmt::format("topic {}: type {} is already carried {} on this participant", name, type_name, raw ? "typed" : "raw"));
+  }
   if (const auto it = topics_.find(name); it != topics_.end()) return it->second;
   if (!type_information_) {
     type->auto_fill_type_information(false);

@@ -10,7 +10,7 @@ namespace swarm::cli {
 std::vector<Command> add_plot(CLI::App& app) {
   auto o = std::make_shared<PlotOptions>();
   auto* cmd = app.add_subcommand("plot", "Draw a recorded mission as SVG: trajectories, error per round, emitters, snapshots");
-  cmd->add_option("recording", o->input, "The .swarmrec file")->required();
+  cmd->add_option("recording", o->input, "The .mcap file")->required();
   cmd->add_option("-o,--output", o->output, "The SVG to write")->required();
   cmd->add_option("--scenario", o->scenario, "The mission's scenario (default: the one stored in the recording)")->check(CLI::ExistingFile);
   return {{cmd, [o] { return run_plot(*o, std::cout, std::cerr); }}};

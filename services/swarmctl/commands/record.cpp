@@ -1,4 +1,4 @@
-// swarmctl record: every topic of a mission to a .swarmrec file.
+// swarmctl record: every topic of a mission to an MCAP file.
 #include "command.hpp"
 #include "observe_command.hpp"
 
@@ -15,7 +15,7 @@ std::vector<Command> add_record(CLI::App& app) {
     std::string output, scenario;
   };
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("record", "Record every topic of a mission to a .swarmrec file (length-delimited Protobuf)");
+  auto* cmd = app.add_subcommand("record", "Record every topic of a mission to an MCAP file (the samples as CDR, swarm.idl as their schema)");
   cmd->add_option("-o,--output", o->output, "The recording to write (created or replaced)")->required();
   cmd->add_option("--domain", o->observe.domain, "DDS domain (default: $SWARM_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
   auto* duration =

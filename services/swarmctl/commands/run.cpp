@@ -36,7 +36,7 @@ std::vector<Command> add_run(CLI::App& app) {
   cmd->add_option("--max-restarts", run.restart.max_restarts, "Restarts per service before the mission is given up (exit 4)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1000));
-  cmd->add_option("--record", run.record, "Also record every topic to this .swarmrec file (see swarmctl record)");
+  cmd->add_option("--record", run.record, "Also record every topic to this MCAP file (see swarmctl record)");
   auto* secure = cmd->add_flag("--secure", run.secure, "DDS Security with a throw-away PKI made for this run (deploy/security/make-pki.sh)");
   // --secure makes its own PKI and points every process at it: a --security-dir beside it would be ignored.
   dds::add_security_option(*cmd)->excludes(secure);

@@ -4,6 +4,7 @@
 // DDS 2.9 silently ignores them otherwise); types are registered without type information unless
 // asked for, so DDS implementations other than Fast DDS can match (idl/README.md).
 
+#include "swarm/dds/raw_type.hpp"
 #include "swarm/dds/topics.hpp"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -91,8 +92,10 @@ class Participant {
   };
 
   struct SampleMeta {
-    std::int64_t source_timestamp_ns = 0;
-    std::uint64_t publication_handle = 0;  // which writer (stable per remote writer)
+    std::int64_t source_timestamp_ns = 0;     // when the writer wrote it (its clock)
+    std::int64_t reception_timestamp_ns = 0;  // when it reached this reader
+    std::uint64_t publication_handle = 0;     // which writer (stable per remote writer)
+    std::uint64_t sequence_number = 0;        // the writer's: consecutive, so a gap is a sample this reader never got
   };
   // Called on a Fast DDS thread for every valid sample taken.
   template <class Msg>
@@ -125,6 +128,31 @@ class Participant {
     create_reader(topic.name, reader_qos(topic, default_reader_qos()), make_type<T>(), std::move(take), std::move(on_liveliness), filter);
   }
 
+  // A topic's samples as their CDR bytes (raw_type.hpp): for the recorder, replay and echo, which
+  // carry samples without looking into them. `keep_all`: the reader keeps every sample until it is
+  // taken (up to kRawKeepAllSamples per instance), instead of the topic's history depth, so a busy recorder
+  // falls behind rather than losing samples. A participant carries a type either raw or typed, never
+  // both (they would share one registration).
+  template <class T>
+  void raw_reader(const T& topic, Handler<RawSample> on_sample, bool keep_all = false) {
+    auto take = [on_sample = std::move(on_sample)](eprosima::fastdds::dds::DataReader* r) {
+      RawSample sample;
+      eprosima::fastdds::dds::SampleInfo info;
+      while (r->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        on_sample(sample, meta(info));
+      }
+    };
+    auto qos = reader_qos(topic, default_reader_qos());
+    if (keep_all) keep_all_history(qos);
+    create_reader(topic.name, qos, make_raw_type<T>(), std::move(take), {}, {});
+  }
+  template <class T>
+  Writer<RawSample> raw_writer(const T& topic) {
+    return Writer<RawSample>(create_writer(topic.name, writer_qos(topic, default_writer_qos()), make_raw_type<T>()));
+  }
+  static constexpr int kRawKeepAllSamples = 256;
+
   eprosima::fastdds::dds::DomainParticipant* raw() { return participant_; }
   [[nodiscard]] bool secure() const { return secure_; }
   // Whether a sample of this writer may speak for `drone`: in secure mode only if the writer's
@@ -138,6 +166,11 @@ class Participant {
   eprosima::fastdds::dds::TypeSupport make_type() const {
     return eprosima::fastdds::dds::TypeSupport(new typename T::TypeSupport());
   }
+  template <class T>
+  eprosima::fastdds::dds::TypeSupport make_raw_type() const {
+    return eprosima::fastdds::dds::TypeSupport(new RawType(std::make_unique<typename T::TypeSupport>()));
+  }
+  static void keep_all_history(eprosima::fastdds::dds::DataReaderQos& qos);
   static SampleMeta meta(const eprosima::fastdds::dds::SampleInfo& info);
   eprosima::fastdds::dds::DataWriterQos default_writer_qos() const;
   eprosima::fastdds::dds::DataReaderQos default_reader_qos() const;
@@ -162,6 +195,7 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, eprosima::fastdds::dds::Topic*, std::less<>> topics_;
+  std::map<std::string, bool, std::less<>> raw_types_;  // by type name: registered as RawType
   std::vector<std::unique_ptr<ReaderListener>> reader_listeners_;
 };
 

@@ -32,6 +32,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
 #include <chrono>
+#include <string>
 #include <string_view>
 
 namespace swarm::dds {
@@ -63,6 +64,34 @@ inline constexpr Topic<msg::GroundTruth, msg::GroundTruthPubSubType> kGroundTrut
 inline constexpr Topic<msg::GroundTruth, msg::GroundTruthPubSubType> kEmission{"sim/emission", 8, true, false};
 // Flying: every drone's IMU after each control step (the formation's control loop waits for them).
 inline constexpr Topic<msg::ImuState, msg::ImuStatePubSubType> kImuState{"swarm/imu_state", 4, true, true};
+
+// Every topic, in the order of the data flow: the one list the recorder, replay, echo and info
+// iterate (a topic added here is recorded, replayed and printed; its type comes from swarm.idl).
+template <class F>
+void for_each_topic(F&& f) {
+  f(kEmitterSchedule);
+  f(kEmitterAnnouncement);
+  f(kBearingMeasurement);
+  f(kPositionEstimates);
+  f(kMotionCommands);
+  f(kImuState);
+  f(kFormationStatus);
+  f(kGroundTruth);
+  f(kEmission);
+}
+
+// The DDS type name of a topic ("swarm::msg::PositionEstimates"): what its IDL calls it.
+template <class T>
+std::string type_name(const T&) {
+  return typename T::TypeSupport().getName();
+}
+
+// "swarm/emitter_schedule, ..., sim/emission": for messages that list what is known.
+inline std::string topic_names() {
+  std::string names;
+  for_each_topic([&](const auto& t) { names += (names.empty() ? "" : ", ") + std::string(t.name); });
+  return names;
+}
 
 // Room for one instance per drone of the largest formation (Fast DDS defaults to 10 instances).
 inline constexpr int kMaxInstances = 1024;
