@@ -8,6 +8,8 @@ foreach(source IN LISTS SWARM_BENCHMARKS)
   target_link_libraries(${name} PRIVATE swarm::positioning swarm::control swarm::sim swarm::recording swarmctl_core benchmark::benchmark fmt::fmt swarm_flags)
   target_compile_definitions(${name} PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# The recorder's file and the samples' CDR come from the DDS side of swarmctl.
+target_link_libraries(recording_benchmark PRIVATE swarmctl_dds)
 
 # The DDS round-latency benchmark (multi-process, not a Google Benchmark): see dds_round_latency.cpp.
 add_executable(dds_round_latency dds_round_latency.cpp round_floor.cpp process_stats.cpp)

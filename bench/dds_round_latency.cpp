@@ -274,7 +274,7 @@ MissionNumbers mission(const std::string& scenario, int drones, int per_process,
   const std::optional<long> drops_before = udp_receive_buffer_errors();
   const std::string sc = kSource + "/bench/scenarios/" + scenario;
   std::vector<std::unique_ptr<ChildProcess>> ps;
-  const std::string recording = dir + "/bench.swarmrec";
+  const std::string recording = dir + "/bench.mcap";
   std::unique_ptr<ChildProcess> recorder;
   if (record) {
     recorder = std::make_unique<ChildProcess>(std::vector<std::string>{kBin + "/swarmctl", "record", "--domain", std::to_string(domain), "-o", recording},

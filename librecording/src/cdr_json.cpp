@@ -30,7 +30,7 @@ class CdrReader {
     switch (t.kind) {
       case Kind::boolean: {
         const std::uint8_t b = raw<std::uint8_t>(path);
-        if (b > 1) fail(path, fmt::format("boolean {} is neither 0 nor 1", b));
+        if (b > 1) fail(path, fmt::format("boolean {} is neither 0 nor 1", b), last_);
         return J(b == 1);
       }
       case Kind::char8: return J(std::string(1, static_cast<char>(raw<std::uint8_t>(path))));
@@ -48,16 +48,16 @@ class CdrReader {
       case Kind::string: {
         const std::uint32_t n = raw<std::uint32_t>(path);  // with its terminating NUL
         if (n == 0) return J("");
-        if (n > left()) fail(path, fmt::format("a string of {} bytes, {} left", n, left()));
-        if (t.bound && n - 1 > t.bound) fail(path, fmt::format("a string of {} characters, bound {}", n - 1, t.bound));
+        if (n > left()) fail(path, fmt::format("a string of {} bytes, {} left", n, left()), last_);
+        if (t.bound && n - 1 > t.bound) fail(path, fmt::format("a string of {} characters, bound {}", n - 1, t.bound), last_);
         std::string s(reinterpret_cast<const char*>(in_.data() + pos_), n - 1);
         pos_ += n;
         return J(s);
       }
       case Kind::sequence: {
         const std::uint32_t n = raw<std::uint32_t>(path);
-        if (t.bound && n > t.bound) fail(path, fmt::format("a sequence of {} elements, bound {}", n, t.bound));
-        if (n > left()) fail(path, fmt::format("a sequence of {} elements, {} bytes left", n, left()));
+        if (t.bound && n > t.bound) fail(path, fmt::format("a sequence of {} elements, bound {}", n, t.bound), last_);
+        if (n > left()) fail(path, fmt::format("a sequence of {} elements, {} bytes left", n, left()), last_);
         J a = J::array();
         for (std::uint32_t i = 0; i < n; ++i) {
           const std::size_t mark = path.size();
@@ -70,7 +70,7 @@ class CdrReader {
       case Kind::enumeration: {
         const std::uint32_t v = raw<std::uint32_t>(path);
         const std::string* name = t.enumeration->name_of(v);
-        if (!name) fail(path, fmt::format("{} is not a value of {}", v, t.enumeration->name));
+        if (!name) fail(path, fmt::format("{} is not a value of {}", v, t.enumeration->name), last_);
         return J(*name);
       }
       case Kind::structure: return structure(*t.structure, path);
@@ -94,15 +94,17 @@ class CdrReader {
  private:
   static J number(double v) { return std::isfinite(v) ? J(v) : J(nullptr); }
 
-  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
-    throw DecodeError(fmt::format("{} (byte {}): {}", path.empty() ? "sample" : path, pos_ + 4, what));
+  // `at`: the offset of the field in the body (the message's byte is 4 more: the header).
+  [[noreturn]] static void fail(const std::string& path, const std::string& what, std::size_t at) {
+    throw DecodeError(fmt::format("{} (byte {}): {}", path.empty() ? "sample" : path, at + 4, what));
   }
 
   template <class T>
   T raw(const std::string& path) {
     constexpr std::size_t n = sizeof(T);
     pos_ = (pos_ + n - 1) / n * n;  // aligned to its size from the end of the encapsulation header
-    if (n > in_.size() || pos_ > in_.size() - n) fail(path, fmt::format("{} bytes needed, {} left", n, pos_ > in_.size() ? 0 : in_.size() - pos_));
+    if (n > in_.size() || pos_ > in_.size() - n) fail(path, fmt::format("{} bytes needed, {} left", n, pos_ > in_.size() ? 0 : in_.size() - pos_), pos_);
+    last_ = pos_;
     std::uint8_t b[n];
     std::memcpy(b, in_.data() + pos_, n);
     if (little_ != (std::endian::native == std::endian::little))
@@ -116,6 +118,7 @@ class CdrReader {
   std::span<const std::uint8_t> in_;
   bool little_;
   std::size_t pos_ = 0;
+  std::size_t last_ = 0;  // where the last primitive read began
 };
 
 }  // namespace

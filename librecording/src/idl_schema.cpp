@@ -294,7 +294,10 @@ class Parser {
         const Type base = type_spec(scope);
         do {
           Member m{identifier(), base};
-          m.type.dims = dims(scope);
+          // `Pair x[3]` with `typedef P Pair[2]`: three Pairs, each P[2] (dims outermost first).
+          auto d = dims(scope);
+          d.insert(d.end(), base.dims.begin(), base.dims.end());
+          m.type.dims = std::move(d);
           st->members.push_back(std::move(m));
         } while (accept(","));
         expect(";");
@@ -322,8 +325,9 @@ class Parser {
     } else if (w == "typedef") {
       Type t = type_spec(scope);
       const std::string name = join(scope, identifier());
-      const auto d = dims(scope);
-      t.dims.insert(t.dims.end(), d.begin(), d.end());
+      auto d = dims(scope);
+      d.insert(d.end(), t.dims.begin(), t.dims.end());
+      t.dims = std::move(d);
       expect(";");
       s_.typedefs_[name] = t;
     } else if (w == "union" || w == "bitset" || w == "bitmask" || w == "interface" || w == "valuetype" || w == "exception") {

@@ -29,6 +29,7 @@ add_library(swarmctl_dds
   observe_command.cpp
   plot_command.cpp
   recorder.cpp
+  recording_file.cpp
   recording_query.cpp
   sample_json.cpp
   recording_mission.cpp
@@ -41,7 +42,8 @@ execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty O
 if(NOT SWARM_BUILD_RC EQUAL 0 OR SWARM_BUILD STREQUAL "")
   set(SWARM_BUILD "unknown")
 endif()
-target_compile_definitions(swarmctl_dds PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARM_BUILD="silentswarm ${PROJECT_VERSION} ${SWARM_BUILD}")
+set_source_files_properties(recording_file.cpp PROPERTIES COMPILE_DEFINITIONS "SWARM_BUILD=\"silentswarm ${PROJECT_VERSION} ${SWARM_BUILD}\"")
+target_compile_definitions(swarmctl_dds PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The executable: main and one file per command, each registering its own options.
 file(GLOB SWARMCTL_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)

@@ -13,7 +13,7 @@
 // (disk full) is counted and logged once, never fatal to the mission.
 
 #include "swarm/dds/participant.hpp"
-#include "swarm/recording/mcap_writer.hpp"
+#include "recording_file.hpp"
 
 #include <chrono>
 #include <condition_variable>
@@ -57,16 +57,14 @@ class Recorder {
 
  private:
   template <class T>
-  void subscribe(const T& topic, int domain);
+  void subscribe(const T& topic);
   void append(std::uint16_t channel, const std::string& topic, const dds::RawSample& sample, const dds::Participant::SampleMeta& meta);
   void flush_old_chunks();
 
   RecorderOptions options_;
   mutable std::mutex mutex_;
-  recording::McapWriter writer_;
+  RecordingFile file_;
   std::map<std::string, long> per_topic_;
-  std::vector<std::string> schema_names_;                 // by schema id - 1: its type
-  std::vector<std::uint32_t> sequence_;                    // by channel id: messages so far
   std::unordered_map<std::uint64_t, std::uint64_t> last_;  // by writer: the last sequence number taken
   long failed_ = 0;
   long dropped_ = 0;

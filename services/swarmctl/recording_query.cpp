@@ -1,19 +1,11 @@
 #include "recording_query.hpp"
 
-#include "commands/command.hpp"
-
 #include <fmt/format.h>
 
 #include <cmath>
 #include <stdexcept>
 
 namespace swarm::cli {
-
-void add_range_options(CLI::App& cmd, RecordingRange& range) {
-  cmd.add_option("--topics", range.topics, "Only these topics (comma separated; default: all)")->delimiter(',');
-  cmd.add_option("--start", range.start_s, "From this many seconds after the recording's first message")->check(finite_range(0.0, 1e9));
-  cmd.add_option("--end", range.end_s, "Up to this many seconds after the recording's first message")->check(finite_range(0.0, 1e9));
-}
 
 std::string recorded_topics(const recording::McapReader& reader) {
   std::string names;

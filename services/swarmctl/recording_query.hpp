@@ -19,7 +19,7 @@ struct RecordingRange {
   std::optional<double> end_s;
 };
 
-// Adds --topics, --start and --end to a command.
+// Adds --topics, --start and --end to a command (commands/recording_range.cpp: the executable's).
 void add_range_options(CLI::App& cmd, RecordingRange& range);
 
 // The query for `reader`; throws std::invalid_argument naming an unknown topic or an empty range.

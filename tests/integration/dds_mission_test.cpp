@@ -3,11 +3,11 @@
 #include "mission_harness.hpp"
 #include "png_pixels.hpp"
 #include "recorded_mission.hpp"
-#include "recording_convert.hpp"
+#include "mcap_tools.hpp"
+#include "recording_file.hpp"
 #include "swarm/control/scenario_config.hpp"
 #include "swarm/dds/convert.hpp"
 #include "swarm/scenario/scenario_file.hpp"
-#include "swarm/recording/recording_file.hpp"
 #include "swarm/sim/integrity_tally.hpp"
 #include "swarm/sim/mission.hpp"
 
@@ -474,41 +474,44 @@ void expect_renders_in_chromium(Harness& h, const std::string& svg, const std::s
 
 TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstimates) {
   Harness h;
-  const std::string sc = "cumcm-q1-3.textproto", file = h.log("mission") + ".swarmrec";
+  const std::string sc = "cumcm-q1-3.textproto", file = h.log("mission") + ".mcap";
   const int recorded_domain = h.domain() + 1;  // the replay goes to h.domain(): nothing of the original run there
   auto& run = h.start("swarmctl-run", {"swarmctl", "run", kScenarios + sc, "--json", "--record", file, "--domain",
                                        std::to_string(recorded_domain), "--log-dir", std::filesystem::path(h.log("x")).parent_path().string()},
                       h.log("swarmctl-run-stdout"));
   ASSERT_EQ(Harness::wait_exit(run, 90s), std::optional<int>(0)) << h.read("swarmctl-run");
-  EXPECT_NE(h.read("swarmctl-run").find("recorded "), std::string::npos) << "run says what it recorded";
+  EXPECT_NE(h.read("swarmctl-run").find("(0 dropped)"), std::string::npos) << "run says what it recorded, and that nothing was lost";
+  expect_tools_accept(file);
   {
-    recording::RecordingReader reader(file);
-    ASSERT_FALSE(reader.error()) << *reader.error();
-    EXPECT_EQ(reader.header().domain(), recorded_domain);
+    const recording::McapReader reader(file);
+    ASSERT_TRUE(reader.indexed()) << reader.scan_reason();
+    EXPECT_EQ(reader.metadata().at(0).metadata.at("domain"), std::to_string(recorded_domain));
+    EXPECT_EQ(reader.channel("swarm/bearing_measurement")->metadata.at("dds.domain"), std::to_string(recorded_domain));
   }
-  auto recorded = read_recording(file);
+  const auto schedules = read_topic(file, dds::kEmitterSchedule);
+  const auto estimates = read_topic(file, dds::kPositionEstimates);
+  const auto measurements = read_topic(file, dds::kBearingMeasurement);
+  const auto commands = read_topic(file, dds::kMotionCommands);
+  const auto statuses = read_topic(file, dds::kFormationStatus);
   const sim::MissionResult offline = sim::run_adjustment_mission(load(sc));
   const std::size_t rounds = offline.rounds.size() - 1;  // without round 0
-  EXPECT_EQ(recorded["swarm/emitter_schedule"].size(), rounds + 1) << "the rounds and the muster";
+  EXPECT_EQ(schedules.samples.size(), rounds + 1) << "the rounds and the muster";
   std::size_t round_samples = 0;
-  for (const auto& r : recorded["swarm/position_estimates"])
-    if (r.position_estimates().round() > 0) {
+  for (const auto& r : estimates.samples)
+    if (r.round() > 0) {
       ++round_samples;
-      EXPECT_EQ(r.position_estimates().estimates_size(), 10) << "an entry per drone, round " << r.position_estimates().round();
+      EXPECT_EQ(r.estimates().size(), 10u) << "an entry per drone, round " << r.round();
     }
   EXPECT_EQ(round_samples, rounds) << "one sample per round (and the muster's answers)";
-  EXPECT_GE(recorded["swarm/bearing_measurement"].size(), 6 * rounds) << "every listener's measurement";
-  EXPECT_EQ(recorded["swarm/emitter_announcement"].size(), 4 * rounds);
-  EXPECT_EQ(recorded["swarm/motion_commands"].size(), rounds) << "one sample per round";
-  for (const auto& r : recorded["swarm/motion_commands"]) EXPECT_EQ(r.motion_commands().commands_size(), 10) << "an entry per drone";
-  ASSERT_FALSE(recorded["swarm/formation_status"].empty());
-  EXPECT_TRUE(recorded["swarm/formation_status"].back().formation_status().converged());
-  EXPECT_FALSE(recorded["sim/ground_truth"].empty());
-  for (const auto& [topic, records] : recorded) {
-    for (std::size_t k = 1; k < records.size(); ++k) {
-      EXPECT_GE(records[k].receive_ns(), records[k - 1].receive_ns()) << topic;
-    }
-  }
+  EXPECT_GE(measurements.samples.size(), 6 * rounds) << "every listener's measurement";
+  EXPECT_EQ(read_topic(file, dds::kEmitterAnnouncement).samples.size(), 4 * rounds);
+  EXPECT_EQ(commands.samples.size(), rounds) << "one sample per round";
+  for (const auto& r : commands.samples) EXPECT_EQ(r.commands().size(), 10u) << "an entry per drone";
+  ASSERT_FALSE(statuses.samples.empty());
+  EXPECT_TRUE(statuses.samples.back().converged());
+  EXPECT_FALSE(read_topic(file, dds::kGroundTruth).samples.empty());
+  for (const auto* times : {&schedules.log_times, &estimates.log_times, &measurements.log_times, &statuses.log_times})
+    EXPECT_TRUE(std::is_sorted(times->begin(), times->end())) << "log times in file order";
 
   // A fresh positioning on another domain, fed the recorded inputs only.
   EstimateCollector collector(h.domain());
@@ -518,7 +521,7 @@ TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstima
                          h.log("replay-stdout"));
   ASSERT_EQ(Harness::wait_exit(replay, 60s), std::optional<int>(0)) << h.read("replay");
   // Every (round, drone) recorded: the rounds' estimates and the drones of the last muster answer.
-  const auto wanted = recorded_estimates(recorded["swarm/position_estimates"]);
+  const auto wanted = recorded_estimates(estimates.samples);
   const auto replayed = collector.wait_for(wanted.size(), 10s);
   ASSERT_EQ(replayed.size(), wanted.size()) << h.read("swarm-positioning");
   for (const auto& [key, want] : wanted) {
@@ -536,11 +539,11 @@ TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstima
   }
   EXPECT_NE(h.read("replay-stdout").find("replayed "), std::string::npos);
   // The fresh positioning estimated every round from every recorded measurement (none closed early).
-  const std::map<int, long> measured = measurements_per_round(recorded["swarm/bearing_measurement"]);
+  const std::map<int, long> measured = measurements_per_round(measurements.samples);
   const std::map<int, long> used = measurements_used_per_round(h.read("swarm-positioning"));
   EXPECT_EQ(used, measured) << h.read("swarm-positioning");
 
-  // The same recording, plotted (the scenario comes from the recording's header) ...
+  // The same recording, plotted (the scenario is attached to the recording) ...
   const std::string svg = h.log("mission") + ".svg", png = h.log("mission") + ".png";
   auto& plot = h.start("plot", {"swarmctl", "plot", file, "-o", svg}, h.log("plot-stdout"));
   ASSERT_EQ(Harness::wait_exit(plot, 30s), std::optional<int>(0)) << h.read("plot");
@@ -556,18 +559,18 @@ TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstima
 // located the simulated drone (noise-free: same schedule, same emitters and signal ids).
 TEST(DdsMission, ADroneOnARecordedSensorLogIsLocatedWhereTheSimulatedDroneWas) {
   Harness h;
-  const std::string sc = "cumcm-q1-3.textproto", file = h.log("simulated") + ".swarmrec";
+  const std::string sc = "cumcm-q1-3.textproto", file = h.log("simulated") + ".mcap";
   const int first_domain = h.domain() + 1;
   auto& run = h.start("swarmctl-run", {"swarmctl", "run", kScenarios + sc, "--json", "--record", file, "--domain", std::to_string(first_domain),
                                        "--log-dir", std::filesystem::path(h.log("x")).parent_path().string()},
                       h.log("swarmctl-run-stdout"));
   ASSERT_EQ(Harness::wait_exit(run, 90s), std::optional<int>(0)) << h.read("swarmctl-run");
-  auto recorded = read_recording(file);
+  expect_tools_accept(file);
   // A round-1 listener other than the references, its measurement and its round-1 fix.
   const msg::BearingMeasurement* heard = nullptr;
   msg::BearingMeasurement m;
-  for (const auto& r : recorded["swarm/bearing_measurement"]) {
-    m = cli::from_proto(r.bearing_measurement());
+  for (const auto& r : read_topic(file, dds::kBearingMeasurement).samples) {
+    m = r;
     if (m.round() == 1 && m.receiver() >= 2) {
       heard = &m;
       break;
@@ -576,9 +579,9 @@ TEST(DdsMission, ADroneOnARecordedSensorLogIsLocatedWhereTheSimulatedDroneWas) {
   ASSERT_NE(heard, nullptr) << "no round-1 listener in the recording";
   const int id = heard->receiver();
   std::optional<msg::PositionEstimate> first;
-  for (const auto& r : recorded["swarm/position_estimates"])
-    for (const auto& e : r.position_estimates().estimates())
-      if (e.round() == 1 && e.drone() == id) first = cli::from_proto(e);
+  for (const auto& r : read_topic(file, dds::kPositionEstimates).samples)
+    for (const auto& e : r.estimates())
+      if (e.round() == 1 && e.drone() == id) first = e;
   ASSERT_TRUE(first.has_value());
   ASSERT_EQ(static_cast<int>(first->status()), static_cast<int>(msg::ESTIMATE_OK)) << "the simulated drone was located";
   // Its log, in the replay format (docs/cli.md), and a second line that is not its round.
@@ -658,40 +661,58 @@ TEST(DdsMission, StatisticsProfileOpensTheFastDdsMonitorTopics) {
 
 TEST(DdsMission, RecorderKilledWithSigkillLeavesAReadableRecording) {
   Harness h;
-  const std::string sc = "cumcm-q1-3.textproto", file = h.log("killed") + ".swarmrec";
+  const std::string sc = "cumcm-q1-3.textproto", file = h.log("killed") + ".mcap";
   auto& rec = h.start("record", {"swarmctl", "record", "-o", file}, h.log("record-stdout"));
   std::this_thread::sleep_for(500ms);
   auto& formation = start_mission(h, sc, {});
   ASSERT_EQ(Harness::wait_exit(formation, 60s), std::optional<int>(0));
-  std::this_thread::sleep_for(300ms);
+  // The recorder writes a chunk once it has been open a second: the mission's end is on disk by now.
+  std::this_thread::sleep_for(2s);
   h.sigkill(rec.pid());
   Harness::wait_exit(rec, 5s);
-  auto recorded = read_recording(file, false);  // whole records up to the kill; a cut tail is allowed
-  ASSERT_FALSE(recorded["swarm/formation_status"].empty());
-  EXPECT_TRUE(recorded["swarm/formation_status"].back().formation_status().converged()) << "the last status was on disk before the kill";
-  EXPECT_FALSE(recorded["swarm/position_estimates"].empty());
+  // Readers no one here wrote take its complete chunks ...
+  expect_stream_readable(file, 50);
+  // ... and so do ours, scanning (no summary), with the last status of the mission.
+  const auto statuses = read_topic(file, dds::kFormationStatus, /*expect_indexed=*/false);
+  ASSERT_FALSE(statuses.samples.empty());
+  EXPECT_TRUE(statuses.samples.back().converged()) << "the last status was on disk before the kill";
+  EXPECT_FALSE(read_topic(file, dds::kPositionEstimates, false).samples.empty());
+  EXPECT_FALSE(recording::McapReader(file).indexed());
+  // Salvaged: an indexed file that @mcap/core's indexed reader accepts, with every message.
+  auto& salvage = h.start("salvage", {"swarmctl", "info", "--salvage", file}, h.log("salvage-stdout"));
+  ASSERT_EQ(Harness::wait_exit(salvage, 30s), std::optional<int>(0)) << h.read("salvage") << h.read("salvage-stdout");
+  EXPECT_NE(h.read("salvage-stdout").find("salvaged "), std::string::npos) << h.read("salvage-stdout");
+  EXPECT_TRUE(recording::McapReader(file).indexed());
+  EXPECT_EQ(read_topic(file, dds::kFormationStatus).samples.size(), statuses.samples.size());
+  expect_tools_accept(file);
 }
 
-TEST(DdsMission, ReplayOfACorruptRecordingNamesTheByteAndStops) {
+TEST(DdsMission, ReplayOfADamagedRecordingNamesTheByteAndStops) {
   Harness h;
-  const std::string file = h.log("corrupt") + ".swarmrec";
+  const std::string file = h.log("damaged") + ".mcap";
+  std::uint64_t second_chunk = 0;
   {
-    recording::Header header;
-    recording::RecordingWriter w(file, header);
-    recording::Record r;
-    r.set_topic("swarm/formation_status");
-    r.mutable_formation_status()->set_round(1);
-    w.append(r);
-    std::ofstream(file, std::ios::binary | std::ios::app) << std::string(12, '\xff');  // a length prefix that is no varint
+    // Two chunks of statuses; the second is damaged below.
+    cli::RecordingFile f(file, {h.domain(), "dds_mission_test", ""}, recording::WriterOptions{.chunk_bytes = 1});
+    for (std::uint32_t round = 1; round <= 2; ++round) {
+      msg::FormationStatus st;
+      st.round(round);
+      f.write(dds::kFormationStatus, st, 1'000'000'000ull * round, 1'000'000'000ull * round);
+    }
   }
-  const std::uint64_t good = std::filesystem::file_size(file) - 12;
+  second_chunk = recording::McapReader(file).chunk_indexes().at(1).chunk_start_offset;
+  {
+    std::fstream f(file, std::ios::binary | std::ios::in | std::ios::out);
+    f.seekp(static_cast<std::streamoff>(second_chunk + 60));
+    f.put('\x7e');
+  }
   auto& replay = h.start("replay", {"swarmctl", "replay", file, "--as-fast-as-possible", "--wait-subscribers", "0"}, h.log("replay-stdout"));
   EXPECT_EQ(Harness::wait_exit(replay, 30s), std::optional<int>(1));
-  EXPECT_NE(h.read("replay").find("corrupt record at byte " + std::to_string(good)), std::string::npos) << h.read("replay");
-  EXPECT_NE(h.read("replay-stdout").find("replayed 1 samples"), std::string::npos) << "the whole record before it was published";
+  EXPECT_NE(h.read("replay").find("at byte " + std::to_string(second_chunk)), std::string::npos) << h.read("replay");
+  EXPECT_NE(h.read("replay-stdout").find("replayed 1 samples"), std::string::npos) << "the chunk before it was published";
   auto& text = h.start("replay-text", {"swarmctl", "replay", kScenarios + "cumcm-q1-3.textproto"});
   EXPECT_EQ(Harness::wait_exit(text, 30s), std::optional<int>(2));
-  EXPECT_NE(h.read("replay-text").find("not a SilentSwarm recording"), std::string::npos);
+  EXPECT_NE(h.read("replay-text").find("not an MCAP file"), std::string::npos);
 }
 
 }  // namespace

@@ -4,7 +4,8 @@
 // estimates a positioning service publishes.
 
 #include "swarm/dds/participant.hpp"
-#include "swarm/recording/recording_file.hpp"
+#include "recorded_topics.hpp"
+#include "swarm/recording/mcap_reader.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,34 +21,45 @@
 
 namespace swarm::test {
 
-// Every sample of a recording, by topic; with `expect_whole`, a cut tail is a test failure.
-inline std::map<std::string, std::vector<recording::Record>> read_recording(const std::string& path, bool expect_whole = true) {
-  recording::RecordingReader reader(path);
-  EXPECT_FALSE(reader.error()) << *reader.error();
-  std::map<std::string, std::vector<recording::Record>> by_topic;
-  recording::Record r;
-  while (reader.next(r)) by_topic[r.topic()].push_back(r);
-  EXPECT_FALSE(reader.error()) << reader.summary();
-  if (expect_whole) {
-    EXPECT_FALSE(reader.truncated()) << reader.summary();
+// A topic's samples in a recording, decoded with the generated type support, with their log times
+// (in file order). With `expect_indexed`, a file without a summary is a test failure.
+template <class T>
+struct Recorded {
+  std::vector<typename T::Type> samples;
+  std::vector<std::uint64_t> log_times;
+};
+template <class T>
+Recorded<T> read_topic(const std::string& path, const T& topic, bool expect_indexed = true) {
+  Recorded<T> out;
+  const recording::McapReader reader(path);
+  if (expect_indexed) {
+    EXPECT_TRUE(reader.indexed()) << path << ": " << reader.scan_reason();
   }
-  return by_topic;
+  EXPECT_TRUE(reader.damage().empty()) << path;
+  reader.read({.topics = {std::string(topic.name)}}, [&](const recording::Message& m) {
+    const auto sample = cli::decode(topic, m);
+    EXPECT_TRUE(sample.has_value()) << topic.name << " message " << m.header.sequence << " does not decode";
+    if (!sample) return;
+    out.samples.push_back(*sample);
+    out.log_times.push_back(m.header.log_time);
+  });
+  return out;
 }
 
 // The entries of recorded swarm/position_estimates samples by (round, drone); a later sample's entry
 // wins (the muster's answers are cumulative: the last names every drone heard).
-inline std::map<std::pair<int, int>, recording::PositionEstimate> recorded_estimates(const std::vector<recording::Record>& samples) {
-  std::map<std::pair<int, int>, recording::PositionEstimate> out;
+inline std::map<std::pair<int, int>, msg::PositionEstimate> recorded_estimates(const std::vector<msg::PositionEstimates>& samples) {
+  std::map<std::pair<int, int>, msg::PositionEstimate> out;
   for (const auto& r : samples)
-    for (const auto& e : r.position_estimates().estimates()) out[{static_cast<int>(e.round()), e.drone()}] = e;
+    for (const auto& e : r.estimates()) out[{static_cast<int>(e.round()), e.drone()}] = e;
   return out;
 }
 
 // Listeners' measurements per round (not the musters of round 0).
-inline std::map<int, long> measurements_per_round(const std::vector<recording::Record>& measurements) {
+inline std::map<int, long> measurements_per_round(const std::vector<msg::BearingMeasurement>& measurements) {
   std::map<int, long> out;
-  for (const auto& r : measurements)
-    if (r.bearing_measurement().round() > 0) ++out[static_cast<int>(r.bearing_measurement().round())];
+  for (const auto& m : measurements)
+    if (m.round() > 0) ++out[static_cast<int>(m.round())];
   return out;
 }
 

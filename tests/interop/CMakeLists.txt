@@ -12,7 +12,7 @@ add_executable(cyclone_measurement_writer cyclone_measurement_writer.cpp)
 target_link_libraries(cyclone_measurement_writer PRIVATE swarm_cyclone_msg CycloneDDS::ddsc swarm::recording swarm_flags)
 
 add_executable(interop_test interop_test.cpp)
-target_include_directories(interop_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
+target_include_directories(interop_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(interop_test PRIVATE swarmctl_dds swarm::sim GTest::gtest_main fmt::fmt swarm_flags)
 target_compile_definitions(interop_test PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(interop_test cyclone_observer cyclone_measurement_writer swarm-drone swarm-drone-sim swarm-positioning swarm-formation swarmctl)

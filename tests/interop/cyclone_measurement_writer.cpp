@@ -1,20 +1,24 @@
 // A second vendor feeding positioning: Cyclone DDS, built from the same swarm.idl by idlc, publishes
-// the swarm/bearing_measurement samples of a .swarmrec recording (in the order they were produced),
-// with the topic's QoS, once a reader has matched; then waits for them to be acknowledged.
+// the swarm/bearing_measurement messages of an MCAP recording (in the order they were produced),
+// them (ddsi_serdata_from_ser_iov) and written with dds_writecdr, with the topic's QoS, once a
+// reader has matched; then it waits for them to be acknowledged.
 //
-//   cyclone_measurement_writer FILE.swarmrec --domain D [--match-timeout S]
+//   cyclone_measurement_writer FILE.mcap --domain D [--match-timeout S]
 // Prints "matched" when the first reader matched, then "published N"; exit 0 when every sample was
 // acknowledged, 1 when no reader matched or acknowledgements are missing, 2 on a bad file or DDS
 // error. Discovery is whatever CYCLONEDDS_URI says (the tests use deploy/cyclonedds/loopback.xml).
 
 #include "cyclone_qos.hpp"
 #include "swarm.h"
+#include "swarm/recording/cdr_json.hpp"
+#include "swarm/recording/idl_schema.hpp"
+#include "swarm/recording/mcap_reader.hpp"
 #include "swarm/recording/production_order.hpp"
-#include "swarm/recording/recording_file.hpp"
 
 #include <dds/dds.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -23,23 +27,25 @@
 
 namespace {
 
-// The IDL struct from the recording's mirror of it (recording.proto).
+// The IDL struct from the recorded sample's fields (decoded from its CDR as JSON).
 struct Measurement {
   swarm_msg_BearingMeasurement sample{};
   std::vector<swarm_msg_SignalBearing> bearings;
   std::vector<swarm_msg_SignalPairAngle> angles;
 
   Measurement(const Measurement&) = delete;  // the sample points into the vectors
-  explicit Measurement(const swarm::recording::BearingMeasurement& p) {
-    for (const auto& b : p.bearings()) bearings.push_back({b.signal(), b.rad()});
-    for (const auto& a : p.angles()) angles.push_back({a.signal_a(), a.signal_b(), a.rad()});
-    sample.receiver = p.receiver();
-    sample.round = p.round();
+  explicit Measurement(const nlohmann::ordered_json& j) {
+    // JSON has no NaN: a null double was one.
+    auto num = [](const nlohmann::ordered_json& v) { return v.is_null() ? std::nan("") : v.get<double>(); };
+    for (const auto& b : j["bearings"]) bearings.push_back({b["signal"].get<uint32_t>(), num(b["rad"])});
+    for (const auto& a : j["angles"]) angles.push_back({a["signal_a"].get<uint32_t>(), a["signal_b"].get<uint32_t>(), num(a["rad"])});
+    sample.receiver = j["receiver"].get<int32_t>();
+    sample.round = j["round"].get<uint32_t>();
     sample.bearings = {static_cast<uint32_t>(bearings.size()), static_cast<uint32_t>(bearings.size()), bearings.data(), false};
     sample.angles = {static_cast<uint32_t>(angles.size()), static_cast<uint32_t>(angles.size()), angles.data(), false};
-    sample.sigma_rad = p.sigma_rad();
-    sample.odometry = {p.odometry().x(), p.odometry().y()};
-    sample.stamp_ns = p.stamp_ns();
+    sample.sigma_rad = num(j["sigma_rad"]);
+    sample.odometry = {num(j["odometry"]["x"]), num(j["odometry"]["y"])};
+    sample.stamp_ns = j["stamp_ns"].get<int64_t>();
   }
 };
 
@@ -56,24 +62,27 @@ int main(int argc, char** argv) {
     else path = a;
   }
   if (path.empty() || domain < 0 || domain > 232) {
-    std::cerr << "usage: cyclone_measurement_writer FILE.swarmrec --domain D [--match-timeout S]\n";
+    std::cerr << "usage: cyclone_measurement_writer FILE.mcap --domain D [--match-timeout S]\n";
     return 2;
   }
-  swarm::recording::RecordingReader reader(path);
-  if (reader.error()) {
-    std::cerr << "cyclone_measurement_writer: " << *reader.error() << "\n";
-    return 2;
-  }
-  std::vector<swarm::recording::BearingMeasurement> measurements;
-  {
-    swarm::recording::ProductionOrder order(reader, 5'000'000'000);
-    swarm::recording::Record r;
-    std::int64_t due = 0;
-    while (order.next(r, due))
-      if (r.has_bearing_measurement()) measurements.push_back(r.bearing_measurement());
-  }
-  if (reader.error()) {
-    std::cerr << "cyclone_measurement_writer: " << *reader.error() << "\n";
+  std::vector<nlohmann::ordered_json> measurements;
+  try {
+    const swarm::recording::McapReader reader(path);
+    const auto* channel = reader.channel("swarm/bearing_measurement");
+    if (!channel) throw std::runtime_error(path + " has no swarm/bearing_measurement");
+    const auto& schema = reader.schemas().at(channel->schema_id);
+    const auto idl = swarm::recording::idl::Schema::parse(schema.data);
+    const auto* type = idl.find(schema.name);
+    if (!type) throw std::runtime_error("the schema does not define " + schema.name);
+    swarm::recording::ProductionOrder order(reader.statistics().message_start_time, 5'000'000'000);
+    swarm::recording::DueMessage m;
+    reader.read({.topics = {"swarm/bearing_measurement"}}, [&](const swarm::recording::Message& msg) {
+      order.push(msg);
+      while (order.pop(m)) measurements.push_back(swarm::recording::cdr_to_json(*type, m.data));
+    });
+    while (order.pop(m, true)) measurements.push_back(swarm::recording::cdr_to_json(*type, m.data));
+  } catch (const std::exception& e) {
+    std::cerr << "cyclone_measurement_writer: " << e.what() << "\n";
     return 2;
   }
 
@@ -106,8 +115,8 @@ int main(int argc, char** argv) {
   // The reader has matched us too once it acknowledges: a small settle before the samples.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   long published = 0;
-  for (const auto& p : measurements) {
-    const Measurement m(p);
+  for (const auto& j : measurements) {
+    const Measurement m(j);
     if (const dds_return_t rc = dds_write(writer, &m.sample); rc != DDS_RETCODE_OK) {
       std::cerr << "cyclone_measurement_writer: write failed: " << dds_strretcode(rc) << "\n";
       dds_delete(participant);

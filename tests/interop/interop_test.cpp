@@ -6,9 +6,9 @@
 //     exactly what it estimated in the recorded mission.
 // Both stay on loopback: Fast DDS with deploy/fastdds/loopback.xml, Cyclone with
 // deploy/cyclonedds/loopback.xml.
+#include "mcap_tools.hpp"
 #include "mission_harness.hpp"
 #include "recorded_mission.hpp"
-#include "swarm/recording/recording_file.hpp"
 #include "swarm/sim/mission.hpp"
 #include "swarm/scenario/scenario_file.hpp"
 
@@ -47,7 +47,7 @@ class Interop : public ::testing::Test {
 
 TEST_F(Interop, CycloneObserverSeesTheEstimatesAndStatusesSwarmctlReports) {
   Harness h;
-  const std::string file = h.log("mission") + ".swarmrec";
+  const std::string file = h.log("mission") + ".mcap";
   auto& observer = h.start_external("cyclone-observer", {kBin + "/cyclone_observer", "--domain", std::to_string(h.domain()), "--timeout", "90"},
                                     h.log("cyclone-observer-stdout"));
   // A noise-free mission takes about a second; rounds 1 s apart leave discovery of the observer
@@ -81,7 +81,8 @@ TEST_F(Interop, CycloneObserverSeesTheEstimatesAndStatusesSwarmctlReports) {
     EXPECT_EQ(s["drones"].get<int>(), 10);
   }
   // Every estimate the Fast DDS recorder of swarmctl got, Cyclone got with the same values.
-  const auto recorded = recorded_estimates(read_recording(file)["swarm/position_estimates"]);
+  expect_tools_accept(file);
+  const auto recorded = recorded_estimates(read_topic(file, dds::kPositionEstimates).samples);
   EXPECT_EQ(recorded.size(), static_cast<std::size_t>(10 * (rounds + 1))) << "ten per round and the muster's answers";
   EXPECT_EQ(estimates.size(), recorded.size());
   for (const auto& [key, want] : recorded) {
@@ -122,7 +123,7 @@ TEST_F(Interop, CycloneObserverWithItsCredentialsReadsASecureMission) {
   auto& observer = h.start_external("cyclone-observer",
                                     {kBin + "/cyclone_observer", "--domain", std::to_string(h.domain()), "--timeout", "90", "--partition", "*"},
                                     h.log("cyclone-observer-stdout"));
-  const auto rows = run_recorded(h, "cumcm-q1-3.textproto", h.log("mission") + ".swarmrec", h.domain(),
+  const auto rows = run_recorded(h, "cumcm-q1-3.textproto", h.log("mission") + ".mcap", h.domain(),
                                  {"--round-period-ms", "1000", "--security-dir", pki});
   ASSERT_EQ(Harness::wait_exit(observer, 30s), std::optional<int>(0)) << h.read("cyclone-observer");
   std::map<int, nlohmann::json> statuses;
@@ -150,12 +151,11 @@ TEST_F(Interop, CycloneObserverWithItsCredentialsReadsASecureMission) {
 
 TEST_F(Interop, PositioningAcceptsBearingMeasurementsWrittenWithCyclone) {
   Harness h;
-  const std::string sc = "cumcm-q1-3.textproto", file = h.log("mission") + ".swarmrec";
+  const std::string sc = "cumcm-q1-3.textproto", file = h.log("mission") + ".mcap";
   const auto rows = run_recorded(h, sc, file, h.domain() + 1);  // recorded on another domain
   ASSERT_FALSE(rows.empty());
-  auto recording = read_recording(file);
-  const auto& measurements = recording["swarm/bearing_measurement"];
-  const auto recorded = recorded_estimates(recording["swarm/position_estimates"]);
+  const auto measurements = read_topic(file, dds::kBearingMeasurement).samples;
+  const auto recorded = recorded_estimates(read_topic(file, dds::kPositionEstimates).samples);
   const std::map<int, long> measured = measurements_per_round(measurements);
   ASSERT_FALSE(measured.empty());
 

@@ -1,14 +1,18 @@
-// swarmctl info / plot on recordings, in-process: a recording made from an offline mission plots the
-// same rounds and scores `swarmctl simulate` reports; corrupt, cut and foreign files give a clear
-// error (with the byte offset where there is one) and the documented exit code, never a crash.
+// swarmctl info / plot / echo --from on recordings, in-process: a recording made from an offline
+// mission plots the same rounds and scores `swarmctl simulate` reports, and the npm MCAP tools read
+// it as we do; cut, damaged and foreign files give a clear error (with the byte offset where there
+// is one) and the documented exit code, never a crash; a cut file is salvaged into an indexed one.
 #include "info_command.hpp"
+#include "mcap_tools.hpp"
+#include "observe_command.hpp"
 #include "plot_command.hpp"
+#include "recording_file.hpp"
 #include "recording_mission.hpp"
-#include "swarm/recording/recording_file.hpp"
 #include "swarm/scenario/scenario_file.hpp"
 #include "swarm/sim/mission.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <filesystem>
@@ -20,6 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 const std::string kScenario = std::string(SWARM_SOURCE_DIR) + "/scenarios/cumcm-q1-3.textproto";
+constexpr std::uint64_t kT0 = 1'800'000'000'000'000'000;
 
 class RecordingCli : public ::testing::Test {
  protected:
@@ -34,52 +39,58 @@ class RecordingCli : public ::testing::Test {
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
   // What a recorder would have heard of the offline mission: each round's status, then every
-  // drone's pose after it (emitting = false), with the scenario in the header when `with_scenario`.
-  void write_recording(const std::string& file, bool with_scenario) const {
-    recording::Header h;
-    h.set_domain(7);
-    h.set_recorder("recording_cli_test");
-    if (with_scenario) {
-      std::ifstream in(kScenario);
-      std::stringstream text;
-      text << in.rdbuf();
-      h.set_scenario_name("cumcm-q1-3.textproto");
-      h.set_scenario_text(text.str());
-    }
-    recording::RecordingWriter w(file, h);
-    long t = 0;
+  // drone's pose after it (emitting = false), 1 ms apart, with the scenario attached when
+  // `with_scenario`; in chunks of 2 kB (several per file). `live`: written to `file`.live, and
+  // `file` is a copy of it before the writer closed it (a recorder killed with -9).
+  void write_recording(const std::string& file, bool with_scenario, bool killed = false) const {
+    RecordingFile f(killed ? file + ".live" : file, {7, "recording_cli_test", with_scenario ? kScenario : ""},
+                    recording::WriterOptions{.chunk_bytes = 2048});
+    std::uint64_t t = kT0;
     for (const sim::RoundRecord& r : offline_.rounds) {
       if (r.round > 0) {
-        recording::Record rec;
-        rec.set_receive_ns(t += 1000);
-        rec.set_topic("swarm/formation_status");
-        auto* st = rec.mutable_formation_status();
-        st->set_round(static_cast<std::uint32_t>(r.round));
-        for (int e : r.emitters) st->add_emitters(e);
+        msg::FormationStatus st;
+        st.round(static_cast<std::uint32_t>(r.round));
+        for (int e : r.emitters) st.emitters().push_back(e);
         for (const auto& [id, p] : r.positions) {
-          auto* d = st->add_drones();
-          d->set_drone(id);
-          d->set_state(recording::DRONE_OK);
+          msg::DroneStatus d;
+          d.drone(id);
+          d.state(msg::DRONE_OK);
+          st.drones().push_back(d);
         }
-        st->set_max_estimated_error_m(r.max_estimated_error_m);
-        st->set_emissions_total(static_cast<std::uint32_t>(r.emissions_total));
+        st.max_estimated_error_m(r.max_estimated_error_m);
+        st.emissions_total(static_cast<std::uint32_t>(r.emissions_total));
         const bool last = &r == &offline_.rounds.back();
-        st->set_converged(last && offline_.converged);
-        st->set_phase(last && offline_.converged ? recording::PHASE_CONVERGED : recording::PHASE_ADJUSTING);
-        w.append(rec);
+        st.converged(last && offline_.converged);
+        st.phase(last && offline_.converged ? msg::PHASE_CONVERGED : msg::PHASE_ADJUSTING);
+        t += 1'000'000;
+        f.write(dds::kFormationStatus, st, t, t - 1000);
       }
       for (const auto& [id, p] : r.positions) {
-        recording::Record rec;
-        rec.set_receive_ns(t += 1000);
-        rec.set_topic("sim/ground_truth");
-        auto* g = rec.mutable_ground_truth();
-        g->set_drone(id);
-        g->set_round(static_cast<std::uint32_t>(r.round));
-        g->set_x(p.x());
-        g->set_y(p.y());
-        w.append(rec);
+        msg::GroundTruth g;
+        g.drone(id);
+        g.round(static_cast<std::uint32_t>(r.round));
+        g.x(p.x());
+        g.y(p.y());
+        t += 1'000'000;
+        f.write(dds::kGroundTruth, g, t, t - 1000);
       }
     }
+    if (killed) {
+      f.writer().flush();
+      fs::copy_file(file + ".live", file);
+      // ... and the chunk it was writing, half of it.
+      std::string torn;
+      recording::mcap::Encoder(torn).chunk({t, t, 300, 0, ""}, std::string(300, '\x05'));
+      std::ofstream(file, std::ios::binary | std::ios::app) << torn.substr(0, 150);
+    }
+  }
+
+  InfoOptions info(const std::string& file, bool samples = false, bool json = false) const {
+    InfoOptions o;
+    o.path = file;
+    o.samples = samples;
+    o.json = json;
+    return o;
   }
 
   fs::path dir_;
@@ -87,8 +98,9 @@ class RecordingCli : public ::testing::Test {
 };
 
 TEST_F(RecordingCli, ARecordedMissionPlotsTheRoundsAndScoresOfSimulate) {
-  write_recording(path("m.swarmrec"), true);
-  const RecordedMission rec = recorded_mission(path("m.swarmrec"));
+  write_recording(path("m.mcap"), true);
+  test::expect_tools_accept(path("m.mcap"));
+  const RecordedMission rec = recorded_mission(path("m.mcap"));
   ASSERT_EQ(rec.mission.rounds.size(), offline_.rounds.size());
   for (std::size_t k = 0; k < offline_.rounds.size(); ++k) {
     EXPECT_EQ(rec.mission.rounds[k].emitters, offline_.rounds[k].emitters) << "round " << k;
@@ -100,9 +112,10 @@ TEST_F(RecordingCli, ARecordedMissionPlotsTheRoundsAndScoresOfSimulate) {
   EXPECT_EQ(rec.mission.policy, offline_.policy);
   EXPECT_EQ(rec.mission.formation.describe(), offline_.formation.describe());
   EXPECT_TRUE(rec.warning.empty());
+  EXPECT_NE(rec.source.find("domain 7 by recording_cli_test"), std::string::npos) << rec.source;
 
   std::stringstream out, err;
-  ASSERT_EQ(run_plot({path("m.swarmrec"), path("m.svg"), ""}, out, err), 0) << err.str();
+  ASSERT_EQ(run_plot({path("m.mcap"), path("m.svg"), ""}, out, err), 0) << err.str();
   std::ifstream svg(path("m.svg"));
   const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
   EXPECT_EQ(text.rfind("<svg ", 0), 0u);
@@ -111,75 +124,114 @@ TEST_F(RecordingCli, ARecordedMissionPlotsTheRoundsAndScoresOfSimulate) {
 }
 
 TEST_F(RecordingCli, ARecordingWithoutItsScenarioAsksForOne) {
-  write_recording(path("m.swarmrec"), false);
+  write_recording(path("m.mcap"), false);
   std::stringstream out, err;
-  EXPECT_EQ(run_plot({path("m.swarmrec"), path("m.svg"), ""}, out, err), 2);
+  EXPECT_EQ(run_plot({path("m.mcap"), path("m.svg"), ""}, out, err), 2);
   EXPECT_NE(err.str().find("--scenario"), std::string::npos) << err.str();
   EXPECT_FALSE(fs::exists(path("m.svg")));
   std::stringstream out2, err2;
-  EXPECT_EQ(run_plot({path("m.swarmrec"), path("m.svg"), kScenario}, out2, err2), 0) << err2.str();
+  EXPECT_EQ(run_plot({path("m.mcap"), path("m.svg"), kScenario}, out2, err2), 0) << err2.str();
 }
 
-TEST_F(RecordingCli, ACutRecordingIsPlottedUpToItsLastWholeRecordWithAWarning) {
-  write_recording(path("m.swarmrec"), true);
-  fs::resize_file(path("m.swarmrec"), fs::file_size(path("m.swarmrec")) - 5);  // inside the last pose
+TEST_F(RecordingCli, AKilledRecordersFileIsReadToItsLastChunkWithAWarningAndSalvaged) {
+  write_recording(path("m.mcap"), true, /*killed=*/true);
+  write_recording(path("whole.mcap"), true);
+  test::expect_stream_readable(path("m.mcap"), 10);
   std::stringstream out, err;
-  EXPECT_EQ(run_plot({path("m.swarmrec"), path("m.svg"), ""}, out, err), 0) << err.str();
-  EXPECT_NE(err.str().find("warning"), std::string::npos) << err.str();
-  EXPECT_NE(err.str().find("byte"), std::string::npos) << "names where it was cut: " << err.str();
+  EXPECT_EQ(run_plot({path("m.mcap"), path("m.svg"), ""}, out, err), 0) << err.str();
+  EXPECT_NE(err.str().find("not indexed"), std::string::npos) << err.str();
   std::stringstream iout, ierr;
-  EXPECT_EQ(run_info(path("m.swarmrec"), false, false, false, iout, ierr), 0);
-  EXPECT_NE(ierr.str().find("warning"), std::string::npos) << ierr.str();
+  EXPECT_EQ(run_info(info(path("m.mcap"), false, true), iout, ierr), 0);
+  EXPECT_NE(ierr.str().find("--salvage"), std::string::npos) << ierr.str();
+  const auto j = nlohmann::json::parse(iout.str());
+  EXPECT_FALSE(j["indexed"].get<bool>());
+  EXPECT_FALSE(j["cut_at"].is_null());
+  const auto whole = recording::McapReader(path("whole.mcap")).statistics().message_count;
+  EXPECT_EQ(j["messages"].get<std::uint64_t>(), whole) << "every message was in a completed chunk";
+
+  InfoOptions salvage = info(path("m.mcap"));
+  salvage.salvage = true;
+  std::stringstream sout, serr;
+  ASSERT_EQ(run_info(salvage, sout, serr), 0) << serr.str();
+  EXPECT_NE(sout.str().find("salvaged " + std::to_string(whole) + " messages"), std::string::npos) << sout.str();
+  EXPECT_TRUE(recording::McapReader(path("m.mcap")).indexed());
+  test::expect_tools_accept(path("m.mcap"));
 }
 
-TEST_F(RecordingCli, ACorruptRecordingNamesTheByteAndExitsOne) {
-  write_recording(path("m.swarmrec"), true);
-  const auto whole = fs::file_size(path("m.swarmrec"));
+TEST_F(RecordingCli, ADamagedChunkNamesTheByteAndExitsOne) {
+  write_recording(path("m.mcap"), true);
+  const auto chunk = recording::McapReader(path("m.mcap")).chunk_indexes().at(1).chunk_start_offset;
   {
-    std::ofstream f(path("m.swarmrec"), std::ios::binary | std::ios::app);
-    for (int k = 0; k < 12; ++k) f.put(static_cast<char>(0xff));  // a length prefix longer than any varint
-  }
-  for (const bool samples : {false, true}) {
-    std::stringstream out, err;
-    EXPECT_EQ(run_info(path("m.swarmrec"), samples, false, false, out, err), 1);
-    EXPECT_NE(err.str().find("corrupt record at byte " + std::to_string(whole)), std::string::npos) << err.str();
+    std::fstream f(path("m.mcap"), std::ios::binary | std::ios::in | std::ios::out);
+    f.seekp(static_cast<std::streamoff>(chunk + 100));
+    f.put('\x33');
   }
   std::stringstream out, err;
-  EXPECT_EQ(run_plot({path("m.swarmrec"), path("m.svg"), ""}, out, err), 1);
-  EXPECT_NE(err.str().find("corrupt record at byte " + std::to_string(whole)), std::string::npos) << err.str();
+  EXPECT_EQ(run_info(info(path("m.mcap"), true), out, err), 1);
+  EXPECT_NE(err.str().find("at byte " + std::to_string(chunk)), std::string::npos) << err.str();
+  std::stringstream pout, perr;
+  EXPECT_EQ(run_plot({path("m.mcap"), path("m.svg"), ""}, pout, perr), 1);
+  EXPECT_NE(perr.str().find("at byte " + std::to_string(chunk)), std::string::npos) << perr.str();
 }
 
-TEST_F(RecordingCli, FilesThatAreNoRecordingAreRefused) {
-  for (const auto& [name, bytes] : {std::pair<std::string, std::string>{"empty.swarmrec", ""}, {"text.swarmrec", "round,error\n1,0.5\n"}}) {
+TEST_F(RecordingCli, FilesThatAreNoRecordingAreRefusedByWhatTheyAre) {
+  for (const auto& [name, bytes] : {std::pair<std::string, std::string>{"empty.mcap", ""},
+                                    {"text.mcap", "round,error\n1,0.5\n"},
+                                    {"old.swarmrec", std::string("\x17\x0a\x15silentswarm-recording\x10\x03", 27)}}) {
     std::ofstream(path(name), std::ios::binary) << bytes;
     std::stringstream out, err;
-    EXPECT_EQ(run_info(path(name), false, false, false, out, err), 2) << name;
-    EXPECT_NE(err.str().find("recording"), std::string::npos) << err.str();
+    EXPECT_EQ(run_info(info(path(name)), out, err), 2) << name;
+    EXPECT_NE(err.str().find(name == "old.swarmrec" ? ".swarmrec recording" : "not an MCAP file"), std::string::npos) << err.str();
     std::stringstream pout, perr;
     EXPECT_EQ(run_plot({path(name), path("x.svg"), ""}, pout, perr), 2) << name;
   }
   std::stringstream out, err;
-  EXPECT_EQ(run_plot({path("missing.swarmrec"), path("x.svg"), ""}, out, err), 2);
+  EXPECT_EQ(run_plot({path("missing.mcap"), path("x.svg"), ""}, out, err), 2);
   EXPECT_NE(err.str().find("cannot open"), std::string::npos) << err.str();
 }
 
-TEST_F(RecordingCli, InfoCountsTopicsAndListsEverySampleAsJson) {
-  write_recording(path("m.swarmrec"), true);
+TEST_F(RecordingCli, InfoCountsTopicsAndListsEveryMessageAsJsonWithinTheRange) {
+  write_recording(path("m.mcap"), true);
   std::stringstream out, err;
-  ASSERT_EQ(run_info(path("m.swarmrec"), false, true, false, out, err), 0) << err.str();
+  ASSERT_EQ(run_info(info(path("m.mcap"), false, true), out, err), 0) << err.str();
   const auto j = nlohmann::json::parse(out.str());
-  EXPECT_EQ(j["domain"], 7);
-  EXPECT_EQ(j["topics"]["swarm/formation_status"], static_cast<int>(offline_.rounds.size()) - 1);
-  EXPECT_EQ(j["topics"]["sim/ground_truth"], static_cast<int>(10 * offline_.rounds.size()));
-  EXPECT_FALSE(j["truncated"].get<bool>());
+  EXPECT_EQ(j["metadata"]["silentswarm"]["domain"], "7");
+  EXPECT_EQ(j["topics"]["swarm/formation_status"]["messages"], static_cast<int>(offline_.rounds.size()) - 1);
+  EXPECT_EQ(j["topics"]["sim/ground_truth"]["messages"], static_cast<int>(10 * offline_.rounds.size()));
+  EXPECT_EQ(j["topics"]["sim/ground_truth"]["schema"], "swarm::msg::GroundTruth");
+  EXPECT_TRUE(j["indexed"].get<bool>());
+  EXPECT_EQ(j["attachments"][0]["name"], "cumcm-q1-3.textproto");
   std::stringstream lines, err2;
-  ASSERT_EQ(run_info(path("m.swarmrec"), true, false, false, lines, err2), 0);
+  ASSERT_EQ(run_info(info(path("m.mcap"), true), lines, err2), 0);
   int n = 0;
   for (std::string line; std::getline(lines, line); ++n) {
     const auto s = nlohmann::json::parse(line);
-    EXPECT_TRUE(s.contains("receive_ns") && s.contains("topic") && s["sample"].is_object()) << line;
+    EXPECT_TRUE(s.contains("log_time") && s.contains("publish_time") && s.contains("sequence") && s["sample"].is_object()) << line;
   }
-  EXPECT_EQ(n, j["records"].get<int>());
+  EXPECT_EQ(n, j["messages"].get<int>());
+
+  // --topics and --end: the statuses of the first 21.5 ms (round 0's poses at 0..9 ms from the first
+  // message, round 1's status at 10 ms, its poses, round 2's status at 21 ms, round 3's at 32 ms).
+  InfoOptions some = info(path("m.mcap"), true);
+  some.range.topics = {"swarm/formation_status"};
+  some.range.end_s = 0.0215;
+  std::stringstream sl, se;
+  ASSERT_EQ(run_info(some, sl, se), 0) << se.str();
+  std::vector<nlohmann::json> got;
+  for (std::string line; std::getline(sl, line);) got.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[1]["sample"]["round"], 2);
+  some.range.topics = {"swarm/nothing"};
+  std::stringstream bl, be;
+  EXPECT_EQ(run_info(some, bl, be), 2);
+  EXPECT_NE(be.str().find("no topic 'swarm/nothing' (it holds: swarm/emitter_schedule"), std::string::npos) << be.str();
+
+  // echo --from: the same samples as info --samples, one topic.
+  std::stringstream eo, ee;
+  ASSERT_EQ(run_echo_recording(path("m.mcap"), "swarm/formation_status", {}, 0, eo, ee), 0) << ee.str();
+  std::string first;
+  std::getline(eo, first);
+  EXPECT_EQ(nlohmann::json::parse(first), got[0]["sample"]);
 }
 
 }  // namespace
