@@ -13,12 +13,13 @@ cd "$(dirname "$0")"
 PACKAGES=(
   cmake g++ ninja-build pkg-config
   libeigen3-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
-  libprotobuf-dev protobuf-compiler zlib1g-dev
+  libprotobuf-dev protobuf-compiler zlib1g-dev libzstd-dev liblz4-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools iproute2 iptables procps
 )
 # ... and the tests and benchmarks: GoogleTest, Google Benchmark, a second DDS vendor for the interop
 # tests (Cyclone DDS and its idlc), a browser for the plot's render test, clang and its libFuzzer
-# runtime for the fuzz targets, tcpdump for the secure-wire capture.
+# runtime for the fuzz targets, tcpdump for the secure-wire capture; Node for the npm MCAP tools that
+# check the recordings (tests/mcap: @mcap/core and Lichtblick's CDR decoder, pinned by its lock file).
 TEST_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   cyclonedds-dev cyclonedds-tools
@@ -26,6 +27,9 @@ TEST_PACKAGES=(
   clang libclang-rt-14-dev
   tcpdump
 )
+# Commands rather than packages: a machine with NodeSource's nodejs (which bundles npm and conflicts
+# with Debian's npm package) has them already.
+TEST_COMMANDS=(node:nodejs npm:npm)
 
 log() { printf '\033[1m[run.sh]\033[0m %s\n' "$*" >&2; }
 
@@ -35,6 +39,11 @@ setup() {   # setup [--build-only]
   for p in "${wanted[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
   done
+  if [[ "${1:-}" != --build-only ]]; then
+    for c in "${TEST_COMMANDS[@]}"; do
+      command -v "${c%%:*}" >/dev/null || missing+=("${c#*:}")
+    done
+  fi
   if ((${#missing[@]})); then
     log "installing ${missing[*]}"
     local sudo=()
@@ -74,6 +83,9 @@ case "${1:-}" in
       tests/containers/podman_setup.sh build/podman-setup > "$podman_log" 2>&1 &
       podman_setup=$!
     fi
+    # The npm packages of the MCAP checks, exactly as locked (npm's cache makes a repeat fast).
+    log "npm ci --prefix tests/mcap"
+    npm ci --prefix tests/mcap --no-audit --no-fund --loglevel=error >/dev/null
     build release
     if [[ -n $podman_setup ]] && ! wait "$podman_setup"; then
       log "podman setup failed; the container test will fail: $(tail -3 "$podman_log")"

@@ -5,7 +5,8 @@
 //     round, p50/p99 for 10 drones (one process each) and 100 drones (10 processes of 10),
 //   * CPU time and peak RSS per drone agent,
 //   * the same missions with `swarmctl record` subscribed to every topic (the recording overhead:
-//     one more reliable reader per topic, one write(2) per sample), next to the runs without.
+//     one more reliable reader per topic taking every sample's CDR into an MCAP chunk, and the samples
+//     it counts dropped), next to the runs without; --recording runs only these, at 10, 100 and 1000 drones.
 //   * the floor: Cyclone DDS's `ddsperf` ping-pong round trip on the same machine (when installed),
 //     and a bare UDP ping-pong on 127.0.0.1 under both (no middleware),
 //   * the round's DDS floor: the 10- and 100-drone rounds as the same processes, topics, QoS and
@@ -17,7 +18,7 @@
 //   * --flight: the flying missions instead (bench/scenarios/flight-*.textproto, real time, 10 Hz):
 //     the control loop's latency, the round's last estimate in → the step's velocity commands out,
 //     and a whole step, every drone's IMU state in → commands out, with 7 and 100 drones.
-// Usage: dds_round_latency [--pings N] [--quick] [--secure] [--flight] [--floor-only] [--profile FILE]   (prints a table and one JSON line)
+// Usage: dds_round_latency [--pings N] [--quick] [--secure] [--flight] [--floor-only] [--recording] [--profile FILE]   (prints a table and one JSON line)
 #include "child_process.hpp"
 #include "process_stats.hpp"
 #include "round_floor.hpp"
@@ -231,6 +232,7 @@ struct MissionNumbers {
   bool recorded = false, secure = false;
   double start_ms = 0;       // the formation's start → its first schedule (discovery, muster, handshakes)
   long recorded_bytes = 0;
+  long recorded_samples = 0, recorder_dropped = -1;  // as the recorder reports them (-1: no report)
   double recorder_cpu_s = 0;
   double p50_ms = 0, p99_ms = 0, mean_ms = 0;
   // The emitter policy's part of each round (before its schedule is written), and the rest: the
@@ -278,7 +280,7 @@ MissionNumbers mission(const std::string& scenario, int drones, int per_process,
   std::unique_ptr<ChildProcess> recorder;
   if (record) {
     recorder = std::make_unique<ChildProcess>(std::vector<std::string>{kBin + "/swarmctl", "record", "--domain", std::to_string(domain), "-o", recording},
-                                              env, dir + "/record.log");
+                                              env, dir + "/record.log", dir + "/record.stdout");
     std::this_thread::sleep_for(500ms);  // subscribed before the services start, as `swarmctl run --record` is
   }
   auto common = [&](std::vector<std::string> a) {
@@ -315,6 +317,14 @@ MissionNumbers mission(const std::string& scenario, int drones, int per_process,
     n.recorder_cpu_s = usage(recorder->pid()).cpu_s;
     recorder->stop();
     n.recorded_bytes = static_cast<long>(std::filesystem::file_size(recording));
+    // "recorded N samples to FILE (D dropped): ...": what it took, and what its writers sent that it never got.
+    std::ifstream rlog(dir + "/record.stdout");
+    const std::regex counted("recorded ([0-9]+) samples to .* \\(([0-9]+) dropped");
+    for (std::string line; std::getline(rlog, line);)
+      if (std::smatch m; std::regex_search(line, m, counted)) {
+        n.recorded_samples = std::stol(m[1]);
+        n.recorder_dropped = std::stol(m[2]);
+      }
   }
   n.secure = env.count("SWARM_SECURITY_DIR") > 0;
   std::ifstream log(dir + "/formation.log");
@@ -431,13 +441,32 @@ int run_flights(const std::vector<double>& one_way, int domain, const std::map<s
   return 0;
 }
 
+// --recording: per mission, the rounds without and with the recorder, what it took and dropped,
+// its CPU, and the bytes a sample cost in the file.
+void print_recording(const std::vector<MissionNumbers>& runs) {
+  std::cout << fmt::format("{:>7} {:>9} {:>7} {:>9} {:>9} {:>9} {:>10} {:>8} {:>12} {:>11} {:>13} {:>12}\n", "drones", "recorder", "rounds", "p50 (ms)",
+                           "p99 (ms)", "rounds/s", "samples", "dropped", "file (kB)", "bytes/smp", "CPU (s)", "CPU/smp (us)");
+  for (const MissionNumbers& n : runs)
+    std::cout << fmt::format("{:>7} {:>9} {:>7} {:>9.2f} {:>9.2f} {:>9.2f} {:>10} {:>8} {:>12.1f} {:>11.1f} {:>13.2f} {:>12.1f}\n", n.drones,
+                             n.recorded ? "yes" : "no", n.rounds, n.p50_ms, n.p99_ms, n.rounds_per_s, n.recorded ? std::to_string(n.recorded_samples) : "-",
+                             n.recorded ? std::to_string(n.recorder_dropped) : "-", static_cast<double>(n.recorded_bytes) / 1024.0,
+                             n.recorded_samples ? static_cast<double>(n.recorded_bytes) / static_cast<double>(n.recorded_samples) : 0.0, n.recorder_cpu_s,
+                             n.recorded_samples ? n.recorder_cpu_s * 1e6 / static_cast<double>(n.recorded_samples) : 0.0);
+  nlohmann::json j = nlohmann::json::array();
+  for (const MissionNumbers& n : runs)
+    j.push_back({{"drones", n.drones}, {"recorded", n.recorded}, {"rounds", n.rounds}, {"p50_ms", n.p50_ms}, {"p99_ms", n.p99_ms}, {"rounds_per_s", n.rounds_per_s},
+                 {"recorded_samples", n.recorded_samples}, {"recorder_dropped", n.recorder_dropped}, {"recording_bytes", n.recorded_bytes},
+                 {"recorder_cpu_s", n.recorder_cpu_s}});
+  std::cout << j.dump() << "\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc == 3 && std::string(argv[1]) == "--pong") return pong(std::stoi(argv[2]));
   if (argc > 2 && std::string(argv[1]) == "--floor-role") return swarm::bench::floor_role(argc, argv);
   int pings = 2000;
-  bool quick = false, flying = false, secure = false, floor_only = false;
+  bool quick = false, flying = false, secure = false, floor_only = false, recording_only = false;
   std::string profile = kSource + "/deploy/fastdds/loopback.xml";
   for (int k = 1; k < argc; ++k) {
     if (std::string(argv[k]) == "--pings" && k + 1 < argc) pings = std::stoi(argv[++k]);
@@ -447,6 +476,7 @@ int main(int argc, char** argv) {
     if (std::string(argv[k]) == "--flight") flying = true;
     if (std::string(argv[k]) == "--secure") secure = true;
     if (std::string(argv[k]) == "--floor-only") floor_only = true;
+    if (std::string(argv[k]) == "--recording") recording_only = true;
   }
   ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
   const int domain = 10 + static_cast<int>(::getpid() % 200);
@@ -454,6 +484,16 @@ int main(int argc, char** argv) {
   const std::string dir = (std::filesystem::temp_directory_path() / fmt::format("swarm-bench-{}", ::getpid())).string();
   std::filesystem::create_directories(dir);
 
+  if (recording_only) {
+    // The recorder's cost and completeness alone: each mission without and with `swarmctl record`.
+    std::vector<MissionNumbers> runs;
+    for (const auto& [scenario, drones, per] : {std::tuple{"latency-10.textproto", 10, 1}, std::tuple{"latency-100.textproto", 100, 10},
+                                                std::tuple{quick ? "latency-1000-quick.textproto" : "latency-1000.textproto", 1000, 100}})
+      for (bool record : {false, true}) runs.push_back(mission(scenario, drones, per, domain, env, dir, record));
+    print_recording(runs);
+    std::filesystem::remove_all(dir);
+    return 0;
+  }
   const std::vector<double> one_way = ping(domain, quick ? 200 : pings, env, dir + "/pong.log", false);
   const std::vector<double> one_way_listener = ping(domain, quick ? 200 : pings, env, dir + "/pong-listener.log", true);
   if (flying) {
@@ -556,7 +596,7 @@ int main(int argc, char** argv) {
     j[fmt::format("mission_{}{}{}", n.drones, n.recorded ? "_recorded" : "", n.secure ? "_secure" : "")] = {
         {"drones_per_process", n.per_process}, {"rounds", n.rounds}, {"p50_ms", n.p50_ms}, {"p99_ms", n.p99_ms}, {"mean_ms", n.mean_ms},
         {"cpu_ms_per_drone_round", n.cpu_ms_per_drone_round}, {"rss_mb_per_drone", n.rss_mb_per_drone}, {"rss_mb_per_process", n.rss_mb_per_process},
-        {"recording_bytes", n.recorded_bytes}, {"recorder_cpu_s", n.recorder_cpu_s}, {"rounds_per_s", n.rounds_per_s},
+        {"recording_bytes", n.recorded_bytes}, {"recorded_samples", n.recorded_samples}, {"recorder_dropped", n.recorder_dropped}, {"recorder_cpu_s", n.recorder_cpu_s}, {"rounds_per_s", n.rounds_per_s},
         {"rss_mb_total", n.rss_mb_total}, {"udp_drops", n.udp_drops}, {"start_ms", n.start_ms}, {"plan_p50_ms", n.plan_p50_ms},
         {"from_schedule_p50_ms", n.from_schedule_p50_ms}, {"from_schedule_p99_ms", n.from_schedule_p99_ms}};
   for (const swarm::bench::FloorNumbers& f : floors)

@@ -147,7 +147,8 @@ int run_echo_recording(const std::string& path, const std::string& topic, const 
   return seen > 0 ? 0 : 1;
 }
 
-int run_record(const std::string& output, const std::string& scenario_path, const ObserveOptions& o, std::ostream& out, std::ostream& err) {
+int run_record(const std::string& output, const std::string& scenario_path, recording::Compression compression, const ObserveOptions& o, std::ostream& out,
+               std::ostream& err) {
   dds::EventLoop loop;
   dds::SignalWatcher watcher([&](int) { loop.stop(); });
   // A short lease: should the recorder die, writers stop waiting for its acknowledgements quickly.
@@ -156,7 +157,7 @@ int run_record(const std::string& output, const std::string& scenario_path, cons
   std::unique_ptr<Recorder> recorder;
   try {
     recorder = std::make_unique<Recorder>(recorder_participant(domain, "swarmctl record"),
-                                          RecorderOptions{.path = output, .recorder_name = "swarmctl record", .scenario_path = scenario_path});
+                                          RecorderOptions{.path = output, .recorder_name = "swarmctl record", .scenario_path = scenario_path, .compression = compression});
   } catch (const std::exception& e) {
     err << "swarmctl record: " << e.what() << "\n";
     return 2;

@@ -5,6 +5,7 @@
 // topic's samples to an MCAP recording (recorder.hpp) until Ctrl-C or --duration.
 
 #include "recording_query.hpp"
+#include "swarm/recording/compression.hpp"
 
 #include <iosfwd>
 #include <optional>
@@ -33,7 +34,7 @@ int run_echo_recording(const std::string& path, const std::string& topic, const 
 // record: `output` is the .mcap file; wait_s the duration (0 = until Ctrl-C); `scenario_path`
 // (optional) is attached. 0 when anything was recorded, 1 nothing, 2 the file (or the
 // scenario) cannot be read or written.
-int run_record(const std::string& output, const std::string& scenario_path, const ObserveOptions& options, std::ostream& out,
+int run_record(const std::string& output, const std::string& scenario_path, recording::Compression compression, const ObserveOptions& options, std::ostream& out,
                std::ostream& err);
 
 }  // namespace swarm::cli

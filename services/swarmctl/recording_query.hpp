@@ -3,6 +3,7 @@
 // first message (as `mcap cat` and `ros2 bag play --start-offset` count). Checked against the file:
 // an unknown topic is an error naming the ones it holds.
 
+#include "swarm/recording/compression.hpp"
 #include "swarm/recording/mcap_reader.hpp"
 
 #include <CLI/CLI.hpp>
@@ -21,6 +22,8 @@ struct RecordingRange {
 
 // Adds --topics, --start and --end to a command (commands/recording_range.cpp: the executable's).
 void add_range_options(CLI::App& cmd, RecordingRange& range);
+// Adds --compression zstd|lz4|none (a recording's chunks; zstd by default) to a command.
+void add_compression_option(CLI::App& cmd, recording::Compression& compression);
 
 // The query for `reader`; throws std::invalid_argument naming an unknown topic or an empty range.
 recording::Query make_query(const recording::McapReader& reader, const RecordingRange& range);

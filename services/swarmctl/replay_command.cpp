@@ -133,6 +133,7 @@ int run_replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
     publish_due(true);
   } catch (const std::exception& e) {
     err << "swarmctl replay: " << e.what() << "\n";
+    publish_due(true);  // what was read before the damage still goes out
     rc = 1;
   }
   for (auto& [id, p] : publishers) p.writer->wait_acknowledged(std::chrono::seconds(5));

@@ -266,7 +266,7 @@ int run_mission(const RunOptions& o, std::ostream& out, std::ostream& err) {
       const std::string name = o.attach ? "swarmctl run --attach" : "swarmctl run";
       auto rpo = recorder_participant(domain, name + " recorder");
       rpo.type_information = o.type_information;
-      recorder = std::make_unique<Recorder>(rpo, RecorderOptions{.path = o.record, .recorder_name = name, .scenario_path = o.scenario_path});
+      recorder = std::make_unique<Recorder>(rpo, RecorderOptions{.path = o.record, .recorder_name = name, .scenario_path = o.scenario_path, .compression = o.record_compression});
     } catch (const std::exception& e) {
       err << "swarmctl run: " << e.what() << "\n";
       return exit_usage;

@@ -6,6 +6,7 @@
 // With --attach it starts nothing and scores a mission whose services run elsewhere (containers,
 // other hosts) on the given domain and profile; start it before the formation's first round.
 
+#include "swarm/recording/compression.hpp"
 #include "supervisor.hpp"
 
 #include <chrono>
@@ -29,6 +30,7 @@ struct RunOptions {
   std::vector<int> anonymous;          // drones that announce without their number
   bool attach = false;                 // score a mission started elsewhere; launch nothing
   std::string record;                  // also record every topic to this MCAP file
+  recording::Compression record_compression = recording::Compression::zstd;
   double time_scale = 1.0;             // flying: mission time per real time
   RestartPolicy restart;               // --restart on-failure|never, --max-restarts
   bool secure = false;                 // a throw-away PKI in the log folder, every participant secure

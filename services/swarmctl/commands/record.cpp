@@ -13,6 +13,7 @@ std::vector<Command> add_record(CLI::App& app) {
   struct Options {
     ObserveOptions observe;
     std::string output, scenario;
+    recording::Compression compression = recording::Compression::zstd;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("record", "Record every topic of a mission to an MCAP file (the samples as CDR, swarm.idl as their schema)");
@@ -22,11 +23,12 @@ std::vector<Command> add_record(CLI::App& app) {
       cmd->add_option("--duration", o->observe.wait_s, "Stop after this many seconds (default: until Ctrl-C)")->check(finite_range(0.0, 864000.0));
   cmd->add_option("--profile", o->observe.profile, "Fast DDS XML profile");
   dds::add_security_option(*cmd);
+  add_compression_option(*cmd, o->compression);
   cmd->add_option("--scenario", o->scenario, "The mission's scenario file, kept in the recording for `swarmctl plot`")->check(CLI::ExistingFile);
   return {{cmd,
            [o, duration] {
              if (duration->count() == 0) o->observe.wait_s = 0;
-             return run_record(o->output, o->scenario, o->observe, std::cout, std::cerr);
+             return run_record(o->output, o->scenario, o->compression, o->observe, std::cout, std::cerr);
            },
            true}};
 }

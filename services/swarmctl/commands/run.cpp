@@ -1,5 +1,6 @@
 // swarmctl run: a scenario as DDS processes (a launch file), scored as it flies.
 #include "command.hpp"
+#include "recording_query.hpp"
 #include "run_command.hpp"
 
 #include "swarm/dds/service_main.hpp"
@@ -37,6 +38,7 @@ std::vector<Command> add_run(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(0, 1000));
   cmd->add_option("--record", run.record, "Also record every topic to this MCAP file (see swarmctl record)");
+  add_compression_option(*cmd, run.record_compression);
   auto* secure = cmd->add_flag("--secure", run.secure, "DDS Security with a throw-away PKI made for this run (deploy/security/make-pki.sh)");
   // --secure makes its own PKI and points every process at it: a --security-dir beside it would be ignored.
   dds::add_security_option(*cmd)->excludes(secure);
