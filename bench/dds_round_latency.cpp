@@ -233,6 +233,7 @@ struct MissionNumbers {
   double start_ms = 0;       // the formation's start → its first schedule (discovery, muster, handshakes)
   long recorded_bytes = 0;
   long recorded_samples = 0, recorder_dropped = -1;  // as the recorder reports them (-1: no report)
+  std::string recorder = "-";                         // "-" none, "mcap" this build's, "baseline" --baseline-recorder's
   double recorder_cpu_s = 0;
   double p50_ms = 0, p99_ms = 0, mean_ms = 0;
   // The emitter policy's part of each round (before its schedule is written), and the rest: the
@@ -267,8 +268,10 @@ std::optional<double> log_time_s(const std::string& line) {
   return std::stod(m[1]) * 3600.0 + std::stod(m[2]) * 60.0 + std::stod(m[3]);
 }
 
+// `recorder`: the swarmctl whose `record` runs alongside (default: this build's; --baseline-recorder
+// names another build's, to compare recorders in one run).
 MissionNumbers mission(const std::string& scenario, int drones, int per_process, int domain, const std::map<std::string, std::string>& env,
-                       const std::string& dir, bool record) {
+                       const std::string& dir, bool record, const std::string& recorder_bin = "") {
   MissionNumbers n;
   n.drones = drones;
   n.per_process = per_process;
@@ -276,10 +279,11 @@ MissionNumbers mission(const std::string& scenario, int drones, int per_process,
   const std::optional<long> drops_before = udp_receive_buffer_errors();
   const std::string sc = kSource + "/bench/scenarios/" + scenario;
   std::vector<std::unique_ptr<ChildProcess>> ps;
-  const std::string recording = dir + "/bench.mcap";
+  const std::string recording = dir + (recorder_bin.empty() ? "/bench.mcap" : "/bench-baseline.rec");
+  n.recorder = !record ? "-" : recorder_bin.empty() ? "mcap" : "baseline";
   std::unique_ptr<ChildProcess> recorder;
   if (record) {
-    recorder = std::make_unique<ChildProcess>(std::vector<std::string>{kBin + "/swarmctl", "record", "--domain", std::to_string(domain), "-o", recording},
+    recorder = std::make_unique<ChildProcess>(std::vector<std::string>{recorder_bin.empty() ? kBin + "/swarmctl" : recorder_bin, "record", "--domain", std::to_string(domain), "-o", recording},
                                               env, dir + "/record.log", dir + "/record.stdout");
     std::this_thread::sleep_for(500ms);  // subscribed before the services start, as `swarmctl run --record` is
   }
@@ -319,11 +323,12 @@ MissionNumbers mission(const std::string& scenario, int drones, int per_process,
     n.recorded_bytes = static_cast<long>(std::filesystem::file_size(recording));
     // "recorded N samples to FILE (D dropped): ...": what it took, and what its writers sent that it never got.
     std::ifstream rlog(dir + "/record.stdout");
-    const std::regex counted("recorded ([0-9]+) samples to .* \\(([0-9]+) dropped");
+    // (A baseline recorder may not count drops: "recorded N samples to FILE: ...".)
+    const std::regex counted("recorded ([0-9]+) samples to [^ :]+( \\(([0-9]+) dropped)?");
     for (std::string line; std::getline(rlog, line);)
       if (std::smatch m; std::regex_search(line, m, counted)) {
         n.recorded_samples = std::stol(m[1]);
-        n.recorder_dropped = std::stol(m[2]);
+        if (m[3].matched) n.recorder_dropped = std::stol(m[3]);
       }
   }
   n.secure = env.count("SWARM_SECURITY_DIR") > 0;
@@ -441,20 +446,20 @@ int run_flights(const std::vector<double>& one_way, int domain, const std::map<s
   return 0;
 }
 
-// --recording: per mission, the rounds without and with the recorder, what it took and dropped,
+// --recording: per mission, the rounds without and with the recorder (and the baseline's), what it took and dropped,
 // its CPU, and the bytes a sample cost in the file.
 void print_recording(const std::vector<MissionNumbers>& runs) {
   std::cout << fmt::format("{:>7} {:>9} {:>7} {:>9} {:>9} {:>9} {:>10} {:>8} {:>12} {:>11} {:>13} {:>12}\n", "drones", "recorder", "rounds", "p50 (ms)",
                            "p99 (ms)", "rounds/s", "samples", "dropped", "file (kB)", "bytes/smp", "CPU (s)", "CPU/smp (us)");
   for (const MissionNumbers& n : runs)
     std::cout << fmt::format("{:>7} {:>9} {:>7} {:>9.2f} {:>9.2f} {:>9.2f} {:>10} {:>8} {:>12.1f} {:>11.1f} {:>13.2f} {:>12.1f}\n", n.drones,
-                             n.recorded ? "yes" : "no", n.rounds, n.p50_ms, n.p99_ms, n.rounds_per_s, n.recorded ? std::to_string(n.recorded_samples) : "-",
+                             n.recorder, n.rounds, n.p50_ms, n.p99_ms, n.rounds_per_s, n.recorded ? std::to_string(n.recorded_samples) : "-",
                              n.recorded ? std::to_string(n.recorder_dropped) : "-", static_cast<double>(n.recorded_bytes) / 1024.0,
                              n.recorded_samples ? static_cast<double>(n.recorded_bytes) / static_cast<double>(n.recorded_samples) : 0.0, n.recorder_cpu_s,
                              n.recorded_samples ? n.recorder_cpu_s * 1e6 / static_cast<double>(n.recorded_samples) : 0.0);
   nlohmann::json j = nlohmann::json::array();
   for (const MissionNumbers& n : runs)
-    j.push_back({{"drones", n.drones}, {"recorded", n.recorded}, {"rounds", n.rounds}, {"p50_ms", n.p50_ms}, {"p99_ms", n.p99_ms}, {"rounds_per_s", n.rounds_per_s},
+    j.push_back({{"drones", n.drones}, {"recorder", n.recorder}, {"rounds", n.rounds}, {"p50_ms", n.p50_ms}, {"p99_ms", n.p99_ms}, {"rounds_per_s", n.rounds_per_s},
                  {"recorded_samples", n.recorded_samples}, {"recorder_dropped", n.recorder_dropped}, {"recording_bytes", n.recorded_bytes},
                  {"recorder_cpu_s", n.recorder_cpu_s}});
   std::cout << j.dump() << "\n";
@@ -467,6 +472,7 @@ int main(int argc, char** argv) {
   if (argc > 2 && std::string(argv[1]) == "--floor-role") return swarm::bench::floor_role(argc, argv);
   int pings = 2000;
   bool quick = false, flying = false, secure = false, floor_only = false, recording_only = false;
+  std::string baseline_recorder;
   std::string profile = kSource + "/deploy/fastdds/loopback.xml";
   for (int k = 1; k < argc; ++k) {
     if (std::string(argv[k]) == "--pings" && k + 1 < argc) pings = std::stoi(argv[++k]);
@@ -477,6 +483,8 @@ int main(int argc, char** argv) {
     if (std::string(argv[k]) == "--secure") secure = true;
     if (std::string(argv[k]) == "--floor-only") floor_only = true;
     if (std::string(argv[k]) == "--recording") recording_only = true;
+    // With --recording: another build's swarmctl, whose `record` runs each mission too.
+    if (std::string(argv[k]) == "--baseline-recorder" && k + 1 < argc) baseline_recorder = std::filesystem::absolute(argv[++k]).string();
   }
   ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
   const int domain = 10 + static_cast<int>(::getpid() % 200);
@@ -489,7 +497,10 @@ int main(int argc, char** argv) {
     std::vector<MissionNumbers> runs;
     for (const auto& [scenario, drones, per] : {std::tuple{"latency-10.textproto", 10, 1}, std::tuple{"latency-100.textproto", 100, 10},
                                                 std::tuple{quick ? "latency-1000-quick.textproto" : "latency-1000.textproto", 1000, 100}})
+    {
       for (bool record : {false, true}) runs.push_back(mission(scenario, drones, per, domain, env, dir, record));
+      if (!baseline_recorder.empty()) runs.push_back(mission(scenario, drones, per, domain, env, dir, true, baseline_recorder));
+    }
     print_recording(runs);
     std::filesystem::remove_all(dir);
     return 0;

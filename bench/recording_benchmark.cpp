@@ -12,7 +12,10 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <random>
 #include <string>
 
 namespace {
@@ -24,7 +27,9 @@ namespace msg = swarm::msg;
 std::string bench_file() { return (std::filesystem::temp_directory_path() / ("swarm-recording-bench-" + std::to_string(::getpid()) + ".mcap")).string(); }
 
 // A listener's pair-angle measurement (six pairs of four emitters), or a status of `drones` drones,
-// as the CDR bytes a Fast DDS writer puts on the wire.
+// as the CDR bytes a Fast DDS writer puts on the wire. `variant` seeds the measured values' noise
+// (angles, positions, errors at full double precision, as a mission's are): a recording of one
+// sample repeated would flatter every compressor.
 template <class T>
 std::vector<std::uint8_t> cdr(const T&, const typename T::Type& sample) {
   typename T::TypeSupport support;
@@ -34,16 +39,18 @@ std::vector<std::uint8_t> cdr(const T&, const typename T::Type& sample) {
   return {payload.data, payload.data + payload.length};
 }
 
-std::vector<std::uint8_t> sample(int drones) {
+std::vector<std::uint8_t> sample(int drones, unsigned variant = 0) {
+  std::mt19937_64 rng(variant);
+  std::normal_distribution<double> noise(0.0, 1e-3);
   if (drones == 0) {
     msg::BearingMeasurement m;
     m.receiver(5);
-    m.round(7);
+    m.round(7 + variant);
     for (std::uint32_t k = 0; k < 6; ++k) {
       msg::SignalPairAngle a;
       a.signal_a(1000u + k);
       a.signal_b(2000u + k);
-      a.rad(0.1 * k + 0.3 + 1e-7 * k * k);
+      a.rad(0.1 * k + 0.3 + noise(rng));
       m.angles().push_back(a);
     }
     m.sigma_rad(0.0017);
@@ -51,13 +58,13 @@ std::vector<std::uint8_t> sample(int drones) {
     return cdr(dds::kBearingMeasurement, m);
   }
   msg::FormationStatus s;
-  s.round(7);
+  s.round(7 + variant);
   for (int d = 0; d < drones; ++d) {
     msg::DroneStatus st;
     st.drone(d);
-    st.estimate().x(100.0 + d + 1e-3 * d * d);
-    st.estimate().y(-3.0 * d + 1e-4 * d);
-    st.estimated_error_m(0.01 * d);
+    st.estimate().x(100.0 + d + noise(rng));
+    st.estimate().y(-3.0 * d + noise(rng));
+    st.estimated_error_m(std::abs(noise(rng)));
     s.drones().push_back(st);
   }
   s.stamp_ns(1800000000000000000);
@@ -79,7 +86,11 @@ BENCHMARK(BM_Write_SameBytes_Baseline)->Arg(0)->Arg(10)->Arg(100)->ArgName("stat
 void BM_RecordingWrite(benchmark::State& state) {
   const auto compression = static_cast<Compression>(state.range(1));
   const std::string path = bench_file();
-  const auto bytes = sample(static_cast<int>(state.range(0)));
+  // Distinct samples enough for 4 MiB (four chunks), so that a chunk never holds one twice.
+  std::vector<std::vector<std::uint8_t>> samples{sample(static_cast<int>(state.range(0)), 0)};
+  const std::size_t variants = std::max<std::size_t>(256, (4u << 20) / samples[0].size());
+  for (unsigned v = 1; v < variants; ++v) samples.push_back(sample(static_cast<int>(state.range(0)), v));
+  const auto& bytes = samples[0];
   std::uint64_t file_bytes = 0;
   std::size_t allocs = 0;
   {
@@ -88,9 +99,10 @@ void BM_RecordingWrite(benchmark::State& state) {
     const std::uint64_t header = f.writer().bytes_written();  // schemas, channels, metadata: once per file
     std::uint64_t t = 1800000000000000000;
     const std::size_t before = swarm::bench::allocations();
+    std::size_t k = 0;
     for (auto _ : state) {
       t += 1000;
-      f.write(channel, bytes, t, t);
+      f.write(channel, samples[k++ % variants], t, t);
     }
     allocs = swarm::bench::allocations() - before;
     f.writer().close();

@@ -41,7 +41,12 @@ J summary_json(const recording::McapReader& reader) {
                        {"metadata", c.metadata}};
   }
   std::set<std::string> compression;
-  for (const auto& c : reader.chunk_indexes()) compression.insert(c.compression.empty() ? "none" : c.compression);
+  std::uint64_t compressed = 0, uncompressed = 0;
+  for (const auto& c : reader.chunk_indexes()) {
+    compression.insert(c.compression.empty() ? "none" : c.compression);
+    compressed += c.compressed_size;
+    uncompressed += c.uncompressed_size;
+  }
   J attachments = J::array();
   for (const auto& a : reader.attachments()) attachments.push_back({{"name", a.name}, {"media_type", a.media_type}, {"bytes", a.data.size()}});
   J metadata = J::object();
@@ -60,6 +65,8 @@ J summary_json(const recording::McapReader& reader) {
           {"span_s", st.message_count ? static_cast<double>(st.message_end_time - st.message_start_time) * 1e-9 : 0.0},
           {"chunks", st.chunk_count},
           {"compression", compression},
+          {"chunk_bytes", compressed},
+          {"chunk_bytes_uncompressed", uncompressed},
           {"topics", topics},
           {"attachments", attachments},
           {"metadata", metadata},
@@ -74,8 +81,9 @@ void print_summary(const J& j, std::ostream& out) {
     for (const auto& [k, v] : m.items()) out << fmt::format("  {}.{}: {}\n", name, k, v.get<std::string>());
   std::string compression;
   for (const auto& c : j["compression"]) compression += (compression.empty() ? "" : ", ") + c.get<std::string>();
-  out << fmt::format("  {} messages over {:.3f} s in {} chunks ({})\n", j["messages"].get<std::uint64_t>(), j["span_s"].get<double>(),
-                     j["chunks"].get<std::uint64_t>(), compression.empty() ? "no chunks" : compression);
+  out << fmt::format("  {} messages over {:.3f} s in {} chunks ({}: {} bytes of {})\n", j["messages"].get<std::uint64_t>(), j["span_s"].get<double>(),
+                     j["chunks"].get<std::uint64_t>(), compression.empty() ? "no chunks" : compression, j["chunk_bytes"].get<std::uint64_t>(),
+                     j["chunk_bytes_uncompressed"].get<std::uint64_t>());
   for (const auto& [topic, t] : j["topics"].items())
     out << fmt::format("  {:<28} {:>8}  {}\n", topic, t["messages"].get<std::uint64_t>(), t["schema"].get<std::string>());
   for (const auto& a : j["attachments"])

@@ -144,6 +144,10 @@ int run_echo_recording(const std::string& path, const std::string& topic, const 
     return 1;
   }
   if (undecoded) return 1;
+  for (const auto& d : reader->damage()) {
+    err << fmt::format("swarmctl echo: {} at byte {}: {}\n", path, d.offset, d.what);
+    return 1;
+  }
   return seen > 0 ? 0 : 1;
 }
 

@@ -65,6 +65,10 @@ RecordedMission recorded_mission(const std::string& path, const std::string& sce
   } catch (const std::exception& e) {
     throw RecordingError(e.what(), true);
   }
+  if (!reader->damage().empty())
+    throw RecordingError(fmt::format("{} at byte {}: {} (`swarmctl info --salvage` rewrites the file without it)", path, reader->damage()[0].offset,
+                                     reader->damage()[0].what),
+                         true);
   if (!reader->indexed()) out.warning = fmt::format("{} is not indexed ({}): its complete chunks were read", path, reader->scan_reason());
   while (auto round = observer.next()) m.rounds.push_back(*round);
   if (m.rounds.size() < 2)

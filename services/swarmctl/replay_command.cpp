@@ -136,6 +136,11 @@ int run_replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
     publish_due(true);  // what was read before the damage still goes out
     rc = 1;
   }
+  // A scanned file's damaged chunks were left out: replayed without them, and said so.
+  for (const auto& d : reader->damage()) {
+    err << fmt::format("swarmctl replay: {} at byte {}: {}\n", o.path, d.offset, d.what);
+    rc = 1;
+  }
   for (auto& [id, p] : publishers) p.writer->wait_acknowledged(std::chrono::seconds(5));
   const double took = std::chrono::duration<double>(Clock::now() - start).count();
   participant.reset();

@@ -8,7 +8,8 @@
 // round's schedule, as in the mission, so --as-fast-as-possible is for tools that do not care about
 // cross-topic order. Replaying a mission's schedule, announcements and measurements into a fresh
 // swarm-positioning reproduces the recorded estimates. A file without a summary is scanned and
-// replayed up to its last complete chunk (a warning says so); a damaged chunk stops the replay (exit 1).
+// replayed up to its last complete chunk (a warning says so); a damaged chunk stops the replay (exit 1;
+// what came before it is published), and one a scan skipped is named (exit 1).
 
 #include "recording_query.hpp"
 
@@ -30,7 +31,7 @@ struct ReplayOptions {
   std::string profile;
 };
 
-// 0 replayed (also a scanned file), 1 a damaged chunk, 2 unreadable file or bad option.
+// 0 replayed (also a scanned file), 1 a damaged chunk, 2 unreadable file or bad option, 130 interrupted.
 int run_replay(const ReplayOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace swarm::cli

@@ -288,14 +288,14 @@ TEST(DdsMission, StatusAndEchoObserveARunningMission) {
       EXPECT_TRUE(e.contains("drone") && e.contains("status") && e.contains("position")) << line;
       EXPECT_EQ(e["round"], j["round"]) << line;
       if (j["round"].get<int>() == 0) {
-        EXPECT_EQ(e["status"], "no_measurement") << "the muster's answer: " << line;
+        EXPECT_EQ(e["status"], "ESTIMATE_NO_MEASUREMENT") << "the muster's answer (enums by their IDL names): " << line;
         mustered.insert(e["drone"].get<int>());
       } else {
         estimated.insert(e["drone"].get<int>());
         // Every estimate carries its protection level and integrity state.
         EXPECT_TRUE(e.contains("protection_level_m") && e.contains("integrity")) << line;
-        if (e["status"] == "ok") {
-          EXPECT_TRUE(e["integrity"] == "ok" || e["integrity"] == "unavailable" || e["integrity"] == "alert") << line;
+        if (e["status"] == "ESTIMATE_OK") {
+          EXPECT_TRUE(e["integrity"] == "INTEGRITY_OK" || e["integrity"] == "INTEGRITY_UNAVAILABLE" || e["integrity"] == "INTEGRITY_ALERT") << line;
         }
       }
     }
@@ -307,14 +307,13 @@ TEST(DdsMission, StatusAndEchoObserveARunningMission) {
   const auto j = nlohmann::json::parse(st);
   EXPECT_GE(j["round"].get<int>(), 1);
   EXPECT_EQ(j["drones"].size(), 10u);
-  EXPECT_TRUE(j["phase"] == "adjusting" || j["phase"] == "converged") << j.dump();
+  EXPECT_TRUE(j["phase"] == "PHASE_ADJUSTING" || j["phase"] == "PHASE_CONVERGED") << j.dump();
   EXPECT_TRUE(j.contains("alerts") && j.contains("unavailable") && j.contains("reacquired")) << j.dump();
   int assessed = 0;
-  for (const auto& d : j["drones"])
-    if (d.contains("integrity")) {
-      ++assessed;
-      EXPECT_TRUE(d.contains("fix") && d.contains("protection_level_m")) << d.dump();
-    }
+  for (const auto& d : j["drones"]) {
+    EXPECT_TRUE(d.contains("assessed") && d.contains("fix") && d.contains("protection_level_m") && d.contains("integrity")) << d.dump();
+    if (d["assessed"] == true) ++assessed;
+  }
   EXPECT_GT(assessed, 0) << "the round's assessed drones carry their level and state: " << j.dump();
 }
 

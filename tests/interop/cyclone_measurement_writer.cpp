@@ -1,7 +1,8 @@
 // A second vendor feeding positioning: Cyclone DDS, built from the same swarm.idl by idlc, publishes
-// the swarm/bearing_measurement messages of an MCAP recording (in the order they were produced),
-// them (ddsi_serdata_from_ser_iov) and written with dds_writecdr, with the topic's QoS, once a
-// reader has matched; then it waits for them to be acknowledged.
+// the swarm/bearing_measurement messages of an MCAP recording (in the order they were produced).
+// Each message is decoded with the schema stored in the file (librecording's IDL reader, as JSON:
+// no Fast DDS code here) into idlc's struct and written with dds_write, with the topic's QoS, once
+// a reader has matched; then it waits for them to be acknowledged.
 //
 //   cyclone_measurement_writer FILE.mcap --domain D [--match-timeout S]
 // Prints "matched" when the first reader matched, then "published N"; exit 0 when every sample was

@@ -29,7 +29,8 @@ namespace {
 using namespace std::chrono_literals;
 const std::string kCycloneProfile = "file://" + std::string(SWARM_SOURCE_DIR) + "/deploy/cyclonedds/loopback.xml";
 
-// `swarmctl run SCENARIO --json --record FILE` on `domain` (and `extra` options); returns its JSON lines.
+// `swarmctl run SCENARIO --json --record FILE` on `domain` (and `extra` options); returns its JSON
+// lines. The recording is checked by the npm MCAP tools too.
 std::vector<nlohmann::json> run_recorded(Harness& h, const std::string& scenario, const std::string& file, int domain,
                                          const std::vector<std::string>& extra = {}) {
   std::vector<std::string> argv{"swarmctl", "run", kScenarios + scenario, "--json", "--record", file, "--domain", std::to_string(domain),
@@ -37,6 +38,7 @@ std::vector<nlohmann::json> run_recorded(Harness& h, const std::string& scenario
   argv.insert(argv.end(), extra.begin(), extra.end());
   auto& run = h.start("swarmctl-run", argv, h.log("swarmctl-run-stdout"));
   EXPECT_EQ(Harness::wait_exit(run, 90s), std::optional<int>(0)) << h.read("swarmctl-run");
+  expect_tools_accept(file);
   return json_lines(h.log("swarmctl-run-stdout"));
 }
 
@@ -81,7 +83,6 @@ TEST_F(Interop, CycloneObserverSeesTheEstimatesAndStatusesSwarmctlReports) {
     EXPECT_EQ(s["drones"].get<int>(), 10);
   }
   // Every estimate the Fast DDS recorder of swarmctl got, Cyclone got with the same values.
-  expect_tools_accept(file);
   const auto recorded = recorded_estimates(read_topic(file, dds::kPositionEstimates).samples);
   EXPECT_EQ(recorded.size(), static_cast<std::size_t>(10 * (rounds + 1))) << "ten per round and the muster's answers";
   EXPECT_EQ(estimates.size(), recorded.size());

@@ -65,8 +65,9 @@ inline constexpr Topic<msg::GroundTruth, msg::GroundTruthPubSubType> kEmission{"
 // Flying: every drone's IMU after each control step (the formation's control loop waits for them).
 inline constexpr Topic<msg::ImuState, msg::ImuStatePubSubType> kImuState{"swarm/imu_state", 4, true, true};
 
-// Every topic, in the order of the data flow: the one list the recorder, replay, echo and info
+// Every topic, in the order of the data flow: the one list the recorder, replay and live echo
 // iterate (a topic added here is recorded, replayed and printed; its type comes from swarm.idl).
+// `info` and `echo --from` go by the channels a recording holds.
 template <class F>
 void for_each_topic(F&& f) {
   f(kEmitterSchedule);
