@@ -17,7 +17,15 @@ class CdrReader {
   CdrReader(std::span<const std::uint8_t> body, bool little) : in_(body), little_(little) {}
 
   J value(const idl::Type& t, std::string& path, std::size_t dim = 0) {
+    // Every element takes at least a byte: more of them than bytes left is a bad length, and the
+    // nesting is bounded, so that no input or schema runs the decoder out of stack.
+    if (++depth_ > kMaxDepth) fail(path, fmt::format("nested deeper than {}", kMaxDepth), pos_);
+    struct Leave {
+      int& d;
+      ~Leave() { --d; }
+    } leave{depth_};
     if (dim < t.dims.size()) {
+      if (t.dims[dim] > left()) fail(path, fmt::format("an array of {} elements, {} bytes left", t.dims[dim], left()), pos_);
       J a = J::array();
       for (std::uint64_t i = 0; i < t.dims[dim]; ++i) {
         const std::size_t mark = path.size();
@@ -119,6 +127,8 @@ class CdrReader {
   bool little_;
   std::size_t pos_ = 0;
   std::size_t last_ = 0;  // where the last primitive read began
+  int depth_ = 0;
+  static constexpr int kMaxDepth = 64;
 };
 
 }  // namespace

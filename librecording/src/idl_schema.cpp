@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <cstdlib>
+#include <limits>
 #include <optional>
 
 namespace swarm::recording::idl {
@@ -94,6 +95,9 @@ class Parser {
   void definitions(const std::string& scope) {
     while (!at_end() && !is("}")) definition(scope);
   }
+  // A schema comes from a file: nesting (modules, sequences, parentheses) is bounded, so that a
+  // hostile one cannot exhaust the stack.
+  static constexpr int kMaxDepth = 64;
   [[nodiscard]] bool at_end() const { return t_[p_].kind == Token::end; }
 
  private:
@@ -162,13 +166,26 @@ class Parser {
     }
   }
 
+  struct Nest {
+    explicit Nest(Parser& p) : p_(p) {
+      if (++p_.depth_ > kMaxDepth) p_.fail(fmt::format("nested deeper than {}", kMaxDepth));
+    }
+    ~Nest() { --p_.depth_; }
+    Parser& p_;
+  };
+
   std::int64_t primary(const std::string& scope) {
+    const Nest nest(*this);
     if (accept("(")) {
       const std::int64_t v = const_expr(scope);
       expect(")");
       return v;
     }
-    if (accept("-")) return -primary(scope);
+    if (accept("-")) {
+      const std::int64_t v = primary(scope);
+      if (v == std::numeric_limits<std::int64_t>::min()) fail("a constant out of range");
+      return -v;
+    }
     if (peek().kind == Token::number) {
       const std::string text = take().text;
       char* end = nullptr;
@@ -185,14 +202,17 @@ class Parser {
   std::int64_t const_expr(const std::string& scope) {
     std::int64_t v = primary(scope);
     for (;;) {
-      if (accept("+")) v += primary(scope);
-      else if (accept("-")) v -= primary(scope);
-      else if (accept("*")) v *= primary(scope);
+      bool overflow = false;
+      if (accept("+")) overflow = __builtin_add_overflow(v, primary(scope), &v);
+      else if (accept("-")) overflow = __builtin_sub_overflow(v, primary(scope), &v);
+      else if (accept("*")) overflow = __builtin_mul_overflow(v, primary(scope), &v);
       else return v;
+      if (overflow) fail("a constant expression out of range");
     }
   }
 
   Type type_spec(const std::string& scope) {
+    const Nest nest(*this);
     Type t;
     const std::string w = identifier();
     auto set = [&](Kind k) { t.kind = k; return t; };
@@ -270,6 +290,7 @@ class Parser {
     if (accept(";")) return;
     const std::string w = identifier();
     if (w == "module") {
+      const Nest nest(*this);
       const std::string name = join(scope, identifier());
       expect("{");
       definitions(name);
@@ -303,6 +324,8 @@ class Parser {
         expect(";");
       }
       accept(";");
+      if (st->members.empty()) fail(fmt::format("struct {} has no members", name));
+      declare(name);
       s_.structs_[name] = std::move(st);
     } else if (w == "enum") {
       auto en = std::make_unique<Enum>();
@@ -321,6 +344,8 @@ class Parser {
       expect("}");
       accept(";");
       const std::string name = en->name;
+      if (en->values.empty()) fail(fmt::format("enum {} has no enumerators", name));
+      declare(name);
       s_.enums_[name] = std::move(en);
     } else if (w == "typedef") {
       Type t = type_spec(scope);
@@ -329,6 +354,7 @@ class Parser {
       d.insert(d.end(), t.dims.begin(), t.dims.end());
       t.dims = std::move(d);
       expect(";");
+      declare(name);
       s_.typedefs_[name] = t;
     } else if (w == "union" || w == "bitset" || w == "bitmask" || w == "interface" || w == "valuetype" || w == "exception") {
       fail(fmt::format("'{}' is not supported", w));
@@ -338,9 +364,16 @@ class Parser {
     }
   }
 
+  // A name is declared once: a second struct of the same name would leave the members that point at
+  // the first one dangling.
+  void declare(const std::string& name) {
+    if (s_.structs_.count(name) || s_.enums_.count(name) || s_.typedefs_.count(name)) fail(fmt::format("'{}' is declared twice", name));
+  }
+
   Schema& s_;
   std::vector<Token> t_;
   std::size_t p_ = 0;
+  int depth_ = 0;
 };
 
 Schema Schema::parse(std::string_view text) {

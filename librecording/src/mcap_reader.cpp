@@ -24,6 +24,20 @@ std::span<const std::uint8_t> as_bytes(std::string_view s) { return {reinterpret
 }  // namespace
 
 McapReader::McapReader(const std::string& path, bool scan_only) : path_(path) {
+  // The destructor does not run for a constructor that throws: the mapping and the descriptor go here.
+  try {
+    open(scan_only);
+  } catch (...) {
+    if (data_) ::munmap(const_cast<std::uint8_t*>(data_), size_);
+    if (fd_ >= 0) ::close(fd_);
+    data_ = nullptr;
+    fd_ = -1;
+    throw;
+  }
+}
+
+void McapReader::open(bool scan_only) {
+  const std::string& path = path_;
   fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd_ < 0) throw FormatError(0, fmt::format("cannot open {}: {}", path, std::strerror(errno)));
   struct stat st {};
@@ -36,10 +50,6 @@ McapReader::McapReader(const std::string& path, bool scan_only) : path_(path) {
   }
   if (size_ < kMagic.size() || as_chars(bytes().first(kMagic.size())) != kMagic) {
     const bool old = size_ >= 3 && as_chars(bytes().first(std::min<std::size_t>(size_, 32))).find("silentswarm-recording") != std::string_view::npos;
-    ::munmap(const_cast<std::uint8_t*>(data_), size_);
-    ::close(fd_);
-    data_ = nullptr;
-    fd_ = -1;
     if (old)
       throw FormatError(0, fmt::format("{} is a .swarmrec recording (SilentSwarm's own format before MCAP); this swarmctl reads MCAP only "
                                        "(docs/recordings.md: re-record the mission)",
@@ -111,8 +121,9 @@ bool McapReader::read_summary() {
     scan_reason_ = "no summary";
     return false;
   }
-  if (footer.summary_start >= footer_at) {
-    scan_reason_ = fmt::format("the footer's summary start ({}) is past the footer", footer.summary_start);
+  if (footer.summary_start >= footer_at || footer.summary_start < kMagic.size() ||
+      (footer.summary_offset_start != 0 && (footer.summary_offset_start < footer.summary_start || footer.summary_offset_start > footer_at))) {
+    scan_reason_ = fmt::format("the footer's summary offsets ({}, {}) are outside the file", footer.summary_start, footer.summary_offset_start);
     return false;
   }
   if (footer.summary_crc != 0 &&
@@ -141,7 +152,7 @@ bool McapReader::read_summary() {
     return false;
   }
   for (const auto& c : chunks_)
-    if (c.chunk_start_offset + c.chunk_length > footer.summary_start) {
+    if (c.chunk_start_offset > footer.summary_start || c.chunk_length > footer.summary_start - c.chunk_start_offset) {
       scan_reason_ = fmt::format("a chunk index points past the data section (byte {})", c.chunk_start_offset);
       return false;
     }
@@ -193,6 +204,10 @@ void McapReader::scan() {
     }
     if (n == NextRecord::truncated) {
       cut_at_ = pos;
+      // A file that still ends with its footer and magic was not cut: a record's length is damaged,
+      // and what follows it cannot be told apart from garbage.
+      if (size_ >= kMagic.size() * 2 && as_chars(bytes().last(kMagic.size())) == kMagic)
+        damage_.push_back(Damage{pos, fmt::format("a record whose length runs past the end of the file: the {} bytes from here are unreadable", size_ - pos)});
       break;
     }
     Decoder d(r.content, pos + kRecordPrefix);
@@ -210,6 +225,9 @@ void McapReader::scan() {
           const MessageHeader h = d.message_header();
           if (!channels_.count(h.channel_id)) throw FormatError(pos, fmt::format("a message of channel {}, not defined before it", h.channel_id));
           loose_messages_.push_back(pos);
+          if (statistics_.message_count == 0) statistics_.message_start_time = statistics_.message_end_time = h.log_time;
+          statistics_.message_start_time = std::min(statistics_.message_start_time, h.log_time);
+          statistics_.message_end_time = std::max(statistics_.message_end_time, h.log_time);
           ++statistics_.message_count;
           ++statistics_.channel_message_counts[h.channel_id];
           break;
@@ -273,50 +291,42 @@ std::optional<bool> McapReader::data_section_crc_ok() const {
 }
 
 std::string McapReader::chunk_records(const ChunkIndex& index) const {
-  RecordView r;
-  if (index.chunk_start_offset > size_ || next_record(bytes(), index.chunk_start_offset, 0, r) != NextRecord::ok ||
-      r.op != static_cast<std::uint8_t>(Op::chunk))
-    throw FormatError(index.chunk_start_offset, fmt::format("{}: no chunk where the index says", where(index.chunk_start_offset)));
-  Decoder d(r.content, r.offset + kRecordPrefix);
+  const std::uint64_t at = index.chunk_start_offset;
+  Decoder d = record_at(at, Op::chunk);
   const ChunkHeader h = d.chunk_header();
   const auto compressed = d.bytes64();
   const auto compression = compression_from_name(h.compression);
-  if (!compression)
-    throw FormatError(r.offset, fmt::format("{}: chunk compressed with '{}', which this build does not read", where(r.offset), h.compression));
+  if (!compression) throw FormatError(at, fmt::format("{}: chunk compressed with '{}', which this build does not read", where(at), h.compression));
   std::string records;
   try {
     records = decompress(*compression, compressed, h.uncompressed_size);
   } catch (const std::exception& e) {
-    throw FormatError(r.offset, fmt::format("{}: chunk does not decompress ({})", where(r.offset), e.what()));
+    throw FormatError(at, fmt::format("{}: chunk does not decompress ({})", where(at), e.what()));
   }
-  if (h.uncompressed_crc != 0 && crc32(records) != h.uncompressed_crc)
-    throw FormatError(r.offset, fmt::format("{}: chunk CRC mismatch (the file is damaged)", where(r.offset)));
+  if (h.uncompressed_crc != 0 && crc32(records) != h.uncompressed_crc) throw FormatError(at, fmt::format("{}: chunk CRC mismatch (the file is damaged)", where(at)));
   return records;
+}
+
+Decoder McapReader::record_at(std::uint64_t offset, Op op) const {
+  RecordView r;
+  if (offset > size_ || next_record(bytes(), offset, 0, r) != NextRecord::ok || r.op != static_cast<std::uint8_t>(op))
+    throw FormatError(offset, fmt::format("{}: no {} record where the index says", where(offset), op_name(static_cast<std::uint8_t>(op))));
+  return Decoder(r.content, offset + kRecordPrefix);
 }
 
 std::vector<Attachment> McapReader::attachments() const {
   std::vector<Attachment> out;
-  for (const auto& i : attachment_indexes_) {
-    RecordView r;
-    if (next_record(bytes(), i.offset, 0, r) != NextRecord::ok || r.op != static_cast<std::uint8_t>(Op::attachment))
-      throw FormatError(i.offset, fmt::format("{}: no attachment where the index says", where(i.offset)));
-    out.push_back(Decoder(r.content, i.offset + kRecordPrefix).attachment());
-  }
+  for (const auto& i : attachment_indexes_) out.push_back(record_at(i.offset, Op::attachment).attachment());
   return out;
 }
 
 std::vector<Metadata> McapReader::metadata() const {
   std::vector<Metadata> out;
-  for (const auto& i : metadata_indexes_) {
-    RecordView r;
-    if (next_record(bytes(), i.offset, 0, r) != NextRecord::ok || r.op != static_cast<std::uint8_t>(Op::metadata))
-      throw FormatError(i.offset, fmt::format("{}: no metadata where the index says", where(i.offset)));
-    out.push_back(Decoder(r.content, i.offset + kRecordPrefix).metadata());
-  }
+  for (const auto& i : metadata_indexes_) out.push_back(record_at(i.offset, Op::metadata).metadata());
   return out;
 }
 
-void McapReader::read(const Query& q, const std::function<void(const Message&)>& f) const {
+void McapReader::read(const Query& q, const std::function<void(const Message&)>& f, std::vector<Damage>* skipped) const {
   std::vector<std::uint16_t> wanted;
   for (const auto& [id, c] : channels_)
     if (q.topics.empty() || std::find(q.topics.begin(), q.topics.end(), c.topic) != q.topics.end()) wanted.push_back(id);
@@ -340,7 +350,14 @@ void McapReader::read(const Query& q, const std::function<void(const Message&)>&
     if (!index.message_index_offsets.empty() &&
         std::none_of(index.message_index_offsets.begin(), index.message_index_offsets.end(), [&](const auto& e) { return selected(e.first); }))
       continue;  // the chunk holds none of the wanted topics
-    const std::string records = chunk_records(index);
+    std::string records;
+    try {
+      records = chunk_records(index);
+    } catch (const FormatError& e) {
+      if (!skipped) throw;
+      skipped->push_back(Damage{index.chunk_start_offset, fmt::format("chunk skipped: {}", e.what())});
+      continue;
+    }
     const auto in = as_bytes(records);
     batch.clear();
     RecordView r;

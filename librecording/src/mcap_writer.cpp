@@ -18,7 +18,12 @@ McapWriter::McapWriter(const std::string& path, WriterOptions options) : path_(p
   if (fd_ < 0) throw std::runtime_error(fmt::format("cannot create {}: {}", path, std::strerror(errno)));
   std::string head(kMagic);
   Encoder(head).header(Header{options_.profile, options_.library});
-  put(head);
+  try {
+    put(head);
+  } catch (...) {
+    ::close(fd_);  // the destructor does not run for a constructor that throws
+    throw;
+  }
 }
 
 McapWriter::~McapWriter() {
@@ -34,7 +39,13 @@ void McapWriter::put(const std::string& bytes) {
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw std::runtime_error(fmt::format("cannot write {}: {}", path_, std::strerror(errno)));
+    if (n <= 0) {
+      const std::string why = std::strerror(errno);
+      // A record half written (a full disk) is taken back: the file stays a whole record sequence
+      // and every offset the indexes hold stays true.
+      if (::ftruncate(fd_, static_cast<off_t>(offset_)) != 0 || ::lseek(fd_, static_cast<off_t>(offset_), SEEK_SET) < 0) broken_ = true;
+      throw std::runtime_error(fmt::format("cannot write {}: {}", path_, why));
+    }
     done += static_cast<std::size_t>(n);
   }
   data_crc_ = crc32(bytes, data_crc_);
@@ -81,27 +92,31 @@ void McapWriter::add_metadata(const Metadata& m) {
 void McapWriter::write(const MessageHeader& h, std::span<const std::uint8_t> data) {
   if (closed_) throw std::logic_error(fmt::format("{}: write after close", path_));
   if (h.channel_id == 0 || h.channel_id > channels_.size()) throw std::invalid_argument(fmt::format("{}: no channel {}", path_, h.channel_id));
+  if (broken_) throw std::runtime_error(fmt::format("{}: a failed write could not be taken back; nothing more is written", path_));
   if (records_.empty()) chunk_start_ = chunk_end_ = h.log_time;
   chunk_start_ = std::min(chunk_start_, h.log_time);
   chunk_end_ = std::max(chunk_end_, h.log_time);
   chunk_index_entries_[h.channel_id].emplace_back(h.log_time, records_.size());
   Encoder(records_).message(h, data);
-  if (stats_.message_count == 0) stats_.message_start_time = stats_.message_end_time = h.log_time;
-  stats_.message_start_time = std::min(stats_.message_start_time, h.log_time);
-  stats_.message_end_time = std::max(stats_.message_end_time, h.log_time);
-  ++stats_.message_count;
-  ++stats_.channel_message_counts[h.channel_id];
+  ++chunk_messages_[h.channel_id];
+  ++chunk_count_;
   if (records_.size() >= options_.chunk_bytes) flush();
 }
 
 void McapWriter::flush() {
   if (records_.empty()) return;
-  const std::string compressed = compress(options_.compression, records_);
+  // A chunk that does not shrink is stored as it is (compression ""): "on if it pays", per chunk.
+  Compression compression = options_.compression;
+  std::string compressed = compress(compression, records_);
+  if (compression != Compression::none && compressed.size() >= records_.size()) {
+    compression = Compression::none;
+    compressed = records_;
+  }
   ChunkIndex index;
   index.message_start_time = chunk_start_;
   index.message_end_time = chunk_end_;
   index.chunk_start_offset = offset_;
-  index.compression = std::string(compression_name(options_.compression));
+  index.compression = std::string(compression_name(compression));
   index.compressed_size = compressed.size();
   index.uncompressed_size = records_.size();
   scratch_.clear();
@@ -111,6 +126,7 @@ void McapWriter::flush() {
   for (std::uint16_t id = 1; id < chunk_index_entries_.size(); ++id) {
     auto& entries = chunk_index_entries_[id];
     if (entries.empty()) continue;
+    // (cleared once encoded: the next chunk starts its own)
     // Sorted by log time, as the spec asks of a message index (the file order breaks ties).
     std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     index.message_index_offsets[id] = offset_ + scratch_.size();
@@ -118,10 +134,29 @@ void McapWriter::flush() {
     entries.clear();
   }
   index.message_index_length = scratch_.size() - index.chunk_length;
-  put(scratch_);
+  // Written or not, the chunk is done with: a chunk that could not be written is lost (counted), and
+  // the statistics count what is in the file.
+  records_.clear();
+  const std::uint64_t messages = chunk_count_;
+  chunk_count_ = 0;
+  auto counts = std::move(chunk_messages_);
+  chunk_messages_.clear();
+  try {
+    put(scratch_);
+  } catch (...) {
+    lost_ += messages;
+    throw;
+  }
+  if (stats_.message_count == 0) {
+    stats_.message_start_time = index.message_start_time;
+    stats_.message_end_time = index.message_end_time;
+  }
+  stats_.message_start_time = std::min(stats_.message_start_time, index.message_start_time);
+  stats_.message_end_time = std::max(stats_.message_end_time, index.message_end_time);
+  stats_.message_count += messages;
+  for (const auto& [id, n] : counts) stats_.channel_message_counts[id] += n;
   chunk_indexes_.push_back(std::move(index));
   ++stats_.chunk_count;
-  records_.clear();
 }
 
 void McapWriter::put_summary() {
@@ -166,6 +201,7 @@ void McapWriter::put_summary() {
 void McapWriter::close() {
   if (closed_) return;
   closed_ = true;
+  if (broken_) throw std::runtime_error(fmt::format("{}: a failed write could not be taken back; no summary written", path_));
   flush();
   scratch_.clear();
   Encoder(scratch_).data_end(data_crc_);  // the CRC of every byte before this record

@@ -8,18 +8,23 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <stdexcept>
 
 namespace swarm::recording {
 
 SalvageReport salvage(const std::string& path, Compression compression) {
   SalvageReport report;
-  report.was_indexed = McapReader(path).indexed();
-  const McapReader in(path, /*scan=*/true);
+  // Through the summary where it is intact (it finds every chunk even past a damaged record
+  // length), else by a scan; either way a chunk that does not check out is skipped and named.
+  std::unique_ptr<McapReader> indexed = std::make_unique<McapReader>(path);
+  report.was_indexed = indexed->indexed();
+  if (!report.was_indexed) indexed.reset();
+  const std::unique_ptr<McapReader> scanned = indexed ? nullptr : std::make_unique<McapReader>(path, /*scan=*/true);
+  const McapReader& in = indexed ? *indexed : *scanned;
   report.bytes_before = in.file_bytes();
   report.cut_at = in.cut_at();
   report.damage = in.damage();
-  report.chunks = in.statistics().chunk_count;
   const std::string tmp = path + ".salvage";
   try {
     WriterOptions options;
@@ -32,11 +37,17 @@ SalvageReport salvage(const std::string& path, Compression compression) {
     for (const auto& [id, c] : in.channels()) channel_ids[id] = out.add_channel(schema_ids[c.schema_id], c.topic, c.message_encoding, c.metadata);
     for (const auto& a : in.attachments()) out.add_attachment(a);
     for (const auto& m : in.metadata()) out.add_metadata(m);
-    in.read(Query{}, [&](const Message& m) {
-      mcap::MessageHeader h = m.header;
-      h.channel_id = channel_ids.at(h.channel_id);
-      out.write(h, m.data);
-    });
+    std::vector<Damage> skipped;
+    in.read(
+        Query{},
+        [&](const Message& m) {
+          mcap::MessageHeader h = m.header;
+          h.channel_id = channel_ids.at(h.channel_id);
+          out.write(h, m.data);
+        },
+        &skipped);
+    report.damage.insert(report.damage.end(), skipped.begin(), skipped.end());
+    report.chunks = static_cast<std::uint32_t>(in.chunk_indexes().size() - skipped.size());
     out.close();
     report.messages = out.messages();
     report.bytes_after = out.bytes_written();

@@ -29,6 +29,7 @@ add_library(swarmctl_dds
   observe_command.cpp
   plot_command.cpp
   recorder.cpp
+  emissions_report.cpp
   recording_file.cpp
   recording_query.cpp
   sample_json.cpp

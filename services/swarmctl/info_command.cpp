@@ -92,19 +92,26 @@ void print_summary(const J& j, std::ostream& out) {
   for (const auto& d : j["damage"]) out << fmt::format("  damaged at byte {}: {}\n", d["offset"].get<std::uint64_t>(), d["what"].get<std::string>());
 }
 
+// Strings in a recording (topics, metadata, string fields) need not be UTF-8: shown with U+FFFD.
+std::string dump(const J& j) { return j.dump(-1, ' ', false, J::error_handler_t::replace); }
+
 }  // namespace
 
 int run_info(const InfoOptions& o, std::ostream& out, std::ostream& err) {
   if (o.salvage) return salvage_file(o.path, out, err);
-  std::unique_ptr<recording::McapReader> reader;
-  recording::Query query;
+  if (!o.samples && (!o.range.topics.empty() || o.range.start_s || o.range.end_s)) {
+    err << "swarmctl info: --topics, --start and --end select what --samples prints (the summary is the whole file's)\n";
+    return 2;
+  }
+  OpenRecording file;
   try {
-    reader = std::make_unique<recording::McapReader>(o.path);
-    query = make_query(*reader, o.range);
+    file = open_recording(o.path, o.range);
   } catch (const std::exception& e) {
     err << "swarmctl info: " << e.what() << "\n";
     return 2;
   }
+  const auto& reader = file.reader;
+  const recording::Query& query = file.query;
   long undecoded = 0;
   if (o.samples) {
     RecordingJson decode;
@@ -118,16 +125,21 @@ int run_info(const InfoOptions& o, std::ostream& out, std::ostream& err) {
           line["sample"] = nullptr;
           line["error"] = e.what();
         }
-        out << line.dump() << "\n";
+        out << dump(line) << "\n";
       });
     } catch (const std::exception& e) {
       err << "swarmctl info: " << e.what() << "\n";
       return 1;
     }
   } else {
-    const J j = summary_json(*reader);
-    if (o.json) out << j.dump() << "\n";
-    else print_summary(j, out);
+    try {
+      const J j = summary_json(*reader);
+      if (o.json) out << dump(j) << "\n";
+      else print_summary(j, out);
+    } catch (const std::exception& e) {  // an attachment or metadata record the summary points at is damaged
+      err << "swarmctl info: " << e.what() << "\n";
+      return 1;
+    }
   }
   if (undecoded) {
     err << fmt::format("swarmctl info: {} messages did not decode (printed with \"sample\": null and their \"error\")\n", undecoded);

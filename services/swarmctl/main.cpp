@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   CLI::App app{"swarmctl: bearing-only positioning and formation control for silent UAV swarms"};
   app.require_subcommand(1);
   std::vector<Command> commands;
-  for (auto add : {add_locate, add_simulate, add_tune, add_analyze, add_run, add_status, add_echo, add_record, add_replay, add_info, add_plot,
+  for (auto add : {add_locate, add_simulate, add_tune, add_analyze, add_run, add_status, add_echo, add_record, add_replay, add_info, add_plot, add_emissions,
                    add_health})
     for (Command& c : add(app)) commands.push_back(std::move(c));
   try {

@@ -93,7 +93,7 @@ int run_echo(const std::string& topic, const ObserveOptions& o, std::ostream& ou
     p->raw_reader(t, [&, type = dds::type_name(t)](const dds::RawSample& s, const auto&) {
       loop.post([&, type, cdr = s.cdr] {
         try {
-          out << sample_json(type, cdr).dump() << "\n" << std::flush;
+          out << sample_json(type, cdr).dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << "\n" << std::flush;
         } catch (const recording::DecodeError& e) {
           if (undecoded++ == 0) err << fmt::format("swarmctl echo: a sample of {} does not decode: {}\n", topic, e.what());
           return;
@@ -114,24 +114,23 @@ int run_echo(const std::string& topic, const ObserveOptions& o, std::ostream& ou
 
 int run_echo_recording(const std::string& path, const std::string& topic, const RecordingRange& range, long count, std::ostream& out,
                        std::ostream& err) {
-  std::unique_ptr<recording::McapReader> reader;
-  recording::Query query;
+  OpenRecording file;
   try {
-    reader = std::make_unique<recording::McapReader>(path);
     RecordingRange r = range;
     r.topics = {topic};
-    query = make_query(*reader, r);
+    file = open_recording(path, r);
   } catch (const std::exception& e) {
     err << "swarmctl echo: " << e.what() << "\n";
     return 2;
   }
+  const auto& reader = file.reader;
   RecordingJson decode;
   long seen = 0, undecoded = 0;
   struct Enough {};
   try {
-    reader->read(query, [&](const recording::Message& m) {
+    reader->read(file.query, [&](const recording::Message& m) {
       try {
-        out << decode(m).dump() << "\n";
+        out << decode(m).dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << "\n";
       } catch (const recording::DecodeError& e) {
         if (undecoded++ == 0) err << fmt::format("swarmctl echo: {} message {} does not decode: {}\n", topic, m.header.sequence, e.what());
         return;

@@ -13,7 +13,7 @@ namespace swarm::cli {
 int run_plot(const PlotOptions& o, std::ostream& out, std::ostream& err) {
   RecordedMission rec;
   try {
-    rec = recorded_mission(o.input, o.scenario);
+    rec = recorded_mission(o.input, o.scenario, o.range);
   } catch (const RecordingError& e) {
     err << "swarmctl plot: " << e.what() << "\n";
     return e.corrupt ? 1 : 2;

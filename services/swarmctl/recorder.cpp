@@ -41,15 +41,16 @@ void Recorder::subscribe(const T& topic) {
 void Recorder::append(std::uint16_t channel, const std::string& topic, const dds::RawSample& sample, const dds::Participant::SampleMeta& meta) {
   std::lock_guard lock(mutex_);
   if (closed_) return;
-  // A writer numbers its samples 1, 2, 3...: a gap after the first one taken is a lost sample (the
-  // first may come late: a transient-local history starts wherever the writer's history does).
-  if (const auto [it, fresh] = last_.emplace(meta.publication_handle, meta.sequence_number); !fresh) {
-    if (meta.sequence_number > it->second + 1) dropped_ += static_cast<long>(meta.sequence_number - it->second - 1);
-    it->second = std::max(it->second, meta.sequence_number);
-  }
-  // Log time: when the sample was taken here, not Fast DDS's reception stamp: takes are serialised,
-  // so log times are in file order.
-  const std::uint64_t log = unix_ns();
+  // A writer numbers its samples 1, 2, 3...: whatever of the range from the first to the last one
+  // taken never arrived is lost. (A reader takes a keyed topic instance by instance, not in sequence
+  // order, so the range is kept, not the last number; the first may come late: a transient-local
+  // history starts wherever the writer's history does.)
+  auto& w = writers_[meta.publication_handle];
+  if (w.count++ == 0) w.first = w.last = meta.sequence_number;
+  w.first = std::min(w.first, meta.sequence_number);
+  w.last = std::max(w.last, meta.sequence_number);
+  // Log time: when the sample reached this reader (Fast DDS's reception stamp; now, if it has none).
+  const std::uint64_t log = meta.reception_timestamp_ns > 0 ? static_cast<std::uint64_t>(meta.reception_timestamp_ns) : unix_ns();
   const auto publish = static_cast<std::uint64_t>(std::max<std::int64_t>(meta.source_timestamp_ns, 0));
   try {
     if (!file_.writer().chunk_open()) chunk_opened_ = std::chrono::steady_clock::now();
@@ -76,7 +77,7 @@ void Recorder::flush_old_chunks() {
 void Recorder::close() {
   {
     std::lock_guard lock(mutex_);
-    if (closed_) return;
+    if (stopping_) return;  // closed, or being closed by another thread
     stopping_ = true;
   }
   wake_.notify_all();
@@ -99,7 +100,9 @@ long Recorder::failed_writes() const {
 
 long Recorder::dropped() const {
   std::lock_guard lock(mutex_);
-  return dropped_;
+  std::uint64_t n = file_.writer().lost();
+  for (const auto& [handle, w] : writers_) n += (w.last - w.first + 1) - w.count;
+  return static_cast<long>(n);
 }
 
 std::map<std::string, long> Recorder::per_topic() const {

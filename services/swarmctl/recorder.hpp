@@ -9,8 +9,10 @@
 // Samples arrive on Fast DDS threads; appends are serialised here. A chunk is written once it holds
 // a megabyte, or has been open for `chunk_age`, so a recorder killed with -9 loses at most that
 // much. The readers keep every sample until it is taken (keep_all), and every writer's sequence
-// numbers are followed: a gap is a sample this recorder lost, counted in dropped(). A failed write
-// (disk full) is counted and logged once, never fatal to the mission.
+// numbers are followed: one missing from the range that arrived is a sample this recorder lost,
+// counted in dropped() (a recorder started mid-mission also counts what its writers' histories no
+// longer held between instances). A failed write (disk full) is counted and logged once, its
+// chunk's samples counted as dropped, never fatal to the mission.
 
 #include "swarm/dds/participant.hpp"
 #include "recording_file.hpp"
@@ -50,7 +52,8 @@ class Recorder {
 
   [[nodiscard]] long records() const;
   [[nodiscard]] long failed_writes() const;
-  // Samples a writer wrote that never reached the recorder (gaps in its sequence numbers).
+  // Samples a writer wrote that never reached the recorder (missing from the range of its sequence
+  // numbers that arrived), and samples of chunks a failed write lost.
   [[nodiscard]] long dropped() const;
   [[nodiscard]] std::map<std::string, long> per_topic() const;
   [[nodiscard]] const std::string& path() const { return options_.path; }
@@ -65,9 +68,11 @@ class Recorder {
   mutable std::mutex mutex_;
   RecordingFile file_;
   std::map<std::string, long> per_topic_;
-  std::unordered_map<std::uint64_t, std::uint64_t> last_;  // by writer: the last sequence number taken
+  struct Taken {  // of one writer: the sequence numbers taken
+    std::uint64_t first = 0, last = 0, count = 0;
+  };
+  std::unordered_map<std::uint64_t, Taken> writers_;  // by writer (its folded GUID)
   long failed_ = 0;
-  long dropped_ = 0;
   std::chrono::steady_clock::time_point chunk_opened_;
   std::condition_variable wake_;
   bool stopping_ = false;

@@ -15,26 +15,36 @@
 
 namespace swarm::cli {
 
-RecordedMission recorded_mission(const std::string& path, const std::string& scenario_path) {
-  std::unique_ptr<recording::McapReader> reader;
+RecordedMission recorded_mission(const std::string& path, const std::string& scenario_path, const RecordingRange& range) {
+  OpenRecording file;
   try {
-    reader = std::make_unique<recording::McapReader>(path);
+    RecordingRange r = range;
+    r.topics = {};
+    file = open_recording(path, r);
   } catch (const std::exception& e) {
     throw RecordingError(e.what(), false);
   }
+  const auto& reader = file.reader;
+  recording::Query& query = file.query;
+  query.topics = {std::string(dds::kFormationStatus.name), std::string(dds::kGroundTruth.name)};
   std::string recorder = "an unknown recorder", domain = "?";
-  for (const auto& md : reader->metadata())
-    if (md.name == "silentswarm") {
-      if (const auto it = md.metadata.find("recorder"); it != md.metadata.end()) recorder = it->second;
-      if (const auto it = md.metadata.find("domain"); it != md.metadata.end()) domain = it->second;
-    }
+  std::vector<recording::mcap::Attachment> attachments;
+  try {
+    for (const auto& md : reader->metadata())
+      if (md.name == "silentswarm") {
+        if (const auto it = md.metadata.find("recorder"); it != md.metadata.end()) recorder = it->second;
+        if (const auto it = md.metadata.find("domain"); it != md.metadata.end()) domain = it->second;
+      }
+    attachments = reader->attachments();
+  } catch (const std::exception& e) {
+    throw RecordingError(e.what(), true);
+  }
   scenario::Scenario s;
   std::string scenario_name;
   if (!scenario_path.empty()) {
     if (const auto e = control::load_checked_scenario(scenario_path, s)) throw RecordingError(e->what(), false);
     scenario_name = scenario_path;
   } else {
-    const auto attachments = reader->attachments();
     const auto it = std::find_if(attachments.begin(), attachments.end(), [](const auto& a) { return a.media_type == "text/x-protobuf-text"; });
     if (it == attachments.end())
       throw RecordingError(fmt::format("{}: the recording holds no scenario (recorded by \"{}\"); give it with --scenario", path, recorder), false);
@@ -53,7 +63,7 @@ RecordedMission recorded_mission(const std::string& path, const std::string& sce
   bool converged = false;
   long read = 0;
   try {
-    reader->read({.topics = {std::string(dds::kFormationStatus.name), std::string(dds::kGroundTruth.name)}}, [&](const recording::Message& msg) {
+    reader->read(query, [&](const recording::Message& msg) {
       ++read;
       if (const auto st = decode(dds::kFormationStatus, msg)) {
         converged = converged || st->converged();

@@ -2,8 +2,9 @@
 // A recorded mission as the same MissionResult `swarmctl simulate` produces, for `swarmctl plot`:
 // rounds from the recorded formation statuses, scored against the recorded sim/ground_truth poses
 // (the scorer's side of the firewall, as in `swarmctl run`), over the slots of the mission's
-// scenario (from the recording's header, or given).
+// scenario (attached to the recording, or given); within --start/--end when given.
 
+#include "recording_query.hpp"
 #include "swarm/sim/mission.hpp"
 
 #include <optional>
@@ -26,6 +27,6 @@ struct RecordingError : std::runtime_error {
 };
 
 // Throws RecordingError.
-RecordedMission recorded_mission(const std::string& recording_path, const std::string& scenario_path = "");
+RecordedMission recorded_mission(const std::string& recording_path, const std::string& scenario_path = "", const RecordingRange& range = {});
 
 }  // namespace swarm::cli

@@ -3,9 +3,16 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace swarm::cli {
+
+OpenRecording open_recording(const std::string& path, const RecordingRange& range) {
+  OpenRecording r{std::make_unique<recording::McapReader>(path), {}};
+  r.query = make_query(*r.reader, range);
+  return r;
+}
 
 std::string recorded_topics(const recording::McapReader& reader) {
   std::string names;
@@ -20,7 +27,11 @@ recording::Query make_query(const recording::McapReader& reader, const Recording
     q.topics.push_back(t);
   }
   const std::uint64_t first = reader.statistics().message_start_time;
-  auto at = [&](double s) { return first + static_cast<std::uint64_t>(std::llround(s * 1e9)); };
+  // Saturated: the first message's time comes from the file.
+  auto at = [&](double s) {
+    const auto d = static_cast<std::uint64_t>(std::llround(s * 1e9));
+    return d > std::numeric_limits<std::uint64_t>::max() - first ? std::numeric_limits<std::uint64_t>::max() : first + d;
+  };
   if (range.start_s) q.start = at(*range.start_s);
   if (range.end_s) q.end = at(*range.end_s);
   if (q.end < q.start) throw std::invalid_argument(fmt::format("--end ({} s) is before --start ({} s)", *range.end_s, range.start_s.value_or(0.0)));

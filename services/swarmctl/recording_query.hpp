@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +28,14 @@ void add_compression_option(CLI::App& cmd, recording::Compression& compression);
 
 // The query for `reader`; throws std::invalid_argument naming an unknown topic or an empty range.
 recording::Query make_query(const recording::McapReader& reader, const RecordingRange& range);
+
+// A recording opened for a command: the reader and the query for `range`. Throws what McapReader
+// and make_query throw.
+struct OpenRecording {
+  std::unique_ptr<recording::McapReader> reader;
+  recording::Query query;
+};
+OpenRecording open_recording(const std::string& path, const RecordingRange& range);
 
 // The topics of a recording, comma separated.
 std::string recorded_topics(const recording::McapReader& reader);

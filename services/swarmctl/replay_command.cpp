@@ -37,15 +37,15 @@ int run_replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
     err << "swarmctl replay: --speed must be positive\n";
     return 2;
   }
-  std::unique_ptr<recording::McapReader> reader;
-  recording::Query query;
+  OpenRecording file;
   try {
-    reader = std::make_unique<recording::McapReader>(o.path);
-    query = make_query(*reader, o.range);
+    file = open_recording(o.path, o.range);
   } catch (const std::exception& e) {
     err << "swarmctl replay: " << e.what() << "\n";
     return 2;
   }
+  const auto& reader = file.reader;
+  const recording::Query& query = file.query;
   if (!reader->indexed()) err << fmt::format("swarmctl replay: warning: {} is not indexed ({}): replaying its complete chunks\n", o.path, reader->scan_reason());
   if (!o.profile.empty()) ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", o.profile.c_str(), 1);
   else if (const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"); !env || !*env)

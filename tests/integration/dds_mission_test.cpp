@@ -509,8 +509,18 @@ TEST(DdsMission, RecordedMissionReplayedIntoAFreshPositioningReproducesItsEstima
   ASSERT_FALSE(statuses.samples.empty());
   EXPECT_TRUE(statuses.samples.back().converged());
   EXPECT_FALSE(read_topic(file, dds::kGroundTruth).samples.empty());
-  for (const auto* times : {&schedules.log_times, &estimates.log_times, &measurements.log_times, &statuses.log_times})
-    EXPECT_TRUE(std::is_sorted(times->begin(), times->end())) << "log times in file order";
+  // Log time is when the sample reached the recorder, publish time when its writer wrote it: one host,
+  // one clock, so never before (and the recorder was there from the start: within the mission).
+  auto received_after_written = [](const auto& topic, const char* name) {
+    for (std::size_t k = 0; k < topic.log_times.size(); ++k) {
+      EXPECT_GE(topic.log_times[k], topic.publish_times[k]) << name << " message " << k;
+      EXPECT_LT(topic.log_times[k] - topic.publish_times[k], 10'000'000'000ull) << name << " message " << k;
+    }
+  };
+  received_after_written(schedules, "schedule");
+  received_after_written(estimates, "estimates");
+  received_after_written(measurements, "measurement");
+  received_after_written(statuses, "status");
 
   // A fresh positioning on another domain, fed the recorded inputs only.
   EstimateCollector collector(h.domain());
@@ -663,25 +673,31 @@ TEST(DdsMission, RecorderKilledWithSigkillLeavesAReadableRecording) {
   const std::string sc = "cumcm-q1-3.textproto", file = h.log("killed") + ".mcap";
   auto& rec = h.start("record", {"swarmctl", "record", "-o", file}, h.log("record-stdout"));
   std::this_thread::sleep_for(500ms);
-  auto& formation = start_mission(h, sc, {});
-  ASSERT_EQ(Harness::wait_exit(formation, 60s), std::optional<int>(0));
-  // The recorder writes a chunk once it has been open a second: the mission's end is on disk by now.
-  std::this_thread::sleep_for(2s);
+  // Rounds 1.5 s apart: killed mid-mission, a second after round 1's status, while the recorder
+  // has round 2's measurements and estimates in the chunk it is filling.
+  Watcher w(h.domain(), formation_of(sc));
+  auto& formation = start_mission(h, sc, {"--round-period-ms", "1500"});
+  ASSERT_TRUE(w.pump_until([&] { return w.last_status() && w.last_status()->round() >= 1; }, 30s)) << h.read("swarm-formation");
+  std::this_thread::sleep_for(1200ms);
   h.sigkill(rec.pid());
   Harness::wait_exit(rec, 5s);
+  ASSERT_EQ(Harness::wait_exit(formation, 60s), std::optional<int>(0)) << "the mission goes on without its recorder";
+  EXPECT_FALSE(recording::McapReader(file).indexed());
   // Readers no one here wrote take its complete chunks ...
-  expect_stream_readable(file, 50);
-  // ... and so do ours, scanning (no summary), with the last status of the mission.
+  expect_stream_readable(file, 20);
+  // ... and so do ours, scanning (no summary): round 1's status was written a second before the kill.
   const auto statuses = read_topic(file, dds::kFormationStatus, /*expect_indexed=*/false);
   ASSERT_FALSE(statuses.samples.empty());
-  EXPECT_TRUE(statuses.samples.back().converged()) << "the last status was on disk before the kill";
+  EXPECT_GE(statuses.samples.back().round(), 1u);
   EXPECT_FALSE(read_topic(file, dds::kPositionEstimates, false).samples.empty());
-  EXPECT_FALSE(recording::McapReader(file).indexed());
+  const std::uint64_t scanned = recording::McapReader(file).statistics().message_count;
   // Salvaged: an indexed file that @mcap/core's indexed reader accepts, with every message.
   auto& salvage = h.start("salvage", {"swarmctl", "info", "--salvage", file}, h.log("salvage-stdout"));
   ASSERT_EQ(Harness::wait_exit(salvage, 30s), std::optional<int>(0)) << h.read("salvage") << h.read("salvage-stdout");
   EXPECT_NE(h.read("salvage-stdout").find("salvaged "), std::string::npos) << h.read("salvage-stdout");
-  EXPECT_TRUE(recording::McapReader(file).indexed());
+  const recording::McapReader salvaged(file);
+  EXPECT_TRUE(salvaged.indexed());
+  EXPECT_EQ(salvaged.statistics().message_count, scanned) << "every message of every complete chunk";
   EXPECT_EQ(read_topic(file, dds::kFormationStatus).samples.size(), statuses.samples.size());
   expect_tools_accept(file);
 }

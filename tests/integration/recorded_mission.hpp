@@ -21,12 +21,12 @@
 
 namespace swarm::test {
 
-// A topic's samples in a recording, decoded with the generated type support, with their log times
-// (in file order). With `expect_indexed`, a file without a summary is a test failure.
+// A topic's samples in a recording, decoded with the generated type support, with their log and
+// publish times. With `expect_indexed`, a file without a summary is a test failure.
 template <class T>
 struct Recorded {
   std::vector<typename T::Type> samples;
-  std::vector<std::uint64_t> log_times;
+  std::vector<std::uint64_t> log_times, publish_times;
 };
 template <class T>
 Recorded<T> read_topic(const std::string& path, const T& topic, bool expect_indexed = true) {
@@ -42,6 +42,7 @@ Recorded<T> read_topic(const std::string& path, const T& topic, bool expect_inde
     if (!sample) return;
     out.samples.push_back(*sample);
     out.log_times.push_back(m.header.log_time);
+    out.publish_times.push_back(m.header.publish_time);
   });
   return out;
 }

@@ -2,6 +2,7 @@
 // mission plots the same rounds and scores `swarmctl simulate` reports, and the npm MCAP tools read
 // it as we do; cut, damaged and foreign files give a clear error (with the byte offset where there
 // is one) and the documented exit code, never a crash; a cut file is salvaged into an indexed one.
+#include "emissions_report.hpp"
 #include "info_command.hpp"
 #include "mcap_tools.hpp"
 #include "observe_command.hpp"
@@ -42,9 +43,10 @@ class RecordingCli : public ::testing::Test {
   // drone's pose after it (emitting = false), 1 ms apart, with the scenario attached when
   // `with_scenario`; in chunks of 2 kB (several per file). `live`: written to `file`.live, and
   // `file` is a copy of it before the writer closed it (a recorder killed with -9).
-  void write_recording(const std::string& file, bool with_scenario, bool killed = false) const {
+  void write_recording(const std::string& file, bool with_scenario, bool killed = false,
+                       recording::Compression compression = recording::Compression::zstd) const {
     RecordingFile f(killed ? file + ".live" : file, {7, "recording_cli_test", with_scenario ? kScenario : ""},
-                    recording::WriterOptions{.chunk_bytes = 2048});
+                    recording::WriterOptions{.compression = compression, .chunk_bytes = 2048});
     std::uint64_t t = kT0;
     for (const sim::RoundRecord& r : offline_.rounds) {
       if (r.round > 0) {
@@ -121,6 +123,22 @@ TEST_F(RecordingCli, ARecordedMissionPlotsTheRoundsAndScoresOfSimulate) {
   EXPECT_EQ(text.rfind("<svg ", 0), 0u);
   EXPECT_NE(text.find("</svg>"), std::string::npos);
   EXPECT_NE(text.find("round 2"), std::string::npos) << "a snapshot per round";
+}
+
+TEST_F(RecordingCli, EveryCompressionReadsBackTheSameAndTheToolsAcceptIt) {
+  using recording::Compression;
+  std::string zstd_samples;
+  for (const auto c : {Compression::zstd, Compression::lz4, Compression::none}) {
+    const std::string file = path(std::string("c-") + (c == Compression::none ? "none" : std::string(recording::compression_name(c))) + ".mcap");
+    write_recording(file, true, false, c);
+    test::expect_tools_accept(file);
+    const recording::McapReader r(file);
+    for (const auto& chunk : r.chunk_indexes()) EXPECT_EQ(chunk.compression, c == Compression::none ? "" : std::string(recording::compression_name(c)));
+    std::stringstream out, err;
+    ASSERT_EQ(run_info(info(file, true), out, err), 0) << err.str();
+    if (c == Compression::zstd) zstd_samples = out.str();
+    else EXPECT_EQ(out.str(), zstd_samples) << "the same messages, whatever the compression";
+  }
 }
 
 TEST_F(RecordingCli, ARecordingWithoutItsScenarioAsksForOne) {
@@ -232,6 +250,75 @@ TEST_F(RecordingCli, InfoCountsTopicsAndListsEveryMessageAsJsonWithinTheRange) {
   std::string first;
   std::getline(eo, first);
   EXPECT_EQ(nlohmann::json::parse(first), got[0]["sample"]);
+}
+
+TEST_F(RecordingCli, PlotWithinARangeDrawsTheRoundsInIt) {
+  write_recording(path("m.mcap"), true);
+  // Round 1's status is at 10 ms from the first message, round 2's at 21 ms: up to 15 ms, rounds 0 and 1.
+  PlotOptions o{path("m.mcap"), path("m.svg"), ""};
+  o.range.end_s = 0.015;
+  const RecordedMission some = recorded_mission(o.input, "", o.range);
+  EXPECT_EQ(some.mission.rounds.size(), 2u);
+  EXPECT_LT(some.mission.rounds.size(), offline_.rounds.size());
+  std::stringstream out, err;
+  EXPECT_EQ(run_plot(o, out, err), 0) << err.str();
+}
+
+TEST_F(RecordingCli, EmissionsNamesWhoEmittedWhenAndWhoWasScheduledButSilent) {
+  {
+    RecordingFile f(path("e.mcap"), {7, "recording_cli_test", ""});
+    std::uint64_t t = kT0;
+    auto schedule = [&](std::uint32_t round, std::vector<std::int32_t> emitters) {
+      msg::EmitterSchedule s;
+      s.round(round);
+      s.emitters(emitters);
+      for (int d = 0; d < 5; ++d) {
+        msg::DronePrior p;
+        p.drone(d);
+        s.participants().push_back(p);
+      }
+      t += 1000;
+      f.write(dds::kEmitterSchedule, s, t, t);
+    };
+    auto announce = [&](std::uint32_t round, std::uint32_t signal, std::int32_t emitter) {
+      msg::EmitterAnnouncement a;
+      a.round(round);
+      a.signal(signal);
+      a.emitter(emitter);
+      t += 1000;
+      f.write(dds::kEmitterAnnouncement, a, t, t);
+    };
+    schedule(1, {0, 1, 2});
+    announce(1, 11, 0);
+    announce(1, 12, 1);
+    announce(1, 13, 2);
+    announce(1, 13, 2);  // the same signal again (a durable sample re-sent): one emission
+    schedule(2, {0, 3});
+    announce(2, 21, 0);
+    announce(2, 22, -1);  // anonymous
+  }
+  EmissionsReportOptions o;
+  o.path = path("e.mcap");
+  o.json = true;
+  std::stringstream out, err;
+  ASSERT_EQ(run_emissions_report(o, out, err), 0) << err.str();
+  const auto j = nlohmann::json::parse(out.str());
+  EXPECT_EQ(j["rounds"], 2);
+  EXPECT_EQ(j["emissions"], 5) << j.dump();
+  EXPECT_EQ(j["anonymous"], 1);
+  EXPECT_EQ(j["drone_rounds"], 10);
+  EXPECT_DOUBLE_EQ(j["silent_percent"].get<double>(), 60.0) << "drone 0 emitted twice, 1 and 2 once: 4 of 10 drone-rounds";
+  ASSERT_EQ(j["drones"].size(), 3u);
+  EXPECT_EQ(j["drones"][0]["drone"], 0);
+  EXPECT_EQ(j["drones"][0]["rounds"], nlohmann::json::array({1, 2}));
+  EXPECT_EQ(j["scheduled_not_announced"]["2"], nlohmann::json::array({3})) << "drone 3 was to emit in round 2";
+  test::expect_tools_accept(path("e.mcap"));
+  // A recording without schedules: nothing to report.
+  write_recording(path("m.mcap"), true);
+  o.path = path("m.mcap");
+  std::stringstream o2, e2;
+  EXPECT_EQ(run_emissions_report(o, o2, e2), 1);
+  EXPECT_NE(e2.str().find("no emitter schedule"), std::string::npos) << e2.str();
 }
 
 }  // namespace

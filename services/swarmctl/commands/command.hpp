@@ -24,7 +24,7 @@ CLI::Validator finite_range(double lo, double hi);
 // Each registers its subcommand on the app it is given (analyze's on the analyze group) and returns
 // the commands it added.
 using AddCommands = std::vector<Command>(CLI::App& parent);
-AddCommands add_locate, add_simulate, add_tune, add_analyze, add_run, add_status, add_echo, add_record, add_replay, add_info, add_plot,
+AddCommands add_locate, add_simulate, add_tune, add_analyze, add_run, add_status, add_echo, add_record, add_replay, add_info, add_plot, add_emissions,
     add_health;
 AddCommands add_analyze_unknown_emitters, add_analyze_bound, add_analyze_integrity, add_analyze_emissions;
 

@@ -13,6 +13,8 @@ std::vector<Command> add_plot(CLI::App& app) {
   cmd->add_option("recording", o->input, "The .mcap file")->required();
   cmd->add_option("-o,--output", o->output, "The SVG to write")->required();
   cmd->add_option("--scenario", o->scenario, "The mission's scenario (default: the one stored in the recording)")->check(CLI::ExistingFile);
+  cmd->add_option("--start", o->range.start_s, "From this many seconds after the recording's first message")->check(finite_range(0.0, 1e9));
+  cmd->add_option("--end", o->range.end_s, "Up to this many seconds after the recording's first message")->check(finite_range(0.0, 1e9));
   return {{cmd, [o] { return run_plot(*o, std::cout, std::cerr); }}};
 }
 

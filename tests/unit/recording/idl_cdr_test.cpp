@@ -124,6 +124,14 @@ TEST(CdrJson, BadBytesNameTheFieldAndTheByte) {
             std::string::npos)
       << error(Cdr(true).put<std::int32_t>(1).put<std::uint32_t>(1).put<std::int32_t>(9).put<std::uint32_t>(5).bytes());
   EXPECT_EQ(error(Cdr(true).put<std::int32_t>(1).put<std::uint32_t>(1).put<std::int32_t>(9).put<std::uint32_t>(1).bytes()), "decoded");
+  // An array longer than the bytes left is a bad length, not a long loop.
+  const Schema big = Schema::parse("module m { struct T { octet a[1000000000]; }; };");
+  try {
+    cdr_to_json(*big.find("m::T"), std::vector<std::uint8_t>{0, 1, 0, 0, 1});
+    ADD_FAILURE() << "decoded";
+  } catch (const DecodeError& e) {
+    EXPECT_NE(std::string(e.what()).find("1000000000 elements"), std::string::npos) << e.what();
+  }
 }
 
 TEST(IdlSchema, RefusesWhatItDoesNotReadWithTheLine) {
@@ -143,6 +151,18 @@ TEST(IdlSchema, RefusesWhatItDoesNotReadWithTheLine) {
   EXPECT_NE(error("/* never closed").find("never ends"), std::string::npos);
   EXPECT_NE(error("module m { struct S { long a; };").find("expected '}'"), std::string::npos) << error("module m { struct S { long a; };");
   EXPECT_EQ(error("module a { struct P { long x; }; }; module b { struct Q { a::P p; sequence<sequence<long, 2>, 3> s; }; };"), "parsed");
+  // A schema comes from a file: what would leave dangling members, overflow or exhaust the stack is refused.
+  EXPECT_NE(error("struct A { long x; }; struct B { A a; }; struct A { B b; };").find("'A' is declared twice"), std::string::npos);
+  EXPECT_NE(error("struct E { };").find("no members"), std::string::npos);
+  EXPECT_NE(error("const long long N = 9223372036854775807 * 2;").find("out of range"), std::string::npos);
+  EXPECT_NE(error((std::string("const long N = ") + std::string(200, '(') + "1" + std::string(200, ')') + ";").c_str()).find("nested deeper"),
+            std::string::npos);
+  std::string deep = "struct S { ";
+  for (int k = 0; k < 100; ++k) deep += "sequence<";
+  deep += "long";
+  for (int k = 0; k < 100; ++k) deep += ">";
+  deep += " s; };";
+  EXPECT_NE(error(deep.c_str()).find("nested deeper"), std::string::npos);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -198,6 +199,77 @@ TEST(McapFiles, ThatAreNotMcapAreRefusedByName) {
   }
   fs::remove(f);
   EXPECT_THROW(McapReader("/nonexistent/x.mcap"), mcap::FormatError);
+}
+
+}  // namespace
+}  // namespace swarm::recording
+
+namespace swarm::recording {
+namespace {
+
+// The summary's SummaryOffset records (which neither our reader nor @mcap/core reads) point at the
+// groups of one opcode each, exactly.
+TEST(McapSummary, SummaryOffsetsPointAtEachGroupOfRecords) {
+  const std::string file = (fs::temp_directory_path() / ("swarm-mcap-offsets-" + std::to_string(::getpid()) + ".mcap")).string();
+  {
+    McapWriter w(file, WriterOptions{.chunk_bytes = 256});
+    const auto s = w.add_schema("t::A", "omgidl", "module t { struct A { long x; }; };");
+    const auto c = w.add_channel(s, "a", "cdr", {});
+    w.add_attachment({1, 1, "x", "text/plain", "y"});
+    w.add_metadata({"m", {{"k", "v"}}});
+    for (std::uint32_t k = 0; k < 50; ++k) w.write({c, k + 1, 1000u + k, 1000u + k}, payload(static_cast<int>(k)));
+  }
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto span = std::span(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  const std::size_t footer_at = bytes.size() - mcap::kMagic.size() - mcap::kFooterRecord;
+  mcap::RecordView r;
+  ASSERT_EQ(mcap::next_record(span, footer_at, 0, r), mcap::NextRecord::ok);
+  const mcap::Footer f = mcap::Decoder(r.content, 0).footer();
+  ASSERT_GT(f.summary_offset_start, f.summary_start);
+  std::set<std::uint8_t> groups;
+  for (std::uint64_t pos = f.summary_offset_start; pos < footer_at; pos = r.end()) {
+    ASSERT_EQ(mcap::next_record(span, pos, 0, r), mcap::NextRecord::ok);
+    ASSERT_EQ(r.op, static_cast<std::uint8_t>(mcap::Op::summary_offset));
+    const mcap::SummaryOffset so = mcap::Decoder(r.content, 0).summary_offset();
+    groups.insert(so.group_opcode);
+    // The group: only records of its opcode, from its start to exactly its end.
+    mcap::RecordView g;
+    std::uint64_t at = so.group_start, n = 0;
+    while (at < so.group_start + so.group_length) {
+      ASSERT_EQ(mcap::next_record(span, at, 0, g), mcap::NextRecord::ok);
+      EXPECT_EQ(g.op, so.group_opcode) << "at byte " << at;
+      at = g.end();
+      ++n;
+    }
+    EXPECT_EQ(at, so.group_start + so.group_length);
+    EXPECT_GT(n, 0u);
+  }
+  const std::set<std::uint8_t> want{0x03, 0x04, 0x0B, 0x08, 0x0A, 0x0D};  // schema, channel, statistics, chunk, attachment and metadata indexes
+  EXPECT_EQ(groups, want);
+  fs::remove(file);
+}
+
+TEST(McapReaderBounds, AChunkClaimingGigabytesIsRefusedBeforeAnythingIsAllocated) {
+  EXPECT_THROW(decompress(Compression::zstd, std::span<const std::uint8_t>(), 64ull << 30), std::runtime_error);
+  const std::string small = compress(Compression::zstd, std::string(100, 'a'));
+  const auto in = std::span(reinterpret_cast<const std::uint8_t*>(small.data()), small.size());
+  EXPECT_THROW(decompress(Compression::zstd, in, 1u << 29), std::runtime_error) << "the frame says 100 bytes";
+  EXPECT_EQ(decompress(Compression::zstd, in, 100), std::string(100, 'a'));
+  // A chunk that does not shrink is stored as it is.
+  const std::string file = (fs::temp_directory_path() / ("swarm-mcap-raw-" + std::to_string(::getpid()) + ".mcap")).string();
+  {
+    McapWriter w(file);
+    const auto c = w.add_channel(w.add_schema("t::A", "omgidl", "module t { struct A { long x; }; };"), "a", "cdr", {});
+    std::vector<std::uint8_t> noise(4096);
+    std::uint64_t x = 88172645463325252ull;
+    for (auto& b : noise) b = static_cast<std::uint8_t>((x ^= x << 13, x ^= x >> 7, x ^= x << 17) & 0xFF);
+    w.write({c, 1, 1, 1}, noise);
+  }
+  const McapReader r(file);
+  ASSERT_EQ(r.chunk_indexes().size(), 1u);
+  EXPECT_EQ(r.chunk_indexes()[0].compression, "") << "random bytes do not compress";
+  fs::remove(file);
 }
 
 }  // namespace

@@ -20,6 +20,8 @@
 
 namespace swarm::recording {
 
+// A message as read() hands it out: `data` points into the decompressed chunk (or the mapped file)
+// and is valid only during the callback; copy it to keep it.
 struct Message {
   const mcap::Channel* channel = nullptr;
   const mcap::Schema* schema = nullptr;  // nullptr: the channel has none
@@ -72,18 +74,22 @@ class McapReader {
 
   // Calls `f` for every message the query selects, chunk by chunk in time order and by log time
   // within a chunk. Throws mcap::FormatError (naming the file and the chunk's offset) on a chunk
-  // that does not decompress or whose CRC does not match.
-  void read(const Query& query, const std::function<void(const Message&)>& f) const;
+  // that does not decompress or whose CRC does not match; with `skipped`, such a chunk is noted
+  // there and the reading goes on (salvage).
+  void read(const Query& query, const std::function<void(const Message&)>& f, std::vector<Damage>* skipped = nullptr) const;
 
  private:
   [[nodiscard]] std::span<const std::uint8_t> bytes() const { return {data_, size_}; }
   [[nodiscard]] std::string where(std::uint64_t offset) const;
+  void open(bool scan_only);
   bool read_summary();  // false: no usable summary (scan_reason_ says why)
   void scan();
   void scan_chunk_records(std::string_view records, std::uint64_t chunk_offset, bool count);
   void add_schema(const mcap::Schema& s, std::uint64_t at);
   void add_channel(const mcap::Channel& c, std::uint64_t at);
   std::string chunk_records(const mcap::ChunkIndex& index) const;
+  // The content of the `op` record at `offset` (where an index points); throws FormatError.
+  mcap::Decoder record_at(std::uint64_t offset, mcap::Op op) const;
 
   std::string path_;
   int fd_ = -1;

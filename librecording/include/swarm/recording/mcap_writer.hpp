@@ -6,12 +6,15 @@
 //
 // A chunk goes to the kernel in one write(2) as soon as it is complete (chunk_bytes of records, or
 // flush()), so a writer killed with -9 leaves every completed chunk in the file: stream readers take
-// them, and salvage (salvage.hpp) adds the summary. Not thread-safe: the recorder serialises.
+// them, and salvage (salvage.hpp) adds the summary. A write that fails (a full disk) throws; the
+// half-written record is truncated away and that chunk's messages are counted in lost(), so the
+// file stays valid and later chunks still go in. Not thread-safe: the recorder serialises.
 
 #include "swarm/recording/compression.hpp"
 #include "swarm/recording/mcap_records.hpp"
 
 #include <cstdint>
+#include <map>
 #include <span>
 #include <string>
 #include <vector>
@@ -48,7 +51,10 @@ class McapWriter {
   // Writes the last chunk, DataEnd, the summary and the Footer. Idempotent.
   void close();
 
-  [[nodiscard]] std::uint64_t messages() const { return stats_.message_count; }
+  // Messages written to the file, and in the open chunk.
+  [[nodiscard]] std::uint64_t messages() const { return stats_.message_count + chunk_count_; }
+  // Messages of chunks a failed write(2) lost (a full disk): they are not in the file.
+  [[nodiscard]] std::uint64_t lost() const { return lost_; }
   [[nodiscard]] std::uint64_t bytes_written() const { return offset_; }
   [[nodiscard]] std::uint32_t chunks() const { return stats_.chunk_count; }
   [[nodiscard]] bool chunk_open() const { return !records_.empty(); }
@@ -72,6 +78,10 @@ class McapWriter {
   mcap::Statistics stats_;
   // The open chunk: its records, its time range, and per channel (log_time, offset) for its index.
   std::string records_;
+  std::uint64_t chunk_count_ = 0;                            // its messages
+  std::map<std::uint16_t, std::uint64_t> chunk_messages_;    // its messages by channel
+  std::uint64_t lost_ = 0;
+  bool broken_ = false;  // a failed write could not be taken back: the file is left as it is
   std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
   std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_entries_;  // by channel id
   std::string scratch_;
