@@ -18,7 +18,8 @@ void add_compression_option(CLI::App& cmd, recording::Compression& compression) 
   static const std::map<std::string, recording::Compression> names{
       {"zstd", recording::Compression::zstd}, {"lz4", recording::Compression::lz4}, {"none", recording::Compression::none}};
   cmd.add_option("--compression", compression, "How the recording's chunks are compressed: zstd (default), lz4 or none")
-      ->transform(CLI::CheckedTransformer(names, CLI::ignore_case));
+      ->transform(CLI::CheckedTransformer(names, CLI::ignore_case))
+      ->option_text("zstd|lz4|none");
 }
 
 }  // namespace swarm::cli
