@@ -32,10 +32,7 @@ if(NOT SWARM_SANITIZE)
   add_executable(noisy_mission_test montecarlo/noisy_mission_test.cpp)
   target_link_libraries(noisy_mission_test PRIVATE swarm::sim GTest::gtest_main swarm_flags)
   target_compile_definitions(noisy_mission_test PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  # A high cost puts these first: ctest starts tests in descending cost, and a run-serial test waits
-  # for every running one. Last in line, the 1000-run tails test kept one core busy and the other
-  # idle for over two minutes while the DDS tests waited behind it.
-  gtest_discover_tests(noisy_mission_test PROPERTIES LABELS montecarlo COST 1000 DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(noisy_mission_test PROPERTIES LABELS montecarlo DISCOVERY_TIMEOUT 60)
 endif()
 
 # Multi-process DDS tests: the real binaries on the loopback-only profile, one domain per test, run
