@@ -93,7 +93,7 @@ case "${1:-}" in
     # The sanitizer build compiles at the lowest priority while the release tests run: those mostly
     # wait on DDS rounds and timers (about 0.7 of a core), and a nice-19 compiler yields to them
     # at once; run after them, it would add its whole build time to the run's
-    # (docs/results/2026-12-18-ci-durations.md).
+    # (docs/results/2026-12-25-ci-durations.md).
     mkdir -p build-asan
     asan_log=build-asan/build.log
     log "asan build in the background, at nice 19 (log: $asan_log)"
