@@ -30,15 +30,6 @@ std::string bench_file() { return (std::filesystem::temp_directory_path() / ("sw
 // as the CDR bytes a Fast DDS writer puts on the wire. `variant` seeds the measured values' noise
 // (angles, positions, errors at full double precision, as a mission's are): a recording of one
 // sample repeated would flatter every compressor.
-template <class T>
-std::vector<std::uint8_t> cdr(const T&, const typename T::Type& sample) {
-  typename T::TypeSupport support;
-  auto* data = const_cast<typename T::Type*>(&sample);
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(support.getSerializedSizeProvider(data)());
-  support.serialize(data, &payload);
-  return {payload.data, payload.data + payload.length};
-}
-
 std::vector<std::uint8_t> sample(int drones, unsigned variant = 0) {
   std::mt19937_64 rng(variant);
   std::normal_distribution<double> noise(0.0, 1e-3);
@@ -55,7 +46,7 @@ std::vector<std::uint8_t> sample(int drones, unsigned variant = 0) {
     }
     m.sigma_rad(0.0017);
     m.stamp_ns(1800000000000000000);
-    return cdr(dds::kBearingMeasurement, m);
+    return dds::encode_cdr(dds::kBearingMeasurement, m);
   }
   msg::FormationStatus s;
   s.round(7 + variant);
@@ -68,7 +59,7 @@ std::vector<std::uint8_t> sample(int drones, unsigned variant = 0) {
     s.drones().push_back(st);
   }
   s.stamp_ns(1800000000000000000);
-  return cdr(dds::kFormationStatus, s);
+  return dds::encode_cdr(dds::kFormationStatus, s);
 }
 
 void BM_Write_SameBytes_Baseline(benchmark::State& state) {

@@ -99,7 +99,6 @@ void McapWriter::write(const MessageHeader& h, std::span<const std::uint8_t> dat
   chunk_index_entries_[h.channel_id].emplace_back(h.log_time, records_.size());
   Encoder(records_).message(h, data);
   ++chunk_messages_[h.channel_id];
-  ++chunk_count_;
   if (records_.size() >= options_.chunk_bytes) flush();
 }
 
@@ -137,8 +136,7 @@ void McapWriter::flush() {
   // Written or not, the chunk is done with: a chunk that could not be written is lost (counted), and
   // the statistics count what is in the file.
   records_.clear();
-  const std::uint64_t messages = chunk_count_;
-  chunk_count_ = 0;
+  const std::uint64_t messages = open_messages();
   auto counts = std::move(chunk_messages_);
   chunk_messages_.clear();
   try {
@@ -157,6 +155,12 @@ void McapWriter::flush() {
   for (const auto& [id, n] : counts) stats_.channel_message_counts[id] += n;
   chunk_indexes_.push_back(std::move(index));
   ++stats_.chunk_count;
+}
+
+std::uint64_t McapWriter::open_messages() const {
+  std::uint64_t n = 0;
+  for (const auto& [id, count] : chunk_messages_) n += count;
+  return n;
 }
 
 void McapWriter::put_summary() {

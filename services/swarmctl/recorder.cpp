@@ -6,18 +6,11 @@
 
 
 namespace swarm::cli {
-namespace {
-
-std::uint64_t unix_ns() {
-  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
-}
-
-}  // namespace
-
 Recorder::Recorder(const dds::ParticipantOptions& po, const RecorderOptions& options)
     : options_(options),
       file_(options.path, RecordingInfo{po.domain, options.recorder_name, options.scenario_path},
             recording::WriterOptions{.compression = options.compression, .chunk_bytes = options.chunk_bytes}) {
+  per_channel_.assign(file_.channels().size() + 1, 0);
   participant_ = std::make_unique<dds::Participant>(po);
   dds::for_each_topic([&](const auto& t) { subscribe(t); });
   flusher_ = std::thread([this] { flush_old_chunks(); });
@@ -34,13 +27,12 @@ Recorder::~Recorder() {
 template <class T>
 void Recorder::subscribe(const T& topic) {
   participant_->raw_reader(
-      topic, [this, channel = file_.channel(topic), name = std::string(topic.name)](const dds::RawSample& s, const auto& meta) { append(channel, name, s, meta); },
+      topic, [this, channel = file_.channel(topic)](const dds::RawSample& s, const auto& meta) { append(channel, s, meta); },
       /*keep_all=*/true);
 }
 
-void Recorder::append(std::uint16_t channel, const std::string& topic, const dds::RawSample& sample, const dds::Participant::SampleMeta& meta) {
+void Recorder::append(std::uint16_t channel, const dds::RawSample& sample, const dds::Participant::SampleMeta& meta) {
   std::lock_guard lock(mutex_);
-  if (closed_) return;
   // A writer numbers its samples 1, 2, 3...: whatever of the range from the first to the last one
   // taken never arrived is lost. (A reader takes a keyed topic instance by instance, not in sequence
   // order, so the range is kept, not the last number; the first may come late: a transient-local
@@ -50,12 +42,12 @@ void Recorder::append(std::uint16_t channel, const std::string& topic, const dds
   w.first = std::min(w.first, meta.sequence_number);
   w.last = std::max(w.last, meta.sequence_number);
   // Log time: when the sample reached this reader (Fast DDS's reception stamp; now, if it has none).
-  const std::uint64_t log = meta.reception_timestamp_ns > 0 ? static_cast<std::uint64_t>(meta.reception_timestamp_ns) : unix_ns();
+  const std::uint64_t log = meta.reception_timestamp_ns > 0 ? static_cast<std::uint64_t>(meta.reception_timestamp_ns) : now_unix_ns();
   const auto publish = static_cast<std::uint64_t>(std::max<std::int64_t>(meta.source_timestamp_ns, 0));
   try {
     if (!file_.writer().chunk_open()) chunk_opened_ = std::chrono::steady_clock::now();
     file_.write(channel, sample.cdr, log, publish);
-    ++per_topic_[topic];
+    ++per_channel_[channel];
   } catch (const std::exception& e) {
     if (failed_++ == 0) spdlog::error("event=record_write_failed error=\"{}\"", e.what());
   }
@@ -84,7 +76,6 @@ void Recorder::close() {
   if (flusher_.joinable()) flusher_.join();
   participant_.reset();  // no sample arrives after this
   std::lock_guard lock(mutex_);
-  closed_ = true;
   file_.writer().close();
 }
 
@@ -107,7 +98,10 @@ long Recorder::dropped() const {
 
 std::map<std::string, long> Recorder::per_topic() const {
   std::lock_guard lock(mutex_);
-  return per_topic_;
+  std::map<std::string, long> out;
+  for (const auto& [topic, channel] : file_.channels())
+    if (per_channel_[channel] > 0) out[topic] = per_channel_[channel];
+  return out;
 }
 
 dds::ParticipantOptions recorder_participant(int domain, const std::string& name) {

@@ -61,13 +61,13 @@ class Recorder {
  private:
   template <class T>
   void subscribe(const T& topic);
-  void append(std::uint16_t channel, const std::string& topic, const dds::RawSample& sample, const dds::Participant::SampleMeta& meta);
+  void append(std::uint16_t channel, const dds::RawSample& sample, const dds::Participant::SampleMeta& meta);
   void flush_old_chunks();
 
   RecorderOptions options_;
   mutable std::mutex mutex_;
   RecordingFile file_;
-  std::map<std::string, long> per_topic_;
+  std::vector<long> per_channel_;  // samples written, by channel id
   struct Taken {  // of one writer: the sequence numbers taken
     std::uint64_t first = 0, last = 0, count = 0;
   };
@@ -75,8 +75,7 @@ class Recorder {
   long failed_ = 0;
   std::chrono::steady_clock::time_point chunk_opened_;
   std::condition_variable wake_;
-  bool stopping_ = false;
-  bool closed_ = false;
+  bool stopping_ = false;  // close() has begun: the flusher ends, then the participant, then the file
   std::thread flusher_;
   std::unique_ptr<dds::Participant> participant_;  // last member: gone before the rest
 };

@@ -17,10 +17,6 @@
 namespace swarm::cli {
 namespace {
 
-std::uint64_t unix_ns() {
-  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
-}
-
 std::string read_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(fmt::format("cannot read scenario {}", path));
@@ -33,7 +29,7 @@ std::string read_file(const std::string& path) {
 
 RecordingFile::RecordingFile(const std::string& path, const RecordingInfo& info, recording::WriterOptions options)
     : writer_(path, std::move(options)) {
-  const std::uint64_t now = unix_ns();
+  const std::uint64_t now = now_unix_ns();
   const std::string scenario_name = info.scenario_path.empty() ? "" : std::filesystem::path(info.scenario_path).filename().string();
   writer_.add_metadata({"silentswarm",
                         {{"recorder", info.recorder}, {"domain", std::to_string(info.domain)}, {"start_unix_ns", std::to_string(now)},

@@ -7,8 +7,7 @@
 #include "recorded_topics.hpp"
 #include "swarm/recording/mcap_writer.hpp"
 
-#include <fastdds/rtps/common/SerializedPayload.h>
-
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <span>
@@ -16,6 +15,11 @@
 #include <vector>
 
 namespace swarm::cli {
+
+// The wall clock, ns since the Unix epoch: a recording's times.
+inline std::uint64_t now_unix_ns() {
+  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+}
 
 struct RecordingInfo {
   int domain = 0;
@@ -38,12 +42,10 @@ class RecordingFile {
   // A typed sample, serialised by its generated type support (as a Fast DDS writer would).
   template <class T>
   void write(const T& topic, const typename T::Type& sample, std::uint64_t log_ns, std::uint64_t publish_ns) {
-    typename T::TypeSupport support;
-    auto* data = const_cast<typename T::Type*>(&sample);
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(support.getSerializedSizeProvider(data)());
-    support.serialize(data, &payload);
-    write(channel(topic), std::span<const std::uint8_t>(payload.data, payload.length), log_ns, publish_ns);
+    write(channel(topic), dds::encode_cdr(topic, sample), log_ns, publish_ns);
   }
+  // The channel of each topic.
+  [[nodiscard]] const std::map<std::string, std::uint16_t>& channels() const { return channels_; }
 
   [[nodiscard]] recording::McapWriter& writer() { return writer_; }
   [[nodiscard]] const recording::McapWriter& writer() const { return writer_; }

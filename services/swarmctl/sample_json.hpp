@@ -5,10 +5,10 @@
 // file, so an older recording prints with the IDL it was recorded with), `status --json`.
 
 #include "swarm/dds/raw_type.hpp"
+#include "swarm/dds/topics.hpp"
 #include "swarm/recording/idl_schema.hpp"
 #include "swarm/recording/mcap_reader.hpp"
 
-#include <fastdds/rtps/common/SerializedPayload.h>
 #include <nlohmann/json.hpp>
 
 #include <map>
@@ -25,12 +25,8 @@ nlohmann::ordered_json sample_json(const std::string& type_name, const std::vect
 
 // A typed sample as JSON: serialised by its generated type support, then decoded as above.
 template <class T>
-nlohmann::ordered_json sample_json(const T&, const typename T::Type& sample) {
-  typename T::TypeSupport support;
-  auto* data = const_cast<typename T::Type*>(&sample);
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(support.getSerializedSizeProvider(data)());
-  support.serialize(data, &payload);
-  return sample_json(support.getName(), std::vector<std::uint8_t>(payload.data, payload.data + payload.length));
+nlohmann::ordered_json sample_json(const T& topic, const typename T::Type& sample) {
+  return sample_json(dds::type_name(topic), dds::encode_cdr(topic, sample));
 }
 
 // Decodes a recording's messages with the schemas stored in it (each parsed once).

@@ -52,7 +52,7 @@ class McapWriter {
   void close();
 
   // Messages written to the file, and in the open chunk.
-  [[nodiscard]] std::uint64_t messages() const { return stats_.message_count + chunk_count_; }
+  [[nodiscard]] std::uint64_t messages() const { return stats_.message_count + open_messages(); }
   // Messages of chunks a failed write(2) lost (a full disk): they are not in the file.
   [[nodiscard]] std::uint64_t lost() const { return lost_; }
   [[nodiscard]] std::uint64_t bytes_written() const { return offset_; }
@@ -63,6 +63,7 @@ class McapWriter {
  private:
   void put(const std::string& bytes);  // one write(2), folded into the data section CRC
   void put_summary();
+  [[nodiscard]] std::uint64_t open_messages() const;  // in the open chunk
 
   std::string path_;
   WriterOptions options_;
@@ -78,7 +79,6 @@ class McapWriter {
   mcap::Statistics stats_;
   // The open chunk: its records, its time range, and per channel (log_time, offset) for its index.
   std::string records_;
-  std::uint64_t chunk_count_ = 0;                            // its messages
   std::map<std::uint16_t, std::uint64_t> chunk_messages_;    // its messages by channel
   std::uint64_t lost_ = 0;
   bool broken_ = false;  // a failed write could not be taken back: the file is left as it is

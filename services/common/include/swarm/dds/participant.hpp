@@ -117,15 +117,7 @@ class Participant {
 
   template <class T>
   void reader(const T& topic, Handler<typename T::Type> on_sample, LivelinessHandler on_liveliness = {}, const Filter& filter = {}) {
-    auto take = [on_sample = std::move(on_sample)](eprosima::fastdds::dds::DataReader* r) {
-      typename T::Type sample;
-      eprosima::fastdds::dds::SampleInfo info;
-      while (r->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        on_sample(sample, meta(info));
-      }
-    };
-    create_reader(topic.name, reader_qos(topic, default_reader_qos()), make_type<T>(), std::move(take), std::move(on_liveliness), filter);
+    create_reader(topic.name, reader_qos(topic, default_reader_qos()), make_type<T>(), take_all(std::move(on_sample)), std::move(on_liveliness), filter);
   }
 
   // A topic's samples as their CDR bytes (raw_type.hpp): for the recorder, replay and echo, which
@@ -135,17 +127,9 @@ class Participant {
   // both (they would share one registration).
   template <class T>
   void raw_reader(const T& topic, Handler<RawSample> on_sample, bool keep_all = false) {
-    auto take = [on_sample = std::move(on_sample)](eprosima::fastdds::dds::DataReader* r) {
-      RawSample sample;
-      eprosima::fastdds::dds::SampleInfo info;
-      while (r->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        on_sample(sample, meta(info));
-      }
-    };
     auto qos = reader_qos(topic, default_reader_qos());
     if (keep_all) keep_all_history(qos);
-    create_reader(topic.name, qos, make_raw_type<T>(), std::move(take), {}, {});
+    create_reader(topic.name, qos, make_raw_type<T>(), take_all(std::move(on_sample)), {}, {});
   }
   template <class T>
   Writer<RawSample> raw_writer(const T& topic) {
@@ -171,6 +155,18 @@ class Participant {
     return eprosima::fastdds::dds::TypeSupport(new RawType(std::make_unique<typename T::TypeSupport>()));
   }
   static void keep_all_history(eprosima::fastdds::dds::DataReaderQos& qos);
+  // What a reader does on data available: takes every sample, hands on the valid ones.
+  template <class Sample>
+  static std::function<void(eprosima::fastdds::dds::DataReader*)> take_all(Handler<Sample> on_sample) {
+    return [on_sample = std::move(on_sample)](eprosima::fastdds::dds::DataReader* r) {
+      Sample sample;
+      eprosima::fastdds::dds::SampleInfo info;
+      while (r->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        on_sample(sample, meta(info));
+      }
+    };
+  }
   static SampleMeta meta(const eprosima::fastdds::dds::SampleInfo& info);
   eprosima::fastdds::dds::DataWriterQos default_writer_qos() const;
   eprosima::fastdds::dds::DataReaderQos default_reader_qos() const;

@@ -6,6 +6,7 @@
 // generated type support for the key of a keyed sample.
 
 #include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <cstdint>
 #include <memory>
@@ -35,5 +36,16 @@ class RawType : public eprosima::fastdds::dds::TopicDataType {
 // Decodes CDR bytes (with their encapsulation header) with a generated type support. False when
 // they do not decode.
 bool decode_cdr(eprosima::fastdds::dds::TopicDataType& type, const std::uint8_t* bytes, std::size_t size, void* sample);
+
+// A sample's CDR as a Fast DDS writer puts it on the wire (encapsulation header included), by the
+// topic's generated type support.
+template <class T>
+std::vector<std::uint8_t> encode_cdr(const T&, const typename T::Type& sample) {
+  typename T::TypeSupport support;
+  auto* data = const_cast<typename T::Type*>(&sample);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(support.getSerializedSizeProvider(data)());
+  support.serialize(data, &payload);
+  return {payload.data, payload.data + payload.length};
+}
 
 }  // namespace swarm::dds
